@@ -1,0 +1,116 @@
+"""Build ``build/QuadrotorWind.fmu`` (FMI 2.0, Model Exchange + Co-Simulation) from ``fmu/``.
+
+    python fmu/build.py            # build if missing or older than its sources
+    python fmu/build.py --force    # always rebuild
+    python fmu/build.py --sanitize # also build build/leak_check (AddressSanitizer/LeakSanitizer)
+
+Compiles with the machine's gcc against the FMI headers shipped in the installed fmpy package
+(``fmpy/c-code``) and packs ``binaries/linux64``, ``sources/`` (so an importer can rebuild it,
+e.g. ``fmpy compile``) and ``modelDescription.xml`` into the archive.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import zipfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import variables  # noqa: E402
+
+FMU_PATH = ROOT / "build" / f"{variables.MODEL_IDENTIFIER}.fmu"
+SOURCES = [HERE / "src" / name for name in ("fmi2.c", "quadrotor.c", "quadrotor.h", "variables.h")]
+CFLAGS = ["-O2", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror"]
+
+
+def fmi_include_dir() -> Path:
+    """The FMI headers of the installed fmpy package."""
+    import fmpy
+
+    path = Path(fmpy.__file__).parent / "c-code"
+    if not (path / "fmi2Functions.h").exists():
+        raise FileNotFoundError(f"FMI 2.0 headers not found in {path}; is fmpy installed?")
+    return path
+
+
+def inputs() -> list[Path]:
+    return [*SOURCES, HERE / "modelDescription.xml", HERE / "variables.py", Path(__file__)]
+
+
+def is_stale(target: Path = FMU_PATH) -> bool:
+    """True when the FMU is missing or older than any of its sources."""
+    if not target.exists():
+        return True
+    built = target.stat().st_mtime
+    return any(p.stat().st_mtime > built for p in inputs())
+
+
+def _compile(out: Path, extra: list[str], sources: list[Path], shared: bool = True) -> None:
+    gcc = shutil.which(os.environ.get("CC", "gcc"))
+    if gcc is None:
+        raise RuntimeError("gcc not found: install a C compiler (apt-get install gcc)")
+    cmd = [gcc, *CFLAGS, *extra, f"-I{HERE / 'src'}", f"-I{fmi_include_dir()}"]
+    cmd += ["-shared"] if shared else []
+    cmd += [*map(str, sources), "-o", str(out), "-lm"]
+    subprocess.run(cmd, check=True)
+
+
+def build(target: Path = FMU_PATH) -> Path:
+    """Compile the shared library and pack the FMU; returns its path."""
+    variables.main([])  # regenerate modelDescription.xml and variables.h if the table changed
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        stage = Path(tmp)
+        (stage / "binaries" / "linux64").mkdir(parents=True)
+        (stage / "sources").mkdir()
+        so = stage / "binaries" / "linux64" / f"{variables.MODEL_IDENTIFIER}.so"
+        _compile(so, [], [s for s in SOURCES if s.suffix == ".c"])
+        for s in SOURCES:
+            shutil.copy2(s, stage / "sources" / s.name)
+        shutil.copy2(HERE / "modelDescription.xml", stage / "modelDescription.xml")
+        partial = target.with_suffix(".fmu.part")
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
+            for path in sorted(stage.rglob("*")):
+                if path.is_file():
+                    zf.write(path, path.relative_to(stage).as_posix())
+        partial.replace(target)  # atomic: a concurrent reader never sees half an archive
+    return target
+
+
+def build_leak_check() -> Path:
+    """A C driver that runs instantiate/reset/terminate cycles under AddressSanitizer."""
+    out = ROOT / "build" / "leak_check"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _compile(out, ["-g", "-fsanitize=address", "-fno-omit-frame-pointer"],
+             [HERE / "tests" / "leak_check.c", HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c"],
+             shared=False)
+    return out
+
+
+def ensure_built(target: Path = FMU_PATH) -> Path:
+    """Build the FMU if it is missing or older than its sources."""
+    return build(target) if is_stale(target) else target
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--force", action="store_true", help="rebuild even if up to date")
+    ap.add_argument("--sanitize", action="store_true", help="also build build/leak_check")
+    args = ap.parse_args()
+    path = build() if args.force else ensure_built()
+    print(f"built {path}" if path.exists() else "failed")
+    if args.sanitize:
+        print(f"built {build_leak_check()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

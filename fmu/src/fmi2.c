@@ -1,0 +1,544 @@
+/* FMI 2.0 glue for the QuadrotorWind model: Model Exchange and Co-Simulation in one binary.
+ * The physics lives in quadrotor.c; this file only stores variables, checks the call sequence
+ * and the inputs, and maps the value array onto the physics structs. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "quadrotor.h"
+#include "variables.h"
+
+typedef enum {
+    ST_INSTANTIATED = 1 << 0,
+    ST_INIT = 1 << 1,
+    ST_STEP = 1 << 2,   /* Co-Simulation: step complete */
+    ST_EVENT = 1 << 3,  /* Model Exchange: event mode */
+    ST_CONT = 1 << 4,   /* Model Exchange: continuous-time mode */
+    ST_TERMINATED = 1 << 5,
+    ST_ERROR = 1 << 6,
+} State;
+
+#define ST_RUNNING (ST_STEP | ST_EVENT | ST_CONT)
+#define ST_READABLE (ST_INIT | ST_RUNNING | ST_TERMINATED | ST_ERROR)
+
+typedef struct {
+    fmi2CallbackFunctions cb;
+    char *name;
+    fmi2Type type;
+    State state;
+    int log_calls;
+    double r[QW_N_REAL];
+    int boolean[QW_N_BOOLEAN];
+    int inflow_failures;
+    qw_params p;
+    double time;
+    int dirty; /* outputs and derivatives are stale */
+} Instance;
+
+static void log_msg(Instance *c, fmi2Status status, const char *category, const char *fmt, ...) {
+    if (!c || !c->cb.logger) return;
+    if (status == fmi2OK && !c->log_calls) return;
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    for (char *s = buf; *s; s++)
+        if (*s == '%') *s = ' '; /* importers treat the message as a format string */
+    c->cb.logger(c->cb.componentEnvironment, c->name, status, category, buf);
+}
+
+#define ERR(c, ...) (log_msg((c), fmi2Error, "logStatusError", __VA_ARGS__), fmi2Error)
+
+static int allowed(Instance *c, const char *fn, int states) {
+    if (!c) return 0;
+    if (c->state & states) {
+        log_msg(c, fmi2OK, "logCalls", "%s", fn);
+        return 1;
+    }
+    static const char *names[] = {"Instantiated", "InitializationMode", "StepComplete",
+                                  "EventMode", "ContinuousTimeMode", "Terminated", "Error"};
+    int k = 0;
+    while (k < 6 && !(c->state & (1 << k))) k++;
+    log_msg(c, fmi2Error, "logStatusError", "%s: illegal call sequence in state %s", fn, names[k]);
+    return 0;
+}
+
+static void load_params(Instance *c) {
+    const double *r = c->r;
+    qw_params *p = &c->p;
+    p->m = r[VR_m];
+    p->J[0] = r[VR_J_11]; p->J[1] = r[VR_J_22]; p->J[2] = r[VR_J_33];
+    p->dh = r[VR_d_h]; p->dv = r[VR_d_v]; p->rp = r[VR_r_p]; p->chord = r[VR_chord];
+    p->Nb = r[VR_N_b]; p->Cla = r[VR_C_la]; p->theta0 = r[VR_theta_0]; p->rho = r[VR_rho];
+    p->CD0 = r[VR_C_D0]; p->C_alpha = r[VR_C_alpha]; p->K_beta = r[VR_K_beta]; p->C_d = r[VR_C_d];
+    p->g = r[VR_g];
+    p->aero = c->boolean[VRB_aero];
+    qw_derive(p);
+    c->r[VR_C_T_prime] = p->CT_prime;
+    c->r[VR_C_TQ] = p->C_TQ;
+    c->r[VR_omega_hover] = p->omega_hover;
+}
+
+static void load_initial_state(Instance *c) {
+    memcpy(c->r + VR_x_1, c->r + VR_x0_1, 3 * sizeof(double));
+    memcpy(c->r + VR_v_1, c->r + VR_v0_1, 3 * sizeof(double));
+    memcpy(c->r + VR_R_11, c->r + VR_R0_11, 9 * sizeof(double));
+    memcpy(c->r + VR_Omega_1, c->r + VR_Omega0_1, 3 * sizeof(double));
+}
+
+static void update_outputs(Instance *c) {
+    if (!c->dirty) return;
+    qw_diag d;
+    qw_derivatives(&c->p, c->r + VR_x_1, c->r + VR_omega_1, c->r + VR_der_x_1, &d);
+    for (int j = 0; j < 4; j++) {
+        c->r[VR_T_1 + j] = d.T[j];
+        c->r[VR_Q_1 + j] = d.Q[j];
+        c->r[VR_C_T_1 + j] = d.CT[j];
+        c->r[VR_lambda_1 + j] = d.lambda[j];
+        c->r[VR_alpha_1 + j] = d.alpha[j];
+    }
+    for (int i = 0; i < 3; i++) {
+        c->r[VR_F_1 + i] = d.F[i];
+        c->r[VR_M_1 + i] = d.M[i];
+        c->r[VR_Delta1_1 + i] = d.Delta1[i];
+        c->r[VR_Delta2_1 + i] = d.Delta2[i];
+    }
+    c->r[VR_inflow_residual] = d.inflow_residual;
+    if (d.inflow_failures) {
+        c->inflow_failures += d.inflow_failures;
+        log_msg(c, fmi2Warning, "logStatusWarning",
+                "inflow solve hit its iteration cap on %d rotor(s) at t=%g", d.inflow_failures,
+                c->time);
+    }
+    c->dirty = 0;
+}
+
+static void set_defaults(Instance *c) {
+    memcpy(c->r, qw_real_start, sizeof c->r);
+    memcpy(c->boolean, qw_boolean_start, sizeof c->boolean);
+    c->inflow_failures = 0;
+    c->time = 0.0;
+    c->dirty = 1;
+    load_params(c);
+    load_initial_state(c);
+}
+
+/* Checks that need all parameters together; names the offending variable. */
+static fmi2Status check_consistency(Instance *c) {
+    const double *R = c->r + VR_R0_11;
+    double e = 0.0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double s = R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j);
+            e += s * s;
+        }
+    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                 R[2] * (R[3] * R[7] - R[4] * R[6]);
+    if (!(sqrt(e) < 1e-9) || !(det > 0.0))
+        return ERR(c, "R0_11..R0_33 must form a rotation matrix (||R0^T R0 - I|| = %g, det = %g)",
+                   sqrt(e), det);
+    if (!(c->p.CT_prime > 0.0) || !isfinite(c->p.omega_hover))
+        return ERR(c, "theta_0, C_la, N_b, chord, r_p give no hover thrust (C_T_prime = %g)",
+                   c->p.CT_prime);
+    return fmi2OK;
+}
+
+/* ---------------------------------------------------------------- common functions */
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean on, size_t n,
+                               const fmi2String categories[]) {
+    Instance *c = (Instance *)comp;
+    if (!c) return fmi2Error;
+    c->log_calls = 0;
+    if (on) {
+        c->log_calls = (n == 0);
+        for (size_t i = 0; i < n; i++)
+            if (categories[i] && strcmp(categories[i], "logCalls") == 0) c->log_calls = 1;
+    }
+    return fmi2OK;
+}
+
+fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
+                              fmi2String location, const fmi2CallbackFunctions *cb,
+                              fmi2Boolean visible, fmi2Boolean loggingOn) {
+    (void)location;
+    (void)visible;
+    if (!cb || !cb->logger) return NULL;
+    if (!name || !guid || strcmp(guid, QW_GUID) != 0) {
+        cb->logger(cb->componentEnvironment, name ? name : "?", fmi2Error, "logStatusError",
+                   "fmi2Instantiate: GUID does not match this model");
+        return NULL;
+    }
+    Instance *c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->cb = *cb;
+    c->name = malloc(strlen(name) + 1);
+    if (!c->name) {
+        free(c);
+        return NULL;
+    }
+    strcpy(c->name, name);
+    c->type = type;
+    c->log_calls = loggingOn ? 1 : 0;
+    c->state = ST_INSTANTIATED;
+    set_defaults(c);
+    return c;
+}
+
+void fmi2FreeInstance(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!c) return;
+    free(c->name);
+    free(c);
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tolDefined, fmi2Real tol,
+                               fmi2Real start, fmi2Boolean stopDefined, fmi2Real stop) {
+    (void)tolDefined; (void)tol; (void)stopDefined; (void)stop;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetupExperiment", ST_INSTANTIATED)) return fmi2Error;
+    if (!isfinite(start)) return ERR(c, "fmi2SetupExperiment: startTime is not finite");
+    c->time = start;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2EnterInitializationMode", ST_INSTANTIATED)) return fmi2Error;
+    c->state = ST_INIT;
+    load_params(c);
+    load_initial_state(c);
+    c->dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2ExitInitializationMode", ST_INIT)) return fmi2Error;
+    load_params(c);
+    load_initial_state(c);
+    if (check_consistency(c) != fmi2OK) {
+        c->state = ST_ERROR;
+        return fmi2Error;
+    }
+    c->dirty = 1;
+    update_outputs(c);
+    c->state = (c->type == fmi2CoSimulation) ? ST_STEP : ST_EVENT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Terminate(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2Terminate", ST_RUNNING | ST_INIT)) return fmi2Error;
+    c->state = ST_TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2Reset", ~0)) return fmi2Error;
+    set_defaults(c);
+    c->state = ST_INSTANTIATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                       fmi2Real value[]) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetReal", ST_READABLE)) return fmi2Error;
+    if (n && (!vr || !value)) return ERR(c, "fmi2GetReal: NULL array");
+    if (c->state == ST_INIT) {
+        load_params(c);
+        load_initial_state(c);
+        c->dirty = 1;
+    }
+    update_outputs(c);
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] >= QW_N_REAL) return ERR(c, "fmi2GetReal: unknown value reference %u", vr[i]);
+        value[i] = c->r[vr[i]];
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                          fmi2Integer value[]) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetInteger", ST_READABLE)) return fmi2Error;
+    if (n && (!vr || !value)) return ERR(c, "fmi2GetInteger: NULL array");
+    update_outputs(c);
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] != VRI_inflow_failures)
+            return ERR(c, "fmi2GetInteger: unknown value reference %u", vr[i]);
+        value[i] = c->inflow_failures;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                          fmi2Boolean value[]) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetBoolean", ST_READABLE)) return fmi2Error;
+    if (n && (!vr || !value)) return ERR(c, "fmi2GetBoolean: NULL array");
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] >= QW_N_BOOLEAN) return ERR(c, "fmi2GetBoolean: unknown value reference %u", vr[i]);
+        value[i] = c->boolean[vr[i]];
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                         fmi2String value[]) {
+    (void)vr; (void)value;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetString", ST_READABLE)) return fmi2Error;
+    return n ? ERR(c, "fmi2GetString: the model has no string variables") : fmi2OK;
+}
+
+fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                       const fmi2Real value[]) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetReal", ST_INSTANTIATED | ST_INIT | ST_RUNNING)) return fmi2Error;
+    if (n && (!vr || !value)) return ERR(c, "fmi2SetReal: NULL array");
+    const int before_init = c->state & (ST_INSTANTIATED | ST_INIT);
+    /* check everything first: a rejected call changes nothing */
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] >= QW_N_REAL) return ERR(c, "fmi2SetReal: unknown value reference %u", vr[i]);
+        const char *name = qw_real_name[vr[i]];
+        const int kind = qw_real_kind[vr[i]];
+        if (kind != QW_PARAM && kind != QW_INPUT)
+            return ERR(c, "fmi2SetReal: %s is not a parameter or an input", name);
+        if (kind == QW_PARAM && !before_init)
+            return ERR(c, "fmi2SetReal: parameter %s is fixed after initialisation", name);
+        if (!isfinite(value[i])) return ERR(c, "fmi2SetReal: %s = %g is not finite", name, value[i]);
+        if (qw_real_positive[vr[i]] && !(value[i] > 0.0))
+            return ERR(c, "fmi2SetReal: %s = %g must be > 0", name, value[i]);
+        if (vr[i] >= VR_omega_1 && vr[i] <= VR_omega_4 && value[i] < 0.0)
+            return ERR(c, "fmi2SetReal: %s = %g rad/s must be >= 0", name, value[i]);
+    }
+    for (size_t i = 0; i < n; i++) c->r[vr[i]] = value[i];
+    c->dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                          const fmi2Integer value[]) {
+    (void)vr; (void)value;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetInteger", ST_INSTANTIATED | ST_INIT | ST_RUNNING)) return fmi2Error;
+    return n ? ERR(c, "fmi2SetInteger: inflow_failures is an output") : fmi2OK;
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                          const fmi2Boolean value[]) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetBoolean", ST_INSTANTIATED | ST_INIT)) return fmi2Error;
+    if (n && (!vr || !value)) return ERR(c, "fmi2SetBoolean: NULL array");
+    for (size_t i = 0; i < n; i++)
+        if (vr[i] >= QW_N_BOOLEAN) return ERR(c, "fmi2SetBoolean: unknown value reference %u", vr[i]);
+    for (size_t i = 0; i < n; i++) c->boolean[vr[i]] = value[i] ? 1 : 0;
+    c->dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
+                         const fmi2String value[]) {
+    (void)vr; (void)value;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetString", ST_INSTANTIATED | ST_INIT | ST_RUNNING)) return fmi2Error;
+    return n ? ERR(c, "fmi2SetString: the model has no string variables") : fmi2OK;
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
+    (void)s;
+    return ERR((Instance *)c, "fmi2GetFMUstate: not supported");
+}
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
+    (void)s;
+    return ERR((Instance *)c, "fmi2SetFMUstate: not supported");
+}
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
+    (void)s;
+    return ERR((Instance *)c, "fmi2FreeFMUstate: not supported");
+}
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
+    (void)s; (void)n;
+    return ERR((Instance *)c, "fmi2SerializedFMUstateSize: not supported");
+}
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
+    (void)s; (void)b; (void)n;
+    return ERR((Instance *)c, "fmi2SerializeFMUstate: not supported");
+}
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n,
+                                   fmi2FMUstate *s) {
+    (void)s; (void)b; (void)n;
+    return ERR((Instance *)c, "fmi2DeSerializeFMUstate: not supported");
+}
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
+                                        const fmi2ValueReference z[], size_t nz,
+                                        const fmi2Real dv[], fmi2Real dz[]) {
+    (void)u; (void)nu; (void)z; (void)nz; (void)dv; (void)dz;
+    return ERR((Instance *)c, "fmi2GetDirectionalDerivative: not supported");
+}
+
+/* ---------------------------------------------------------------- Model Exchange */
+
+fmi2Status fmi2EnterEventMode(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2EnterEventMode", ST_EVENT | ST_CONT) || c->type != fmi2ModelExchange)
+        return fmi2Error;
+    c->state = ST_EVENT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2NewDiscreteStates", ST_EVENT)) return fmi2Error;
+    info->newDiscreteStatesNeeded = fmi2False;
+    info->terminateSimulation = fmi2False;
+    info->nominalsOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->nextEventTimeDefined = fmi2False;
+    info->nextEventTime = 0.0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component comp) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2EnterContinuousTimeMode", ST_EVENT)) return fmi2Error;
+    c->state = ST_CONT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2CompletedIntegratorStep", ST_CONT)) return fmi2Error;
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real time) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetTime", ST_EVENT | ST_CONT)) return fmi2Error;
+    c->time = time;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetContinuousStates", ST_CONT)) return fmi2Error;
+    if (nx != QW_NX) return ERR(c, "fmi2SetContinuousStates: nx = %zu, expected %d", nx, QW_NX);
+    for (size_t i = 0; i < nx; i++)
+        if (!isfinite(x[i]))
+            return ERR(c, "fmi2SetContinuousStates: %s is not finite", qw_real_name[VR_x_1 + i]);
+    memcpy(c->r + VR_x_1, x, nx * sizeof(double));
+    c->dirty = 1;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetDerivatives", ST_INIT | ST_RUNNING | ST_TERMINATED)) return fmi2Error;
+    if (nx != QW_NX) return ERR(c, "fmi2GetDerivatives: nx = %zu, expected %d", nx, QW_NX);
+    update_outputs(c);
+    memcpy(dx, c->r + VR_der_x_1, nx * sizeof(double));
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real z[], size_t nz) {
+    (void)z;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetEventIndicators", ST_INIT | ST_RUNNING | ST_TERMINATED)) return fmi2Error;
+    return nz ? ERR(c, "fmi2GetEventIndicators: the model has none") : fmi2OK;
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetContinuousStates", ST_INIT | ST_RUNNING | ST_TERMINATED)) return fmi2Error;
+    if (nx != QW_NX) return ERR(c, "fmi2GetContinuousStates: nx = %zu, expected %d", nx, QW_NX);
+    memcpy(x, c->r + VR_x_1, nx * sizeof(double));
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetNominalsOfContinuousStates", ~0)) return fmi2Error;
+    for (size_t i = 0; i < nx; i++) x[i] = 1.0;
+    return fmi2OK;
+}
+
+/* ---------------------------------------------------------------- Co-Simulation */
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    (void)vr; (void)n; (void)order; (void)value;
+    return ERR((Instance *)c, "fmi2SetRealInputDerivatives: not supported");
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                        const fmi2Integer order[], fmi2Real value[]) {
+    (void)vr; (void)n; (void)order; (void)value;
+    return ERR((Instance *)c, "fmi2GetRealOutputDerivatives: not supported");
+}
+
+fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
+    (void)noSetPrior;
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2DoStep", ST_STEP) || c->type != fmi2CoSimulation) return fmi2Error;
+    if (!(h > 0.0) || !isfinite(h)) return ERR(c, "fmi2DoStep: communication step %g must be > 0", h);
+    /* sub-steps of equal length no larger than dt_internal, so the step ends exactly at t + h */
+    const double dt = c->r[VR_dt_internal];
+    long n = (long)ceil(h / dt * (1.0 - 1e-12));
+    if (n < 1) n = 1;
+    const double sub = h / (double)n;
+    double *st = c->r + VR_x_1;
+    for (long k = 0; k < n; k++) qw_step(&c->p, st, c->r + VR_omega_1, sub);
+    c->time = t + h;
+    c->dirty = 1;
+    for (int i = 0; i < QW_NX; i++)
+        if (!isfinite(st[i])) {
+            c->state = ST_ERROR;
+            return ERR(c, "fmi2DoStep: state %s is not finite at t=%g", qw_real_name[VR_x_1 + i],
+                       c->time);
+        }
+    update_outputs(c);
+    return fmi2OK;
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) {
+    return ERR((Instance *)c, "fmi2CancelStep: not supported (doStep is synchronous)");
+}
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) {
+    (void)s; (void)v;
+    return ERR((Instance *)c, "fmi2GetStatus: not supported (doStep is synchronous)");
+}
+fmi2Status fmi2GetRealStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Real *v) {
+    Instance *c = (Instance *)comp;
+    if (c && s == fmi2LastSuccessfulTime) {
+        *v = c->time;
+        return fmi2OK;
+    }
+    return ERR(c, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is supported");
+}
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v) {
+    (void)s; (void)v;
+    return ERR((Instance *)c, "fmi2GetIntegerStatus: not supported");
+}
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v) {
+    (void)s; (void)v;
+    return ERR((Instance *)c, "fmi2GetBooleanStatus: not supported");
+}
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) {
+    (void)s; (void)v;
+    return ERR((Instance *)c, "fmi2GetStringStatus: not supported");
+}

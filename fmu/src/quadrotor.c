@@ -1,0 +1,276 @@
+/* Physics of the quadrotor in wind: eqs. EC1-EC4, vrel, Uewind, Drag, Twind, CT, d_T, alpha,
+ * Mewind, Qwind, CQ of Bisheban & Lee, with the corrections of shared/DESIGN.md section 2. */
+#include "quadrotor.h"
+
+#include <math.h>
+#include <string.h>
+
+#define INFLOW_MAX_ITER 100
+#define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
+#define V_TIP_STOPPED 1e-9   /* m/s: below this tip speed the rotor is treated as stopped */
+
+static void cross(const double a[3], const double b[3], double c[3]) {
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void mat_vec(const double R[9], const double a[3], double out[3]) {
+    for (int i = 0; i < 3; i++) out[i] = R[3 * i] * a[0] + R[3 * i + 1] * a[1] + R[3 * i + 2] * a[2];
+}
+
+static void mat_t_vec(const double R[9], const double a[3], double out[3]) {
+    for (int i = 0; i < 3; i++) out[i] = R[i] * a[0] + R[3 + i] * a[1] + R[6 + i] * a[2];
+}
+
+static void mat_mul(const double A[9], const double B[9], double C[9]) {
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+/* exp(hat(w)) by Rodrigues' formula, with series for small angles. */
+static void so3_exp(const double w[3], double E[9]) {
+    double t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    double a, b;
+    if (t2 < 1e-8) { /* truncation error of the series below ~1e-24 */
+        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0);
+        b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
+    } else {
+        double t = sqrt(t2);
+        a = sin(t) / t;
+        b = (1.0 - cos(t)) / t2;
+    }
+    E[0] = 1.0 - b * (w[1] * w[1] + w[2] * w[2]);
+    E[4] = 1.0 - b * (w[0] * w[0] + w[2] * w[2]);
+    E[8] = 1.0 - b * (w[0] * w[0] + w[1] * w[1]);
+    E[1] = -a * w[2] + b * w[0] * w[1];
+    E[3] = a * w[2] + b * w[0] * w[1];
+    E[2] = a * w[1] + b * w[0] * w[2];
+    E[6] = -a * w[1] + b * w[0] * w[2];
+    E[5] = -a * w[0] + b * w[1] * w[2];
+    E[7] = a * w[0] + b * w[1] * w[2];
+}
+
+void qw_derive(qw_params *p) {
+    const double dh = p->dh, dv = p->dv;
+    const double r[4][3] = {{dh, 0, dv}, {0, -dh, dv}, {-dh, 0, dv}, {0, dh, dv}};
+    memcpy(p->r, r, sizeof r);
+    p->s = p->Nb * p->chord / (M_PI * p->rp); /* solidity */
+    p->Ap = M_PI * p->rp * p->rp;             /* disc area (printed (pi r_p)^2 is a typo) */
+    /* hover in still air: C_T = c (theta0/3 - lambda/2), lambda = sqrt(C_T/2), c = s a / 2
+     * => 2 lambda^2 + (c/2) lambda - c theta0/3 = 0, positive root */
+    const double c = 0.5 * p->s * p->Cla;
+    const double lam = (-0.5 * c + sqrt(0.25 * c * c + 8.0 * c * p->theta0 / 3.0)) / 4.0;
+    p->lambda_hover = lam;
+    p->CT_hover = 2.0 * lam * lam;
+    p->CT_prime = p->CT_hover * p->rho * p->Ap * p->rp * p->rp;
+    p->C_TQ = p->rp * (p->CT_hover * lam + p->CD0 * p->s / 8.0) / p->CT_hover;
+    p->omega_hover = sqrt(p->m * p->g / (4.0 * p->CT_prime));
+}
+
+/* G(L) = 2 L sqrt(u_h^2 + (L + u_3)^2) - tau(L),  tau(L) = c [theta0 (V^2/3 + u_h^2/2) - (L + u_3) V/2]
+ * which is eq. CT times V^2 with lambda = L/V, mu_x = u_h/V, mu_z = u_3/V.  The velocity form
+ * stays finite as V -> 0 and in the vortex ring state (L + u_3 -> 0 with u_h = 0). */
+static double inflow_G(double c, double th, double V, double uh, double u3, double L, double *dG,
+                       double *tau) {
+    const double w = L + u3;
+    const double q = sqrt(uh * uh + w * w);
+    *tau = c * (th * (V * V / 3.0 + 0.5 * uh * uh) - 0.5 * w * V);
+    /* |w| / q <= 1, so the middle term is bounded; at q = 0 its limit is taken as 0 */
+    *dG = 2.0 * q + (q > 0.0 ? 2.0 * L * w / q : 0.0) + 0.5 * c * V;
+    return 2.0 * L * q - *tau;
+}
+
+int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambda, double *tau,
+              double *residual) {
+    const double S = V * V + uh * uh + u3 * u3;
+    double dG, t;
+    if (!(S > 0.0)) {
+        *Lambda = 0.0;
+        *tau = 0.0;
+        *residual = 0.0;
+        return 0;
+    }
+    /* bracket: G -> -inf as L -> -inf and +inf as L -> +inf, and G(-sqrt(S)) <= 0 */
+    const double a = sqrt(S);
+    double lo = -a, hi = a;
+    for (int k = 0; k < 64 && inflow_G(c, th, V, uh, u3, lo, &dG, &t) > 0.0; k++) lo *= 2.0;
+    for (int k = 0; k < 64 && inflow_G(c, th, V, uh, u3, hi, &dG, &t) < 0.0; k++) hi *= 2.0;
+    /* start from momentum theory in hover, lambda = sqrt(C_T / 2) */
+    inflow_G(c, th, V, uh, u3, 0.0, &dG, &t);
+    double L = sqrt(fmax(t, 0.0) / 2.0);
+    if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
+    for (int it = 1; it <= INFLOW_MAX_ITER; it++) {
+        const double G = inflow_G(c, th, V, uh, u3, L, &dG, &t);
+        if (fabs(G) <= INFLOW_TOL * S || hi - lo <= 4e-16 * fmax(fabs(L), a)) {
+            *Lambda = L;
+            *tau = t;
+            *residual = fabs(G) / S;
+            return it;
+        }
+        if (G < 0.0) lo = L; else hi = L;
+        double Ln = L - G / dG; /* Newton, safeguarded by bisection */
+        if (!(dG > 0.0) || !(Ln > lo && Ln < hi)) Ln = 0.5 * (lo + hi);
+        L = Ln;
+    }
+    const double G = inflow_G(c, th, V, uh, u3, L, &dG, &t);
+    *Lambda = L;
+    *tau = t;
+    *residual = fabs(G) / S;
+    return -1;
+}
+
+void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
+                    double dst[QW_NX], qw_diag *d) {
+    const double *v = st + 3, *R = st + 6, *W = st + 15;
+    const double e3[3] = {0.0, 0.0, 1.0};
+    const double c = 0.5 * p->s * p->Cla;
+    const double rel[3] = {in[4] - v[0], in[5] - v[1], in[6] - v[2]}; /* v_w - v, inertial */
+    double ub[3], Fb[3] = {0, 0, 0}, Mb[3] = {0, 0, 0}, Mp[3] = {0, 0, 0}, f = 0.0;
+    double res_max = 0.0;
+    int fails = 0;
+    mat_t_vec(R, rel, ub);
+
+    for (int j = 0; j < 4; j++) {
+        const double *rj = p->r[j];
+        const double sgn = (j % 2 == 0) ? 1.0 : -1.0; /* (-1)^(j+1) for rotor j+1 */
+        const double om = in[j];
+        double T, Q, CT, lam, alpha, dj[3], flap[3] = {0, 0, 0}, tmp[3];
+
+        /* controller's model, eqs. E3-E4: T' = C'_T omega^2, Q' = C_TQ T', d = -e3 */
+        const double Tp = p->CT_prime * om * om;
+        f += Tp;
+        cross(rj, e3, tmp);
+        for (int i = 0; i < 3; i++) Mp[i] -= tmp[i] * Tp;
+        Mp[2] -= sgn * p->C_TQ * Tp;
+
+        if (!p->aero) {
+            T = Tp;
+            Q = p->C_TQ * Tp;
+            CT = p->CT_hover;
+            lam = p->lambda_hover;
+            alpha = 0.0;
+            dj[0] = 0.0; dj[1] = 0.0; dj[2] = -1.0;
+        } else {
+            double wxr[3], u[3];
+            cross(W, rj, wxr);
+            for (int i = 0; i < 3; i++) u[i] = ub[i] - wxr[i]; /* eq. vrel, corrected sign */
+            const double uh = hypot(u[0], u[1]);
+            const double V = om * p->rp;
+            alpha = p->C_alpha * uh; /* eq. alpha */
+            if (V < V_TIP_STOPPED) {
+                T = Q = CT = lam = 0.0;
+            } else {
+                double L, tau, res;
+                if (qw_inflow(c, p->theta0, V, uh, u[2], &L, &tau, &res) < 0) fails++;
+                if (res > res_max) res_max = res;
+                T = p->rho * p->Ap * tau; /* eq. Twind with C_T = tau / V^2 */
+                CT = tau / (V * V);
+                lam = L / V;
+                /* eq. CQ times V^2: C_T (lambda + mu_z) V^2 + (C_D0 s / 8)(V^2 + 3 u_h^2) */
+                Q = p->rho * p->Ap * p->rp *
+                    (tau * (L + u[2]) / V + p->CD0 * p->s / 8.0 * (V * V + 3.0 * uh * uh));
+            }
+            /* eq. d_T, corrected sign: the disc tilts downwind; sin(alpha)/u_h = C_alpha sinc(alpha) */
+            const double sinc = (alpha < 1e-4) ? 1.0 - alpha * alpha / 6.0 : sin(alpha) / alpha;
+            dj[0] = p->C_alpha * sinc * u[0];
+            dj[1] = p->C_alpha * sinc * u[1];
+            dj[2] = -cos(alpha);
+            /* hub spring (N_b/2) K_beta alpha (d x e3)/|d x e3| = (N_b/2) K_beta C_alpha (u2, -u1, 0) */
+            const double kf = 0.5 * p->Nb * p->K_beta * p->C_alpha;
+            flap[0] = kf * u[1];
+            flap[1] = -kf * u[0];
+        }
+        double Td[3] = {T * dj[0], T * dj[1], T * dj[2]};
+        cross(rj, Td, tmp);
+        for (int i = 0; i < 3; i++) {
+            Fb[i] += Td[i];
+            Mb[i] += tmp[i] + sgn * Q * dj[i] + flap[i]; /* eq. Mewind, every term inside the sum */
+        }
+        if (d) {
+            d->T[j] = T; d->Q[j] = Q; d->CT[j] = CT; d->lambda[j] = lam; d->alpha[j] = alpha;
+        }
+    }
+
+    double F[3], Re3[3], JW[3], WxJW[3];
+    mat_vec(R, Fb, F);
+    const double nrel = sqrt(rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]);
+    const double kd = p->aero ? p->C_d * nrel : 0.0; /* eq. Drag: D = -C_d |v - v_w| (v - v_w) */
+    for (int i = 0; i < 3; i++) F[i] += kd * rel[i] + p->m * p->g * e3[i]; /* eq. Uewind */
+
+    for (int i = 0; i < 3; i++) JW[i] = p->J[i] * W[i];
+    cross(W, JW, WxJW);
+    dst[0] = v[0]; dst[1] = v[1]; dst[2] = v[2];                          /* eq. EC1 */
+    for (int i = 0; i < 3; i++) dst[3 + i] = F[i] / p->m;                /* eq. EC2 */
+    for (int i = 0; i < 3; i++) {                                         /* eq. EC3: R hat(W) */
+        const double *Ri = R + 3 * i;
+        dst[6 + 3 * i + 0] = Ri[1] * W[2] - Ri[2] * W[1];
+        dst[6 + 3 * i + 1] = Ri[2] * W[0] - Ri[0] * W[2];
+        dst[6 + 3 * i + 2] = Ri[0] * W[1] - Ri[1] * W[0];
+    }
+    for (int i = 0; i < 3; i++) dst[15 + i] = (Mb[i] - WxJW[i]) / p->J[i]; /* eq. EC4 */
+
+    if (d) {
+        mat_vec(R, e3, Re3);
+        for (int i = 0; i < 3; i++) {
+            d->F[i] = F[i];
+            d->M[i] = Mb[i];
+            d->Delta1[i] = (p->m * p->g * e3[i] - f * Re3[i]) - F[i]; /* U'_e - U_e */
+            d->Delta2[i] = Mp[i] - Mb[i];                              /* M'_e - M_e */
+        }
+        d->inflow_residual = res_max;
+        d->inflow_failures = fails;
+    }
+}
+
+void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], double h) {
+    double k[4][QW_NX], w[4][3], Y[QW_NX], E[9], E2[9], t[3];
+    const double *R0 = st + 6;
+    double R2[9];
+    static const double ce[3] = {0.5, 0.5, 1.0}; /* Euclidean stage coefficients */
+
+    qw_derivatives(p, st, in, k[0], NULL);
+    memcpy(w[0], st + 15, sizeof w[0]);
+    for (int s = 1; s < 4; s++) {
+        for (int i = 0; i < 6; i++) Y[i] = st[i] + ce[s - 1] * h * k[s - 1][i];
+        for (int i = 15; i < 18; i++) Y[i] = st[i] + ce[s - 1] * h * k[s - 1][i];
+        if (s == 1 || s == 2) { /* Y2 = R exp(h/2 w1), Y3 = R exp(h/2 w2) */
+            for (int i = 0; i < 3; i++) t[i] = 0.5 * h * w[s - 1][i];
+            so3_exp(t, E);
+            mat_mul(R0, E, Y + 6);
+            if (s == 1) memcpy(R2, Y + 6, sizeof R2);
+        } else { /* Y4 = R2 exp(h (w3 - w1/2)) */
+            for (int i = 0; i < 3; i++) t[i] = h * (w[2][i] - 0.5 * w[0][i]);
+            so3_exp(t, E);
+            mat_mul(R2, E, Y + 6);
+        }
+        qw_derivatives(p, Y, in, k[s], NULL);
+        memcpy(w[s], Y + 15, sizeof w[s]);
+    }
+    /* R1 = R exp(h(w1/4 + w2/6 + w3/6 - w4/12)) exp(h(-w1/12 + w2/6 + w3/6 + w4/4)) */
+    double A[3], B[3], RA[9];
+    for (int i = 0; i < 3; i++) {
+        A[i] = h * (w[0][i] / 4.0 + w[1][i] / 6.0 + w[2][i] / 6.0 - w[3][i] / 12.0);
+        B[i] = h * (-w[0][i] / 12.0 + w[1][i] / 6.0 + w[2][i] / 6.0 + w[3][i] / 4.0);
+    }
+    so3_exp(A, E);
+    so3_exp(B, E2);
+    mat_mul(R0, E, RA);
+    mat_mul(RA, E2, st + 6);
+    for (int i = 0; i < 6; i++)
+        st[i] += h * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]) / 6.0;
+    for (int i = 15; i < 18; i++)
+        st[i] += h * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]) / 6.0;
+}
+
+double qw_orthonormality_error(const double st[QW_NX]) {
+    const double *R = st + 6;
+    double e = 0.0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double s = R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j);
+            e += s * s;
+        }
+    return sqrt(e);
+}

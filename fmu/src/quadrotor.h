@@ -1,0 +1,52 @@
+/* Quadrotor on SE(3) with the blade-element wind model of Bisheban & Lee.
+ *
+ * Conventions (shared/DESIGN.md section 1): inertial e3 and body b3 point down, R maps body to
+ * inertial, Omega is the body angular velocity, rotor j sits at r_j (body) and spins with
+ * reaction torque sign (-1)^(j+1).  SI units.
+ *
+ * State layout st[18]: x[0..2], v[3..5], R[6..14] row-major, Omega[15..17].
+ * Input layout  in[7]: omega_1..4 (rad/s), v_w (m/s, inertial).
+ */
+#ifndef QUADROTOR_H
+#define QUADROTOR_H
+
+#define QW_NX 18
+#define QW_NU 7
+
+typedef struct {
+    double m, J[3], dh, dv, rp, chord, Nb, Cla, theta0, rho, CD0, C_alpha, K_beta, C_d, g;
+    int aero; /* 0: the plant equals the controller's simplified model (eqs. E3, E4) */
+    /* derived by qw_derive */
+    double s, Ap, r[4][3], CT_hover, lambda_hover, CT_prime, C_TQ, omega_hover;
+} qw_params;
+
+typedef struct {
+    double T[4], Q[4], CT[4], lambda[4], alpha[4];
+    double F[3], M[3], Delta1[3], Delta2[3];
+    double inflow_residual; /* largest scaled residual over the four rotors */
+    int inflow_failures;    /* rotors whose solve hit the iteration cap in this evaluation */
+} qw_diag;
+
+/* Fills the derived fields (solidity, disc area, rotor positions, hover closed form). */
+void qw_derive(qw_params *p);
+
+/* Solves the implicit thrust/inflow pair (eq. CT and the line after it) for one rotor, in
+ * velocity form: Lambda = lambda * V is the induced velocity, V = omega r_p the tip speed.
+ *   u_h = |(u1, u2)|, u_3 = axial air speed (positive down through the disc), all in m/s.
+ * Writes Lambda (m/s) and tau = C_T V^2 (m^2/s^2); returns the iteration count, or -1 when the
+ * iteration cap was hit.  *residual is |G(Lambda)| / (V^2 + u_h^2 + u_3^2). */
+int qw_inflow(double sCla2, double theta0, double V, double uh, double u3, double *Lambda,
+              double *tau, double *residual);
+
+/* Right-hand side: dst = f(st, in), diagnostics into *d (may be NULL). */
+void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
+                    double dst[QW_NX], qw_diag *d);
+
+/* One step of length h of the 4th-order commutator-free Lie-group method (CF4, Celledoni,
+ * Marthinsen & Owren 2003): R advances by products of exponentials, so it stays on SO(3). */
+void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], double h);
+
+/* ||R^T R - I||_F for the attitude part of st. */
+double qw_orthonormality_error(const double st[QW_NX]);
+
+#endif

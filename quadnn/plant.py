@@ -1,0 +1,268 @@
+"""The plant: the QuadrotorWind FMU (Co-Simulation) driven through fmpy.
+
+A thin layer over fmpy's ``FMU2Slave`` for the simulation loop: value references are resolved
+once by name, one instance is reused across runs with ``reset()``, each ``step`` sets all
+inputs in one ``fmi2SetReal``, advances with one ``fmi2DoStep`` and reads all outputs with one
+``fmi2GetReal`` into a preallocated array (no per-step allocation), and a context manager
+always frees the instance. The FMU is built from ``fmu/`` on first use when it is missing or
+older than its sources.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import fcntl
+import importlib.util
+import os
+import shutil
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+
+ROOT = Path(__file__).resolve().parent.parent
+FMU_NAME = "QuadrotorWind.fmu"
+
+#: Outputs read every step, in this order (``Plant.out``).
+STATE_NAMES = (
+    [f"x_{i}" for i in (1, 2, 3)]
+    + [f"v_{i}" for i in (1, 2, 3)]
+    + [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+    + [f"Omega_{i}" for i in (1, 2, 3)]
+)
+DIAGNOSTIC_NAMES = (
+    [f"{q}_{j}" for q in ("T", "Q", "C_T", "lambda", "alpha") for j in (1, 2, 3, 4)]
+    + [f"{q}_{i}" for q in ("F", "M", "Delta1", "Delta2") for i in (1, 2, 3)]
+    + ["inflow_residual"]
+)
+OUTPUT_NAMES = tuple(STATE_NAMES + DIAGNOSTIC_NAMES)
+INPUT_NAMES = ("omega_1", "omega_2", "omega_3", "omega_4", "vw_1", "vw_2", "vw_3")
+
+
+class PlantError(RuntimeError):
+    """An FMI call failed; the message carries the FMU's own log lines."""
+
+
+def _load_builder():
+    spec = importlib.util.spec_from_file_location("_quadnn_fmu_build", ROOT / "fmu" / "build.py")
+    if spec is None or spec.loader is None or not (ROOT / "fmu" / "build.py").exists():
+        return None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def default_fmu_path() -> Path:
+    """``$QUADNN_FMU`` if set, else ``build/QuadrotorWind.fmu``, (re)built when stale.
+
+    A file lock serialises the build, so parallel sweep jobs started together build it once.
+    """
+    if os.environ.get("QUADNN_FMU"):
+        return Path(os.environ["QUADNN_FMU"])
+    target = ROOT / "build" / FMU_NAME
+    builder = _load_builder()
+    if builder is None:
+        if target.exists():
+            return target
+        raise FileNotFoundError(
+            f"{target} is missing and fmu/build.py is not next to the package; "
+            "set QUADNN_FMU to the path of a QuadrotorWind.fmu"
+        )
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target.parent / ".build.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            if builder.is_stale(target):
+                builder.build(target)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+    return target
+
+
+class Plant:
+    """One Co-Simulation instance of the QuadrotorWind FMU.
+
+    Parameters
+    ----------
+    fmu_path:
+        The ``.fmu`` file; default :func:`default_fmu_path`.
+    params:
+        FMU parameter values by name (e.g. ``{"m": 4.34, "dt_internal": 1e-3}``), applied at
+        every :meth:`reset` unless overridden there.
+    """
+
+    def __init__(
+        self,
+        fmu_path: str | os.PathLike | None = None,
+        params: Mapping[str, float] | None = None,
+        instance_name: str = "quadrotor",
+        unzip_dir: str | os.PathLike | None = None,
+    ) -> None:
+        path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
+        self.model_description = read_model_description(str(path))
+        self._owns_unzip = unzip_dir is None
+        self.unzip_dir = str(unzip_dir) if unzip_dir is not None else extract(str(path))
+        self.variables = {v.name: v for v in self.model_description.modelVariables}
+        self.params = dict(params or {})
+        self.messages: list[str] = []
+        self._fmu: FMU2Slave | None = None
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(ctypes.CDLL(None).calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(ctypes.CDLL(None).free)
+        try:
+            from fmpy.logging import addLoggerProxy  # formats the variadic message in C
+
+            addLoggerProxy(ctypes.byref(self._callbacks))
+        except Exception:  # pragma: no cover - fmpy without the proxy library
+            pass
+
+        fmu = FMU2Slave(
+            guid=self.model_description.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=self.model_description.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self._fmu = fmu
+        self._call(fmu.instantiate, callbacks=self._callbacks)
+
+        # hot path: raw ctypes functions and preallocated buffers
+        self._comp = fmu.component
+        self._set_real = fmu._functions["fmi2SetReal"]
+        self._get_real = fmu._functions["fmi2GetReal"]
+        self._do_step = fmu._functions["fmi2DoStep"]
+        dbl = ctypes.POINTER(ctypes.c_double)
+        self._vr_in = self._vr_array(INPUT_NAMES)
+        self._vr_out = self._vr_array(OUTPUT_NAMES)
+        self.inputs = np.zeros(len(INPUT_NAMES))
+        self.out = np.zeros(len(OUTPUT_NAMES))
+        self._in_ptr = self.inputs.ctypes.data_as(dbl)
+        self._out_ptr = self.out.ctypes.data_as(dbl)
+        self.index = {n: i for i, n in enumerate(OUTPUT_NAMES)}
+        self.time = 0.0
+        self.reset()
+
+    # ------------------------------------------------------------------ lifecycle
+    def _log(self, env, instance, status, category, message) -> None:
+        self.messages.append(message.decode("utf-8", "replace"))
+
+    def _call(self, fn, *args, **kwargs):
+        n = len(self.messages)
+        try:
+            return fn(*args, **kwargs)
+        except Exception as exc:
+            log = "; ".join(self.messages[n:]) or "no message from the FMU"
+            raise PlantError(f"{getattr(fn, '__name__', fn)} failed: {log}") from exc
+
+    def _check(self, status: int, what: str) -> None:
+        if status > 1:  # fmi2Discard, fmi2Error, fmi2Fatal
+            log = "; ".join(self.messages[-3:]) or "no message from the FMU"
+            raise PlantError(f"{what} returned status {status}: {log}")
+
+    def _vr_array(self, names: Sequence[str]):
+        try:
+            refs = [self.variables[n].valueReference for n in names]
+        except KeyError as exc:
+            raise KeyError(f"the FMU has no variable {exc.args[0]!r}") from None
+        return (ctypes.c_uint * len(refs))(*refs)
+
+    def reset(
+        self,
+        params: Mapping[str, float] | None = None,
+        x0: Sequence[float] | None = None,
+        v0: Sequence[float] | None = None,
+        R0: np.ndarray | None = None,
+        Omega0: Sequence[float] | None = None,
+        t0: float = 0.0,
+    ) -> np.ndarray:
+        """Reset the instance, apply parameters and initial state, initialise; returns ``out``."""
+        fmu = self._fmu
+        self._call(fmu.reset)
+        values = dict(self.params)
+        values.update(params or {})
+        for name, vec in (("x0", x0), ("v0", v0), ("Omega0", Omega0)):
+            if vec is not None:
+                values.update({f"{name}_{i + 1}": float(vec[i]) for i in range(3)})
+        if R0 is not None:
+            R0 = np.asarray(R0, dtype=float).reshape(3, 3)
+            values.update({f"R0_{i + 1}{j + 1}": R0[i, j] for i in range(3) for j in range(3)})
+        booleans = {k: bool(values.pop(k)) for k in list(values) if k == "aero"}
+        if values:
+            self._call(fmu.setReal, list(self._vr_array(list(values))), list(map(float, values.values())))
+        if booleans:
+            self._call(fmu.setBoolean, [self.variables["aero"].valueReference], [booleans["aero"]])
+        self._call(fmu.setupExperiment, startTime=t0)
+        self._call(fmu.enterInitializationMode)
+        self._call(fmu.exitInitializationMode)
+        self.time = t0
+        self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
+        return self.out
+
+    def close(self) -> None:
+        """Terminate and free the instance and remove the unpacked FMU (idempotent)."""
+        if self._fmu is not None:
+            try:
+                self._fmu.terminate()
+            except Exception:
+                pass
+            self._fmu.freeInstance()
+            self._fmu = None
+        if self._owns_unzip and self.unzip_dir:
+            shutil.rmtree(self.unzip_dir, ignore_errors=True)
+            self.unzip_dir = ""
+
+    def __enter__(self) -> Plant:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    # ------------------------------------------------------------------ simulation
+    def step(self, omega: Sequence[float], vw: Sequence[float], h: float) -> np.ndarray:
+        """Hold rotor speeds ``omega`` (4,) rad/s and wind ``vw`` (3,) m/s for ``h`` s.
+
+        Returns ``out`` (len(OUTPUT_NAMES),), overwritten by the next call.
+        """
+        inp = self.inputs
+        inp[:4] = omega
+        inp[4:] = vw
+        c = self._comp
+        self._check(self._set_real(c, self._vr_in, 7, self._in_ptr), "fmi2SetReal")
+        self._check(self._do_step(c, self.time, h, 1), "fmi2DoStep")
+        self._check(self._get_real(c, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
+        self.time += h
+        return self.out
+
+    def get(self, names: Sequence[str]) -> np.ndarray:
+        """Read any Real variables by name (slow path, for parameters and checks)."""
+        refs = self._vr_array(names)
+        vals = (ctypes.c_double * len(refs))()
+        self._check(self._get_real(self._comp, refs, len(refs), vals), "fmi2GetReal")
+        return np.array(vals[:])
+
+    def state(self) -> dict[str, np.ndarray]:
+        """The current state as ``x (3,), v (3,), R (3, 3), Omega (3,)``."""
+        o = self.out
+        return {"x": o[0:3].copy(), "v": o[3:6].copy(), "R": o[6:15].reshape(3, 3).copy(),
+                "Omega": o[15:18].copy()}
+
+
+def fmu_copy(dest_dir: str | os.PathLike) -> Path:
+    """Copy the (built) FMU to ``dest_dir``, e.g. to hand it to another tool."""
+    dest = Path(dest_dir) / FMU_NAME
+    shutil.copy2(default_fmu_path(), dest)
+    return dest
+
+
+__all__ = ["Plant", "PlantError", "default_fmu_path", "fmu_copy", "OUTPUT_NAMES", "INPUT_NAMES",
+           "STATE_NAMES", "DIAGNOSTIC_NAMES"]
