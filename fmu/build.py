@@ -89,9 +89,12 @@ def build_leak_check() -> Path:
     """A C driver that runs instantiate/reset/terminate cycles under AddressSanitizer."""
     out = ROOT / "build" / "leak_check"
     out.parent.mkdir(parents=True, exist_ok=True)
-    _compile(out, ["-g", "-fsanitize=address", "-fno-omit-frame-pointer"],
-             [HERE / "tests" / "leak_check.c", HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c"],
-             shared=False)
+    _compile(
+        out,
+        ["-g", "-fsanitize=address", "-fno-omit-frame-pointer"],
+        [HERE / "tests" / "leak_check.c", HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c"],
+        shared=False,
+    )
     return out
 
 

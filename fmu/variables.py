@@ -35,9 +35,7 @@ class Var:
 
 def _vec(prefix: str, kind: str, unit: str, what: str, n: int = 3, start=None) -> list[Var]:
     starts = start if start is not None else [None] * n
-    return [
-        Var(f"{prefix}_{i + 1}", kind, unit, f"{what}, component {i + 1}", starts[i]) for i in range(n)
-    ]
+    return [Var(f"{prefix}_{i + 1}", kind, unit, f"{what}, component {i + 1}", starts[i]) for i in range(n)]
 
 
 _R_NAMES = [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
@@ -85,8 +83,13 @@ STATES: list[Var] = [
 
 _STATE_UNIT_DT = {"m": "m/s", "m/s": "m/s2", "1": "1/s", "rad/s": "rad/s2"}
 DERIVATIVES: list[Var] = [
-    Var(f"der({s.name})", "derivative", _STATE_UNIT_DT[s.unit], f"time derivative of {s.name}",
-        derivative_of=s.name)
+    Var(
+        f"der({s.name})",
+        "derivative",
+        _STATE_UNIT_DT[s.unit],
+        f"time derivative of {s.name}",
+        derivative_of=s.name,
+    )
     for s in STATES
 ]
 
@@ -114,17 +117,30 @@ INTEGERS: list[Var] = [
     Var("inflow_failures", "output", "", "inflow solves that hit the iteration cap so far"),
 ]
 BOOLEANS: list[Var] = [
-    Var("aero", "param", "", "blade-element wind model on; off: the plant equals the controller model",
-        1.0),
+    Var("aero", "param", "", "blade-element wind model on; off: the plant equals the controller model", 1.0),
 ]
 
 # unit -> exponents of (kg, m, s, rad)
 UNITS = {
-    "1": (0, 0, 0, 0), "kg": (1, 0, 0, 0), "kg.m2": (1, 2, 0, 0), "m": (0, 1, 0, 0),
-    "s": (0, 0, 1, 0), "1/s": (0, 0, -1, 0), "m/s": (0, 1, -1, 0), "m/s2": (0, 1, -2, 0),
-    "rad": (0, 0, 0, 1), "1/rad": (0, 0, 0, -1), "rad/s": (0, 0, -1, 1), "rad/s2": (0, 0, -2, 1),
-    "rad.s/m": (0, -1, 1, 1), "N": (1, 1, -2, 0), "N.m": (1, 2, -2, 0), "N.m/rad": (1, 2, -2, -1),
-    "N.s2": (1, 1, 0, 0), "kg/m": (1, -1, 0, 0), "kg/m3": (1, -3, 0, 0),
+    "1": (0, 0, 0, 0),
+    "kg": (1, 0, 0, 0),
+    "kg.m2": (1, 2, 0, 0),
+    "m": (0, 1, 0, 0),
+    "s": (0, 0, 1, 0),
+    "1/s": (0, 0, -1, 0),
+    "m/s": (0, 1, -1, 0),
+    "m/s2": (0, 1, -2, 0),
+    "rad": (0, 0, 0, 1),
+    "1/rad": (0, 0, 0, -1),
+    "rad/s": (0, 0, -1, 1),
+    "rad/s2": (0, 0, -2, 1),
+    "rad.s/m": (0, -1, 1, 1),
+    "N": (1, 1, -2, 0),
+    "N.m": (1, 2, -2, 0),
+    "N.m/rad": (1, 2, -2, -1),
+    "N.s2": (1, 1, 0, 0),
+    "kg/m": (1, -1, 0, 0),
+    "kg/m3": (1, -3, 0, 0),
 }
 
 
@@ -146,8 +162,7 @@ def model_description() -> str:
         '  generationTool="quadnn fmu/variables.py"',
         '  variableNamingConvention="flat"',
         '  numberOfEventIndicators="0">',
-        f'  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}"'
-        ' canNotUseMemoryManagementFunctions="true">',
+        f'  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" canNotUseMemoryManagementFunctions="true">',
         f"    <SourceFiles>{src}\n    </SourceFiles>",
         "  </ModelExchange>",
         f'  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true"'
@@ -157,9 +172,7 @@ def model_description() -> str:
         "  <UnitDefinitions>",
     ]
     for name, (kg, m, s, rad) in UNITS.items():
-        attrs = "".join(
-            f' {k}="{e}"' for k, e in (("kg", kg), ("m", m), ("s", s), ("rad", rad)) if e
-        )
+        attrs = "".join(f' {k}="{e}"' for k, e in (("kg", kg), ("m", m), ("s", s), ("rad", rad)) if e)
         out.append(f'    <Unit name="{name}"><BaseUnit{attrs}/></Unit>')
     out += [
         "  </UnitDefinitions>",
@@ -200,7 +213,7 @@ def model_description() -> str:
         else:
             inner = "<Integer/>"
         out.append(
-            f"    <!-- {index[v.name]} --><ScalarVariable name={quoteattr(v.name)} valueReference=\"{vref}\""
+            f'    <!-- {index[v.name]} --><ScalarVariable name={quoteattr(v.name)} valueReference="{vref}"'
             f" description={quoteattr(v.description)} {attrs}>{inner}</ScalarVariable>"
         )
 
@@ -252,7 +265,12 @@ def c_header() -> str:
     lines += [f'    "{v.name}",' for v in INTEGERS]
     lines += ["};", "static const char *const qw_boolean_name[QW_N_BOOLEAN] = {"]
     lines += [f'    "{v.name}",' for v in BOOLEANS]
-    lines += ["};", f"static const int qw_boolean_start[QW_N_BOOLEAN] = {{ {', '.join(str(int(v.start)) for v in BOOLEANS)} }};"]
+    lines += [
+        "};",
+        "static const int qw_boolean_start[QW_N_BOOLEAN] = {"
+        + ", ".join(str(int(v.start)) for v in BOOLEANS)
+        + "};",
+    ]
     lines += ["", "#endif", ""]
     return "\n".join(lines)
 

@@ -20,8 +20,13 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 FMU_NAME = "QuadrotorWind.fmu"
@@ -243,6 +248,14 @@ class Plant:
         self.time += h
         return self.out
 
+    def evaluate(self, omega: Sequence[float], vw: Sequence[float]) -> np.ndarray:
+        """Set the inputs and read the outputs at the current state, without advancing time."""
+        self.inputs[:4] = omega
+        self.inputs[4:] = vw
+        self._check(self._set_real(self._comp, self._vr_in, 7, self._in_ptr), "fmi2SetReal")
+        self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
+        return self.out
+
     def get(self, names: Sequence[str]) -> np.ndarray:
         """Read any Real variables by name (slow path, for parameters and checks)."""
         refs = self._vr_array(names)
@@ -253,8 +266,12 @@ class Plant:
     def state(self) -> dict[str, np.ndarray]:
         """The current state as ``x (3,), v (3,), R (3, 3), Omega (3,)``."""
         o = self.out
-        return {"x": o[0:3].copy(), "v": o[3:6].copy(), "R": o[6:15].reshape(3, 3).copy(),
-                "Omega": o[15:18].copy()}
+        return {
+            "x": o[0:3].copy(),
+            "v": o[3:6].copy(),
+            "R": o[6:15].reshape(3, 3).copy(),
+            "Omega": o[15:18].copy(),
+        }
 
 
 def fmu_copy(dest_dir: str | os.PathLike) -> Path:
@@ -264,5 +281,13 @@ def fmu_copy(dest_dir: str | os.PathLike) -> Path:
     return dest
 
 
-__all__ = ["Plant", "PlantError", "default_fmu_path", "fmu_copy", "OUTPUT_NAMES", "INPUT_NAMES",
-           "STATE_NAMES", "DIAGNOSTIC_NAMES"]
+__all__ = [
+    "Plant",
+    "PlantError",
+    "default_fmu_path",
+    "fmu_copy",
+    "OUTPUT_NAMES",
+    "INPUT_NAMES",
+    "STATE_NAMES",
+    "DIAGNOSTIC_NAMES",
+]

@@ -488,6 +488,6 @@ static const char *const qw_integer_name[QW_N_INTEGER] = {
 static const char *const qw_boolean_name[QW_N_BOOLEAN] = {
     "aero",
 };
-static const int qw_boolean_start[QW_N_BOOLEAN] = { 1 };
+static const int qw_boolean_start[QW_N_BOOLEAN] = {1};
 
 #endif
