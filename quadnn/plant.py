@@ -48,7 +48,14 @@ INPUT_NAMES = ("omega_1", "omega_2", "omega_3", "omega_4", "vw_1", "vw_2", "vw_3
 
 
 class PlantError(RuntimeError):
-    """An FMI call failed; the message carries the FMU's own log lines."""
+    """An FMI call failed; the message carries the FMU's own log lines.
+
+    ``vehicles`` lists the failing instances of a :class:`BatchPlant` (empty for one plant).
+    """
+
+    def __init__(self, message: str, vehicles: Sequence[int] = ()) -> None:
+        super().__init__(message)
+        self.vehicles = list(vehicles)
 
 
 def _load_builder():
@@ -279,6 +286,145 @@ def fmu_copy(dest_dir: str | os.PathLike) -> Path:
     dest = Path(dest_dir) / FMU_NAME
     shutil.copy2(default_fmu_path(), dest)
     return dest
+
+
+
+
+
+class BatchPlant:
+    """``n`` Co-Simulation instances of the FMU, stepped together.
+
+    Each step is one foreign call into the FMU binary's ``qw_batch_step`` (a documented
+    extension beside the FMI functions) that sets inputs, steps and reads outputs for every
+    active instance; with ``threads > 1`` the instances are split between threads (ctypes
+    releases the GIL). Vehicles can be deactivated (e.g. after divergence): they are no longer
+    stepped and their last outputs are kept. ``out`` is ``(n, len(OUTPUT_NAMES))``.
+    """
+
+    def __init__(self, n: int, fmu_path: str | os.PathLike | None = None,
+                 params: Mapping[str, float] | None = None, threads: int = 1) -> None:
+        path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
+        self._unzip = extract(str(path))
+        self.plants: list[Plant] = []
+        try:
+            for i in range(n):
+                self.plants.append(Plant(path, params, instance_name=f"vehicle{i}", unzip_dir=self._unzip))
+        except Exception:
+            self.close()
+            raise
+        first = self.plants[0]
+        self.index = first.index
+        self._vr_out = first._vr_out
+        self._fn = getattr(first._fmu.dll, "qw_batch_step", None)
+        if self._fn is not None:
+            vp, sz, dp = ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)
+            self._fn.argtypes = [ctypes.POINTER(vp), sz, dp, ctypes.c_double, ctypes.c_double,
+                                 ctypes.POINTER(ctypes.c_uint), sz, dp, ctypes.POINTER(ctypes.c_int)]
+            self._fn.restype = ctypes.c_int
+        self.n = n
+        self.out = np.zeros((n, len(OUTPUT_NAMES)))
+        self.inputs = np.zeros((n, len(INPUT_NAMES)))
+        self.threads = max(1, int(threads))
+        self._pool = None
+        self.time = 0.0
+        self.set_active(np.ones(n, dtype=bool))
+        self._gather_outputs()
+
+    def _gather_outputs(self) -> None:
+        for i, p in enumerate(self.plants):
+            self.out[i] = p.out
+
+    def set_active(self, mask: np.ndarray) -> None:
+        """Step only the vehicles where ``mask`` is true."""
+        self.active = np.flatnonzero(mask)
+        self._all = len(self.active) == self.n
+        k = len(self.active)
+        self._in_c = self.inputs if self._all else np.zeros((k, 7))
+        self._out_c = self.out if self._all else self.out[self.active].copy()
+        self._status = np.zeros(k, dtype=np.int32)
+        comps = [self.plants[i]._comp for i in self.active]
+        self._comps = (ctypes.c_void_p * max(k, 1))(*comps)
+        nt = min(self.threads, max(k, 1))
+        bounds = [int(b) for b in np.linspace(0, k, nt + 1).astype(int)]
+        dp, ip = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
+        vsize, dsize = ctypes.sizeof(ctypes.c_void_p), ctypes.sizeof(ctypes.c_double)
+        base = ctypes.addressof(self._comps)
+        self._chunks = [
+            (ctypes.cast(ctypes.c_void_p(base + a * vsize), ctypes.POINTER(ctypes.c_void_p)), b - a,
+             ctypes.cast(ctypes.c_void_p(self._in_c.ctypes.data + a * 7 * dsize), dp),
+             ctypes.cast(ctypes.c_void_p(self._out_c.ctypes.data + a * self.out.shape[1] * dsize), dp),
+             ctypes.cast(ctypes.c_void_p(self._status.ctypes.data + a * 4), ip))
+            for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a
+        ]
+        if len(self._chunks) > 1 and self._pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._pool = ThreadPoolExecutor(self.threads)
+
+    def reset(self, x0: np.ndarray | None = None, v0: np.ndarray | None = None, R0: np.ndarray | None = None,
+              Omega0: np.ndarray | None = None, params: Mapping[str, float] | None = None) -> np.ndarray:
+        """Reset every instance; initial conditions may be ``(3,)`` or per vehicle ``(n, 3)``."""
+        def pick(a, i, shape):
+            if a is None:
+                return None
+            a = np.asarray(a, float)
+            return a if a.shape == shape else a[i]
+
+        for i, p in enumerate(self.plants):
+            p.reset(params, pick(x0, i, (3,)), pick(v0, i, (3,)), pick(R0, i, (3, 3)), pick(Omega0, i, (3,)))
+        self.time = 0.0
+        self.set_active(np.ones(self.n, dtype=bool))
+        self._gather_outputs()
+        return self.out
+
+    def _run_chunk(self, chunk, h: float) -> int:
+        comps, k, inp, out, status = chunk
+        return self._fn(comps, k, inp, self.time, h, self._vr_out, len(self._vr_out), out, status)
+
+    def step(self, omega: np.ndarray, vw: np.ndarray, h: float) -> np.ndarray:
+        """Hold ``omega (n, 4)`` and ``vw (n, 3)`` for ``h`` s on the active vehicles; returns ``out``.
+
+        Raises :class:`PlantError` naming the failing vehicles; their outputs are left as they were.
+        """
+        if self._all:
+            self.inputs[:, :4] = omega
+            self.inputs[:, 4:] = vw
+        else:
+            self._in_c[:, :4] = omega[self.active]
+            self._in_c[:, 4:] = vw[self.active]
+        if self._fn is None:  # an FMU without the extension: one FMI call per instance
+            for j, i in enumerate(self.active):
+                self._out_c[j] = self.plants[i].step(self._in_c[j, :4], self._in_c[j, 4:], h)
+            worst = 0
+        elif len(self._chunks) == 1:
+            worst = self._run_chunk(self._chunks[0], h)
+        else:
+            worst = max(self._pool.map(self._run_chunk, self._chunks, [h] * len(self._chunks)))
+        if not self._all:
+            self.out[self.active] = self._out_c
+        self.time += h
+        if worst > 1:
+            bad = [int(self.active[j]) for j in np.flatnonzero(self._status > 1)]
+            msgs = "; ".join(m for i in bad[:3] for m in self.plants[i].messages[-1:])
+            raise PlantError(f"vehicles {bad} failed at t={self.time:g}: {msgs}", bad)
+        return self.out
+
+    def close(self) -> None:
+        for p in self.plants:
+            p.close()
+        self.plants = []
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+        if getattr(self, "_unzip", None):
+            shutil.rmtree(self._unzip, ignore_errors=True)
+            self._unzip = ""
+
+    def __enter__(self) -> BatchPlant:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 __all__ = [

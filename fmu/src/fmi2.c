@@ -542,3 +542,29 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
     (void)s; (void)v;
     return ERR((Instance *)c, "fmi2GetStringStatus: not supported");
 }
+
+/* ---------------------------------------------------------------- batch extension (not FMI) */
+
+/* Steps n Co-Simulation instances of this model in one call: for each instance, set the 7
+ * inputs (omega_1..4, vw_1..3) from inputs[7 i..], do one step of h from t, and read nout Reals
+ * into outputs[nout i..]. Used by quadnn.plant.BatchPlant to fly many vehicles with one foreign
+ * call per control step; any FMI importer can ignore it. status[i] receives each instance's
+ * worst fmi2Status; the return value is the worst over all. */
+int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t, double h,
+                  const fmi2ValueReference *vr_out, size_t nout, double *outputs, int *status) {
+    static const fmi2ValueReference vr_in[QW_NU] = {VR_omega_1, VR_omega_2, VR_omega_3, VR_omega_4,
+                                                   VR_vw_1, VR_vw_2, VR_vw_3};
+    int worst = fmi2OK;
+    for (size_t i = 0; i < n; i++) {
+        int s = fmi2SetReal(comps[i], vr_in, QW_NU, inputs + QW_NU * i);
+        if (s <= fmi2Warning) {
+            int d = fmi2DoStep(comps[i], t, h, fmi2True);
+            if (d > s) s = d;
+        }
+        int g = fmi2GetReal(comps[i], vr_out, nout, outputs + nout * i);
+        if (g > s) s = g;
+        status[i] = s;
+        if (s > worst) worst = s;
+    }
+    return worst;
+}

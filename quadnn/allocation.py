@@ -1,0 +1,47 @@
+"""Thrust allocation: total thrust and moment to rotor speeds (eqs. E3, E4 and the matrix after eqn:Psi).
+
+The matrix is built from the rotor geometry ``r_j`` and ``C_TQ`` rather than typed: the printed
+second row ``[0 -dh 0 -dh]`` is singular (shared/DESIGN.md section 3).
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import Tensor
+
+E3 = (0.0, 0.0, 1.0)
+
+
+def rotor_positions(d_h: float, d_v: float) -> Tensor:
+    """``r_j`` in the body frame, ``(4, 3)`` m (shared/DESIGN.md section 1)."""
+    return torch.tensor([[d_h, 0, d_v], [0, -d_h, d_v], [-d_h, 0, d_v], [0, d_h, d_v]], dtype=torch.float64)
+
+
+def allocation_matrix(r: Tensor, C_TQ: float) -> Tensor:
+    """``[f, M] = B T'`` for the simplified model, ``(4, 4)``.
+
+    Column j: ``[1, -(r_j x e3), -(-1)^(j+1) C_TQ e3 . e3]`` from eq. E4.
+    """
+    e3 = torch.tensor(E3, dtype=r.dtype)
+    arm = -torch.linalg.cross(r, e3.expand_as(r), dim=-1)  # (4, 3), moment per unit thrust
+    sgn = torch.tensor([1.0, -1.0, 1.0, -1.0], dtype=r.dtype)  # (-1)^(j+1)
+    arm[:, 2] = arm[:, 2] - sgn * C_TQ
+    return torch.cat([torch.ones(1, 4, dtype=r.dtype), arm.T], dim=0)
+
+
+class Allocator:
+    """Rotor speeds for ``f`` (N) and ``M`` (N m): ``omega = sqrt(clip(T', 0) / C'_T)``, saturated."""
+
+    def __init__(self, r: Tensor, C_T_prime: float, C_TQ: float, omega_min: float, omega_max: float) -> None:
+        self.B = allocation_matrix(r, C_TQ)
+        self.B_inv_T = torch.linalg.inv(self.B).T.contiguous()
+        self.C_T_prime = C_T_prime
+        self.omega_min, self.omega_max = omega_min, omega_max
+
+    def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor]:
+        """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool``."""
+        T = torch.cat([f[..., None], M], dim=-1) @ self.B_inv_T
+        omega = (T.clamp_min(0.0) / self.C_T_prime).sqrt()
+        clipped = omega.clamp(self.omega_min, self.omega_max)
+        saturated = ((clipped != omega) | (T < 0)).any(-1)
+        return clipped, saturated

@@ -1,0 +1,1 @@
+"""Adaptive neural networks (paper Sec. ANN): activations, input features, the network module."""

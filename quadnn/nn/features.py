@@ -1,0 +1,58 @@
+"""Network inputs ``x_nn = [1, x_1, x_2]`` (eqs. x12_1, x12_2), by registry name.
+
+A feature map takes the vehicle state and the control errors and returns ``(*b, N1 + 1)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import torch
+from torch import Tensor
+
+from quadnn.so3 import rotmat_to_euler
+
+FeatureFn = Callable[..., Tensor]
+FEATURES: dict[str, tuple[int, FeatureFn]] = {}
+
+
+def register(name: str, n_in: int):
+    def deco(fn: FeatureFn) -> FeatureFn:
+        FEATURES[name] = (n_in, fn)
+        return fn
+
+    return deco
+
+
+def _one(x: Tensor) -> Tensor:
+    return torch.ones_like(x[..., :1])
+
+
+@register("state", 6)
+def state(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+    """Position network of the paper: ``[1, x, v]``."""
+    return torch.cat([_one(x), x, v], dim=-1)
+
+
+@register("errors", 6)
+def errors(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+    """``[1, e_x, e_v]``: trajectory-independent position input."""
+    return torch.cat([_one(x), ex, ev], dim=-1)
+
+
+@register("euler", 6)
+def euler(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+    """Attitude network of the paper: ``[1, E(R), Omega]``, singular at pitch +-90 deg."""
+    return torch.cat([_one(x), rotmat_to_euler(R), Omega], dim=-1)
+
+
+@register("rotmat", 12)
+def rotmat(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+    """``[1, vec(R), Omega]``: no Euler-angle singularity."""
+    return torch.cat([_one(x), R.flatten(-2), Omega], dim=-1)
+
+
+@register("attitude_errors", 6)
+def attitude_errors(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+    """``[1, e_R, e_Omega]``."""
+    return torch.cat([_one(x), eR, eOmega], dim=-1)

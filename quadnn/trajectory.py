@@ -1,0 +1,124 @@
+"""Desired trajectories ``x_d(t)`` with analytic derivatives up to the 4th, and a heading ``b1d``.
+
+``traj(t)`` returns ``(xd, b1d)``: ``xd`` is ``(*b, 5, 3)`` (position, velocity, acceleration,
+jerk, snap; inertial, e3 down, so "up" is ``-e3``) and ``b1d`` is ``(*b, 3, 3)`` (the heading
+unit vector and its first two derivatives). Parameters may carry a batch shape: each vehicle of
+a batch can fly its own trajectory.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import torch
+from torch import Tensor
+
+
+def _t(x, dtype=torch.float64) -> Tensor:
+    return torch.as_tensor(x, dtype=dtype)
+
+
+class Heading:
+    """``b1d = [cos psi, sin psi, 0]`` with ``psi = psi0 + psi_rate t`` (rad, rad/s)."""
+
+    def __init__(self, psi0: float | Tensor = 0.0, psi_rate: float | Tensor = 0.0) -> None:
+        self.psi0, self.rate = _t(psi0), _t(psi_rate)
+
+    def __call__(self, t: float | Tensor) -> Tensor:
+        psi = self.psi0 + self.rate * t
+        c, s = torch.cos(psi), torch.sin(psi)
+        z = torch.zeros_like(c)
+        w = self.rate * torch.ones_like(c)
+        return torch.stack(
+            [torch.stack([c, s, z], -1), torch.stack([-s * w, c * w, z], -1),
+             torch.stack([-c * w * w, -s * w * w, z], -1)], dim=-2,
+        )  # fmt: skip
+
+
+class Sinusoid:
+    """``x_d = center + velocity t + amplitude * sin(omega t + phase)``, per axis.
+
+    Every trajectory below except the step is one of these; derivatives are exact:
+    ``d^k/dt^k sin(w t + p) = w^k sin(w t + p + k pi / 2)``.
+    """
+
+    def __init__(self, center=(0.0, 0.0, 0.0), amplitude=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0),
+                 phase=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0), heading: Heading | None = None) -> None:
+        self.center, self.amplitude = _t(center), _t(amplitude)
+        self.omega, self.phase, self.velocity = _t(omega), _t(phase), _t(velocity)
+        self.heading = heading or Heading()
+        k = torch.arange(5, dtype=torch.float64)
+        self._k = k[:, None]  # (5, 1) derivative order
+
+    def __call__(self, t: float | Tensor) -> tuple[Tensor, Tensor]:
+        t = _t(t)[..., None, None]
+        w, A = self.omega[..., None, :], self.amplitude[..., None, :]
+        arg = w * t + self.phase[..., None, :] + self._k * (math.pi / 2)
+        xd = A * w.pow(self._k) * torch.sin(arg)  # (*b, 5, 3)
+        lin = torch.stack(
+            torch.broadcast_tensors(self.center + self.velocity * t[..., 0, :], self.velocity), dim=-2
+        )
+        xd = xd + torch.cat([lin, torch.zeros_like(xd[..., 2:, :])], dim=-2)
+        return xd, self.heading(t[..., 0, 0])
+
+
+class Step:
+    """Set-point step from ``start`` to ``end`` at ``t_step``; all derivatives zero."""
+
+    def __init__(self, start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0,
+                 heading: Heading | None = None) -> None:
+        self.start, self.end, self.t_step = _t(start), _t(end), t_step
+        self.heading = heading or Heading()
+
+    def __call__(self, t: float | Tensor) -> tuple[Tensor, Tensor]:
+        t = _t(t)
+        x = torch.where((t >= self.t_step)[..., None], self.end, self.start)
+        xd = torch.cat([x[..., None, :], torch.zeros(*x.shape[:-1], 4, 3, dtype=x.dtype)], dim=-2)
+        return xd, self.heading(t)
+
+
+def hover(position: Sequence[float] = (0.0, 0.0, 0.0), yaw: float = 0.0) -> Sinusoid:
+    return Sinusoid(center=position, heading=Heading(yaw))
+
+
+def circle(center=(0.0, 0.0, 0.0), radius: float = 1.0, period: float = 10.0, yaw: float = 0.0) -> Sinusoid:
+    w = 2 * math.pi / period
+    return Sinusoid(center, (radius, radius, 0.0), (w, w, 0.0), (math.pi / 2, 0.0, 0.0), heading=Heading(yaw))
+
+
+def lissajous(center=(0.0, 0.0, 0.0), amplitude=(1.0, 1.0, 0.0), frequency=(0.1, 0.2, 0.0),
+              phase=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Sinusoid:
+    """Frequencies in Hz."""
+    w = tuple(2 * math.pi * f for f in frequency)
+    return Sinusoid(center, amplitude, w, phase, heading=Heading(yaw))
+
+
+def figure8(center=(0.0, 0.0, 0.0), size: float = 2.0, period: float = 10.0, yaw: float = 0.0) -> Sinusoid:
+    """Lissajous 1:2 figure-eight: ``x = size sin(w t)``, ``y = (size/2) sin(2 w t)``."""
+    w = 2 * math.pi / period
+    return Sinusoid(center, (size, size / 2, 0.0), (w, 2 * w, 0.0), heading=Heading(yaw))
+
+
+def helix(center=(0.0, 0.0, 0.0), radius: float = 1.0, period: float = 10.0, climb_rate: float = 0.2,
+          yaw: float = 0.0) -> Sinusoid:
+    """Circle in the e1-e2 plane climbing at ``climb_rate`` m/s (up is -e3)."""
+    w = 2 * math.pi / period
+    return Sinusoid(center, (radius, radius, 0.0), (w, w, 0.0), (math.pi / 2, 0.0, 0.0),
+                    velocity=(0.0, 0.0, -climb_rate), heading=Heading(yaw))
+
+
+def step(start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, yaw: float = 0.0) -> Step:
+    return Step(start, end, t_step, Heading(yaw))
+
+
+TRAJECTORIES: dict[str, Callable[..., Sinusoid | Step]] = {
+    "hover": hover, "step": step, "circle": circle, "lissajous": lissajous, "figure8": figure8, "helix": helix,
+}
+
+
+def make_trajectory(name: str, **kwargs) -> Sinusoid | Step:
+    """Build a trajectory by registry name; an unknown name lists the known ones."""
+    if name not in TRAJECTORIES:
+        raise KeyError(f"unknown trajectory {name!r}; known: {sorted(TRAJECTORIES)}")
+    return TRAJECTORIES[name](**kwargs)

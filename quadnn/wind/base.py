@@ -1,0 +1,80 @@
+"""The wind interface, the registry and the sum of models."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Protocol
+
+import numpy as np
+
+WIND_MODELS: dict[str, type[WindModel]] = {}
+
+
+def register(name: str):
+    def deco(cls):
+        cls.kind = name
+        WIND_MODELS[name] = cls
+        return cls
+
+    return deco
+
+
+class WindSampler(Protocol):  # noqa: D101
+    def __call__(self, t: float) -> np.ndarray:
+        """Wind at grid time ``t`` (called with ``t = 0, dt, 2 dt, ...``), ``(batch, 3)`` m/s."""
+
+
+class WindModel:
+    kind = "abstract"
+
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
+        """Start one realisation per vehicle; vehicle ``i`` draws only from ``rngs[i]``."""
+        raise NotImplementedError
+
+    def __add__(self, other: WindModel) -> Sum:
+        return Sum([self, other])
+
+
+class Sum(WindModel):
+    """Sum of wind models; each part draws from its own child generator of the seed."""
+
+    kind = "sum"
+
+    def __init__(self, parts: Sequence[WindModel]) -> None:
+        self.parts = list(parts)
+
+    def sampler(self, dt, rngs):
+        children = [r.spawn(len(self.parts)) for r in rngs]  # (vehicle, part)
+        samplers = [p.sampler(dt, [c[j] for c in children]) for j, p in enumerate(self.parts)]
+
+        def sample(t: float) -> np.ndarray:
+            out = samplers[0](t).copy()
+            for s in samplers[1:]:
+                out += s(t)
+            return out
+
+        return sample
+
+
+def make_wind(spec: Mapping | Sequence[Mapping] | None) -> WindModel:
+    """Build from a config: ``{"kind": "constant", "velocity": [5, 0, 0]}``, or a list of such (summed).
+
+    An unknown kind or argument fails with the list of allowed ones.
+    """
+    if spec is None:
+        return WIND_MODELS["none"]()
+    if isinstance(spec, Sequence) and not isinstance(spec, str | bytes):
+        models = [make_wind(s) for s in spec]
+        return models[0] if len(models) == 1 else Sum(models)
+    spec = dict(spec)
+    kind = spec.pop("kind", None)
+    if kind not in WIND_MODELS:
+        raise KeyError(f"unknown wind kind {kind!r}; known: {sorted(WIND_MODELS)}")
+    cls = WIND_MODELS[kind]
+    try:
+        return cls(**spec)
+    except TypeError as exc:
+        import inspect
+
+        allowed = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
+        raise TypeError(f"wind kind {kind!r}: {exc}; allowed arguments: {allowed}") from None

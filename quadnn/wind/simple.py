@@ -1,0 +1,105 @@
+"""Deterministic wind models: none, constant, discrete 1-cos gust, sinusoid, recorded CSV profile."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from quadnn.wind.base import WindModel, register
+
+
+def _vec(v) -> np.ndarray:
+    a = np.asarray(v, dtype=float)
+    if a.shape != (3,):
+        raise ValueError(f"expected a 3-vector (m/s, inertial), got {v!r}")
+    return a
+
+
+@register("none")
+class NoWind(WindModel):
+    def sampler(self, dt, rngs):
+        batch = len(rngs)
+        zero = np.zeros((batch, 3))
+        return lambda t: zero
+
+
+@register("constant")
+class Constant(WindModel):
+    """Mean wind ``velocity`` (m/s, inertial)."""
+
+    def __init__(self, velocity=(0.0, 0.0, 0.0)) -> None:
+        self.velocity = _vec(velocity)
+
+    def sampler(self, dt, rngs):
+        batch = len(rngs)
+        w = np.broadcast_to(self.velocity, (batch, 3)).copy()
+        return lambda t: w
+
+
+@register("gust")
+class Gust(WindModel):
+    """Discrete 1-cos gust: ``amplitude/2 (1 - cos(2 pi (t - start)/duration))`` on ``[start, start + duration]``.
+
+    Peaks at ``amplitude`` (m/s, inertial) half way; zero outside (MIL-F-8785C discrete gust shape,
+    as a full pulse).
+    """
+
+    def __init__(self, amplitude=(3.0, 0.0, 0.0), start: float = 10.0, duration: float = 2.0) -> None:
+        if not duration > 0:
+            raise ValueError(f"gust duration = {duration!r} s: must be > 0")
+        self.amplitude, self.start, self.duration = _vec(amplitude), float(start), float(duration)
+
+    def __call__(self, t: float) -> np.ndarray:
+        s = (t - self.start) / self.duration
+        if s < 0 or s > 1:
+            return np.zeros(3)
+        return 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s))
+
+    def sampler(self, dt, rngs):
+        batch = len(rngs)
+        return lambda t: np.broadcast_to(self(t), (batch, 3))
+
+
+@register("sinusoid")
+class Sinusoid(WindModel):
+    """``amplitude sin(2 pi frequency t + phase)`` per axis (m/s, Hz, rad)."""
+
+    def __init__(self, amplitude=(1.0, 0.0, 0.0), frequency=(0.2, 0.0, 0.0), phase=(0.0, 0.0, 0.0)) -> None:
+        self.amplitude, self.frequency, self.phase = _vec(amplitude), _vec(frequency), _vec(phase)
+
+    def sampler(self, dt, rngs):
+        batch = len(rngs)
+        return lambda t: np.broadcast_to(
+            self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase), (batch, 3)
+        )
+
+
+@register("csv")
+class CSVProfile(WindModel):
+    """Recorded wind from a CSV with columns ``t, vw_1, vw_2, vw_3`` (s, m/s inertial).
+
+    Linear interpolation in time; the first and last samples are held outside the record.
+    """
+
+    def __init__(self, path: str, time_scale: float = 1.0) -> None:
+        import pandas as pd
+
+        self.path = Path(path)
+        if not self.path.exists():
+            raise FileNotFoundError(f"wind profile {self.path} does not exist")
+        df = pd.read_csv(self.path)
+        missing = {"t", "vw_1", "vw_2", "vw_3"} - set(df.columns)
+        if missing:
+            raise ValueError(f"{self.path}: missing columns {sorted(missing)}; need t, vw_1, vw_2, vw_3")
+        self.t = df["t"].to_numpy(float) * time_scale
+        if np.any(np.diff(self.t) <= 0):
+            raise ValueError(f"{self.path}: column t must be strictly increasing")
+        self.values = df[["vw_1", "vw_2", "vw_3"]].to_numpy(float)
+
+    def __call__(self, t: float) -> np.ndarray:
+        return np.array([np.interp(t, self.t, self.values[:, i]) for i in range(3)])
+
+    def sampler(self, dt, rngs):
+        batch = len(rngs)
+        return lambda t: np.broadcast_to(self(t), (batch, 3))
