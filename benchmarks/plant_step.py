@@ -46,9 +46,7 @@ def main() -> None:
                     p.evaluate(omega, vw)
                 best_evaluate = min(best_evaluate, (time.perf_counter() - t0) / args.steps)
             sub = int(np.ceil(h / dt_int - 1e-9))
-            rows.append(
-                (dt_int, sub, best_c * 1e6, best_tot * 1e6, (best_tot - best_c) * 1e6, best_evaluate * 1e6)
-            )
+            rows.append((dt_int, sub, best_c * 1e6, best_tot * 1e6, (best_tot - best_c) * 1e6, best_evaluate * 1e6))
     print(f"Plant.step at {args.rate:g} Hz, best of {args.repeat} x {args.steps} steps (one core)")
     print(
         f"{'dt_internal s':>14} {'substeps':>9} {'C compute us':>13} {'Plant.step us':>14} "

@@ -267,9 +267,7 @@ def c_header() -> str:
     lines += [f'    "{v.name}",' for v in BOOLEANS]
     lines += [
         "};",
-        "static const int qw_boolean_start[QW_N_BOOLEAN] = {"
-        + ", ".join(str(int(v.start)) for v in BOOLEANS)
-        + "};",
+        "static const int qw_boolean_start[QW_N_BOOLEAN] = {" + ", ".join(str(int(v.start)) for v in BOOLEANS) + "};",
     ]
     lines += ["", "#endif", ""]
     return "\n".join(lines)

@@ -16,18 +16,21 @@ def cross(a: Tensor, b: Tensor) -> Tensor:
     """Jet of ``a x b``: ``(*b, 3, 3), (*b, 3, 3) -> (*b, 3, 3)``."""
     a0, a1, a2 = a.unbind(-2)
     b0, b1, b2 = b.unbind(-2)
-    lhs, rhs = torch.broadcast_tensors(torch.stack([a0, a1, a0, a2, a1, a0], dim=-2),
-                                       torch.stack([b0, b0, b1, b0, b1, b2], dim=-2))
+    lhs, rhs = torch.broadcast_tensors(
+        torch.stack([a0, a1, a0, a2, a1, a0], dim=-2), torch.stack([b0, b0, b1, b0, b1, b2], dim=-2)
+    )
     p = torch.linalg.cross(lhs, rhs, dim=-1)  # (*b, 6, 3)
-    return torch.stack([p[..., 0, :], p[..., 1, :] + p[..., 2, :], p[..., 3, :] + 2 * p[..., 4, :] + p[..., 5, :]],
-                       dim=-2)
+    return torch.stack(
+        [p[..., 0, :], p[..., 1, :] + p[..., 2, :], p[..., 3, :] + 2 * p[..., 4, :] + p[..., 5, :]], dim=-2
+    )
 
 
 def dot(a: Tensor, b: Tensor) -> Tensor:
     """Jet of ``a . b``: ``(*b, 3, n), (*b, 3, n) -> (*b, 3)``."""
     p = a @ b.transpose(-1, -2)  # (*b, 3, 3): a^(i) . b^(j)
-    return torch.stack([p[..., 0, 0], p[..., 1, 0] + p[..., 0, 1], p[..., 2, 0] + 2 * p[..., 1, 1] + p[..., 0, 2]],
-                       dim=-1)
+    return torch.stack(
+        [p[..., 0, 0], p[..., 1, 0] + p[..., 0, 1], p[..., 2, 0] + 2 * p[..., 1, 1] + p[..., 0, 2]], dim=-1
+    )
 
 
 def normalize(a: Tensor) -> tuple[Tensor, Tensor]:

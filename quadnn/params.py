@@ -44,8 +44,7 @@ class Vehicle:
     omega_max: float = 1400.0  # rad/s, motor limit: ~2.5x hover thrust per rotor (hover ~881 rad/s)
 
     def validate(self, prefix: str = "vehicle") -> None:
-        _positive(self, "m", "d_h", "r_p", "chord", "N_b", "C_la", "theta_0", "rho", "g", "omega_max",
-                  prefix=prefix)
+        _positive(self, "m", "d_h", "r_p", "chord", "N_b", "C_la", "theta_0", "rho", "g", "omega_max", prefix=prefix)
         if len(self.J) != 3 or not all(isinstance(j, int | float) and j > 0 for j in self.J):
             raise ConfigError(f"{prefix}.J = {self.J!r}: must be three inertias > 0 (kg m^2)")
         for n in ("C_D0", "C_alpha", "K_beta", "C_d", "omega_min"):
@@ -107,21 +106,31 @@ class NetworkParams:
 
 
 def _default_position_net() -> NetworkParams:
-    return NetworkParams(features="state", c=1.0)
+    return NetworkParams(features="state", gamma_w=2.0, gamma_v=0.2, c=1.0)
 
 
 def _default_attitude_net() -> NetworkParams:
-    return NetworkParams(features="euler", gamma_w=2.0, gamma_v=0.5, W_max=5.0, V_max=30.0, c=1.0)
+    return NetworkParams(features="euler", gamma_w=0.01, gamma_v=0.0025, kappa=0.1, W_max=5.0, c=1.0)
+
+
+@dataclass(frozen=True)
+class NetworksParams:
+    """The two networks: ``position`` (i = 1, Delta_bar_1) and ``attitude`` (i = 2, Delta_bar_2)."""
+
+    position: NetworkParams = field(default_factory=_default_position_net)
+    attitude: NetworkParams = field(default_factory=_default_attitude_net)
+
+    def validate(self, prefix: str = "network") -> None:
+        self.position.validate(f"{prefix}.position")
+        self.attitude.validate(f"{prefix}.attitude")
 
 
 @dataclass(frozen=True)
 class ControllerParams:
-    """Controller choice, gains and (for the adaptive one) the two networks."""
+    """Controller choice and geometric gains; the adaptive one also uses :class:`NetworksParams`."""
 
     name: str = "adaptive"  # registry name, quadnn.controllers
     gains: GeometricGains = field(default_factory=GeometricGains)
-    position_net: NetworkParams = field(default_factory=_default_position_net)
-    attitude_net: NetworkParams = field(default_factory=_default_attitude_net)
 
     def validate(self, prefix: str = "controller") -> None:
         from quadnn.controllers import CONTROLLERS
@@ -129,5 +138,3 @@ class ControllerParams:
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
         self.gains.validate(f"{prefix}.gains")
-        self.position_net.validate(f"{prefix}.position_net")
-        self.attitude_net.validate(f"{prefix}.attitude_net")

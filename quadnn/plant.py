@@ -288,9 +288,6 @@ def fmu_copy(dest_dir: str | os.PathLike) -> Path:
     return dest
 
 
-
-
-
 class BatchPlant:
     """``n`` Co-Simulation instances of the FMU, stepped together.
 
@@ -301,8 +298,13 @@ class BatchPlant:
     stepped and their last outputs are kept. ``out`` is ``(n, len(OUTPUT_NAMES))``.
     """
 
-    def __init__(self, n: int, fmu_path: str | os.PathLike | None = None,
-                 params: Mapping[str, float] | None = None, threads: int = 1) -> None:
+    def __init__(
+        self,
+        n: int,
+        fmu_path: str | os.PathLike | None = None,
+        params: Mapping[str, float] | None = None,
+        threads: int = 1,
+    ) -> None:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
         self._unzip = extract(str(path))
         self.plants: list[Plant] = []
@@ -318,8 +320,17 @@ class BatchPlant:
         self._fn = getattr(first._fmu.dll, "qw_batch_step", None)
         if self._fn is not None:
             vp, sz, dp = ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)
-            self._fn.argtypes = [ctypes.POINTER(vp), sz, dp, ctypes.c_double, ctypes.c_double,
-                                 ctypes.POINTER(ctypes.c_uint), sz, dp, ctypes.POINTER(ctypes.c_int)]
+            self._fn.argtypes = [
+                ctypes.POINTER(vp),
+                sz,
+                dp,
+                ctypes.c_double,
+                ctypes.c_double,
+                ctypes.POINTER(ctypes.c_uint),
+                sz,
+                dp,
+                ctypes.POINTER(ctypes.c_int),
+            ]
             self._fn.restype = ctypes.c_int
         self.n = n
         self.out = np.zeros((n, len(OUTPUT_NAMES)))
@@ -350,20 +361,31 @@ class BatchPlant:
         vsize, dsize = ctypes.sizeof(ctypes.c_void_p), ctypes.sizeof(ctypes.c_double)
         base = ctypes.addressof(self._comps)
         self._chunks = [
-            (ctypes.cast(ctypes.c_void_p(base + a * vsize), ctypes.POINTER(ctypes.c_void_p)), b - a,
-             ctypes.cast(ctypes.c_void_p(self._in_c.ctypes.data + a * 7 * dsize), dp),
-             ctypes.cast(ctypes.c_void_p(self._out_c.ctypes.data + a * self.out.shape[1] * dsize), dp),
-             ctypes.cast(ctypes.c_void_p(self._status.ctypes.data + a * 4), ip))
-            for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a
+            (
+                ctypes.cast(ctypes.c_void_p(base + a * vsize), ctypes.POINTER(ctypes.c_void_p)),
+                b - a,
+                ctypes.cast(ctypes.c_void_p(self._in_c.ctypes.data + a * 7 * dsize), dp),
+                ctypes.cast(ctypes.c_void_p(self._out_c.ctypes.data + a * self.out.shape[1] * dsize), dp),
+                ctypes.cast(ctypes.c_void_p(self._status.ctypes.data + a * 4), ip),
+            )
+            for a, b in zip(bounds[:-1], bounds[1:], strict=True)
+            if b > a
         ]
         if len(self._chunks) > 1 and self._pool is None:
             from concurrent.futures import ThreadPoolExecutor
 
             self._pool = ThreadPoolExecutor(self.threads)
 
-    def reset(self, x0: np.ndarray | None = None, v0: np.ndarray | None = None, R0: np.ndarray | None = None,
-              Omega0: np.ndarray | None = None, params: Mapping[str, float] | None = None) -> np.ndarray:
+    def reset(
+        self,
+        x0: np.ndarray | None = None,
+        v0: np.ndarray | None = None,
+        R0: np.ndarray | None = None,
+        Omega0: np.ndarray | None = None,
+        params: Mapping[str, float] | None = None,
+    ) -> np.ndarray:
         """Reset every instance; initial conditions may be ``(3,)`` or per vehicle ``(n, 3)``."""
+
         def pick(a, i, shape):
             if a is None:
                 return None

@@ -26,7 +26,7 @@ import torch
 
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.controllers import make_controller
-from quadnn.params import ConfigError, ControllerParams, Vehicle
+from quadnn.params import ConfigError, ControllerParams, NetworksParams, Vehicle
 from quadnn.plant import BatchPlant, PlantError
 from quadnn.wind import WindModel
 
@@ -88,6 +88,7 @@ LOG_COLUMNS = (
 def fly(
     vehicle: Vehicle,
     controller: ControllerParams,
+    networks: NetworksParams,
     trajectory: Callable,
     wind: WindModel,
     sim: SimParams = SimParams(),
@@ -95,6 +96,7 @@ def fly(
     threads: int = 1,
     progress: bool = False,
     plant: BatchPlant | None = None,
+    plant_params: dict | None = None,
     on_progress: Callable[[float], None] | None = None,
     seeds: list[int] | None = None,
     x0_offset: np.ndarray | None = None,
@@ -112,33 +114,60 @@ def fly(
     """
     vehicle.validate()
     controller.validate()
+    networks.validate()
     sim.validate()
     dt = 1.0 / sim.rate
     n_steps = int(round(sim.duration * sim.rate))
     own_plant = plant is None
     if own_plant:
-        plant = BatchPlant(batch, params={**vehicle.fmu_params(), "dt_internal": sim.dt_internal}, threads=threads)
+        params = {**vehicle.fmu_params(), "dt_internal": sim.dt_internal, **(plant_params or {})}
+        plant = BatchPlant(batch, params=params, threads=threads)
     try:
         seeds = [sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
         if len(seeds) != batch:
             raise ValueError(f"{len(seeds)} seeds for a batch of {batch}")
-        return _fly(plant, vehicle, controller, trajectory, wind, sim, dt, n_steps, seeds, progress, on_progress,
-                    x0_offset)
+        return _fly(
+            plant,
+            vehicle,
+            controller,
+            networks,
+            trajectory,
+            wind,
+            sim,
+            dt,
+            n_steps,
+            seeds,
+            progress,
+            on_progress,
+            x0_offset,
+        )
     finally:
         if own_plant:
             plant.close()
 
 
-def _fly(plant, vehicle, cparams, trajectory, wind, sim, dt, n_steps, seeds, progress, on_progress,
-         x0_offset) -> FlightResult:
+def _fly(
+    plant,
+    vehicle,
+    cparams,
+    nparams,
+    trajectory,
+    wind,
+    sim,
+    dt,
+    n_steps,
+    seeds,
+    progress,
+    on_progress,
+    x0_offset,
+) -> FlightResult:
     wall0 = time.perf_counter()
     B = len(seeds)
     C_T_prime, C_TQ = plant.plants[0].get(["C_T_prime", "C_TQ"])
     J = torch.diag(torch.tensor(vehicle.J, dtype=torch.float64))
-    ctrl = make_controller(cparams, vehicle.m, J, vehicle.g)
+    ctrl = make_controller(cparams, nparams, vehicle.m, J, vehicle.g)
     ctrl.reset(seeds)
-    alloc = Allocator(rotor_positions(vehicle.d_h, vehicle.d_v), C_T_prime, C_TQ, vehicle.omega_min,
-                      vehicle.omega_max)
+    alloc = Allocator(rotor_positions(vehicle.d_h, vehicle.d_v), C_T_prime, C_TQ, vehicle.omega_min, vehicle.omega_max)
     xd0, _ = trajectory(0.0)
     x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (B, 3))
     if x0_offset is not None:
@@ -151,8 +180,11 @@ def _fly(plant, vehicle, cparams, trajectory, wind, sim, dt, n_steps, seeds, pro
     R = out[:, 6:15].unflatten(-1, (3, 3))
     Omega = out[:, 15:18]
     ix = plant.index
-    d1 = slice(ix["Delta1_1"], ix["Delta1_1"] + 3)
-    d2 = slice(ix["Delta2_1"], ix["Delta2_1"] + 3)
+    d12 = slice(ix["Delta1_1"], ix["Delta1_1"] + 6)  # Delta1_1..3, Delta2_1..3 are adjacent
+    assert ix["Delta2_1"] == ix["Delta1_1"] + 3
+    zeros3 = torch.zeros(B, 3, dtype=torch.float64)  # wind column, filled after sampling
+    row = torch.empty(B, len(LOG_COLUMNS), dtype=torch.float64)
+    row_np = row.numpy()
 
     log_every = sim.log_every
     n_log = (n_steps + log_every - 1) // log_every + 1 if log_every else 0
@@ -171,6 +203,7 @@ def _fly(plant, vehicle, cparams, trajectory, wind, sim, dt, n_steps, seeds, pro
         bar = tqdm(total=n_steps, unit="step", mininterval=0.5, leave=False)
     tick = max(n_steps // 100, 1)
     last = None
+    all_alive = True
     with torch.inference_mode():
         for k in range(n_steps + 1):
             t = k * dt
@@ -180,51 +213,89 @@ def _fly(plant, vehicle, cparams, trajectory, wind, sim, dt, n_steps, seeds, pro
             omega, sat = alloc(u.f, u.M)
             c1 = time.perf_counter()
 
-            ex_n = u.ex.norm(dim=-1).numpy()
-            eR_n = u.eR.norm(dim=-1).numpy()
-            bad = alive & ~(np.isfinite(plant.out[:, :18]).all(-1) & np.isfinite(ex_n))
-            far = alive & (ex_n > sim.max_position_error)
-            flip = alive & (plant.out[:, 14] < 0)  # R_33 < 0: b3 points up
-            for mask, why in ((bad, "non-finite state"), (far, f"position error > {sim.max_position_error} m"),
-                              (flip, "flipped over (R_33 < 0)")):
-                for i in np.flatnonzero(mask):
-                    if alive[i]:
-                        status[i], reason[i], t_end[i], alive[i] = "diverged", f"{why} at t={t:.3f} s", t, False
+            err_n = torch.linalg.vector_norm(torch.stack([u.ex, u.eR], dim=-2), dim=-1).numpy()
+            ex_n, eR_n = err_n[:, 0], err_n[:, 1]
+            finite = np.isfinite(plant.out[:, :18]).all(-1) & np.isfinite(ex_n)
+            if not (finite.all() and ex_n.max() <= sim.max_position_error and plant.out[:, 14].min() >= 0):
+                bad = alive & ~finite
+                far = alive & (ex_n > sim.max_position_error)
+                flip = alive & (plant.out[:, 14] < 0)  # R_33 < 0: b3 points up
+                for mask, why in (
+                    (bad, "non-finite state"),
+                    (far, f"position error > {sim.max_position_error} m"),
+                    (flip, "flipped over (R_33 < 0)"),
+                ):
+                    for i in np.flatnonzero(mask):
+                        if alive[i]:
+                            status[i], reason[i], t_end[i], alive[i] = (
+                                "diverged",
+                                f"{why} at t={t:.3f} s",
+                                t,
+                                False,
+                            )
             if log is not None and k % log_every == 0:
-                row = torch.cat(
-                    [torch.full((B, 1), t, dtype=torch.float64), out[:, :18], xd[..., 0, :].expand(B, 3),
-                     xd[..., 1, :].expand(B, 3), u.ex, u.ev, u.eR, u.eOmega, u.Psi[:, None], u.f[:, None], u.M,
-                     omega, sat[:, None].double(), torch.zeros(B, 3, dtype=torch.float64),
-                     out[:, d1], out[:, d2], u.Delta1_bar, u.Delta2_bar,
-                     *(w[:, None] for w in _norms(ctrl, B))], dim=-1)
+                torch.cat(
+                    [
+                        torch.full((B, 1), t, dtype=torch.float64),
+                        out[:, :18],
+                        xd[..., :2, :].flatten(-2).expand(B, 6),
+                        u.ex,
+                        u.ev,
+                        u.eR,
+                        u.eOmega,
+                        u.Psi.unsqueeze(-1),
+                        u.f.unsqueeze(-1),
+                        u.M,
+                        omega,
+                        sat.unsqueeze(-1),
+                        zeros3,
+                        out[:, d12],
+                        u.Delta1_bar,
+                        u.Delta2_bar,
+                        _norms(ctrl, B),
+                    ],
+                    dim=-1,
+                    out=row,
+                )
                 last = log[k // log_every]
-                last[alive] = row.numpy()[alive]
+                if alive.all():
+                    last[:] = row_np
+                else:
+                    last[alive] = row_np[alive]
             c2 = time.perf_counter()
             if k == n_steps or not alive.any():
                 timing.controller += c1 - c0
                 timing.logging += c2 - c1
                 break
-            a = alive.astype(float)
-            acc["ex2_all"] += a * ex_n**2
+            a = alive if all_alive else alive.astype(float)
+            ex2 = ex_n * ex_n
+            acc["ex2_all"] += a * ex2
             if k >= k_tr:
-                acc["ex2"] += a * ex_n**2
-                acc["eR2"] += a * eR_n**2
-                acc["exmax"] = np.maximum(acc["exmax"], np.where(alive, ex_n, 0))
-                acc["eRmax"] = np.maximum(acc["eRmax"], np.where(alive, eR_n, 0))
+                acc["ex2"] += a * ex2
+                acc["eR2"] += a * (eR_n * eR_n)
+                np.maximum(acc["exmax"], a * ex_n, out=acc["exmax"])
+                np.maximum(acc["eRmax"], a * eR_n, out=acc["eRmax"])
                 acc["n"] += a
             acc["sat"] += a * sat.numpy()
 
             vw = sampler(t)
             if log is not None and k % log_every == 0:
-                last[alive, LOG_COLUMNS.index("vw_1"):LOG_COLUMNS.index("vw_1") + 3] = vw[alive]
+                last[alive, LOG_COLUMNS.index("vw_1") : LOG_COLUMNS.index("vw_1") + 3] = vw[alive]
             c3 = time.perf_counter()
-            if not alive.all():
+            if all_alive and not alive.all():
+                all_alive = False
+            if not all_alive and len(plant.active) != alive.sum():
                 plant.set_active(alive)
             try:
                 plant.step(omega.numpy(), vw, dt)
             except PlantError as exc:
                 for i in exc.vehicles:
-                    status[i], reason[i], t_end[i], alive[i] = "diverged", f"plant: {exc}"[:300], t + dt, False
+                    status[i], reason[i], t_end[i], alive[i] = (
+                        "diverged",
+                        f"plant: {exc}"[:300],
+                        t + dt,
+                        False,
+                    )
             c4 = time.perf_counter()
             ctrl.advance(dt)
             c5 = time.perf_counter()
@@ -272,7 +343,9 @@ def _fly(plant, vehicle, cparams, trajectory, wind, sim, dt, n_steps, seeds, pro
     return FlightResult(ts, summary, timing)
 
 
-def _norms(ctrl, B: int):
+def _norms(ctrl, B: int) -> torch.Tensor:
+    """(B, 4) weight norms ||W1||, ||V1||, ||W2||, ||V2|| (zeros for controllers without networks)."""
     n = ctrl.weight_norms()
-    z = torch.zeros(B, dtype=torch.float64)
-    return [n.get(k, z) for k in ("W1", "V1", "W2", "V2")]
+    if not n:
+        return torch.zeros(B, 4, dtype=torch.float64)
+    return torch.stack([n["W1"], n["V1"], n["W2"], n["V2"]], dim=-1)

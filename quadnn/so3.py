@@ -6,6 +6,9 @@ and many.
 
 from __future__ import annotations
 
+import os
+import warnings
+
 import torch
 from torch import Tensor
 
@@ -84,3 +87,34 @@ def euler_to_rotmat(e: Tensor) -> Tensor:
         ],
         dim=-1,
     ).unflatten(-1, (3, 3))  # fmt: skip
+
+
+def matmul(a: Tensor, b: Tensor) -> Tensor:
+    """``a @ b`` for ``(*b, n, k) @ (*b, k, m)``; takes ``torch.bmm`` when both are ``(B, ., .)``.
+
+    On the CPU a broadcasting ``matmul`` of 3x3 blocks costs several times the dispatch of
+    ``bmm`` (measured in benchmarks/closed_loop.py); the result is the same.
+    """
+    if a.dim() == 3 and b.dim() == 3 and a.shape[0] == b.shape[0]:
+        return torch.bmm(a, b)
+    return a @ b
+
+
+def matvec(A: Tensor, x: Tensor) -> Tensor:
+    """``A x`` for ``(*b, n, k), (*b, k) -> (*b, n)``."""
+    return matmul(A, x.unsqueeze(-1)).squeeze(-1)
+
+
+def script(fn):
+    """``torch.jit.script(fn)`` unless ``QUADNN_NO_SCRIPT=1`` (then ``fn`` runs eagerly).
+
+    TorchScript runs the per-step maths with about half the CPU dispatch cost of eager mode for
+    the small tensors of a control step and gives identical results (tests compare both). It is
+    marked deprecated in favour of ``torch.compile``, whose start-up compile takes tens of seconds
+    per run here; the warning is silenced on purpose.
+    """
+    if os.environ.get("QUADNN_NO_SCRIPT"):
+        return fn
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        return torch.jit.script(fn)

@@ -26,6 +26,13 @@ class Heading:
         self.psi0, self.rate = _t(psi0), _t(psi_rate)
 
     def __call__(self, t: float | Tensor) -> Tensor:
+        if not isinstance(t, Tensor) and self.rate.dim() == 0 and self.rate.item() == 0.0:
+            if not hasattr(self, "_constant"):
+                self._constant = self._eval(torch.tensor(0.0, dtype=torch.float64))
+            return self._constant
+        return self._eval(t)
+
+    def _eval(self, t: float | Tensor) -> Tensor:
         psi = self.psi0 + self.rate * t
         c, s = torch.cos(psi), torch.sin(psi)
         z = torch.zeros_like(c)
@@ -43,31 +50,44 @@ class Sinusoid:
     ``d^k/dt^k sin(w t + p) = w^k sin(w t + p + k pi / 2)``.
     """
 
-    def __init__(self, center=(0.0, 0.0, 0.0), amplitude=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0),
-                 phase=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0), heading: Heading | None = None) -> None:
+    def __init__(
+        self,
+        center=(0.0, 0.0, 0.0),
+        amplitude=(0.0, 0.0, 0.0),
+        omega=(0.0, 0.0, 0.0),
+        phase=(0.0, 0.0, 0.0),
+        velocity=(0.0, 0.0, 0.0),
+        heading: Heading | None = None,
+    ) -> None:
         self.center, self.amplitude = _t(center), _t(amplitude)
         self.omega, self.phase, self.velocity = _t(omega), _t(phase), _t(velocity)
         self.heading = heading or Heading()
-        k = torch.arange(5, dtype=torch.float64)
-        self._k = k[:, None]  # (5, 1) derivative order
+        k = torch.arange(5, dtype=torch.float64)[:, None]  # (5, 1) derivative order
+        w = self.omega[..., None, :]
+        self._amp = self.amplitude[..., None, :] * w.pow(k)  # (*b, 5, 3): A w^k
+        self._phase = self.phase[..., None, :] + k * (math.pi / 2)  # (*b, 5, 3)
+        self._w = w
+        zero = torch.zeros_like(self._amp[..., 2:, :])
+        c, vel = torch.broadcast_tensors(self.center, self.velocity)
+        self._offset = torch.cat([torch.stack([c, vel], -2).expand(*self._amp.shape[:-2], 2, 3), zero], -2)
+        self._drift = torch.cat(
+            [vel[..., None, :].expand(*self._amp.shape[:-2], 1, 3), torch.zeros_like(self._amp[..., 1:, :])],
+            -2,
+        )  # velocity t in row 0
 
     def __call__(self, t: float | Tensor) -> tuple[Tensor, Tensor]:
-        t = _t(t)[..., None, None]
-        w, A = self.omega[..., None, :], self.amplitude[..., None, :]
-        arg = w * t + self.phase[..., None, :] + self._k * (math.pi / 2)
-        xd = A * w.pow(self._k) * torch.sin(arg)  # (*b, 5, 3)
-        lin = torch.stack(
-            torch.broadcast_tensors(self.center + self.velocity * t[..., 0, :], self.velocity), dim=-2
-        )
-        xd = xd + torch.cat([lin, torch.zeros_like(xd[..., 2:, :])], dim=-2)
-        return xd, self.heading(t[..., 0, 0])
+        if isinstance(t, Tensor):
+            t = t[..., None, None]
+        xd = self._amp * torch.sin(self._w * t + self._phase) + self._offset + self._drift * t
+        return xd, self.heading(t[..., 0, 0] if isinstance(t, Tensor) else t)
 
 
 class Step:
     """Set-point step from ``start`` to ``end`` at ``t_step``; all derivatives zero."""
 
-    def __init__(self, start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0,
-                 heading: Heading | None = None) -> None:
+    def __init__(
+        self, start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, heading: Heading | None = None
+    ) -> None:
         self.start, self.end, self.t_step = _t(start), _t(end), t_step
         self.heading = heading or Heading()
 
@@ -87,8 +107,13 @@ def circle(center=(0.0, 0.0, 0.0), radius: float = 1.0, period: float = 10.0, ya
     return Sinusoid(center, (radius, radius, 0.0), (w, w, 0.0), (math.pi / 2, 0.0, 0.0), heading=Heading(yaw))
 
 
-def lissajous(center=(0.0, 0.0, 0.0), amplitude=(1.0, 1.0, 0.0), frequency=(0.1, 0.2, 0.0),
-              phase=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Sinusoid:
+def lissajous(
+    center=(0.0, 0.0, 0.0),
+    amplitude=(1.0, 1.0, 0.0),
+    frequency=(0.1, 0.2, 0.0),
+    phase=(0.0, 0.0, 0.0),
+    yaw: float = 0.0,
+) -> Sinusoid:
     """Frequencies in Hz."""
     w = tuple(2 * math.pi * f for f in frequency)
     return Sinusoid(center, amplitude, w, phase, heading=Heading(yaw))
@@ -100,12 +125,23 @@ def figure8(center=(0.0, 0.0, 0.0), size: float = 2.0, period: float = 10.0, yaw
     return Sinusoid(center, (size, size / 2, 0.0), (w, 2 * w, 0.0), heading=Heading(yaw))
 
 
-def helix(center=(0.0, 0.0, 0.0), radius: float = 1.0, period: float = 10.0, climb_rate: float = 0.2,
-          yaw: float = 0.0) -> Sinusoid:
+def helix(
+    center=(0.0, 0.0, 0.0),
+    radius: float = 1.0,
+    period: float = 10.0,
+    climb_rate: float = 0.2,
+    yaw: float = 0.0,
+) -> Sinusoid:
     """Circle in the e1-e2 plane climbing at ``climb_rate`` m/s (up is -e3)."""
     w = 2 * math.pi / period
-    return Sinusoid(center, (radius, radius, 0.0), (w, w, 0.0), (math.pi / 2, 0.0, 0.0),
-                    velocity=(0.0, 0.0, -climb_rate), heading=Heading(yaw))
+    return Sinusoid(
+        center,
+        (radius, radius, 0.0),
+        (w, w, 0.0),
+        (math.pi / 2, 0.0, 0.0),
+        velocity=(0.0, 0.0, -climb_rate),
+        heading=Heading(yaw),
+    )
 
 
 def step(start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, yaw: float = 0.0) -> Step:
@@ -113,7 +149,12 @@ def step(start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, yaw: f
 
 
 TRAJECTORIES: dict[str, Callable[..., Sinusoid | Step]] = {
-    "hover": hover, "step": step, "circle": circle, "lissajous": lissajous, "figure8": figure8, "helix": helix,
+    "hover": hover,
+    "step": step,
+    "circle": circle,
+    "lissajous": lissajous,
+    "figure8": figure8,
+    "helix": helix,
 }
 
 

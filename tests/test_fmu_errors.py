@@ -86,9 +86,7 @@ def test_illegal_call_sequences_return_errors(fmu_path):
 
 def test_wrong_guid_refuses_to_instantiate(fmu_path):
     md = read_model_description(str(fmu_path))
-    fmu = FMU2Slave(
-        guid="{not-the-guid}", unzipDirectory=extract(str(fmu_path)), modelIdentifier="QuadrotorWind"
-    )
+    fmu = FMU2Slave(guid="{not-the-guid}", unzipDirectory=extract(str(fmu_path)), modelIdentifier="QuadrotorWind")
     with pytest.raises(Exception, match="instantiate"):
         fmu.instantiate()
     assert md.guid != "{not-the-guid}"

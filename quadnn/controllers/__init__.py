@@ -23,20 +23,28 @@ def register(name: str):
 
 
 @register("geometric")
-def _geometric(params, m: float, J: torch.Tensor, g: float) -> GeometricController:
+def _geometric(params, networks, m: float, J: torch.Tensor, g: float) -> GeometricController:
     return GeometricController(m, J, g, params.gains)
 
 
 @register("adaptive")
-def _adaptive(params, m: float, J: torch.Tensor, g: float) -> AdaptiveController:
-    return AdaptiveController(m, J, g, params.gains, params.position_net, params.attitude_net)
+def _adaptive(params, networks, m: float, J: torch.Tensor, g: float) -> AdaptiveController:
+    return AdaptiveController(m, J, g, params.gains, networks.position, networks.attitude)
 
 
-def make_controller(params, m: float, J: torch.Tensor, g: float):
+def make_controller(params, networks, m: float, J: torch.Tensor, g: float):
+    """Build ``params.name`` with its gains; ``networks`` (:class:`~quadnn.params.NetworksParams`) if it uses them."""
     if params.name not in CONTROLLERS:
         raise KeyError(f"unknown controller {params.name!r}; known: {sorted(CONTROLLERS)}")
-    return CONTROLLERS[params.name](params, m, J, g)
+    return CONTROLLERS[params.name](params, networks, m, J, g)
 
 
-__all__ = ["CONTROLLERS", "ControlOutput", "GeometricController", "AdaptiveController", "geometric_control",
-           "make_controller", "register"]
+__all__ = [
+    "CONTROLLERS",
+    "ControlOutput",
+    "GeometricController",
+    "AdaptiveController",
+    "geometric_control",
+    "make_controller",
+    "register",
+]

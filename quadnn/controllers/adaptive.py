@@ -13,8 +13,9 @@ from quadnn.params import GeometricGains, NetworkParams
 
 def _network(p: NetworkParams) -> tuple[AdaptiveNetwork, object]:
     n_in, fn = FEATURES[p.features]
-    net = AdaptiveNetwork(n_in, p.hidden, 3, p.activation, p.gamma_w, p.gamma_v, p.kappa, p.W_max, p.V_max,
-                          p.init_scale)
+    net = AdaptiveNetwork(
+        n_in, p.hidden, 3, p.activation, p.gamma_w, p.gamma_v, p.kappa, p.W_max, p.V_max, p.init_scale
+    )
     return net, fn
 
 
@@ -29,8 +30,15 @@ class AdaptiveController:
 
     name = "adaptive"
 
-    def __init__(self, m: float, J: Tensor, g: float, gains: GeometricGains, position: NetworkParams,
-                 attitude: NetworkParams) -> None:
+    def __init__(
+        self,
+        m: float,
+        J: Tensor,
+        g: float,
+        gains: GeometricGains,
+        position: NetworkParams,
+        attitude: NetworkParams,
+    ) -> None:
         self.m, self.J, self.g, self.gains = m, J, g, gains
         self.net1, self._feat1 = _network(position)
         self.net2, self._feat2 = _network(attitude)

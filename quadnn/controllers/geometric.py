@@ -16,7 +16,7 @@ import torch
 from torch import Tensor
 
 from quadnn import jet
-from quadnn.so3 import vee
+from quadnn.so3 import matmul, matvec, script, vee
 
 
 @dataclass
@@ -47,40 +47,68 @@ def geometric_control(
     x, v, Omega: (*b, 3); R: (*b, 3, 3); xd: (*b, 5, 3) desired position and 4 derivatives;
     b1d: (*b, 3, 3) heading and 2 derivatives; J: (3, 3); Delta*_bar: (*b, 3).
     """
-    e3 = torch.tensor([0.0, 0.0, 1.0], dtype=x.dtype)
-    ex = x - xd[..., 0, :]  # eq. ex
-    ev = v - xd[..., 1, :]  # eq. ev
-    A = Delta1_bar - kx * ex - kv * ev + m * (xd[..., 2, :] - g * e3)  # eq. A
-    Re3 = R[..., :, 2]
-    f = -(A * Re3).sum(-1)  # eq. f
+    out = _core()(x, v, R, Omega, xd, b1d, m, J, g, kx, kv, kR, kOmega, Delta1_bar, Delta2_bar)
+    return ControlOutput(*out, Delta1_bar, Delta2_bar)
+
+
+_CORE = None
+
+
+def _core():
+    """The TorchScript-compiled :func:`_geometric_core` (same results, about half the dispatch cost
+    per step on the CPU; benchmarks/closed_loop.py). ``QUADNN_NO_SCRIPT=1`` runs it eagerly."""
+    global _CORE
+    if _CORE is None:
+        _CORE = script(_geometric_core)
+    return _CORE
+
+
+def _geometric_core(
+    x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
+    m: float, J: Tensor, g: float, kx: float, kv: float, kR: float, kOmega: float,
+    Delta1_bar: Tensor, Delta2_bar: Tensor,
+) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:  # fmt: skip
+    xd0, xd1, xd2, xd3, xd4 = xd.unbind(-2)
+    ex = x - xd0  # eq. ex
+    ev = v - xd1  # eq. ev
+    A = Delta1_bar - kx * ex - kv * ev + m * xd2  # eq. A, without the gravity term ...
+    A[..., 2] -= m * g  # ... - m g e3
+    Re3 = R[..., 2]  # third column of R: R e3
+    f = -torch.linalg.vecdot(A, Re3)  # eq. f
 
     # jets of A from the simplified model m dv = m g e3 - f R e3 - Delta1_bar (eq. E1)
-    dev = g * e3 - (f[..., None] * Re3 + Delta1_bar) / m - xd[..., 2, :]
-    dA = -kx * ev - kv * dev + m * xd[..., 3, :]
-    RWe3 = R @ torch.stack([Omega[..., 1], -Omega[..., 0], torch.zeros_like(Omega[..., 0])], -1)[..., None]
-    RWe3 = RWe3[..., 0]  # d(R e3)/dt = R hat(Omega) e3
-    df = -(dA * Re3 + A * RWe3).sum(-1)
-    ddev = -(df[..., None] * Re3 + f[..., None] * RWe3) / m - xd[..., 3, :]
-    ddA = -kx * dev - kv * ddev + m * xd[..., 4, :]
+    dev = -(f.unsqueeze(-1) * Re3 + Delta1_bar) / m - xd2
+    dev[..., 2] += g
+    dA = -kx * ev - kv * dev + m * xd3
+    W1, W2, _ = Omega.unbind(-1)
+    RWe3 = matvec(R, torch.stack([W2, -W1, torch.zeros_like(W1)], -1))  # d(R e3)/dt = R (Omega x e3)
+    df = -(torch.linalg.vecdot(dA, Re3) + torch.linalg.vecdot(A, RWe3))
+    ddev = -(df.unsqueeze(-1) * Re3 + f.unsqueeze(-1) * RWe3) / m - xd3
+    ddA = -kx * dev - kv * ddev + m * xd4
 
     b3, _ = jet.normalize(-torch.stack([A, dA, ddA], dim=-2))  # b3c = -A/|A|
     b2, _ = jet.normalize(jet.cross(b3, b1d))  # b2c = (b3c x b1d)/|.|, eq. C
     b1 = jet.cross(b2, b3)  # eq. Rc
-    Rcj = torch.stack([b1, b2, b3], dim=-1)  # (*b, 3 orders, 3, 3), columns b1c b2c b3c
-    Rc, dRc, ddRc = Rcj.unbind(-3)
-    RcT = Rc.transpose(-1, -2)
-    Omega_c = vee(RcT @ dRc)  # hat(Omega_c) = Rc^T dRc
-    dOmega_c = vee(RcT @ ddRc)  # d/dt(Rc^T dRc) = dRc^T dRc (symmetric) + Rc^T ddRc
+    # hat(Omega_c) = Rc^T dRc, so Omega_c = (b3.b2', b1.b3', b2.b1'); differentiate once more
+    # for dOmega_c: d/dt of the same dot products
+    (b10, b11, b12), (b20, b21, b22), (b30, b31, b32) = b1.unbind(-2), b2.unbind(-2), b3.unbind(-2)
+    lhs0 = torch.stack([b30, b10, b20], dim=-2)
+    lhs1 = torch.stack([b31, b11, b21], dim=-2)
+    rhs1 = torch.stack([b21, b31, b11], dim=-2)
+    rhs2 = torch.stack([b22, b32, b12], dim=-2)
+    Omega_c = (lhs0 * rhs1).sum(-1)
+    dOmega_c = (lhs1 * rhs1 + lhs0 * rhs2).sum(-1)
+    Rc = torch.stack([b10, b20, b30], dim=-1)
 
-    RtRc = R.transpose(-1, -2) @ Rc
+    RtRc = matmul(R.transpose(-1, -2), Rc)
     eR = 0.5 * vee(RtRc.transpose(-1, -2) - RtRc)  # eq. eR: (Rc^T R - R^T Rc)^vee / 2
-    RtRcWc = (RtRc @ Omega_c[..., None])[..., 0]
+    RtRcWc = matvec(RtRc, Omega_c)
     eOmega = Omega - RtRcWc  # eq. eomega
     JW = Omega @ J.T
-    inner = torch.linalg.cross(Omega, RtRcWc, dim=-1) - (RtRc @ dOmega_c[..., None])[..., 0]
+    inner = torch.linalg.cross(Omega, RtRcWc, dim=-1) - matvec(RtRc, dOmega_c)
     M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, JW, dim=-1) - inner @ J.T  # eq. Mc
     Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
-    return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar)
+    return f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c
 
 
 class GeometricController:
@@ -94,12 +122,36 @@ class GeometricController:
     def reset(self, seeds: list[int] | None = None) -> None:
         """No internal state."""
 
-    def __call__(self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
-                 Delta1_bar: Tensor | None = None, Delta2_bar: Tensor | None = None) -> ControlOutput:
+    def __call__(
+        self,
+        x: Tensor,
+        v: Tensor,
+        R: Tensor,
+        Omega: Tensor,
+        xd: Tensor,
+        b1d: Tensor,
+        Delta1_bar: Tensor | None = None,
+        Delta2_bar: Tensor | None = None,
+    ) -> ControlOutput:
         z = torch.zeros_like(x)
         g = self.gains
-        return geometric_control(x, v, R, Omega, xd, b1d, self.m, self.J, self.g, g.kx, g.kv, g.kR, g.kOmega,
-                                 z if Delta1_bar is None else Delta1_bar, z if Delta2_bar is None else Delta2_bar)
+        return geometric_control(
+            x,
+            v,
+            R,
+            Omega,
+            xd,
+            b1d,
+            self.m,
+            self.J,
+            self.g,
+            g.kx,
+            g.kv,
+            g.kR,
+            g.kOmega,
+            z if Delta1_bar is None else Delta1_bar,
+            z if Delta2_bar is None else Delta2_bar,
+        )
 
     def advance(self, dt: float) -> None:
         """No internal state."""

@@ -13,6 +13,7 @@ import torch
 from torch import Tensor, nn
 
 from quadnn.nn.activations import Activation, make_activation
+from quadnn.so3 import matmul, script
 
 
 class Hidden(NamedTuple):
@@ -29,11 +30,13 @@ def project(Z: Tensor, dZ: Tensor, Z_max: float) -> Tensor:
     On or outside the boundary with the rate pointing outward, the outward normal component
     of the rate is removed; elsewhere the rate is unchanged. ``Z, dZ: (*b, r, c)``.
     """
-    nz2 = (Z * Z).sum((-1, -2))
+    nz2 = torch.linalg.matrix_norm(Z).square()
+    on_boundary = nz2 >= Z_max * Z_max * (1 - 1e-12)
+    if not bool(on_boundary.any()):  # interior: the common case, no further work
+        return dZ
     inner = (Z * dZ).sum((-1, -2))
-    active = (nz2 >= Z_max * Z_max) & (inner > 0)
-    coef = torch.where(active, inner / nz2.clamp_min(1e-300), torch.zeros_like(inner))
-    return dZ - coef[..., None, None] * Z
+    coef = torch.where(on_boundary & (inner > 0), inner / nz2.clamp_min(1e-300), torch.zeros_like(inner))
+    return dZ - coef.unsqueeze(-1).unsqueeze(-1) * Z
 
 
 def retract(Z: Tensor, Z_max: float) -> Tensor:
@@ -41,9 +44,49 @@ def retract(Z: Tensor, Z_max: float) -> Tensor:
 
     With a projected (tangent) rate the Euler step leaves the sphere by ``O(dt^2)`` only; this
     removes that second-order drift so the discrete iterate satisfies the bound at every step.
+    Returns ``Z`` itself when every norm is within the bound (the common case).
     """
-    n = Z.square().sum((-1, -2)).sqrt()
-    return Z * (Z_max / n.clamp_min(Z_max))[..., None, None]
+    n = torch.linalg.matrix_norm(Z)
+    if not bool((n > Z_max).any()):
+        return Z
+    return Z * (Z_max / n.clamp_min(Z_max)).unsqueeze(-1).unsqueeze(-1)
+
+
+def _rates(
+    x_nn: Tensor,
+    a: Tensor,
+    z: Tensor,
+    s: Tensor,
+    ds: Tensor,
+    W: Tensor,
+    V: Tensor,
+    gw: float,
+    gv: float,
+    k: float,
+    W_max: float,
+    V_max: float,
+) -> tuple[Tensor, Tensor]:
+    """Projected eqs. Wdot, Vdot; see :meth:`AdaptiveNetwork.rates`."""
+    lin = torch.cat([torch.ones_like(z[..., :1]), s - ds * z], dim=-1)  # sigma - sigma' z
+    dW = -gw * (lin.unsqueeze(-1) * a.unsqueeze(-2) + k * W)
+    back = ds * matmul(W[..., 1:, :], a.unsqueeze(-1)).squeeze(-1)  # sigma'^T W a, (*b, N2)
+    dV = -gv * (x_nn.unsqueeze(-1) * back.unsqueeze(-2) + k * V)
+    return project(W, dW, W_max), project(V, dV, V_max)
+
+
+def _advance(
+    W: Tensor, dW: Tensor, V: Tensor, dV: Tensor, dt: float, W_max: float, V_max: float
+) -> tuple[Tensor, Tensor]:
+    return retract(W + dt * dW, W_max), retract(V + dt * dV, V_max)
+
+
+_SCRIPTED: dict[str, object] = {}
+
+
+def _fn(name: str):
+    if name not in _SCRIPTED:
+        _SCRIPTED[name] = script({"rates": _rates, "advance": _advance}[name])
+    return _SCRIPTED[name]
 
 
 class AdaptiveNetwork(nn.Module):
@@ -53,9 +96,19 @@ class AdaptiveNetwork(nn.Module):
     ``gamma_w, gamma_v, kappa`` the adaptive-law gains; ``W_max, V_max`` the bounds.
     """
 
-    def __init__(self, n_in: int, n_hidden: int, n_out: int, activation: str | Activation = "sigmoid",
-                 gamma_w: float = 10.0, gamma_v: float = 1.0, kappa: float = 0.01, W_max: float = 30.0,
-                 V_max: float = 30.0, init_scale: float = 0.1) -> None:
+    def __init__(
+        self,
+        n_in: int,
+        n_hidden: int,
+        n_out: int,
+        activation: str | Activation = "sigmoid",
+        gamma_w: float = 10.0,
+        gamma_v: float = 1.0,
+        kappa: float = 0.01,
+        W_max: float = 30.0,
+        V_max: float = 30.0,
+        init_scale: float = 0.1,
+    ) -> None:
         super().__init__()
         self.sizes = (n_in, n_hidden, n_out)
         self.activation = make_activation(activation) if isinstance(activation, str) else activation
@@ -81,9 +134,10 @@ class AdaptiveNetwork(nn.Module):
     @torch.no_grad()
     def forward(self, x_nn: Tensor) -> tuple[Tensor, Hidden]:
         """``x_nn (*b, N1 + 1) -> Delta_bar (*b, N3)`` and the hidden values."""
-        z = (x_nn[..., None, :] @ self.V)[..., 0, :]
+        z = matmul(x_nn.unsqueeze(-2), self.V).squeeze(-2)  # z_bar = V^T x_nn
         s, ds = self.activation(z)
-        out = self.W[..., 0, :] + (s[..., None, :] @ self.W[..., 1:, :])[..., 0, :]
+        sigma = torch.cat([torch.ones_like(z[..., :1]), s], dim=-1)  # [1, s(z)]
+        out = matmul(sigma.unsqueeze(-2), self.W).squeeze(-2)  # W^T sigma
         return out, Hidden(z, s, ds)
 
     @torch.no_grad()
@@ -93,19 +147,26 @@ class AdaptiveNetwork(nn.Module):
         ``dW = -gw [sigma(z) - sigma'(z) z] a^T - kappa gw W``,
         ``dV = -gv x_nn [sigma'(z)^T W a]^T - kappa gv V``; ``a (*b, N3)`` is ``a_1`` or ``a_2``.
         """
-        gw, gv, k = self.gamma_w, self.gamma_v, self.kappa
-        lin = torch.cat([torch.ones_like(h.z[..., :1]), h.s - h.ds * h.z], dim=-1)  # sigma - sigma' z
-        dW = -gw * (lin[..., :, None] * a[..., None, :] + k * self.W)
-        back = h.ds * (self.W[..., 1:, :] @ a[..., :, None])[..., 0]  # sigma'^T W a, (*b, N2)
-        dV = -gv * (x_nn[..., :, None] * back[..., None, :] + k * self.V)
-        return project(self.W, dW, self.W_max), project(self.V, dV, self.V_max)
+        return _fn("rates")(
+            x_nn,
+            a,
+            h.z,
+            h.s,
+            h.ds,
+            self.W,
+            self.V,
+            self.gamma_w,
+            self.gamma_v,
+            self.kappa,
+            self.W_max,
+            self.V_max,
+        )
 
     @torch.no_grad()
     def advance(self, dW: Tensor, dV: Tensor, dt: float) -> None:
         """Explicit Euler step of the weights (the simulation loop owns time)."""
-        self.W = retract(self.W + dt * dW, self.W_max)
-        self.V = retract(self.V + dt * dV, self.V_max)
+        self.W, self.V = _fn("advance")(self.W, dW, self.V, dV, dt, self.W_max, self.V_max)
 
     def norms(self) -> tuple[Tensor, Tensor]:
         """``(||W||_F, ||V||_F)``, each ``(*b,)``."""
-        return self.W.square().sum((-1, -2)).sqrt(), self.V.square().sum((-1, -2)).sqrt()
+        return torch.linalg.matrix_norm(self.W), torch.linalg.matrix_norm(self.V)

@@ -8,7 +8,19 @@ To add a model: subclass :class:`WindModel`, implement ``sampler``, ``@register(
 
 from quadnn.wind.base import WIND_MODELS, Sum, WindModel, WindSampler, make_wind, register
 from quadnn.wind.dryden import Dryden
-from quadnn.wind.simple import CSVProfile, Constant, Gust, NoWind, Sinusoid
+from quadnn.wind.simple import Constant, CSVProfile, Gust, NoWind, Sinusoid
 
-__all__ = ["WIND_MODELS", "WindModel", "WindSampler", "Sum", "make_wind", "register", "Dryden", "NoWind",
-           "Constant", "Gust", "Sinusoid", "CSVProfile"]
+__all__ = [
+    "WIND_MODELS",
+    "WindModel",
+    "WindSampler",
+    "Sum",
+    "make_wind",
+    "register",
+    "Dryden",
+    "NoWind",
+    "Constant",
+    "Gust",
+    "Sinusoid",
+    "CSVProfile",
+]

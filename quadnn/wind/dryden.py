@@ -78,9 +78,18 @@ class Dryden(WindModel):
     in calm air still needs one, so it is floored at ``min_airspeed``.
     """
 
-    def __init__(self, severity: str | None = "light", w20: float | None = None, altitude: float = 10.0,
-                 airspeed: float = 5.0, min_airspeed: float = 1.0, sigma=None, L=None,
-                 spec: str = "mil-f-8785c", direction=(1.0, 0.0, 0.0)) -> None:
+    def __init__(
+        self,
+        severity: str | None = "light",
+        w20: float | None = None,
+        altitude: float = 10.0,
+        airspeed: float = 5.0,
+        min_airspeed: float = 1.0,
+        sigma=None,
+        L=None,
+        spec: str = "mil-f-8785c",
+        direction=(1.0, 0.0, 0.0),
+    ) -> None:
         if spec not in ("mil-f-8785c", "mil-hdbk-1797"):
             raise ValueError(f"dryden spec = {spec!r}: allowed ['mil-f-8785c', 'mil-hdbk-1797']")
         if sigma is None or L is None:

@@ -79,13 +79,17 @@ class Sinusoid(WindModel):
 class CSVProfile(WindModel):
     """Recorded wind from a CSV with columns ``t, vw_1, vw_2, vw_3`` (s, m/s inertial).
 
-    Linear interpolation in time; the first and last samples are held outside the record.
+    Linear interpolation in time; the first and last samples are held outside the record. A
+    relative ``path`` is taken from the repository root when it does not exist from the cwd.
     """
 
     def __init__(self, path: str, time_scale: float = 1.0) -> None:
         import pandas as pd
 
         self.path = Path(path)
+        root_relative = Path(__file__).resolve().parents[2] / self.path
+        if not self.path.is_absolute() and not self.path.exists() and root_relative.exists():
+            self.path = root_relative
         if not self.path.exists():
             raise FileNotFoundError(f"wind profile {self.path} does not exist")
         df = pd.read_csv(self.path)

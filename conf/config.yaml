@@ -1,0 +1,37 @@
+# quadnn: one flight, composed from one option per group (schema: quadnn/config.py).
+#   python experiments/fly.py                               # the defaults below
+#   python experiments/fly.py controller=geometric wind=gusty sim.duration=10
+#   python experiments/fly.py -m controller=geometric,adaptive wind.speed=0,4,8   # a grid
+defaults:
+  - config_schema
+  - vehicle: paper
+  - plant: fmu
+  - controller: adaptive
+  - network: paper
+  - wind: paper
+  - trajectory: figure8
+  - sim: default
+  - _self_
+  - experiment: null   # presets in conf/experiment/, applied last
+  - override hydra/launcher: joblib
+
+name: flight
+figures: true
+
+hydra:
+  job:
+    chdir: false
+    name: fly
+  run:
+    dir: outputs/${name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    # experiments/fly.py replaces this with multirun/<experiment>-<hash of the command>, so that
+    # re-running the same command resumes it and two sweeps never share a directory
+    dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}
+  launcher:
+    n_jobs: 2  # local parallel jobs; each uses one torch thread
+    batch_size: 1
+  callbacks:
+    collect:
+      _target_: quadnn.sweep.CollectCallback

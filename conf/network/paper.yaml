@@ -1,0 +1,24 @@
+# The paper's inputs: [1, x, v] (position) and [1, E(R), Omega] (attitude), sigmoid, 10 hidden.
+# Gains chosen on the paper_wind scenario (README, "Choosing the adaptation gains").
+position:
+  activation: sigmoid
+  hidden: 10
+  features: state
+  gamma_w: 2.0
+  gamma_v: 0.2
+  kappa: 0.01
+  W_max: 30.0
+  V_max: 30.0
+  c: 1.0           # c1 < sqrt(kx/m) = 1.92 (eq. c10)
+  init_scale: 0.1
+attitude:
+  activation: sigmoid
+  hidden: 10
+  features: euler
+  gamma_w: 0.01
+  gamma_v: 0.0025
+  kappa: 0.1
+  W_max: 5.0
+  V_max: 30.0
+  c: 1.0           # c2 < sqrt(kR lambda_m(J)) / lambda_M(J) = 6.2 (eq. c20)
+  init_scale: 0.1

@@ -1,0 +1,7 @@
+duration: 25.0          # s
+rate: 500.0             # Hz (quadnn/simulation.py says why)
+dt_internal: 0.002      # s, FMU internal step (one CF4 step per control period)
+seed: 0
+transient: 5.0          # s, excluded from the "after transient" metrics
+max_position_error: 10.0
+log_every: 1

@@ -1,0 +1,3 @@
+speed: 0.0
+turbulence: none
+gust: null

@@ -1,0 +1,126 @@
+"""Figures from the result tables (analysis reads only the tables)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+AX = ("1", "2", "3")
+
+
+def _norm(ts: pd.DataFrame, stem: str) -> np.ndarray:
+    return np.sqrt(sum(ts[f"{stem}_{i}"] ** 2 for i in AX))
+
+
+def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
+    """Per-run figures for vehicle 0: tracking, errors, disturbances, weights, rotors, wind."""
+    out.mkdir(parents=True, exist_ok=True)
+    ts = ts[ts["vehicle"] == ts["vehicle"].min()]
+    t = ts["t"]
+    paths = []
+
+    fig, axs = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for i, ax in zip(AX, axs, strict=True):
+        ax.plot(t, ts[f"xd_{i}"], "k--", lw=1, label="reference")
+        ax.plot(t, ts[f"x_{i}"], lw=1.2, label="vehicle")
+        ax.set_ylabel(f"x_{i} [m]")
+    axs[0].legend(loc="upper right")
+    axs[0].set_title(f"{title} position vs reference (e3 down)")
+    axs[-1].set_xlabel("t [s]")
+    paths.append(_save(fig, out / "position.png"))
+
+    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    axs[0].plot(t, _norm(ts, "ex"))
+    axs[0].set_ylabel("|e_x| [m]")
+    axs[1].plot(t, _norm(ts, "eR"))
+    axs[1].set_ylabel("|e_R|")
+    axs[1].set_xlabel("t [s]")
+    axs[0].set_title(f"{title} tracking errors")
+    paths.append(_save(fig, out / "errors.png"))
+
+    fig, axs = plt.subplots(2, 3, figsize=(11, 5), sharex=True)
+    for row, (stem, unit) in enumerate((("Delta1", "N"), ("Delta2", "N m"))):
+        for col, i in enumerate(AX):
+            ax = axs[row, col]
+            ax.plot(t, ts[f"{stem}_{i}"], lw=0.8, label="true (plant)")
+            ax.plot(t, ts[f"{stem}_bar_{i}"], lw=1.2, label="network estimate")
+            ax.set_title(f"{stem}_{i} [{unit}]", fontsize=9)
+    axs[0, 0].legend(fontsize=8)
+    for ax in axs[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"{title} true vs estimated disturbance")
+    paths.append(_save(fig, out / "disturbance.png"))
+
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for k in ("W1", "V1", "W2", "V2"):
+        ax.plot(t, ts[f"norm_{k}"], label=f"||{k}||")
+    ax.set_xlabel("t [s]")
+    ax.set_title(f"{title} network weight norms")
+    ax.legend()
+    paths.append(_save(fig, out / "weights.png"))
+
+    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    for j in ("1", "2", "3", "4"):
+        axs[0].plot(t, ts[f"omega_{j}"], lw=0.8, label=f"rotor {j}")
+    axs[0].set_ylabel("omega [rad/s]")
+    axs[0].legend(ncol=4, fontsize=8)
+    for i in AX:
+        axs[1].plot(t, ts[f"vw_{i}"], lw=0.8, label=f"v_w,{i}")
+    axs[1].set_ylabel("wind [m/s]")
+    axs[1].set_xlabel("t [s]")
+    axs[1].legend(ncol=3, fontsize=8)
+    axs[0].set_title(f"{title} rotor speeds and wind")
+    paths.append(_save(fig, out / "rotors_wind.png"))
+    return paths
+
+
+def comparison_figures(runs: dict[str, pd.DataFrame], out: Path, transient: float = 5.0) -> list[Path]:
+    """Controllers side by side on one scenario: ground track and position-error norm."""
+    out.mkdir(parents=True, exist_ok=True)
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.5))
+    first = next(iter(runs.values()))
+    axs[0].plot(first["xd_1"], first["xd_2"], "k--", lw=1, label="reference")
+    for name, ts in runs.items():
+        axs[0].plot(ts["x_1"], ts["x_2"], lw=1, label=name)
+        axs[1].plot(ts["t"], _norm(ts, "ex"), lw=1, label=name)
+    axs[0].set_xlabel("x_1 [m]")
+    axs[0].set_ylabel("x_2 [m]")
+    axs[0].axis("equal")
+    axs[0].legend()
+    axs[0].set_title("ground track")
+    axs[1].axvline(transient, color="grey", ls=":", lw=1)
+    axs[1].set_xlabel("t [s]")
+    axs[1].set_ylabel("|e_x| [m]")
+    axs[1].set_title("position error")
+    axs[1].legend()
+    return [_save(fig, out / "comparison.png")]
+
+
+def rmse_vs_wind(results: pd.DataFrame, out: Path, by: str = "controller.name", x: str = "wind.speed") -> Path:
+    """Position RMSE after the transient against mean wind speed, one line per ``by``, spread over seeds."""
+    out.mkdir(parents=True, exist_ok=True)
+    ok = results[results["status"] == "ok"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for key, grp in ok.groupby(by):
+        stats = grp.groupby(x)["rmse_ex"].agg(["mean", "min", "max"]).sort_index()
+        ax.plot(stats.index, stats["mean"], marker="o", label=str(key))
+        ax.fill_between(stats.index, stats["min"], stats["max"], alpha=0.25)
+    ax.set_xlabel(x + " [m/s]")
+    ax.set_ylabel("position RMSE after transient [m]")
+    ax.set_title("mean over seeds, band = min..max")
+    ax.legend(title=by)
+    ax.grid(alpha=0.3)
+    return _save(fig, out / "rmse_vs_wind.png")
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,133 @@
+"""One flight from a composed config to its tables and figures, and the summary row of a sweep job."""
+
+from __future__ import annotations
+
+import logging
+import subprocess
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from omegaconf import DictConfig
+
+from quadnn.config import build, flatten
+from quadnn.params import ConfigError
+from quadnn.plots import flight_figures
+from quadnn.simulation import fly
+
+log = logging.getLogger("quadnn")
+ROOT = Path(__file__).resolve().parent.parent
+METRICS = [
+    "rmse_ex",
+    "max_ex",
+    "rmse_eR",
+    "max_eR",
+    "rmse_ex_all",
+    "saturation_share",
+    "final_norm_W1",
+    "final_norm_V1",
+    "final_norm_W2",
+    "final_norm_V2",
+    "t_end",
+    "real_time_factor",
+]
+
+
+def git_revision() -> str:
+    """Short git revision of the checkout, with ``-dirty`` when it has uncommitted changes."""
+    try:
+        rev = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True, timeout=10
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        ).stdout.strip()
+        return (rev or "unknown") + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def summary_row(
+    cfg: DictConfig,
+    status: str,
+    reason: str,
+    metrics: dict[str, Any],
+    wall_time: float,
+    overrides: list[str] | None = None,
+    choices: dict[str, str] | None = None,
+) -> pd.DataFrame:
+    row: dict[str, Any] = {
+        "name": cfg.get("name", "flight"),
+        "status": status,
+        "reason": reason,
+        "seed": int(cfg.sim.seed),
+        "git_rev": git_revision(),
+        "wall_time": wall_time,
+    }
+    row.update({m: metrics.get(m, float("nan")) for m in METRICS})
+    row["overrides"] = " ".join(overrides or [])
+    row.update({f"choice.{k}": v for k, v in (choices or {}).items()})
+    try:
+        row.update(flatten(cfg))
+    except Exception:  # an invalid config still gets its row
+        pass
+    return pd.DataFrame([row])
+
+
+def run_flight(
+    cfg: DictConfig,
+    out_dir: Path,
+    progress: bool = True,
+    overrides: list[str] | None = None,
+    choices: dict[str, str] | None = None,
+    threads: int = 1,
+) -> pd.DataFrame:
+    """Validate, fly, and write ``timeseries.parquet``, ``summary.parquet`` and figures into ``out_dir``.
+
+    An invalid config raises :class:`ConfigError` before anything runs. A diverging flight is a
+    result (status ``diverged``); any other exception is caught, written as status ``failed``
+    with its reason, and re-raised only if ``out_dir`` cannot be written.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    run = build(cfg)  # ConfigError here: nothing has started
+    t0 = time.perf_counter()
+    try:
+        res = fly(
+            run.cfg.vehicle,
+            run.cfg.controller,
+            run.cfg.network,
+            run.trajectory,
+            run.wind,
+            run.cfg.sim,
+            progress=progress,
+            plant_params=run.plant_params,
+            threads=threads,
+            on_progress=None,
+        )
+        s = res.summary.iloc[0].to_dict()
+        status, reason = s["status"], s["reason"]
+        if res.timeseries is not None:
+            ts = res.timeseries
+            ts.insert(0, "name", run.cfg.name)
+            ts.to_parquet(out_dir / "timeseries.parquet", index=False)
+            if run.cfg.figures and len(ts):
+                flight_figures(ts, out_dir / "figures", title=f"{run.cfg.name} ({run.cfg.controller.name})")
+        timing = res.timing.per_step_us()
+        s.update({f"us_per_step_{k}": v for k, v in timing.items()})
+    except ConfigError:
+        raise
+    except Exception as exc:  # a failed job is a result too: keep its reason
+        log.error("flight failed: %s", exc)
+        s, status, reason = {}, "failed", f"{type(exc).__name__}: {exc}"[:500]
+        (out_dir / "error.txt").write_text(traceback.format_exc())
+    row = summary_row(cfg, status, reason, s, time.perf_counter() - t0, overrides, choices)
+    for k in ("us_per_step_controller", "us_per_step_plant", "us_per_step_logging", "us_per_step_total"):
+        row[k] = s.get(k, float("nan"))
+    row.to_parquet(out_dir / "summary.parquet", index=False)
+    return row

@@ -1,0 +1,177 @@
+"""Sweep bookkeeping: unique and resumable sweep directories, and the collection of job summaries."""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import logging
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+from hydra.experimental.callback import Callback
+
+log = logging.getLogger("quadnn")
+
+_LOCKS: list = []  # open lock files, held for the life of the sweep process
+
+
+def sweep_dir_for(overrides: list[str], root: Path = Path("multirun")) -> Path:
+    """``multirun/<experiment>-<hash>``: the same command maps to the same directory (so re-running
+    it resumes), different commands to different ones; while a sweep runs it holds a lock, and a
+    second sweep started meanwhile with the same command gets ``-2``, ``-3``, ...
+    """
+    key = " ".join(sorted(o for o in overrides if not o.startswith("hydra.")))
+    exp = next((o.split("=", 1)[1] for o in overrides if o.startswith("experiment=")), "sweep")
+    base = root / f"{exp.replace('/', '_')}-{hashlib.sha1(key.encode()).hexdigest()[:8]}"
+    for n in range(1, 1000):
+        d = base if n == 1 else base.with_name(f"{base.name}-{n}")
+        d.mkdir(parents=True, exist_ok=True)
+        f = open(d / ".sweep.lock", "w")  # noqa: SIM115 - held open on purpose
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            f.close()
+            continue
+        _LOCKS.append(f)
+        return d
+    raise RuntimeError(f"no free sweep directory next to {base}")
+
+
+def expected_jobs(sweep_dir: Path) -> list[list[str]] | None:
+    """The grid of a basic-sweeper sweep from its ``multirun.yaml``; None for other sweepers."""
+    path = sweep_dir / "multirun.yaml"
+    if not path.exists():
+        return None
+    cfg = yaml.safe_load(path.read_text())
+    hydra_cfg = cfg.get("hydra", {})
+    sweeper = str(hydra_cfg.get("sweeper", {}).get("_target_", ""))
+    if "BasicSweeper" not in sweeper:
+        return None
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    overrides = list(hydra_cfg.get("overrides", {}).get("task", []))
+    params = hydra_cfg.get("sweeper", {}).get("params") or {}
+    overrides += [f"{k}={v}" for k, v in params.items()]
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    batches = BasicSweeper.split_arguments(parsed, None)
+    return [list(job) for batch in batches for job in batch]
+
+
+def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
+    """Gather every job's ``summary.parquet`` under ``sweep_dir`` into one table.
+
+    Jobs are kept whatever their status (ok, diverged, failed); jobs of the grid that have no
+    summary are added as ``missing``. Writes ``results.parquet`` (atomically); safe to re-run.
+    """
+    sweep_dir = Path(sweep_dir)
+    if not sweep_dir.is_dir():
+        raise FileNotFoundError(f"{sweep_dir} is not a directory")
+    frames, seen = [], set()
+    for path in sorted(sweep_dir.glob("*/summary.parquet"), key=lambda p: _job_key(p.parent.name)):
+        df = pd.read_parquet(path)
+        df.insert(0, "job", path.parent.name)
+        frames.append(df)
+        seen.add(" ".join(sorted(_job_overrides(path.parent))))
+    for job_dir in sorted(sweep_dir.iterdir(), key=lambda p: _job_key(p.name)):
+        if job_dir.is_dir() and (job_dir / ".hydra").is_dir() and not (job_dir / "summary.parquet").exists():
+            frames.append(
+                pd.DataFrame(
+                    [
+                        {
+                            "job": job_dir.name,
+                            "status": "missing",
+                            "reason": "started but wrote no summary (killed or crashed)",
+                            "overrides": " ".join(_job_overrides(job_dir)),
+                        }
+                    ]
+                )
+            )
+            seen.add(" ".join(sorted(_job_overrides(job_dir))))
+    grid = expected_jobs(sweep_dir)
+    if grid is not None:
+        for job in grid:
+            if " ".join(sorted(job)) not in seen:
+                frames.append(
+                    pd.DataFrame(
+                        [
+                            {
+                                "job": "",
+                                "status": "missing",
+                                "reason": "never started",
+                                "overrides": " ".join(job),
+                            }
+                        ]
+                    )
+                )
+    results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
+    if write:
+        tmp = sweep_dir / "results.parquet.tmp"
+        results.to_parquet(tmp, index=False)
+        tmp.replace(sweep_dir / "results.parquet")
+    return results
+
+
+def _job_key(name: str) -> tuple[int, str]:
+    return (int(name), name) if name.isdigit() else (1 << 30, name)
+
+
+def _job_overrides(job_dir: Path) -> list[str]:
+    p = job_dir / ".hydra" / "overrides.yaml"
+    return [str(o) for o in yaml.safe_load(p.read_text()) or []] if p.exists() else []
+
+
+TABLE_COLUMNS = [
+    "job",
+    "status",
+    "choice.controller",
+    "controller.name",
+    "wind.speed",
+    "sim.seed",
+    "network.position.activation",
+    "network.position.hidden",
+    "rmse_ex",
+    "max_ex",
+    "rmse_eR",
+    "saturation_share",
+    "wall_time",
+    "reason",
+]
+
+
+def table(results: pd.DataFrame, columns: list[str] | None = None) -> str:
+    cols = [c for c in (columns or TABLE_COLUMNS) if c in results.columns and results[c].notna().any()]
+    df = results[cols].copy()
+    if "reason" in df:
+        df["reason"] = df["reason"].fillna("").astype(str).str.slice(0, 60)
+    return df.to_string(index=False, float_format=lambda v: f"{v:.4g}")
+
+
+def aggregate(results: pd.DataFrame, by: list[str]) -> pd.DataFrame:
+    """Mean and spread of the metrics over seeds for each group of ``by``; counts every status."""
+    by = [b for b in by if b in results.columns]
+    ok = results[results["status"] == "ok"]
+    stats = ok.groupby(by)["rmse_ex"].agg(
+        rmse_ex_mean="mean", rmse_ex_std="std", rmse_ex_min="min", rmse_ex_max="max", runs_ok="count"
+    )
+    counts = results.groupby(by)["status"].value_counts().unstack(fill_value=0)
+    return stats.join(counts, how="outer").reset_index()
+
+
+class CollectCallback(Callback):
+    """Hydra callback: collect the sweep when a multirun ends (also after some jobs failed)."""
+
+    def on_multirun_end(self, config, **kwargs: Any) -> None:
+        sweep_dir = Path(str(config.hydra.sweep.dir))
+        try:
+            results = collect(sweep_dir)
+            summarise_to_log(results, sweep_dir)
+        except Exception as exc:  # collection must never hide the sweep's own outcome
+            log.error("collecting %s failed: %s", sweep_dir, exc)
+
+
+def summarise_to_log(results: pd.DataFrame, sweep_dir: Path) -> None:
+    counts = results["status"].value_counts().to_dict() if len(results) else {}
+    log.info("collected %d jobs into %s: %s", len(results), sweep_dir / "results.parquet", counts)

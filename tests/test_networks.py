@@ -1,0 +1,110 @@
+"""Adaptive networks: activation derivatives vs autograd, update laws vs hand-derived values, projection bound."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+from quadnn.nn.activations import ACTIVATIONS, make_activation
+from quadnn.nn.adaptive import AdaptiveNetwork, project
+
+
+@pytest.mark.parametrize("name", sorted(ACTIVATIONS))
+def test_activation_derivative_matches_autograd(name):
+    z = torch.linspace(-6, 6, 241, dtype=torch.float64, requires_grad=True)
+    s, ds = make_activation(name)(z)
+    (grad,) = torch.autograd.grad(s.sum(), z)  # independent reference for s'
+    torch.testing.assert_close(ds.detach(), grad, rtol=0, atol=1e-14)
+
+
+def test_paper_sigmoid_bounds():
+    s, ds = make_activation("sigmoid")(torch.linspace(-20, 20, 401, dtype=torch.float64))
+    assert s.max() <= 1 and ds.max() <= 0.25 + 1e-16  # |sigma| <= 1, |sigma'| <= 1/4 (appendix)
+
+
+def test_update_laws_match_hand_computation_for_a_tiny_network():
+    # N1 = 1, N2 = 1, N3 = 1: every term of eqs. Wdot, Vdot by hand, sigmoid
+    net = AdaptiveNetwork(1, 1, 1, "sigmoid", gamma_w=2.0, gamma_v=3.0, kappa=0.1, W_max=1e3, V_max=1e3)
+    net.W = torch.tensor([[0.5], [-1.2]], dtype=torch.float64)
+    net.V = torch.tensor([[0.3], [0.7]], dtype=torch.float64)
+    x = torch.tensor([1.0, 0.4], dtype=torch.float64)
+    a = torch.tensor([0.25], dtype=torch.float64)
+    out, h = net(x)
+    z = 0.3 + 0.7 * 0.4
+    s = 1 / (1 + math.exp(-z))
+    ds = s * (1 - s)
+    assert out.item() == pytest.approx(0.5 - 1.2 * s, rel=1e-15)  # W^T [1, s]
+    dW, dV = net.rates(x, a, h)
+    dW_hand = [-2.0 * (1.0 * 0.25 + 0.1 * 0.5), -2.0 * ((s - ds * z) * 0.25 + 0.1 * -1.2)]
+    back = ds * (-1.2 * 0.25)
+    dV_hand = [-3.0 * (1.0 * back + 0.1 * 0.3), -3.0 * (0.4 * back + 0.1 * 0.7)]
+    torch.testing.assert_close(dW[:, 0], torch.tensor(dW_hand, dtype=torch.float64), rtol=1e-14, atol=0)
+    torch.testing.assert_close(dV[:, 0], torch.tensor(dV_hand, dtype=torch.float64), rtol=1e-14, atol=0)
+
+
+def test_sigma_modification_decays_weights_geometrically_when_errors_vanish():
+    net = AdaptiveNetwork(6, 8, 3, gamma_w=4.0, gamma_v=2.0, kappa=0.5)
+    net.reset([torch.Generator().manual_seed(1)])
+    net.W = torch.full_like(net.W, 0.2)
+    W0, V0 = net.W.clone(), net.V.clone()
+    x = torch.randn(1, 7, dtype=torch.float64)
+    dt = 1e-3
+    for _ in range(100):
+        _, h = net(x)
+        net.advance(*net.rates(x, torch.zeros(1, 3, dtype=torch.float64), h), dt)
+    torch.testing.assert_close(net.W, W0 * (1 - dt * 0.5 * 4.0) ** 100, rtol=1e-12, atol=0)
+    torch.testing.assert_close(net.V, V0 * (1 - dt * 0.5 * 2.0) ** 100, rtol=1e-12, atol=0)
+
+
+def test_projection_keeps_the_bound_at_every_step_under_adversarial_errors():
+    gen = torch.Generator().manual_seed(7)
+    net = AdaptiveNetwork(6, 10, 3, gamma_w=50.0, gamma_v=50.0, kappa=0.0, W_max=2.0, V_max=3.0)
+    net.reset([torch.Generator().manual_seed(s) for s in range(32)])
+    hit_w = hit_v = False
+    for _ in range(2000):
+        x = torch.cat([torch.ones(32, 1), 5 * torch.randn(32, 6, generator=gen)], -1).double()
+        a = 100 * torch.randn(32, 3, generator=gen, dtype=torch.float64)  # huge, random errors
+        _, h = net(x)
+        net.advance(*net.rates(x, a, h), 1e-2)
+        nW, nV = net.norms()
+        assert torch.all(nW <= 2.0 * (1 + 1e-12)) and torch.all(nV <= 3.0 * (1 + 1e-12))
+        hit_w |= bool((nW > 2.0 * (1 - 1e-6)).any())
+        hit_v |= bool((nV > 3.0 * (1 - 1e-6)).any())
+    assert hit_w and hit_v  # the bounds were reached, so the projection was exercised
+    assert net.W.grad_fn is None and not net.W.requires_grad  # no autograd graph
+
+
+def test_projection_removes_only_the_outward_normal_component():
+    Z = torch.tensor([[3.0, 4.0]], dtype=torch.float64)  # ||Z|| = 5 = bound
+    dZ = torch.tensor([[1.0, 1.0]], dtype=torch.float64)  # outward: <Z, dZ> = 7 > 0
+    p = project(Z, dZ, 5.0)
+    assert (Z * p).sum().item() == pytest.approx(0.0, abs=1e-15)  # tangent
+    torch.testing.assert_close(p, dZ - 7 / 25 * Z)
+    inward = -dZ
+    torch.testing.assert_close(project(Z, inward, 5.0), inward, rtol=0, atol=0)  # untouched
+    torch.testing.assert_close(project(Z / 2, dZ, 5.0), dZ, rtol=0, atol=0)  # interior: untouched
+
+
+def test_batched_network_equals_looped():
+    gens = [torch.Generator().manual_seed(s) for s in range(5)]
+    net = AdaptiveNetwork(6, 4, 3)
+    net.reset(gens)
+    x = torch.randn(5, 7, dtype=torch.float64)
+    a = torch.randn(5, 3, dtype=torch.float64)
+    out, h = net(x)
+    dW, dV = net.rates(x, a, h)
+    for i in range(5):
+        single = AdaptiveNetwork(6, 4, 3)
+        single.reset([torch.Generator().manual_seed(i)])
+        o, hi = single(x[i : i + 1])
+        w, v = single.rates(x[i : i + 1], a[i : i + 1], hi)
+        torch.testing.assert_close(o[0], out[i], rtol=0, atol=1e-15)
+        torch.testing.assert_close(w[0], dW[i], rtol=0, atol=1e-15)
+        torch.testing.assert_close(v[0], dV[i], rtol=0, atol=1e-15)
+
+
+def test_unknown_activation_lists_the_known_ones():
+    with pytest.raises(KeyError, match="sigmoid"):
+        make_activation("relu6")
