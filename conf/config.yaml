@@ -13,7 +13,7 @@ defaults:
   - sim: default
   - _self_
   - experiment: null   # presets in conf/experiment/, applied last
-  - override hydra/launcher: joblib
+  - override hydra/launcher: local   # conf/hydra/launcher/: local (joblib), slurm (submitit)
 
 name: flight
 figures: true
@@ -29,9 +29,6 @@ hydra:
     # re-running the same command resumes it and two sweeps never share a directory
     dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}
-  launcher:
-    n_jobs: 2  # local parallel jobs; each uses one torch thread
-    batch_size: 1
   callbacks:
     collect:
       _target_: quadnn.sweep.CollectCallback

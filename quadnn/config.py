@@ -150,6 +150,7 @@ class Run:
     trajectory: Any
     wind: WindModel
     plant_params: dict[str, Any]
+    fmu_path: str | None = None
 
 
 def build(cfg: DictConfig | Config) -> Run:
@@ -166,7 +167,7 @@ def build(cfg: DictConfig | Config) -> Run:
             raise ConfigError(f"plant.fmu = {c.plant.fmu!r}: no such file")
     trajectory = c.trajectory.build()
     wind = c.wind.model()
-    return Run(c, trajectory, wind, {"aero": c.plant.aero})
+    return Run(c, trajectory, wind, {"aero": c.plant.aero}, c.plant.fmu)
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:

@@ -80,6 +80,13 @@ def summary_row(
     return pd.DataFrame([row])
 
 
+def _log_progress(fraction: float) -> None:
+    """One log line per 10 % of a flight (sweep jobs, where there is no progress bar)."""
+    pct = int(round(fraction * 100))
+    if pct % 10 == 0 and 0 < pct < 100:
+        log.info("flight %d %% done", pct)
+
+
 def run_flight(
     cfg: DictConfig,
     out_dir: Path,
@@ -107,8 +114,9 @@ def run_flight(
             run.cfg.sim,
             progress=progress,
             plant_params=run.plant_params,
+            fmu_path=run.fmu_path,
             threads=threads,
-            on_progress=None,
+            on_progress=_log_progress if not progress else None,
         )
         s = res.summary.iloc[0].to_dict()
         status, reason = s["status"], s["reason"]

@@ -42,6 +42,8 @@ class SimParams:
     transient: float = 5.0  # s, excluded from the "after transient" metrics
     max_position_error: float = 10.0  # m, beyond this a run is marked diverged
     log_every: int = 1  # keep every n-th step in the time series (0: no time series)
+    start_on_trajectory: bool = True  # v(0) = xd'(0); false: start at rest at xd(0)
+    x0_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, initial position minus xd(0)
 
     def validate(self, prefix: str = "sim") -> None:
         for n in ("duration", "rate", "dt_internal", "max_position_error"):
@@ -50,6 +52,8 @@ class SimParams:
                 raise ConfigError(f"{prefix}.{n} = {v!r}: must be a finite number > 0")
         if not (isinstance(self.log_every, int) and self.log_every >= 0):
             raise ConfigError(f"{prefix}.log_every = {self.log_every!r}: must be an integer >= 0")
+        if len(self.x0_offset) != 3:
+            raise ConfigError(f"{prefix}.x0_offset = {self.x0_offset!r}: must be three numbers (m)")
         if not 0 <= self.transient < self.duration:
             raise ConfigError(f"{prefix}.transient = {self.transient!r}: must be in [0, duration)")
 
@@ -97,6 +101,7 @@ def fly(
     progress: bool = False,
     plant: BatchPlant | None = None,
     plant_params: dict | None = None,
+    fmu_path: str | None = None,
     on_progress: Callable[[float], None] | None = None,
     seeds: list[int] | None = None,
     x0_offset: np.ndarray | None = None,
@@ -121,7 +126,7 @@ def fly(
     own_plant = plant is None
     if own_plant:
         params = {**vehicle.fmu_params(), "dt_internal": sim.dt_internal, **(plant_params or {})}
-        plant = BatchPlant(batch, params=params, threads=threads)
+        plant = BatchPlant(batch, fmu_path=fmu_path, params=params, threads=threads)
     try:
         seeds = [sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
         if len(seeds) != batch:
@@ -169,10 +174,11 @@ def _fly(
     ctrl.reset(seeds)
     alloc = Allocator(rotor_positions(vehicle.d_h, vehicle.d_v), C_T_prime, C_TQ, vehicle.omega_min, vehicle.omega_max)
     xd0, _ = trajectory(0.0)
-    x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (B, 3))
+    x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (B, 3)) + np.asarray(sim.x0_offset, float)
     if x0_offset is not None:
         x0 = x0 + np.broadcast_to(np.asarray(x0_offset, float), (B, 3))
-    plant.reset(x0=x0)
+    v0 = np.broadcast_to(xd0[..., 1, :].numpy(), (B, 3)) if sim.start_on_trajectory else None
+    plant.reset(x0=x0, v0=v0)
     sampler = wind.sampler(dt, [np.random.default_rng(s) for s in seeds])
 
     out = torch.from_numpy(plant.out)  # shares memory with the plant's output buffer
@@ -185,6 +191,7 @@ def _fly(
     zeros3 = torch.zeros(B, 3, dtype=torch.float64)  # wind column, filled after sampling
     row = torch.empty(B, len(LOG_COLUMNS), dtype=torch.float64)
     row_np = row.numpy()
+    i_vw = LOG_COLUMNS.index("vw_1")
 
     log_every = sim.log_every
     n_log = (n_steps + log_every - 1) // log_every + 1 if log_every else 0
@@ -216,23 +223,16 @@ def _fly(
             err_n = torch.linalg.vector_norm(torch.stack([u.ex, u.eR], dim=-2), dim=-1).numpy()
             ex_n, eR_n = err_n[:, 0], err_n[:, 1]
             finite = np.isfinite(plant.out[:, :18]).all(-1) & np.isfinite(ex_n)
+            logged = alive.copy()  # the step that trips a limit is still logged
             if not (finite.all() and ex_n.max() <= sim.max_position_error and plant.out[:, 14].min() >= 0):
-                bad = alive & ~finite
-                far = alive & (ex_n > sim.max_position_error)
-                flip = alive & (plant.out[:, 14] < 0)  # R_33 < 0: b3 points up
-                for mask, why in (
-                    (bad, "non-finite state"),
-                    (far, f"position error > {sim.max_position_error} m"),
-                    (flip, "flipped over (R_33 < 0)"),
-                ):
-                    for i in np.flatnonzero(mask):
-                        if alive[i]:
-                            status[i], reason[i], t_end[i], alive[i] = (
-                                "diverged",
-                                f"{why} at t={t:.3f} s",
-                                t,
-                                False,
-                            )
+                limits = (
+                    (~finite, "non-finite state"),
+                    (ex_n > sim.max_position_error, f"position error > {sim.max_position_error} m"),
+                    (plant.out[:, 14] < 0, "flipped over (R_33 < 0)"),  # b3 points up
+                )
+                for mask, why in limits:
+                    for i in np.flatnonzero(alive & mask):
+                        status[i], reason[i], t_end[i], alive[i] = "diverged", f"{why} at t={t:.3f} s", t, False
             if log is not None and k % log_every == 0:
                 torch.cat(
                     [
@@ -258,10 +258,10 @@ def _fly(
                     out=row,
                 )
                 last = log[k // log_every]
-                if alive.all():
+                if logged.all():
                     last[:] = row_np
                 else:
-                    last[alive] = row_np[alive]
+                    last[logged] = row_np[logged]
             c2 = time.perf_counter()
             if k == n_steps or not alive.any():
                 timing.controller += c1 - c0

@@ -1,5 +1,5 @@
 defaults:
   - default
   - _self_
-duration: 2.0
-transient: 1.0
+duration: 1.0
+transient: 0.5

@@ -1,0 +1,40 @@
+# The two commands of the README:
+#   make paper   set up .venv (pinned by constraints.txt) and run the paper's wind-rejection scenario
+#   make test    set up .venv and run ruff and the test suite
+PYTHON ?= $(shell command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)
+VENV   := .venv
+PY     := $(VENV)/bin/python
+EXTRAS ?= test,optuna
+
+.PHONY: paper test setup fmu bench sweep clean
+
+$(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
+	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[$(EXTRAS)]'
+	touch $@
+
+setup: $(VENV)/.installed-$(EXTRAS)
+
+fmu: setup
+	$(PY) fmu/build.py
+
+paper: setup
+	$(PY) experiments/paper.py
+
+test: setup
+	$(PY) fmu/variables.py --check
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(PY) -m pytest -q
+
+bench: setup
+	$(PY) benchmarks/plant_step.py
+	$(PY) benchmarks/closed_loop.py
+
+sweep: setup
+	$(PY) experiments/fly.py -m experiment=paper_wind
+
+clean:
+	rm -rf build outputs multirun results

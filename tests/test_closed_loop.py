@@ -1,0 +1,122 @@
+"""The closed loop through the FMU: convergence, batch == looped, divergence handling, the paper's claim."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from quadnn.config import GustConf, WindConf
+from quadnn.params import ControllerParams, NetworksParams, Vehicle
+from quadnn.simulation import LOG_COLUMNS, SimParams, fly
+from quadnn.trajectory import figure8, lissajous
+from quadnn.wind import make_wind
+
+VEH = Vehicle()
+NETS = NetworksParams()
+
+
+def _ex_norm(ts):
+    return np.sqrt(ts.ex_1**2 + ts.ex_2**2 + ts.ex_3**2)
+
+
+@pytest.mark.parametrize("controller", ["geometric", "adaptive"])
+def test_converges_within_1cm_when_the_plant_equals_the_model(controller):
+    # wind off and aero off: the FMU then integrates exactly the controller's model (eqs. E1-E4).
+    # Start 0.37 m off the trajectory; the position network learns from that transient and its
+    # sigma-modification leaks the learnt estimate away (rate kappa gamma_w = 0.02/s), so the
+    # adaptive controller takes longer than the plain one: both are within 1 cm after 20 s.
+    res = fly(
+        VEH,
+        ControllerParams(name=controller),
+        NETS,
+        figure8(center=(0, 0, -2), size=1.0, period=10.0),
+        make_wind(None),
+        SimParams(duration=25.0, transient=20.0, x0_offset=(0.3, -0.2, 0.1)),
+        plant_params={"aero": False},
+    )
+    ts = res.timeseries
+    assert res.summary.status.iloc[0] == "ok"
+    assert _ex_norm(ts[ts.t < 1.0]).max() > 0.3  # it did start off the trajectory
+    assert _ex_norm(ts[ts.t >= 20.0]).max() < 0.01
+    assert res.summary.max_ex.iloc[0] < 0.01
+
+
+def test_a_batch_of_16_vehicles_equals_16_single_runs():
+    rng = np.random.default_rng(0)
+    sizes = torch.from_numpy(rng.uniform(0.5, 2.0, size=(16, 3)))
+    sizes[:, 2] = 0.2
+    offsets = rng.normal(scale=0.2, size=(16, 3))
+    seeds = list(range(100, 116))
+    wind = WindConf(speed=6.0, turbulence="light", gust=GustConf(start=0.3, duration=0.4)).model()
+    sim = SimParams(duration=0.8, transient=0.2)
+    ctrl = ControllerParams(name="adaptive")
+    batch = fly(VEH, ctrl, NETS, lissajous(amplitude=sizes), wind, sim, batch=16, seeds=seeds, x0_offset=offsets)
+    for i in (0, 5, 15):  # three of the sixteen, alone (all sixteen: same code path, 3x the test time)
+        one = fly(VEH, ctrl, NETS, lissajous(amplitude=sizes[i]), wind, sim, seeds=[seeds[i]], x0_offset=offsets[i])
+        a = batch.timeseries[batch.timeseries.vehicle == i][list(LOG_COLUMNS)].to_numpy(float)
+        b = one.timeseries[list(LOG_COLUMNS)].to_numpy(float)
+        # the batch reorders floating-point reductions (BLAS); 1e-9 is far below any physical scale
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
+        for col in ("rmse_ex", "max_ex", "rmse_eR", "final_norm_W1", "final_norm_V2"):
+            assert batch.summary[col].iloc[i] == pytest.approx(one.summary[col].iloc[0], rel=1e-9, abs=1e-12)
+    assert batch.summary.rmse_ex.nunique() == 16  # sixteen different vehicles
+
+
+def test_runs_are_reproducible_bit_for_bit():
+    wind = WindConf(speed=8.0, turbulence="light").model()
+    runs = [
+        fly(VEH, ControllerParams(), NETS, figure8(), wind, SimParams(duration=0.5, transient=0.1, seed=3))
+        for _ in range(2)
+    ]
+    a, b = (r.timeseries[list(LOG_COLUMNS)].to_numpy(float) for r in runs)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
+    weak = Vehicle(omega_max=500.0)  # 4 C'_T 500^2 = 13.7 N < m g = 42.6 N: it falls
+    res = fly(
+        weak,
+        ControllerParams(name="geometric"),
+        NETS,
+        figure8(),
+        make_wind(None),
+        SimParams(duration=10.0, transient=1.0, max_position_error=2.0, start_on_trajectory=False),
+    )
+    s = res.summary.iloc[0]
+    assert s.status == "diverged" and "position error > 2.0 m" in s.reason
+    # free fall with full thrust 13.7 N up: a = g - 13.7/m = 6.65 m/s^2, 2 m in sqrt(2 * 2 / 6.65) = 0.78 s
+    assert 0.6 < s.t_end < 1.0
+    ts = res.timeseries
+    assert ts.t.max() == pytest.approx(s.t_end, abs=2e-3) and len(ts) > 300
+    assert ts.saturated.all()  # every step asked for more than omega_max
+    assert s.saturation_share == pytest.approx(1.0)
+
+
+def test_saturation_is_logged_when_it_bites():
+    # figure-eight peaks need ~47.6 N (|a| = 11 m/s^2 with m = 4.34 kg); 920 rad/s gives 46.5 N
+    res = fly(
+        Vehicle(omega_max=920.0),
+        ControllerParams(name="geometric"),
+        NETS,
+        figure8(size=2.0, period=6.0),
+        make_wind(None),
+        SimParams(duration=6.0, transient=1.0),
+    )
+    ts = res.timeseries
+    assert 0.0 < res.summary.saturation_share.iloc[0] < 1.0
+    w = ts[["omega_1", "omega_2", "omega_3", "omega_4"]].to_numpy()
+    at_limit = np.isclose(w, 920.0, rtol=0, atol=1e-9) | (w == 0.0)
+    np.testing.assert_array_equal(at_limit.any(axis=1), ts.saturated.to_numpy())  # flagged iff a rotor clips
+    assert w.max() <= 920.0
+
+
+def test_the_adaptive_controller_halves_the_position_error_in_the_paper_scenario():
+    wind = WindConf(speed=8.0, turbulence="light", gust=GustConf()).model()  # conf/wind/paper.yaml
+    traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    sim = SimParams(duration=25.0, transient=5.0, log_every=0)
+    rmse = {
+        c: fly(VEH, ControllerParams(name=c), NETS, traj, wind, sim).summary.rmse_ex.iloc[0]
+        for c in ("geometric", "adaptive")
+    }
+    assert rmse["adaptive"] <= 0.5 * rmse["geometric"], rmse

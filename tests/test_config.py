@@ -1,0 +1,117 @@
+"""Config composition: every option of every group composes and validates; bad input names the key."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.errors import ConfigCompositionException
+from omegaconf.errors import ConfigKeyError, ValidationError
+
+from quadnn import config as qconfig
+from quadnn.params import ConfigError
+
+CONF = Path(__file__).resolve().parent.parent / "conf"
+GROUPS = ["vehicle", "plant", "controller", "network", "wind", "trajectory", "sim"]
+qconfig.register()
+
+
+def _options(group: str) -> list[str]:
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+def _compose(*overrides: str):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+@pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in _options(g)])
+def test_every_option_of_every_group_composes_and_validates(group, option):
+    cfg = _compose(f"{group}={option}")
+    run = qconfig.build(cfg)
+    assert run.cfg.sim.rate > 0 and run.trajectory is not None and run.wind is not None
+
+
+@pytest.mark.parametrize("experiment", _options("experiment"))
+def test_every_experiment_composes_and_validates(experiment):
+    if experiment == "optuna_gains":
+        pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
+    cfg = _compose(f"experiment={experiment}")
+    qconfig.build(cfg)
+    assert cfg.name == experiment
+
+
+def test_paper_wind_and_activations_sweep_the_documented_grids():
+    p = _compose("experiment=paper_wind", "hydra.mode=MULTIRUN")
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        h = compose("config", overrides=["experiment=paper_wind"], return_hydra_config=True).hydra
+    assert dict(h.sweeper.params) == {
+        "controller": "geometric,adaptive",
+        "wind.speed": "0,4,8,12",
+        "sim.seed": "range(0,5)",
+    }
+    assert p.wind.turbulence == "light"
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        a = compose("config", overrides=["experiment=activations", "network.position.activation=tanh"])
+    assert a.network.attitude.activation == "tanh"  # both networks follow the swept value
+
+
+@pytest.mark.parametrize(
+    "override, error, words",
+    [
+        ("vehicle.mas=5", ConfigCompositionException, ["mas", "Vehicle"]),
+        ("vehicle.m=heavy", ConfigCompositionException, ["heavy", "m"]),
+        ("sim.rate=fast", ConfigCompositionException, ["fast", "rate"]),
+        ("wind=hurricane", ConfigCompositionException, ["hurricane", "paper", "gusty"]),
+        ("controller=pid9", ConfigCompositionException, ["pid9", "adaptive", "geometric"]),
+    ],
+)
+def test_composition_errors_name_the_key_and_the_choices(override, error, words):
+    with pytest.raises(error) as exc:
+        _compose(override)
+    text = str(exc.value) + str(exc.value.__cause__ or "")
+    for w in words:
+        assert w in text, (w, text)
+
+
+@pytest.mark.parametrize(
+    "override, words",
+    [
+        ("vehicle.m=-1", ["vehicle.m", "> 0"]),
+        ("vehicle.J=[0.08,0,0.13]", ["vehicle.J", "three inertias > 0"]),
+        ("sim.rate=0", ["sim.rate", "> 0"]),
+        ("sim.transient=30", ["sim.transient", "[0, duration)"]),
+        ("network.position.activation=relu9", ["network.position.activation", "relu9", "sigmoid", "tanh"]),
+        ("network.attitude.features=quaternion", ["network.attitude.features", "rotmat", "euler"]),
+        ("network.position.hidden=0", ["network.position.hidden", ">= 1"]),
+        ("controller.name=lqr", ["controller.name", "lqr", "adaptive", "geometric"]),
+        ("wind.turbulence=extreme", ["wind.turbulence", "extreme", "light", "moderate", "severe"]),
+        ("wind.speed=-3", ["wind.speed", ">= 0"]),
+        ("trajectory.name=spiral", ["trajectory.name", "spiral", "figure8", "helix"]),
+        ("+trajectory.params.radius=2", ["trajectory.params", "radius", "size"]),
+        ("plant.fmu=/nonexistent/Q.fmu", ["plant.fmu", "no such file"]),
+        ("vehicle.omega_max=-1", ["vehicle.omega_max"]),
+    ],
+)
+def test_validation_errors_name_the_key_and_what_is_allowed(override, words):
+    cfg = _compose(override)
+    with pytest.raises(ConfigError) as exc:
+        qconfig.build(cfg)
+    for w in words:
+        assert w in str(exc.value), (w, str(exc.value))
+
+
+def test_structured_schema_rejects_unknown_keys_directly():
+    from omegaconf import OmegaConf
+
+    with pytest.raises(ConfigKeyError):
+        OmegaConf.merge(qconfig.schema(), {"sim": {"durration": 3}})
+    with pytest.raises(ValidationError):
+        OmegaConf.merge(qconfig.schema(), {"network": {"position": {"hidden": "wide"}}})
+
+
+def test_flatten_gives_one_column_per_leaf():
+    flat = qconfig.flatten(_compose())
+    assert flat["vehicle.m"] == 4.34 and flat["network.position.activation"] == "sigmoid"
+    assert flat["vehicle.J"] == "[0.082, 0.0845, 0.1377]" and flat["sim.rate"] == 500.0
