@@ -29,19 +29,21 @@ def main(argv: list[str] | None = None) -> int:
     print(table(results))
     print()
     print(results["status"].value_counts().to_string())
-    if "wind.speed" in results and results["wind.speed"].nunique() > 1:
-        from quadnn.plots import rmse_vs_wind
+    # the swept dimension decides the summary: wind speed per controller, or activation x width
+    for swept, by in (
+        ("wind.speed", ["controller.name", "wind.speed"]),
+        ("network.position.activation", ["network.position.activation", "network.position.hidden"]),
+    ):
+        if swept in results and results[swept].nunique() > 1:
+            agg = aggregate(results, by)
+            print()
+            print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+            agg.to_parquet(args.sweep_dir / "aggregate.parquet", index=False)
+            if swept == "wind.speed":
+                from quadnn.plots import rmse_vs_wind
 
-        agg = aggregate(results, ["controller.name", "wind.speed"])
-        print()
-        print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
-        agg.to_parquet(args.sweep_dir / "aggregate.parquet", index=False)
-        print(f"figure: {rmse_vs_wind(results, args.sweep_dir)}")
-    elif "network.position.activation" in results and results["network.position.activation"].nunique() > 1:
-        agg = aggregate(results, ["network.position.activation", "network.position.hidden"])
-        print()
-        print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
-        agg.to_parquet(args.sweep_dir / "aggregate.parquet", index=False)
+                print(f"figure: {rmse_vs_wind(results, args.sweep_dir)}")
+            break
     print(f"results: {args.sweep_dir / 'results.parquet'}")
     return 0
 

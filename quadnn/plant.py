@@ -281,13 +281,6 @@ class Plant:
         }
 
 
-def fmu_copy(dest_dir: str | os.PathLike) -> Path:
-    """Copy the (built) FMU to ``dest_dir``, e.g. to hand it to another tool."""
-    dest = Path(dest_dir) / FMU_NAME
-    shutil.copy2(default_fmu_path(), dest)
-    return dest
-
-
 class BatchPlant:
     """``n`` Co-Simulation instances of the FMU, stepped together.
 
@@ -451,9 +444,9 @@ class BatchPlant:
 
 __all__ = [
     "Plant",
+    "BatchPlant",
     "PlantError",
     "default_fmu_path",
-    "fmu_copy",
     "OUTPUT_NAMES",
     "INPUT_NAMES",
     "STATE_NAMES",

@@ -121,30 +121,16 @@ def fly(
     controller.validate()
     networks.validate()
     sim.validate()
-    dt = 1.0 / sim.rate
-    n_steps = int(round(sim.duration * sim.rate))
+    seeds = [sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
+    if len(seeds) != batch:
+        raise ValueError(f"{len(seeds)} seeds for a batch of {batch}")
     own_plant = plant is None
     if own_plant:
         params = {**vehicle.fmu_params(), "dt_internal": sim.dt_internal, **(plant_params or {})}
         plant = BatchPlant(batch, fmu_path=fmu_path, params=params, threads=threads)
     try:
-        seeds = [sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
-        if len(seeds) != batch:
-            raise ValueError(f"{len(seeds)} seeds for a batch of {batch}")
         return _fly(
-            plant,
-            vehicle,
-            controller,
-            networks,
-            trajectory,
-            wind,
-            sim,
-            dt,
-            n_steps,
-            seeds,
-            progress,
-            on_progress,
-            x0_offset,
+            plant, vehicle, controller, networks, trajectory, wind, sim, seeds, progress, on_progress, x0_offset
         )
     finally:
         if own_plant:
@@ -152,22 +138,13 @@ def fly(
 
 
 def _fly(
-    plant,
-    vehicle,
-    cparams,
-    nparams,
-    trajectory,
-    wind,
-    sim,
-    dt,
-    n_steps,
-    seeds,
-    progress,
-    on_progress,
-    x0_offset,
+    plant, vehicle, cparams, nparams, trajectory, wind, sim, seeds, progress, on_progress, x0_offset
 ) -> FlightResult:
+    """The loop of :func:`fly` on an open plant."""
     wall0 = time.perf_counter()
     B = len(seeds)
+    dt = 1.0 / sim.rate
+    n_steps = int(round(sim.duration * sim.rate))
     C_T_prime, C_TQ = plant.plants[0].get(["C_T_prime", "C_TQ"])
     J = torch.diag(torch.tensor(vehicle.J, dtype=torch.float64))
     ctrl = make_controller(cparams, nparams, vehicle.m, J, vehicle.g)
@@ -280,7 +257,7 @@ def _fly(
 
             vw = sampler(t)
             if log is not None and k % log_every == 0:
-                last[alive, LOG_COLUMNS.index("vw_1") : LOG_COLUMNS.index("vw_1") + 3] = vw[alive]
+                last[alive, i_vw : i_vw + 3] = vw[alive]
             c3 = time.perf_counter()
             if all_alive and not alive.all():
                 all_alive = False

@@ -71,6 +71,8 @@ def test_runs_are_reproducible_bit_for_bit():
     ]
     a, b = (r.timeseries[list(LOG_COLUMNS)].to_numpy(float) for r in runs)
     np.testing.assert_array_equal(a, b)
+    vw = runs[0].timeseries[["vw_1", "vw_2", "vw_3"]]  # the wind fed to the FMU is logged
+    assert 6.0 < vw.vw_1.mean() < 10.0 and vw.vw_1.std() > 0.05 and vw.vw_2.std() > 0.05
 
 
 def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
