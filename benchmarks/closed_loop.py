@@ -55,7 +55,7 @@ def main() -> None:
         f"{'plant us/step':>14}"
     )
     for n in (int(b) for b in args.batches.split(",")):
-        torch.set_num_threads(args.threads if n > 1 else 1)
+        torch.set_num_threads(1)  # intra-op threads spin between ops and starve the FMU threads
         t0 = time.perf_counter()
         r = fly(
             Vehicle(),

@@ -76,7 +76,7 @@ def build(target: Path = FMU_PATH) -> Path:
         for s in SOURCES:
             shutil.copy2(s, stage / "sources" / s.name)
         shutil.copy2(HERE / "modelDescription.xml", stage / "modelDescription.xml")
-        partial = target.with_suffix(".fmu.part")
+        partial = target.with_name(f".{target.name}.{os.getpid()}.part")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
             for path in sorted(stage.rglob("*")):
                 if path.is_file():

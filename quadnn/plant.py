@@ -112,9 +112,10 @@ class Plant:
         params: Mapping[str, float] | None = None,
         instance_name: str = "quadrotor",
         unzip_dir: str | os.PathLike | None = None,
+        model_description=None,
     ) -> None:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
-        self.model_description = read_model_description(str(path))
+        self.model_description = model_description or read_model_description(str(path))
         self._owns_unzip = unzip_dir is None
         self.unzip_dir = str(unzip_dir) if unzip_dir is not None else extract(str(path))
         self.variables = {v.name: v for v in self.model_description.modelVariables}
@@ -300,10 +301,13 @@ class BatchPlant:
     ) -> None:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
         self._unzip = extract(str(path))
+        md = read_model_description(str(path))  # parsed once for all instances
         self.plants: list[Plant] = []
         try:
             for i in range(n):
-                self.plants.append(Plant(path, params, instance_name=f"vehicle{i}", unzip_dir=self._unzip))
+                self.plants.append(
+                    Plant(path, params, instance_name=f"vehicle{i}", unzip_dir=self._unzip, model_description=md)
+                )
         except Exception:
             self.close()
             raise

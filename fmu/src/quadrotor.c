@@ -92,15 +92,13 @@ int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambd
         *residual = 0.0;
         return 0;
     }
-    /* bracket: G -> -inf as L -> -inf and +inf as L -> +inf, and G(-sqrt(S)) <= 0 */
+    /* G -> -inf as L -> -inf and +inf as L -> +inf; G(-sqrt(S)) <= 0 because tau(-sqrt(S)) >= 0.
+     * The bracket [lo, hi] starts as [-sqrt(S), +inf) and shrinks with every evaluation. */
     const double a = sqrt(S);
-    double lo = -a, hi = a;
-    for (int k = 0; k < 64 && inflow_G(c, th, V, uh, u3, lo, &dG, &t) > 0.0; k++) lo *= 2.0;
-    for (int k = 0; k < 64 && inflow_G(c, th, V, uh, u3, hi, &dG, &t) < 0.0; k++) hi *= 2.0;
-    /* start from momentum theory in hover, lambda = sqrt(C_T / 2) */
-    inflow_G(c, th, V, uh, u3, 0.0, &dG, &t);
-    double L = sqrt(fmax(t, 0.0) / 2.0);
-    if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
+    double lo = -a, hi = INFINITY;
+    /* start from momentum theory in hover, lambda = sqrt(C_T / 2), with tau(0) */
+    const double tau0 = c * (th * (V * V / 3.0 + 0.5 * uh * uh) - 0.5 * u3 * V);
+    double L = sqrt(fmax(tau0, 0.0) / 2.0);
     for (int it = 1; it <= INFLOW_MAX_ITER; it++) {
         const double G = inflow_G(c, th, V, uh, u3, L, &dG, &t);
         if (fabs(G) <= INFLOW_TOL * S || hi - lo <= 4e-16 * fmax(fabs(L), a)) {
@@ -110,8 +108,9 @@ int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambd
             return it;
         }
         if (G < 0.0) lo = L; else hi = L;
-        double Ln = L - G / dG; /* Newton, safeguarded by bisection */
-        if (!(dG > 0.0) || !(Ln > lo && Ln < hi)) Ln = 0.5 * (lo + hi);
+        double Ln = L - G / dG; /* Newton, safeguarded by the bracket */
+        if (!(dG > 0.0) || !(Ln > lo && Ln < hi))
+            Ln = isinf(hi) ? L + fmax(fabs(L), a) : 0.5 * (lo + hi); /* expand upward, or bisect */
         L = Ln;
     }
     const double G = inflow_G(c, th, V, uh, u3, L, &dG, &t);
