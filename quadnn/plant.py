@@ -127,13 +127,9 @@ class Plant:
         self._callbacks.logger = self._logger
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(ctypes.CDLL(None).calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(ctypes.CDLL(None).free)
-        try:
-            from fmpy.logging import addLoggerProxy  # formats the variadic message in C
-
-            addLoggerProxy(ctypes.byref(self._callbacks))
-        except Exception:  # pragma: no cover - fmpy without the proxy library
-            pass
-
+        # No fmpy logger proxy here: it keeps one process-wide pointer to the last callback it
+        # wrapped, which dangles once that Plant is freed. The QuadrotorWind FMU formats its
+        # messages itself and passes no variadic arguments, so a plain ctypes callback is enough.
         fmu = FMU2Slave(
             guid=self.model_description.guid,
             unzipDirectory=self.unzip_dir,

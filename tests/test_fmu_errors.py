@@ -102,3 +102,27 @@ def test_a_thousand_lifecycles_leak_nothing_under_address_sanitizer(tmp_path):
     assert run.returncode == 0, run.stderr[-3000:]
     assert "1000 cycles ok" in run.stdout
     assert "LeakSanitizer" not in run.stderr and "AddressSanitizer" not in run.stderr
+
+
+def test_freed_plants_leave_fmpy_default_logging_intact(fmu_path):
+    # Regression: routing Plant's logger through fmpy's process-wide logger proxy left it pointing
+    # at a freed callback, and the next FMU logging with fmpy's default callbacks crashed.
+    code = f"""
+import gc
+from fmpy import extract
+from fmpy.fmi2 import FMU2Slave
+from quadnn.plant import Plant
+for _ in range(3):
+    with Plant({str(fmu_path)!r}) as p:
+        p.reset(params={{"m": 5.0}})
+    del p
+    gc.collect()
+fmu = FMU2Slave(guid="{{wrong}}", unzipDirectory=extract({str(fmu_path)!r}), modelIdentifier="QuadrotorWind")
+try:
+    fmu.instantiate()  # logs "GUID does not match" through fmpy's default logger
+except Exception:
+    print("refused cleanly")
+"""
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "refused cleanly" in run.stdout and "GUID does not match" in run.stdout
