@@ -24,22 +24,10 @@ sys.path.insert(0, str(ROOT))
 from quadnn import config as qconfig  # noqa: E402
 from quadnn.params import ConfigError  # noqa: E402
 from quadnn.plots import comparison_figures  # noqa: E402
-from quadnn.results import run_flight  # noqa: E402
+from quadnn.results import METRICS, run_flight  # noqa: E402
 
 CONTROLLERS = ("geometric", "adaptive")
-SHOW = [
-    "rmse_ex",
-    "max_ex",
-    "rmse_eR",
-    "max_eR",
-    "rmse_ex_all",
-    "saturation_share",
-    "final_norm_W1",
-    "final_norm_W2",
-    "status",
-    "wall_time",
-    "real_time_factor",
-]
+SHOW = [m for m in METRICS if m not in ("final_norm_V1", "final_norm_V2", "t_end")] + ["status", "wall_time"]
 
 
 def main(argv: list[str] | None = None) -> int:
