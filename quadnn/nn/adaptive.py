@@ -165,7 +165,9 @@ class AdaptiveNetwork(nn.Module):
     @torch.no_grad()
     def advance(self, dW: Tensor, dV: Tensor, dt: float) -> None:
         """Explicit Euler step of the weights (the simulation loop owns time)."""
-        self.W, self.V = _fn("advance")(self.W, dW, self.V, dV, dt, self.W_max, self.V_max)
+        W, V = _fn("advance")(self.W, dW, self.V, dV, dt, self.W_max, self.V_max)
+        self.W.copy_(W)  # in place: re-registering the buffers costs more than the update itself
+        self.V.copy_(V)
 
     def norms(self) -> tuple[Tensor, Tensor]:
         """``(||W||_F, ||V||_F)``, each ``(*b,)``."""
