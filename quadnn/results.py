@@ -18,6 +18,7 @@ from quadnn.plots import flight_figures
 from quadnn.simulation import fly
 
 log = logging.getLogger("quadnn")
+TIMING = [f"us_per_step_{k}" for k in ("controller", "plant", "logging", "total")]
 ROOT = Path(__file__).resolve().parent.parent
 METRICS = [
     "rmse_ex",
@@ -70,7 +71,7 @@ def summary_row(
         "git_rev": git_revision(),
         "wall_time": wall_time,
     }
-    row.update({m: metrics.get(m, float("nan")) for m in METRICS})
+    row.update({m: metrics.get(m, float("nan")) for m in METRICS + TIMING})
     row["overrides"] = " ".join(overrides or [])
     row.update({f"choice.{k}": v for k, v in (choices or {}).items()})
     try:
@@ -135,7 +136,5 @@ def run_flight(
         s, status, reason = {}, "failed", f"{type(exc).__name__}: {exc}"[:500]
         (out_dir / "error.txt").write_text(traceback.format_exc())
     row = summary_row(cfg, status, reason, s, time.perf_counter() - t0, overrides, choices)
-    for k in ("us_per_step_controller", "us_per_step_plant", "us_per_step_logging", "us_per_step_total"):
-        row[k] = s.get(k, float("nan"))
     row.to_parquet(out_dir / "summary.parquet", index=False)
     return row

@@ -6,9 +6,6 @@ and many.
 
 from __future__ import annotations
 
-import os
-import warnings
-
 import torch
 from torch import Tensor
 
@@ -103,18 +100,3 @@ def matmul(a: Tensor, b: Tensor) -> Tensor:
 def matvec(A: Tensor, x: Tensor) -> Tensor:
     """``A x`` for ``(*b, n, k), (*b, k) -> (*b, n)``."""
     return matmul(A, x.unsqueeze(-1)).squeeze(-1)
-
-
-def script(fn):
-    """``torch.jit.script(fn)`` unless ``QUADNN_NO_SCRIPT=1`` (then ``fn`` runs eagerly).
-
-    TorchScript runs the per-step maths with about half the CPU dispatch cost of eager mode for
-    the small tensors of a control step and gives identical results (tests compare both). It is
-    marked deprecated in favour of ``torch.compile``, whose start-up compile takes tens of seconds
-    per run here; the warning is silenced on purpose.
-    """
-    if os.environ.get("QUADNN_NO_SCRIPT"):
-        return fn
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)
-        return torch.jit.script(fn)

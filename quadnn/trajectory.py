@@ -24,12 +24,12 @@ class Heading:
 
     def __init__(self, psi0: float | Tensor = 0.0, psi_rate: float | Tensor = 0.0) -> None:
         self.psi0, self.rate = _t(psi0), _t(psi_rate)
+        fixed = bool((self.rate == 0).all())
+        self._constant = self._eval(torch.tensor(0.0, dtype=torch.float64)) if fixed else None
 
     def __call__(self, t: float | Tensor) -> Tensor:
-        if not isinstance(t, Tensor) and self.rate.dim() == 0 and self.rate.item() == 0.0:
-            if not hasattr(self, "_constant"):
-                self._constant = self._eval(torch.tensor(0.0, dtype=torch.float64))
-            return self._constant
+        if self._constant is not None and not isinstance(t, Tensor):
+            return self._constant  # fixed heading: the same jet at every time
         return self._eval(t)
 
     def _eval(self, t: float | Tensor) -> Tensor:

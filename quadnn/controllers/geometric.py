@@ -16,7 +16,8 @@ import torch
 from torch import Tensor
 
 from quadnn import jet
-from quadnn.so3 import matmul, matvec, script, vee
+from quadnn.jit import script
+from quadnn.so3 import matmul, matvec, vee
 
 
 @dataclass

@@ -12,8 +12,9 @@ from typing import NamedTuple
 import torch
 from torch import Tensor, nn
 
+from quadnn.jit import script
 from quadnn.nn.activations import Activation, make_activation
-from quadnn.so3 import matmul, script
+from quadnn.so3 import matmul
 
 
 class Hidden(NamedTuple):
