@@ -1,17 +1,22 @@
 """Closed-loop speed on the paper scenario: per-step cost split, real-time factor, batch throughput.
 
-    python benchmarks/closed_loop.py [--duration 20] [--batches 1,100,1000] [--threads 2]
+    python benchmarks/closed_loop.py [--duration 20] [--batches 1,100,1000] [--workers 2]
 
-Prints two tables: (1) one vehicle at 500 Hz, wall time per control step split into controller
-+ networks (+ allocation), plant (wind sampling + FMU step) and logging, and the real-time factor;
-(2) vehicle-steps per second and wall time for batches of vehicles flying the same scenario
-(no time series, online metrics only), the FMU stepped on ``--threads`` threads.
+Prints two tables: (1) one vehicle at 500 Hz on one core, wall time per control step split into
+controller + networks (+ allocation), plant (FMU step) and logging, and the real-time factor of
+the whole run, for both backends; (2) vehicle-steps per second and wall time for batches flying
+the same scenario (no time series, online metrics only) on the compiled backend, the batch
+split over ``--workers`` processes. The compiled artifacts are built first (once per machine,
+cached in build/aot) and that one-off time is printed separately.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads spin and steal the core
+
+import argparse
 import time
 
 import torch
@@ -31,31 +36,41 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=20.0, help="s of flight per run")
     ap.add_argument("--batches", default="1,100,1000")
-    ap.add_argument("--threads", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes for the batches")
+    ap.add_argument("--backends", default="eager,compiled", help="for table (1)")
     args = ap.parse_args()
     traj, wind = scenario()
     sim = SimParams(duration=args.duration, transient=min(5.0, args.duration / 2))
+    torch.set_num_threads(1)
     print(f"torch {torch.__version__}, {os.cpu_count()} cores; paper scenario, {args.duration:g} s at 500 Hz")
+
+    t0 = time.perf_counter()  # build or load the artifacts once, outside the timed runs
+    for name in ("geometric", "adaptive"):
+        short = SimParams(duration=0.01, transient=0.0, backend="compiled", log_every=0)
+        fly(Vehicle(), ControllerParams(name=name), NetworksParams(), traj, wind, short)
+    print(f"compiled backend ready in {time.perf_counter() - t0:.1f} s (first build on a machine ~40 s per controller)")
+
     print("\n(1) one vehicle, one core, time series logged every step")
     print(
-        f"{'controller':>10} {'ctrl+nets us':>13} {'plant us':>9} {'logging us':>11} {'total us':>9} "
-        f"{'real-time factor':>17}"
+        f"{'controller':>10} {'backend':>9} {'ctrl+nets us':>13} {'plant us':>9} {'logging us':>11} "
+        f"{'total us':>9} {'real-time factor':>17}"
     )
-    torch.set_num_threads(1)
-    for name in ("geometric", "adaptive"):
-        r = fly(Vehicle(), ControllerParams(name=name), NetworksParams(), traj, wind, sim)
-        t = r.timing.per_step_us()
-        print(
-            f"{name:>10} {t['controller']:>13.0f} {t['plant']:>9.0f} {t['logging']:>11.0f} {t['total']:>9.0f} "
-            f"{args.duration / r.timing.total:>17.2f}"
-        )
-    print(f"\n(2) batches, adaptive controller, no time series, FMU on {args.threads} thread(s)")
+    for backend in args.backends.split(","):
+        for name in ("geometric", "adaptive"):
+            s = SimParams(**{**sim.__dict__, "backend": backend})
+            r = fly(Vehicle(), ControllerParams(name=name), NetworksParams(), traj, wind, s)
+            t = r.timing.per_step_us()
+            print(
+                f"{name:>10} {backend:>9} {t['controller']:>13.0f} {t['plant']:>9.0f} {t['logging']:>11.0f} "
+                f"{t['total']:>9.0f} {args.duration / r.timing.total:>17.2f}"
+            )
+    print(f"\n(2) batches, adaptive controller, compiled, no time series, up to {args.workers} process(es)")
     print(
-        f"{'vehicles':>8} {'wall s':>8} {'vehicle-steps/s':>16} {'us/vehicle-step':>16} {'ctrl us/step':>13} "
-        f"{'plant us/step':>14}"
+        f"{'vehicles':>8} {'workers':>7} {'wall s':>8} {'vehicle-steps/s':>16} {'us/vehicle-step':>16} "
+        f"{'ctrl us/step':>13} {'plant us/step':>14}"
     )
     for n in (int(b) for b in args.batches.split(",")):
-        torch.set_num_threads(1)  # intra-op threads spin between ops and starve the FMU threads
+        workers = 1 if n < 100 else args.workers  # process start-up (~3 s) only pays off for big batches
         t0 = time.perf_counter()
         r = fly(
             Vehicle(),
@@ -63,16 +78,16 @@ def main() -> None:
             NetworksParams(),
             traj,
             wind,
-            SimParams(**{**sim.__dict__, "log_every": 0}),
+            SimParams(**{**sim.__dict__, "log_every": 0, "backend": "compiled"}),
             batch=n,
-            threads=args.threads if n > 1 else 1,
+            workers=workers,
         )
         wall = time.perf_counter() - t0
         steps = r.timing.steps * n
         t = r.timing.per_step_us()
         print(
-            f"{n:>8d} {wall:>8.1f} {steps / wall:>16.0f} {wall / steps * 1e6:>16.2f} {t['controller']:>13.0f} "
-            f"{t['plant']:>14.0f}"
+            f"{n:>8d} {workers:>7d} {wall:>8.1f} {steps / wall:>16.0f} {wall / steps * 1e6:>16.2f} "
+            f"{t['controller']:>13.0f} {t['plant']:>14.0f}"
         )
 
 

@@ -14,6 +14,10 @@ sweep's command runs only the rest. The sweep is collected into ``results.parque
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads spin and steal the cores
+
 import logging
 import sys
 import time

@@ -11,6 +11,10 @@ each, ``figures/`` per controller and ``comparison.png``.
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads spin and steal the cores
+
 import argparse
 import sys
 from pathlib import Path

@@ -9,6 +9,10 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
+from quadnn.so3 import matmul
+
+Number = float | Tensor
+
 E3 = (0.0, 0.0, 1.0)
 
 
@@ -29,8 +33,22 @@ def allocation_matrix(r: Tensor, C_TQ: float) -> Tensor:
     return torch.cat([torch.ones(1, 4, dtype=r.dtype), arm.T], dim=0)
 
 
+def allocate(
+    f: Tensor, M: Tensor, B_inv_T: Tensor, C_T_prime: Number, omega_min: Number, omega_max: Number
+) -> tuple[Tensor, Tensor]:
+    """Rotor speeds ``omega = sqrt(clip(T', 0) / C'_T)``, saturated: ``(*b,), (*b, 3) -> (*b, 4), (*b,) bool``.
+
+    ``T' = B^-1 [f, M]``; ``saturated`` when a speed was clipped or a rotor would need to push.
+    """
+    T = matmul(torch.cat([f[..., None], M], dim=-1).unsqueeze(-2), B_inv_T).squeeze(-2)
+    omega = (T.clamp_min(0.0) / C_T_prime).sqrt()
+    clipped = omega.clamp(omega_min, omega_max)
+    saturated = ((clipped != omega) | (T < 0)).any(-1)
+    return clipped, saturated
+
+
 class Allocator:
-    """Rotor speeds for ``f`` (N) and ``M`` (N m): ``omega = sqrt(clip(T', 0) / C'_T)``, saturated."""
+    """Rotor speeds for ``f`` (N) and ``M`` (N m) by :func:`allocate`, with the geometry's matrix."""
 
     def __init__(self, r: Tensor, C_T_prime: float, C_TQ: float, omega_min: float, omega_max: float) -> None:
         self.B = allocation_matrix(r, C_TQ)
@@ -38,10 +56,11 @@ class Allocator:
         self.C_T_prime = C_T_prime
         self.omega_min, self.omega_max = omega_min, omega_max
 
+    def parameters(self) -> Tensor:
+        """``[C'_T, omega_min, omega_max, vec(B^-T)]``, ``(19,)``: what :func:`allocate` reads."""
+        head = torch.tensor([self.C_T_prime, self.omega_min, self.omega_max], dtype=torch.float64)
+        return torch.cat([head, self.B_inv_T.flatten()])
+
     def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor]:
         """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool``."""
-        T = torch.cat([f[..., None], M], dim=-1) @ self.B_inv_T
-        omega = (T.clamp_min(0.0) / self.C_T_prime).sqrt()
-        clipped = omega.clamp(self.omega_min, self.omega_max)
-        saturated = ((clipped != omega) | (T < 0)).any(-1)
-        return clipped, saturated
+        return allocate(f, M, self.B_inv_T, self.C_T_prime, self.omega_min, self.omega_max)

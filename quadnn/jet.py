@@ -11,6 +11,8 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
+from quadnn.so3 import matmul
+
 
 def cross(a: Tensor, b: Tensor) -> Tensor:
     """Jet of ``a x b``: ``(*b, 3, 3), (*b, 3, 3) -> (*b, 3, 3)``."""
@@ -27,7 +29,7 @@ def cross(a: Tensor, b: Tensor) -> Tensor:
 
 def dot(a: Tensor, b: Tensor) -> Tensor:
     """Jet of ``a . b``: ``(*b, 3, n), (*b, 3, n) -> (*b, 3)``."""
-    p = a @ b.transpose(-1, -2)  # (*b, 3, 3): a^(i) . b^(j)
+    p = matmul(a, b.transpose(-1, -2))  # (*b, 3, 3): a^(i) . b^(j)
     return torch.stack(
         [p[..., 0, 0], p[..., 1, 0] + p[..., 0, 1], p[..., 2, 0] + 2 * p[..., 1, 1] + p[..., 0, 2]], dim=-1
     )
@@ -35,7 +37,7 @@ def dot(a: Tensor, b: Tensor) -> Tensor:
 
 def normalize(a: Tensor) -> tuple[Tensor, Tensor]:
     """Jet of ``a / |a|`` and of ``|a|``: ``(*b, 3, 3) -> ((*b, 3, 3), (*b, 3))``."""
-    p = a @ a.transpose(-1, -2)
+    p = matmul(a, a.transpose(-1, -2))
     r0 = p[..., 0, 0].sqrt()
     r1 = p[..., 1, 0] / r0  # d|a|/dt = (a . a') / |a|
     r2 = (p[..., 1, 1] + p[..., 2, 0] - r1 * r1) / r0  # from (|a|^2)'' = 2 |a|'^2 + 2 |a| |a|''

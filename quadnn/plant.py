@@ -10,6 +10,7 @@ older than its sources.
 
 from __future__ import annotations
 
+import copy
 import ctypes
 import fcntl
 import importlib.util
@@ -113,6 +114,7 @@ class Plant:
         instance_name: str = "quadrotor",
         unzip_dir: str | os.PathLike | None = None,
         model_description=None,
+        template: Plant | None = None,
     ) -> None:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
         self.model_description = model_description or read_model_description(str(path))
@@ -130,12 +132,20 @@ class Plant:
         # No fmpy logger proxy here: it keeps one process-wide pointer to the last callback it
         # wrapped, which dangles once that Plant is freed. The QuadrotorWind FMU formats its
         # messages itself and passes no variadic arguments, so a plain ctypes callback is enough.
-        fmu = FMU2Slave(
-            guid=self.model_description.guid,
-            unzipDirectory=self.unzip_dir,
-            modelIdentifier=self.model_description.coSimulation.modelIdentifier,
-            instanceName=instance_name,
-        )
+        if template is not None and template._fmu is not None:
+            # another instance of the same binary: share the template's loaded functions (fmpy
+            # sets up ~50 ctypes prototypes per object, ~3 ms) and take one more reference on the
+            # library, which freeInstance() gives back
+            fmu = copy.copy(template._fmu)
+            fmu.instanceName = instance_name
+            ctypes.CDLL(fmu.dll._name)
+        else:
+            fmu = FMU2Slave(
+                guid=self.model_description.guid,
+                unzipDirectory=self.unzip_dir,
+                modelIdentifier=self.model_description.coSimulation.modelIdentifier,
+                instanceName=instance_name,
+            )
         self._fmu = fmu
         self._call(fmu.instantiate, callbacks=self._callbacks)
 
@@ -302,7 +312,14 @@ class BatchPlant:
         try:
             for i in range(n):
                 self.plants.append(
-                    Plant(path, params, instance_name=f"vehicle{i}", unzip_dir=self._unzip, model_description=md)
+                    Plant(
+                        path,
+                        params,
+                        instance_name=f"vehicle{i}",
+                        unzip_dir=self._unzip,
+                        model_description=md,
+                        template=self.plants[0] if self.plants else None,
+                    )
                 )
         except Exception:
             self.close()
@@ -322,6 +339,7 @@ class BatchPlant:
                 ctypes.POINTER(ctypes.c_uint),
                 sz,
                 dp,
+                sz,
                 ctypes.POINTER(ctypes.c_int),
             ]
             self._fn.restype = ctypes.c_int
@@ -331,8 +349,22 @@ class BatchPlant:
         self.threads = max(1, int(threads))
         self._pool = None
         self.time = 0.0
+        self._vr_state = first._vr_array(STATE_NAMES)  # OUTPUT_NAMES starts with the states
+        self.diagnostics = True
         self.set_active(np.ones(n, dtype=bool))
         self._gather_outputs()
+
+    @property
+    def diagnostics(self) -> bool:
+        """Whether :meth:`step` refreshes the diagnostic outputs (``T``, ``Delta1``, ...) besides the
+        states. Off, the FMU skips one model evaluation per step (~20 % of its time) and those
+        columns of ``out`` keep their last values."""
+        return self._diagnostics
+
+    @diagnostics.setter
+    def diagnostics(self, on: bool) -> None:
+        self._diagnostics = bool(on)
+        self._vr_step = self._vr_out if on else self._vr_state
 
     def _gather_outputs(self) -> None:
         for i, p in enumerate(self.plants):
@@ -394,7 +426,8 @@ class BatchPlant:
 
     def _run_chunk(self, chunk, h: float) -> int:
         comps, k, inp, out, status = chunk
-        return self._fn(comps, k, inp, self.time, h, self._vr_out, len(self._vr_out), out, status)
+        vr = self._vr_step
+        return self._fn(comps, k, inp, self.time, h, vr, len(vr), out, self.out.shape[1], status)
 
     def step(self, omega: np.ndarray, vw: np.ndarray, h: float) -> np.ndarray:
         """Hold ``omega (n, 4)`` and ``vw (n, 3)`` for ``h`` s on the active vehicles; returns ``out``.

@@ -87,16 +87,16 @@ def euler_to_rotmat(e: Tensor) -> Tensor:
 
 
 def matmul(a: Tensor, b: Tensor) -> Tensor:
-    """``a @ b`` for ``(*b, n, k) @ (*b, k, m)``; takes ``torch.bmm`` when both are ``(B, ., .)``.
+    """``a @ b`` for ``(*b, n, k) @ (*b, k, m)``, as a broadcast product and a sum over ``k``.
 
-    On the CPU a broadcasting ``matmul`` of 3x3 blocks costs several times the dispatch of
-    ``bmm`` (measured in benchmarks/closed_loop.py); the result is the same.
+    The blocks here are small (3x3 rotations and jets, 4x4 allocation, the networks' 7x10 and
+    11x3): a batched GEMM of a thousand such blocks costs ~100 us on the CPU against ~10 us for
+    the two elementwise kernels, and the compiled backend fuses those into its own loops
+    (benchmarks/closed_loop.py). Same result as ``a @ b`` up to summation order.
     """
-    if a.dim() == 3 and b.dim() == 3 and a.shape[0] == b.shape[0]:
-        return torch.bmm(a, b)
-    return a @ b
+    return (a.unsqueeze(-1) * b.unsqueeze(-3)).sum(-2)
 
 
 def matvec(A: Tensor, x: Tensor) -> Tensor:
     """``A x`` for ``(*b, n, k), (*b, k) -> (*b, n)``."""
-    return matmul(A, x.unsqueeze(-1)).squeeze(-1)
+    return (A * x.unsqueeze(-2)).sum(-1)

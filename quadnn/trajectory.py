@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
+import numpy as np
 import torch
 from torch import Tensor
 
@@ -75,11 +76,16 @@ class Sinusoid:
             -2,
         )  # velocity t in row 0
 
+        # copies, not views: pickling for worker processes moves tensor storage to shared memory
+        self._np = tuple(a.numpy().copy() for a in (self._amp, self._w, self._phase, self._offset, self._drift))
+
     def __call__(self, t: float | Tensor) -> tuple[Tensor, Tensor]:
-        if isinstance(t, Tensor):
-            t = t[..., None, None]
+        if not isinstance(t, Tensor):  # the simulation loop: the same formula in numpy, ~5x cheaper per call
+            amp, w, phase, offset, drift = self._np
+            return torch.from_numpy(amp * np.sin(w * t + phase) + offset + drift * t), self.heading(t)
+        t = t[..., None, None]
         xd = self._amp * torch.sin(self._w * t + self._phase) + self._offset + self._drift * t
-        return xd, self.heading(t[..., 0, 0] if isinstance(t, Tensor) else t)
+        return xd, self.heading(t[..., 0, 0])
 
 
 class Step:

@@ -13,7 +13,8 @@ from quadnn.so3 import hat, rotvec_to_rotmat, vee
 from quadnn.trajectory import figure8, hover
 
 VEH = Vehicle()
-J = torch.diag(torch.tensor(VEH.J, dtype=torch.float64))
+J = torch.tensor(VEH.J, dtype=torch.float64)  # principal moments, (3,)
+J_MAT = torch.diag(J)
 G = GeometricGains()
 Z3 = torch.zeros(3, dtype=torch.float64)
 E3 = torch.tensor([0.0, 0.0, 1.0], dtype=torch.float64)
@@ -49,7 +50,7 @@ def _simplified_rhs(y, t, traj, D1):
     xd, b1d = traj(t)
     u = _ctrl(x, v, R, W, xd, b1d, D1)
     dv = VEH.g * E3 - (u.f * R[:, 2] + D1) / VEH.m
-    dW = torch.linalg.solve(J, u.M - torch.linalg.cross(W, J @ W, dim=-1))
+    dW = torch.linalg.solve(J_MAT, u.M - torch.linalg.cross(W, J_MAT @ W, dim=-1))
     return torch.cat([v, dv, (R @ hat(W)).flatten(), dW]), u
 
 
@@ -102,33 +103,3 @@ def test_allocation_round_trip_and_saturation_flag():
     torch.testing.assert_close(T[:2] @ a.B.T, torch.cat([f[:2, None], M[:2]], -1), rtol=1e-12, atol=1e-12)
     assert sat.tolist() == [False, False, True]  # 200 N needs 1910 rad/s per rotor > 1400
     assert torch.all(omega[2] == 1400.0)
-
-
-def test_torchscript_core_equals_the_eager_function():
-    from quadnn.controllers.geometric import _core, _geometric_core
-    from quadnn.nn.adaptive import _fn, _rates
-
-    gen = torch.Generator().manual_seed(4)
-    B = 8
-    x, v, W, D1, D2 = (torch.randn(B, 3, generator=gen, dtype=torch.float64) for _ in range(5))
-    R = rotvec_to_rotmat(torch.randn(B, 3, generator=gen, dtype=torch.float64))
-    xd, b1d = figure8(size=2.0, period=6.0)(0.7)
-    args = (x, v, R, W, xd, b1d, VEH.m, J, VEH.g, G.kx, G.kv, G.kR, G.kOmega, D1, D2)
-    for a, b in zip(_core()(*args), _geometric_core(*args), strict=True):
-        torch.testing.assert_close(a, b, rtol=0, atol=0)
-    nargs = (
-        torch.randn(B, 7, dtype=torch.float64, generator=gen),
-        D1,
-        torch.randn(B, 10, dtype=torch.float64),
-        torch.rand(B, 10, dtype=torch.float64),
-        torch.rand(B, 10, dtype=torch.float64),
-        torch.randn(B, 11, 3, dtype=torch.float64),
-        torch.randn(B, 7, 10, dtype=torch.float64),
-        2.0,
-        0.2,
-        0.01,
-        3.0,
-        3.0,
-    )  # small bounds: the projection branch runs too
-    for a, b in zip(_fn("rates")(*nargs), _rates(*nargs), strict=True):
-        torch.testing.assert_close(a, b, rtol=0, atol=0)

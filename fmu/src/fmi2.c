@@ -259,7 +259,13 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         load_initial_state(c);
         c->dirty = 1;
     }
-    update_outputs(c);
+    /* the derivatives and diagnostics (der_*, T .. inflow_residual) cost one model evaluation;
+     * reading only states, inputs and parameters does not trigger it */
+    for (size_t i = 0; i < n; i++)
+        if (vr[i] >= VR_der_x_1 && vr[i] <= VR_inflow_residual) {
+            update_outputs(c);
+            break;
+        }
     for (size_t i = 0; i < n; i++) {
         if (vr[i] >= QW_N_REAL) return ERR(c, "fmi2GetReal: unknown value reference %u", vr[i]);
         value[i] = c->r[vr[i]];
@@ -547,11 +553,12 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 
 /* Steps n Co-Simulation instances of this model in one call: for each instance, set the 7
  * inputs (omega_1..4, vw_1..3) from inputs[7 i..], do one step of h from t, and read nout Reals
- * into outputs[nout i..]. Used by quadnn.plant.BatchPlant to fly many vehicles with one foreign
+ * into outputs[stride i..] (reading states only skips the diagnostics evaluation). Used by quadnn.plant.BatchPlant to fly many vehicles with one foreign
  * call per control step; any FMI importer can ignore it. status[i] receives each instance's
  * worst fmi2Status; the return value is the worst over all. */
 int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t, double h,
-                  const fmi2ValueReference *vr_out, size_t nout, double *outputs, int *status) {
+                  const fmi2ValueReference *vr_out, size_t nout, double *outputs, size_t stride,
+                  int *status) {
     static const fmi2ValueReference vr_in[QW_NU] = {VR_omega_1, VR_omega_2, VR_omega_3, VR_omega_4,
                                                    VR_vw_1, VR_vw_2, VR_vw_3};
     int worst = fmi2OK;
@@ -561,7 +568,7 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
             int d = fmi2DoStep(comps[i], t, h, fmi2True);
             if (d > s) s = d;
         }
-        int g = fmi2GetReal(comps[i], vr_out, nout, outputs + nout * i);
+        int g = fmi2GetReal(comps[i], vr_out, nout, outputs + stride * i);
         if (g > s) s = g;
         status[i] = s;
         if (s > worst) worst = s;

@@ -82,8 +82,12 @@ static double inflow_G(double c, double th, double V, double uh, double u3, doub
     return 2.0 * L * q - *tau;
 }
 
-int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambda, double *tau,
-              double *residual) {
+/* qw_inflow from the start L0 (m/s) when it lies inside the initial bracket; NAN: the hover
+ * momentum-theory start.  qw_step passes each rotor's solution of the previous stage of the
+ * same step (1 ms away), which saves about a third of the iterations and keeps the step a
+ * function of its arguments only. */
+static int inflow_from(double c, double th, double V, double uh, double u3, double L0, double *Lambda,
+                       double *tau, double *residual) {
     const double S = V * V + uh * uh + u3 * u3;
     double dG, t;
     if (!(S > 0.0)) {
@@ -98,7 +102,7 @@ int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambd
     double lo = -a, hi = INFINITY;
     /* start from momentum theory in hover, lambda = sqrt(C_T / 2), with tau(0) */
     const double tau0 = c * (th * (V * V / 3.0 + 0.5 * uh * uh) - 0.5 * u3 * V);
-    double L = sqrt(fmax(tau0, 0.0) / 2.0);
+    double L = (L0 > lo && isfinite(L0)) ? L0 : sqrt(fmax(tau0, 0.0) / 2.0);
     for (int it = 1; it <= INFLOW_MAX_ITER; it++) {
         const double G = inflow_G(c, th, V, uh, u3, L, &dG, &t);
         if (fabs(G) <= INFLOW_TOL * S || hi - lo <= 4e-16 * fmax(fabs(L), a)) {
@@ -120,8 +124,14 @@ int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambd
     return -1;
 }
 
-void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
-                    double dst[QW_NX], qw_diag *d) {
+int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambda, double *tau,
+              double *residual) {
+    return inflow_from(c, th, V, uh, u3, NAN, Lambda, tau, residual);
+}
+
+/* qw_derivatives with per-rotor inflow starts guess[4] (in/out; NULL: cold starts). */
+static void derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
+                        double dst[QW_NX], qw_diag *d, double *guess) {
     const double *v = st + 3, *R = st + 6, *W = st + 15;
     const double e3[3] = {0.0, 0.0, 1.0};
     const double c = 0.5 * p->s * p->Cla;
@@ -155,14 +165,16 @@ void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[
             double wxr[3], u[3];
             cross(W, rj, wxr);
             for (int i = 0; i < 3; i++) u[i] = ub[i] - wxr[i]; /* eq. vrel, corrected sign */
-            const double uh = hypot(u[0], u[1]);
+            const double uh = sqrt(u[0] * u[0] + u[1] * u[1]); /* m/s-sized: no overflow guard needed */
             const double V = om * p->rp;
             alpha = p->C_alpha * uh; /* eq. alpha */
             if (V < V_TIP_STOPPED) {
                 T = Q = CT = lam = 0.0;
             } else {
                 double L, tau, res;
-                if (qw_inflow(c, p->theta0, V, uh, u[2], &L, &tau, &res) < 0) fails++;
+                const double L0 = guess ? guess[j] : NAN;
+                if (inflow_from(c, p->theta0, V, uh, u[2], L0, &L, &tau, &res) < 0) fails++;
+                if (guess) guess[j] = L;
                 if (res > res_max) res_max = res;
                 T = p->rho * p->Ap * tau; /* eq. Twind with C_T = tau / V^2 */
                 CT = tau / (V * V);
@@ -223,13 +235,19 @@ void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[
     }
 }
 
+void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
+                    double dst[QW_NX], qw_diag *d) {
+    derivatives(p, st, in, dst, d, NULL);
+}
+
 void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], double h) {
     double k[4][QW_NX], w[4][3], Y[QW_NX], E[9], E2[9], t[3];
     const double *R0 = st + 6;
     double R2[9];
     static const double ce[3] = {0.5, 0.5, 1.0}; /* Euclidean stage coefficients */
 
-    qw_derivatives(p, st, in, k[0], NULL);
+    double guess[4] = {NAN, NAN, NAN, NAN}; /* inflow of the previous stage, per rotor */
+    derivatives(p, st, in, k[0], NULL, guess);
     memcpy(w[0], st + 15, sizeof w[0]);
     for (int s = 1; s < 4; s++) {
         for (int i = 0; i < 6; i++) Y[i] = st[i] + ce[s - 1] * h * k[s - 1][i];
@@ -244,7 +262,7 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
             so3_exp(t, E);
             mat_mul(R2, E, Y + 6);
         }
-        qw_derivatives(p, Y, in, k[s], NULL);
+        derivatives(p, Y, in, k[s], NULL, guess);
         memcpy(w[s], Y + 15, sizeof w[s]);
     }
     /* R1 = R exp(h(w1/4 + w2/6 + w3/6 - w4/12)) exp(h(-w1/12 + w2/6 + w3/6 + w4/4)) */

@@ -1,6 +1,11 @@
-"""Controllers by registry name. To add one: a class with ``reset(seeds)``,
-``__call__(x, v, R, Omega, xd, b1d) -> ControlOutput``, ``advance(dt)`` and ``weight_norms()``,
-and a builder registered in :data:`CONTROLLERS`."""
+"""Controllers by registry name.
+
+To add one: a class with ``name``, ``structure()`` (what its graph depends on besides tensors),
+``parameters(dt) -> (P,)`` (the numbers its law reads), ``initial_state(seeds) -> tuple of
+(B, ...)`` tensors and a pure ``law(x, v, R, Omega, xd, b1d, state, p) -> (ControlOutput,
+next_state)`` written in batched torch ops (see :class:`GeometricController`), and a builder
+registered in :data:`CONTROLLERS`. Both backends of :mod:`quadnn.period` then run it.
+"""
 
 from __future__ import annotations
 

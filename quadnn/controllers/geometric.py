@@ -16,8 +16,9 @@ import torch
 from torch import Tensor
 
 from quadnn import jet
-from quadnn.jit import script
 from quadnn.so3 import matmul, matvec, vee
+
+Number = float | Tensor
 
 
 @dataclass
@@ -36,46 +37,29 @@ class ControlOutput:
     dOmega_c: Tensor  # (*b, 3) rad/s^2
     Delta1_bar: Tensor  # (*b, 3) N
     Delta2_bar: Tensor  # (*b, 3) N m
+    weight_norms: Tensor | None = None  # (*b, 4) ||W1||, ||V1||, ||W2||, ||V2|| the output was computed with
 
 
 def geometric_control(
     x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
-    m: float, J: Tensor, g: float, kx: float, kv: float, kR: float, kOmega: float,
+    m: Number, J: Tensor, g: Number, kx: Number, kv: Number, kR: Number, kOmega: Number,
     Delta1_bar: Tensor, Delta2_bar: Tensor,
 ) -> ControlOutput:  # fmt: skip
     """One evaluation of eqs. f, A, Mc.
 
     x, v, Omega: (*b, 3); R: (*b, 3, 3); xd: (*b, 5, 3) desired position and 4 derivatives;
-    b1d: (*b, 3, 3) heading and 2 derivatives; J: (3, 3); Delta*_bar: (*b, 3).
+    b1d: (*b, 3, 3) heading and 2 derivatives; J: (3,) principal moments of inertia (kg m^2;
+    the body axes are principal, shared/DESIGN.md section 1); Delta*_bar: (*b, 3). The scalars
+    are numbers or 0-d tensors (the compiled backend passes tensors, so gains are inputs of the
+    compiled graph rather than constants baked into it).
     """
-    out = _core()(x, v, R, Omega, xd, b1d, m, J, g, kx, kv, kR, kOmega, Delta1_bar, Delta2_bar)
-    return ControlOutput(*out, Delta1_bar, Delta2_bar)
-
-
-_CORE = None
-
-
-def _core():
-    """The TorchScript-compiled :func:`_geometric_core` (same results, about half the dispatch cost
-    per step on the CPU; benchmarks/closed_loop.py). ``QUADNN_NO_SCRIPT=1`` runs it eagerly."""
-    global _CORE
-    if _CORE is None:
-        _CORE = script(_geometric_core)
-    return _CORE
-
-
-def _geometric_core(
-    x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
-    m: float, J: Tensor, g: float, kx: float, kv: float, kR: float, kOmega: float,
-    Delta1_bar: Tensor, Delta2_bar: Tensor,
-) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:  # fmt: skip
     xd0, xd1, xd2, xd3, xd4 = xd.unbind(-2)
     ex = x - xd0  # eq. ex
     ev = v - xd1  # eq. ev
     A = Delta1_bar - kx * ex - kv * ev + m * xd2  # eq. A, without the gravity term ...
     A[..., 2] -= m * g  # ... - m g e3
     Re3 = R[..., 2]  # third column of R: R e3
-    f = -torch.linalg.vecdot(A, Re3)  # eq. f
+    f = -(A * Re3).sum(-1)  # eq. f
 
     # jets of A from the simplified model m dv = m g e3 - f R e3 - Delta1_bar (eq. E1)
     dev = -(f.unsqueeze(-1) * Re3 + Delta1_bar) / m - xd2
@@ -83,7 +67,7 @@ def _geometric_core(
     dA = -kx * ev - kv * dev + m * xd3
     W1, W2, _ = Omega.unbind(-1)
     RWe3 = matvec(R, torch.stack([W2, -W1, torch.zeros_like(W1)], -1))  # d(R e3)/dt = R (Omega x e3)
-    df = -(torch.linalg.vecdot(dA, Re3) + torch.linalg.vecdot(A, RWe3))
+    df = -((dA * Re3).sum(-1) + (A * RWe3).sum(-1))
     ddev = -(df.unsqueeze(-1) * Re3 + f.unsqueeze(-1) * RWe3) / m - xd3
     ddA = -kx * dev - kv * ddev + m * xd4
 
@@ -105,57 +89,41 @@ def _geometric_core(
     eR = 0.5 * vee(RtRc.transpose(-1, -2) - RtRc)  # eq. eR: (Rc^T R - R^T Rc)^vee / 2
     RtRcWc = matvec(RtRc, Omega_c)
     eOmega = Omega - RtRcWc  # eq. eomega
-    JW = Omega @ J.T
     inner = torch.linalg.cross(Omega, RtRcWc, dim=-1) - matvec(RtRc, dOmega_c)
-    M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, JW, dim=-1) - inner @ J.T  # eq. Mc
+    M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, J * Omega, dim=-1) - J * inner  # eq. Mc
     Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
-    return f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c
+    return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar)
 
 
 class GeometricController:
-    """The plain geometric controller: ``Delta_bar = 0``; stateless."""
+    """The plain geometric controller: ``Delta_bar = 0``; no state.
+
+    The controller protocol (see :mod:`quadnn.controllers`): ``parameters(dt)`` packs the numbers
+    the law reads into one tensor, ``initial_state(seeds)`` gives the per-vehicle state, and
+    ``law(x, v, R, Omega, xd, b1d, state, p)`` is one pure evaluation returning the output and
+    the state of the next period.
+    """
 
     name = "geometric"
+    PARAMETERS = ("m", "g", "J_1", "J_2", "J_3", "kx", "kv", "kR", "kOmega")
 
     def __init__(self, m: float, J: Tensor, g: float, gains) -> None:
-        self.m, self.J, self.g, self.gains = m, J, g, gains
+        self.m, self.J, self.g, self.gains = m, torch.as_tensor(J, dtype=torch.float64), g, gains
 
-    def reset(self, seeds: list[int] | None = None) -> None:
-        """No internal state."""
-
-    def __call__(
-        self,
-        x: Tensor,
-        v: Tensor,
-        R: Tensor,
-        Omega: Tensor,
-        xd: Tensor,
-        b1d: Tensor,
-        Delta1_bar: Tensor | None = None,
-        Delta2_bar: Tensor | None = None,
-    ) -> ControlOutput:
-        z = torch.zeros_like(x)
+    def parameters(self, dt: float) -> Tensor:
         g = self.gains
-        return geometric_control(
-            x,
-            v,
-            R,
-            Omega,
-            xd,
-            b1d,
-            self.m,
-            self.J,
-            self.g,
-            g.kx,
-            g.kv,
-            g.kR,
-            g.kOmega,
-            z if Delta1_bar is None else Delta1_bar,
-            z if Delta2_bar is None else Delta2_bar,
-        )
+        return torch.tensor([self.m, self.g, *self.J.tolist(), g.kx, g.kv, g.kR, g.kOmega], dtype=torch.float64)
 
-    def advance(self, dt: float) -> None:
-        """No internal state."""
+    def structure(self) -> tuple:
+        """What the law's graph depends on besides the tensors (the compiled backend's cache key)."""
+        return (self.name,)
 
-    def weight_norms(self) -> dict[str, Tensor]:
-        return {}
+    def initial_state(self, seeds: list[int]) -> tuple[Tensor, ...]:
+        return ()
+
+    def law(self, x, v, R, Omega, xd, b1d, state: tuple[Tensor, ...], p: Tensor):
+        m, g, J1, J2, J3, kx, kv, kR, kOmega = p.unbind(0)
+        z = torch.zeros_like(x)
+        out = geometric_control(x, v, R, Omega, xd, b1d, m, torch.stack([J1, J2, J3]), g, kx, kv, kR, kOmega, z, z)
+        out.weight_norms = torch.zeros_like(x[..., :1]).expand(*x.shape[:-1], 4)
+        return out, ()

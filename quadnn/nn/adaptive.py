@@ -12,7 +12,6 @@ from typing import NamedTuple
 import torch
 from torch import Tensor, nn
 
-from quadnn.jit import script
 from quadnn.nn.activations import Activation, make_activation
 from quadnn.so3 import matmul
 
@@ -25,69 +24,62 @@ class Hidden(NamedTuple):
     ds: Tensor  # (*b, N2), s'(z_bar): sigma'(z_bar) = [0; diag(ds)]
 
 
-def project(Z: Tensor, dZ: Tensor, Z_max: float) -> Tensor:
+def project(Z: Tensor, dZ: Tensor, Z_max: float | Tensor) -> Tensor:
     """Gradient projection onto ``||Z||_F <= Z_max`` (Ioannou & Sun, Sec. 4.11.3).
 
     On or outside the boundary with the rate pointing outward, the outward normal component
-    of the rate is removed; elsewhere the rate is unchanged. ``Z, dZ: (*b, r, c)``.
+    of the rate is removed; elsewhere the rate is returned unchanged (``coef = 0`` exactly).
+    Branch-free, so it traces into one compiled graph. ``Z, dZ: (*b, r, c)``.
     """
-    nz2 = torch.linalg.matrix_norm(Z).square()
-    on_boundary = nz2 >= Z_max * Z_max * (1 - 1e-12)
-    if not bool(on_boundary.any()):  # interior: the common case, no further work
-        return dZ
+    nz2 = (Z * Z).sum((-1, -2))
     inner = (Z * dZ).sum((-1, -2))
-    coef = torch.where(on_boundary & (inner > 0), inner / nz2.clamp_min(1e-300), torch.zeros_like(inner))
+    outward = (nz2 >= Z_max * Z_max * (1 - 1e-12)) & (inner > 0)
+    coef = torch.where(outward, inner / nz2.clamp_min(1e-300), torch.zeros_like(inner))
     return dZ - coef.unsqueeze(-1).unsqueeze(-1) * Z
 
 
-def retract(Z: Tensor, Z_max: float) -> Tensor:
+def retract(Z: Tensor, Z_max: float | Tensor) -> Tensor:
     """Scale ``Z`` back onto the ball after an explicit step.
 
     With a projected (tangent) rate the Euler step leaves the sphere by ``O(dt^2)`` only; this
     removes that second-order drift so the discrete iterate satisfies the bound at every step.
-    Returns ``Z`` itself when every norm is within the bound (the common case).
+    Inside the ball the factor is ``Z_max / Z_max = 1`` exactly, so ``Z`` is unchanged bit for bit.
     """
-    n = torch.linalg.matrix_norm(Z)
-    if not bool((n > Z_max).any()):
-        return Z
+    n = (Z * Z).sum((-1, -2)).sqrt()
     return Z * (Z_max / n.clamp_min(Z_max)).unsqueeze(-1).unsqueeze(-1)
 
 
-def _rates(
-    x_nn: Tensor,
-    a: Tensor,
-    z: Tensor,
-    s: Tensor,
-    ds: Tensor,
-    W: Tensor,
-    V: Tensor,
-    gw: float,
-    gv: float,
-    k: float,
-    W_max: float,
-    V_max: float,
-) -> tuple[Tensor, Tensor]:
-    """Projected eqs. Wdot, Vdot; see :meth:`AdaptiveNetwork.rates`."""
-    lin = torch.cat([torch.ones_like(z[..., :1]), s - ds * z], dim=-1)  # sigma - sigma' z
-    dW = -gw * (lin.unsqueeze(-1) * a.unsqueeze(-2) + k * W)
-    back = ds * matmul(W[..., 1:, :], a.unsqueeze(-1)).squeeze(-1)  # sigma'^T W a, (*b, N2)
-    dV = -gv * (x_nn.unsqueeze(-1) * back.unsqueeze(-2) + k * V)
+def forward(x_nn: Tensor, W: Tensor, V: Tensor, activation: Activation) -> tuple[Tensor, Hidden]:
+    """Eq. OENN: ``x_nn (*b, N1 + 1) -> Delta_bar = W^T sigma(V^T x_nn) (*b, N3)`` and the hidden values."""
+    z = matmul(x_nn.unsqueeze(-2), V).squeeze(-2)  # z_bar = V^T x_nn
+    s, ds = activation(z)
+    sigma = torch.cat([torch.ones_like(z[..., :1]), s], dim=-1)  # [1, s(z)]
+    return matmul(sigma.unsqueeze(-2), W).squeeze(-2), Hidden(z, s, ds)
+
+
+def rates(
+    x_nn: Tensor, a: Tensor, h: Hidden, W: Tensor, V: Tensor,
+    gamma_w: float | Tensor, gamma_v: float | Tensor, kappa: float | Tensor,
+    W_max: float | Tensor, V_max: float | Tensor,
+) -> tuple[Tensor, Tensor]:  # fmt: skip
+    """Projected eqs. Wdot and Vdot with the estimates ``z_bar`` (shared/DESIGN.md section 4).
+
+    ``dW = -gw [sigma(z) - sigma'(z) z] a^T - kappa gw W``,
+    ``dV = -gv x_nn [sigma'(z)^T W a]^T - kappa gv V``; ``a (*b, N3)`` is ``a_1`` or ``a_2``.
+    Gains are numbers or 0-d tensors (the compiled backend passes tensors).
+    """
+    lin = torch.cat([torch.ones_like(h.z[..., :1]), h.s - h.ds * h.z], dim=-1)  # sigma - sigma' z
+    dW = -gamma_w * (lin.unsqueeze(-1) * a.unsqueeze(-2) + kappa * W)
+    back = h.ds * matmul(W[..., 1:, :], a.unsqueeze(-1)).squeeze(-1)  # sigma'^T W a, (*b, N2)
+    dV = -gamma_v * (x_nn.unsqueeze(-1) * back.unsqueeze(-2) + kappa * V)
     return project(W, dW, W_max), project(V, dV, V_max)
 
 
-def _advance(
-    W: Tensor, dW: Tensor, V: Tensor, dV: Tensor, dt: float, W_max: float, V_max: float
+def euler_step(
+    W: Tensor, dW: Tensor, V: Tensor, dV: Tensor, dt: float | Tensor, W_max: float | Tensor, V_max: float | Tensor
 ) -> tuple[Tensor, Tensor]:
+    """Explicit Euler step of both weights, retracted into their bounds."""
     return retract(W + dt * dW, W_max), retract(V + dt * dV, V_max)
-
-
-_SCRIPTED: dict[str, object] = {}
-
-
-def _fn(name: str):
-    if name not in _SCRIPTED:
-        _SCRIPTED[name] = script({"rates": _rates, "advance": _advance}[name])
-    return _SCRIPTED[name]
 
 
 class AdaptiveNetwork(nn.Module):
@@ -134,39 +126,18 @@ class AdaptiveNetwork(nn.Module):
 
     @torch.no_grad()
     def forward(self, x_nn: Tensor) -> tuple[Tensor, Hidden]:
-        """``x_nn (*b, N1 + 1) -> Delta_bar (*b, N3)`` and the hidden values."""
-        z = matmul(x_nn.unsqueeze(-2), self.V).squeeze(-2)  # z_bar = V^T x_nn
-        s, ds = self.activation(z)
-        sigma = torch.cat([torch.ones_like(z[..., :1]), s], dim=-1)  # [1, s(z)]
-        out = matmul(sigma.unsqueeze(-2), self.W).squeeze(-2)  # W^T sigma
-        return out, Hidden(z, s, ds)
+        """``x_nn (*b, N1 + 1) -> Delta_bar (*b, N3)`` and the hidden values (eq. OENN)."""
+        return forward(x_nn, self.W, self.V, self.activation)
 
     @torch.no_grad()
     def rates(self, x_nn: Tensor, a: Tensor, h: Hidden) -> tuple[Tensor, Tensor]:
-        """Projected eqs. Wdot and Vdot with the estimates ``z_bar`` (shared/DESIGN.md section 4).
-
-        ``dW = -gw [sigma(z) - sigma'(z) z] a^T - kappa gw W``,
-        ``dV = -gv x_nn [sigma'(z)^T W a]^T - kappa gv V``; ``a (*b, N3)`` is ``a_1`` or ``a_2``.
-        """
-        return _fn("rates")(
-            x_nn,
-            a,
-            h.z,
-            h.s,
-            h.ds,
-            self.W,
-            self.V,
-            self.gamma_w,
-            self.gamma_v,
-            self.kappa,
-            self.W_max,
-            self.V_max,
-        )
+        """Projected eqs. Wdot, Vdot at the current weights; see :func:`rates`."""
+        return rates(x_nn, a, h, self.W, self.V, self.gamma_w, self.gamma_v, self.kappa, self.W_max, self.V_max)
 
     @torch.no_grad()
     def advance(self, dW: Tensor, dV: Tensor, dt: float) -> None:
         """Explicit Euler step of the weights (the simulation loop owns time)."""
-        W, V = _fn("advance")(self.W, dW, self.V, dV, dt, self.W_max, self.V_max)
+        W, V = euler_step(self.W, dW, self.V, dV, dt, self.W_max, self.V_max)
         self.W.copy_(W)  # in place: re-registering the buffers costs more than the update itself
         self.V.copy_(V)
 

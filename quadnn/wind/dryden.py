@@ -126,27 +126,44 @@ class Dryden(WindModel):
 
     def sampler(self, dt, rngs):
         filt = self.filters(dt)
-        frame = self.frame()
         batch = len(rngs)
         sizes = [len(Ad) for Ad, _, _, _ in filt]
+        n = sum(sizes)
+        # the three axes as one block-diagonal filter: state s (batch, n), s' = s Ad^T + w Lq^T,
+        # wind = s C^T frame^T
+        AdT, LqT, Cf = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, 3))
+        frame = self.frame()
+        o = 0
+        for i, ((Ad, Lq, C, _), m) in enumerate(zip(filt, sizes, strict=True)):
+            AdT[o : o + m, o : o + m] = Ad.T
+            LqT[o : o + m, o : o + m] = Lq.T
+            Cf[o : o + m] = np.outer(C[0], frame[:, i])  # axis i's output along its inertial direction
+            o += m
         # vehicle i draws its initial state, then its noise in chunks, from rngs[i] only
-        init = np.stack([r.standard_normal(sum(sizes)) for r in rngs])
+        init = np.stack([r.standard_normal(n) for r in rngs])
         split = np.cumsum(sizes)[:-1]
-        states = [s @ Lp.T for s, (_, _, _, Lp) in zip(np.split(init, split, axis=1), filt, strict=True)]
+        state = np.concatenate(
+            [s @ Lp.T for s, (_, _, _, Lp) in zip(np.split(init, split, axis=1), filt, strict=True)], axis=1
+        )
         chunk = 2048
-        noise = {"buf": None, "k": chunk}
+        buf = {"wind": None, "k": chunk, "state": state}
+
+        def refill() -> None:
+            # the filter for the next `chunk` periods at once: one small matmul per period here,
+            # a row lookup per call below
+            noise = np.stack([r.standard_normal((chunk, n)) for r in rngs], axis=1) @ LqT  # (chunk, batch, n)
+            states = np.empty((chunk, batch, n))
+            s = buf["state"]
+            for k in range(chunk):
+                states[k] = s
+                s = s @ AdT + noise[k]
+            buf["state"], buf["wind"], buf["k"] = s, states @ Cf, 0
 
         def sample(t: float) -> np.ndarray:
-            if noise["k"] == chunk:
-                draw = np.stack([r.standard_normal((chunk, sum(sizes))) for r in rngs], axis=1)
-                noise["buf"] = np.split(draw, split, axis=2)
-                noise["k"] = 0
-            k = noise["k"]
-            uvw = np.empty((batch, 3))
-            for i, (Ad, Lq, C, _) in enumerate(filt):
-                uvw[:, i] = states[i] @ C[0]
-                states[i] = states[i] @ Ad.T + noise["buf"][i][k] @ Lq.T
-            noise["k"] = k + 1
-            return uvw @ frame.T
+            if buf["k"] == chunk:
+                refill()
+            k = buf["k"]
+            buf["k"] = k + 1
+            return buf["wind"][k]
 
         return sample
