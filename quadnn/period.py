@@ -61,8 +61,9 @@ class Period(nn.Module):
 class ControlStep:
     """The controller of a batch of ``len(seeds)`` vehicles, one :class:`Period` per call.
 
-    ``step(y, xd, b1d) -> (omega (B, 4), block (B, len(BLOCK_COLUMNS)))`` and advances the state.
-    ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor artifact.
+    ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(BLOCK_COLUMNS)))`` advances the state
+    by one period. ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
+    artifact; the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``).
     """
 
     def __init__(self, controller, allocator: Allocator, dt: float, seeds: list[int], backend: str = "eager") -> None:
@@ -87,9 +88,7 @@ class ControlStep:
                 self.p,
                 *(s[:1].expand(B, *s.shape[1:]).contiguous() for s in self.state),
             )
-            plugins = [type(controller)] + [
-                x for item in getattr(controller, "nets", []) for x in (type(item[1].activation), item[2])
-            ]
+            plugins = controller.plugins() if hasattr(controller, "plugins") else (type(controller),)
             key = aot.cache_key(controller.structure(), plugins)
             batched = [True, True, True, False] + [True] * len(self.state)
             self.fn = aot.compiled(self.module, example, batched, key, f"{controller.name} control period")

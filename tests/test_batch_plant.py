@@ -29,6 +29,17 @@ def test_batched_extension_equals_plain_fmi_calls(fmu_path, threads):
     assert not np.allclose(fast[0], fast[1])  # three different vehicles
 
 
+def test_stepping_without_diagnostics_gives_the_same_states(fmu_path):
+    with BatchPlant(3, fmu_path) as bp:
+        full = _run(bp)
+        bp.diagnostics = False  # states only: the FMU skips its diagnostics evaluation
+        fast = _run(bp)
+        stale = bp.out[:, 18:].copy()
+        bp.step(OMEGA, WIND, 0.002)
+        np.testing.assert_array_equal(bp.out[:, 18:], stale)  # the diagnostic columns were not refreshed
+    np.testing.assert_array_equal(fast[:, :18], full[:, :18])  # the states are the same to the bit
+
+
 def test_deactivated_vehicles_keep_their_last_outputs_and_failures_name_the_vehicle(fmu_path):
     with BatchPlant(3, fmu_path) as bp:
         _run(bp, 10)

@@ -63,6 +63,24 @@ def test_a_batch_of_16_vehicles_equals_16_single_runs():
     assert batch.summary.rmse_ex.nunique() == 16  # sixteen different vehicles
 
 
+def test_a_batch_split_over_processes_equals_one_process():
+    # each vehicle depends on its own seed only, so where it is flown does not matter; the group
+    # size changes only the order of BLAS/torch reductions (see the batch test): 1e-9
+    wind = WindConf(speed=6.0, turbulence="light").model()
+    sim = SimParams(duration=0.3, transient=0.1)
+    one, split = (
+        fly(VEH, ControllerParams(), NETS, figure8(), wind, sim, batch=3, seeds=[7, 8, 9], workers=w) for w in (1, 2)
+    )
+    cols = list(LOG_COLUMNS)
+    a, b = (r.timeseries[cols].to_numpy(float) for r in (split, one))
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
+    np.testing.assert_array_equal(split.summary.vehicle, [0, 1, 2])
+    np.testing.assert_array_equal(split.summary.seed, [7, 8, 9])
+    for col in ("rmse_ex", "max_ex", "final_norm_W1"):
+        np.testing.assert_allclose(split.summary[col], one.summary[col], rtol=1e-9)
+    assert split.summary.rmse_ex.nunique() == 3
+
+
 def test_runs_are_reproducible_bit_for_bit():
     wind = WindConf(speed=8.0, turbulence="light").model()
     runs = [

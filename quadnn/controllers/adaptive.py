@@ -44,8 +44,9 @@ class AdaptiveController(GeometricController):
         self.nets = []
         for p in (position, attitude):
             n_in, fn = FEATURES[p.features]
-            net = AdaptiveNetwork(n_in, p.hidden, 3, p.activation, p.gamma_w, p.gamma_v, p.kappa, p.W_max, p.V_max)
-            net.init_scale = p.init_scale
+            net = AdaptiveNetwork(
+                n_in, p.hidden, 3, p.activation, p.gamma_w, p.gamma_v, p.kappa, p.W_max, p.V_max, p.init_scale
+            )
             self.nets.append((p, net, fn))
 
     def parameters(self, dt: float) -> Tensor:
@@ -54,6 +55,9 @@ class AdaptiveController(GeometricController):
 
     def structure(self) -> tuple:
         return (self.name,) + tuple((p.features, p.hidden, p.activation) for p, _, _ in self.nets)
+
+    def plugins(self) -> tuple:
+        return super().plugins() + tuple(x for _, net, fn in self.nets for x in (type(net.activation), fn))
 
     def initial_state(self, seeds: list[int]) -> tuple[Tensor, ...]:
         """Zero ``W``; seeded Gaussian ``V`` (one generator per vehicle, shared by both nets); zero errors."""

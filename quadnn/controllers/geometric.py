@@ -118,6 +118,10 @@ class GeometricController:
         """What the law's graph depends on besides the tensors (the compiled backend's cache key)."""
         return (self.name,)
 
+    def plugins(self) -> tuple:
+        """Classes and functions whose source the graph is traced from (also part of the cache key)."""
+        return (type(self),)
+
     def initial_state(self, seeds: list[int]) -> tuple[Tensor, ...]:
         return ()
 
