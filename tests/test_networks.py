@@ -49,7 +49,7 @@ def test_sigma_modification_decays_weights_geometrically_when_errors_vanish():
     net.reset([torch.Generator().manual_seed(1)])
     net.W = torch.full_like(net.W, 0.2)
     W0, V0 = net.W.clone(), net.V.clone()
-    x = torch.randn(1, 7, dtype=torch.float64)
+    x = torch.randn(1, 7, dtype=torch.float64, generator=torch.Generator().manual_seed(2))
     dt = 1e-3
     for _ in range(100):
         _, h = net(x)
@@ -91,18 +91,22 @@ def test_batched_network_equals_looped():
     gens = [torch.Generator().manual_seed(s) for s in range(5)]
     net = AdaptiveNetwork(6, 4, 3)
     net.reset(gens)
-    x = torch.randn(5, 7, dtype=torch.float64)
-    a = torch.randn(5, 3, dtype=torch.float64)
+    g = torch.Generator().manual_seed(11)
+    x = torch.randn(5, 7, dtype=torch.float64, generator=g)
+    a = torch.randn(5, 3, dtype=torch.float64, generator=g)
     out, h = net(x)
     dW, dV = net.rates(x, a, h)
+    # torch's reduction kernels may sum a batch of 5 and a batch of 1 in different orders: a few
+    # ulps (rtol 1e-14 ~ 45 ulps), nothing more
+    tol = {"rtol": 1e-14, "atol": 1e-15}
     for i in range(5):
         single = AdaptiveNetwork(6, 4, 3)
         single.reset([torch.Generator().manual_seed(i)])
         o, hi = single(x[i : i + 1])
         w, v = single.rates(x[i : i + 1], a[i : i + 1], hi)
-        torch.testing.assert_close(o[0], out[i], rtol=0, atol=1e-15)
-        torch.testing.assert_close(w[0], dW[i], rtol=0, atol=1e-15)
-        torch.testing.assert_close(v[0], dV[i], rtol=0, atol=1e-15)
+        torch.testing.assert_close(o[0], out[i], **tol)
+        torch.testing.assert_close(w[0], dW[i], **tol)
+        torch.testing.assert_close(v[0], dV[i], **tol)
 
 
 def test_unknown_activation_lists_the_known_ones():
