@@ -110,3 +110,21 @@ def test_closed_loop_on_the_compiled_backend_flies_like_the_eager_one():
 def test_unknown_backend_fails_before_anything_runs():
     with pytest.raises(ConfigError, match=r"sim\.backend = 'jit': allowed values are \['eager', 'compiled'\]"):
         SimParams(backend="jit").validate()
+
+
+@pytest.mark.parametrize("name", ["geometric", "adaptive"])
+def test_parameter_vector_matches_its_documented_layout(name):
+    # the law unpacks p by position: every named entry must hold the number of that name
+    gains = GeometricGains(kx=11.0, kv=4.0, kR=7.0, kOmega=2.0)
+    nets = NetworksParams(
+        position=NetworkParams(gamma_w=2.5, gamma_v=0.3, kappa=0.02, W_max=20.0, V_max=21.0, c=0.7),
+        attitude=NetworkParams(features="euler", gamma_w=0.05, gamma_v=0.004, kappa=0.2, W_max=4.0, c=0.9),
+    )
+    J = torch.tensor(VEH.J, dtype=torch.float64)
+    ctrl = make_controller(ControllerParams(name=name, gains=gains), nets, VEH.m, J, VEH.g)
+    p = dict(zip(type(ctrl).PARAMETERS, ctrl.parameters(0.004).tolist(), strict=True))
+    expected = {"m": VEH.m, "g": VEH.g, "J_1": VEH.J[0], "J_3": VEH.J[2], "kx": 11.0, "kOmega": 2.0}
+    if name == "adaptive":
+        expected |= {"c_1": 0.7, "gamma_w_1": 2.5, "gamma_v_1": 0.3, "kappa_1": 0.02, "W_max_1": 20.0}
+        expected |= {"V_max_1": 21.0, "c_2": 0.9, "gamma_w_2": 0.05, "kappa_2": 0.2, "W_max_2": 4.0, "dt": 0.004}
+    assert {k: p[k] for k in expected} == expected
