@@ -109,14 +109,24 @@ def _compile(module, example, batched, path: Path, label: str) -> None:
     t0 = time.perf_counter()
     B = torch.export.Dim("batch", min=1, max=1 << 20)
     shapes = [{0: B} if b else None for b in batched]
-    n_fixed = len(inspect.signature(module.forward).parameters) - 1  # the rest is *state
-    shapes = (*shapes[:n_fixed], tuple(shapes[n_fixed:])) if len(shapes) > n_fixed else tuple(shapes)
-    with torch.no_grad(), warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)  # torch-internal deprecations, not ours
-        warnings.simplefilter("ignore", DeprecationWarning)
-        ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
-        tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.pt2")
-        aoti_compile_and_package(ep, package_path=str(tmp))
+    params = list(inspect.signature(module.forward).parameters.values())
+    var = [i for i, q in enumerate(params) if q.kind is inspect.Parameter.VAR_POSITIONAL]
+    if var:  # export wants the specs of ``*args`` as one tuple in that position
+        shapes = (*shapes[: var[0]], tuple(shapes[var[0] :]))
+    shapes = tuple(shapes)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.pt2")
+    try:
+        with torch.no_grad(), warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)  # torch-internal deprecations, not ours
+            warnings.simplefilter("ignore", DeprecationWarning)
+            ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
+            aoti_compile_and_package(ep, package_path=str(tmp))
+    except Exception as exc:
+        tmp.unlink(missing_ok=True)
+        raise RuntimeError(
+            f"compiling the {label} failed ({type(exc).__name__}: {' '.join(str(exc).split())[:400]}); "
+            "sim.backend=eager runs the same law without compiling"
+        ) from exc
     os.replace(tmp, path)  # atomic: a reader never sees half an artifact
     print(f"quadnn: compiled in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
 

@@ -128,3 +128,15 @@ def test_parameter_vector_matches_its_documented_layout(name):
         expected |= {"c_1": 0.7, "gamma_w_1": 2.5, "gamma_v_1": 0.3, "kappa_1": 0.02, "W_max_1": 20.0}
         expected |= {"V_max_1": 21.0, "c_2": 0.9, "gamma_w_2": 0.05, "kappa_2": 0.2, "W_max_2": 4.0, "dt": 0.004}
     assert {k: p[k] for k in expected} == expected
+
+
+def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatch):
+    # a Python branch on a tensor value has no graph: the error says so and names the eager backend
+    class Branchy(torch.nn.Module):
+        def forward(self, y):
+            return (y * 2 if bool(y.sum() > 0) else y,)
+
+    monkeypatch.setenv("QUADNN_CACHE", str(tmp_path))
+    with pytest.raises(RuntimeError, match=r"compiling the branchy law failed .*sim\.backend=eager"):
+        aot.compiled(Branchy(), (torch.ones(3, 2, dtype=torch.float64),), [True], "k", "branchy law")
+    assert not list(tmp_path.glob("*.pt2"))  # nothing half-written is left to be loaded later
