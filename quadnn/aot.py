@@ -111,7 +111,7 @@ def _compile(module, example, batched, path: Path, label: str) -> None:
     shapes = [{0: B} if b else None for b in batched]
     params = list(inspect.signature(module.forward).parameters.values())
     var = [i for i, q in enumerate(params) if q.kind is inspect.Parameter.VAR_POSITIONAL]
-    if var:  # export wants the specs of ``*args`` as one tuple in that position
+    if var and len(shapes) > var[0]:  # export wants the specs of a non-empty ``*args`` as one tuple
         shapes = (*shapes[: var[0]], tuple(shapes[var[0] :]))
     shapes = tuple(shapes)
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.pt2")
