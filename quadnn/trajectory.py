@@ -9,11 +9,13 @@ a batch can fly its own trajectory.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import torch
 from torch import Tensor
+
+from quadnn.registry import Registry
 
 
 def _t(x, dtype=torch.float64) -> Tensor:
@@ -154,18 +156,19 @@ def step(start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, yaw: f
     return Step(start, end, t_step, Heading(yaw))
 
 
-TRAJECTORIES: dict[str, Callable[..., Sinusoid | Step]] = {
-    "hover": hover,
-    "step": step,
-    "circle": circle,
-    "lissajous": lissajous,
-    "figure8": figure8,
-    "helix": helix,
-}
+TRAJECTORIES = Registry("trajectory")
+TRAJECTORIES.update(
+    {
+        "hover": hover,
+        "step": step,
+        "circle": circle,
+        "lissajous": lissajous,
+        "figure8": figure8,
+        "helix": helix,
+    }
+)
 
 
 def make_trajectory(name: str, **kwargs) -> Sinusoid | Step:
     """Build a trajectory by registry name; an unknown name lists the known ones."""
-    if name not in TRAJECTORIES:
-        raise KeyError(f"unknown trajectory {name!r}; known: {sorted(TRAJECTORIES)}")
     return TRAJECTORIES[name](**kwargs)

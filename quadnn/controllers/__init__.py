@@ -9,22 +9,14 @@ registered in :data:`CONTROLLERS`. Both backends of :mod:`quadnn.period` then ru
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import torch
 
 from quadnn.controllers.adaptive import AdaptiveController
 from quadnn.controllers.geometric import ControlOutput, GeometricController, geometric_control
+from quadnn.registry import Registry
 
-CONTROLLERS: dict[str, Callable] = {}
-
-
-def register(name: str):
-    def deco(fn):
-        CONTROLLERS[name] = fn
-        return fn
-
-    return deco
+CONTROLLERS = Registry("controller")  # name -> builder(params, networks, m, J, g)
+register = CONTROLLERS.register
 
 
 @register("geometric")
@@ -39,8 +31,6 @@ def _adaptive(params, networks, m: float, J: torch.Tensor, g: float) -> Adaptive
 
 def make_controller(params, networks, m: float, J: torch.Tensor, g: float):
     """Build ``params.name`` with its gains; ``networks`` (:class:`~quadnn.params.NetworksParams`) if it uses them."""
-    if params.name not in CONTROLLERS:
-        raise KeyError(f"unknown controller {params.name!r}; known: {sorted(CONTROLLERS)}")
     return CONTROLLERS[params.name](params, networks, m, J, g)
 
 

@@ -10,21 +10,13 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-ACTIVATIONS: dict[str, type[Activation]] = {}
+from quadnn.registry import Registry
 
-
-def register(name: str):
-    def deco(cls):
-        cls.name = name
-        ACTIVATIONS[name] = cls
-        return cls
-
-    return deco
+ACTIVATIONS = Registry("activation")
+register = ACTIVATIONS.register
 
 
 class Activation:
-    name = "abstract"
-
     def __call__(self, z: Tensor) -> tuple[Tensor, Tensor]:
         """``z -> (s(z), s'(z))``, computed together to share work."""
         raise NotImplementedError
@@ -70,6 +62,4 @@ class SiLU(Activation):
 
 
 def make_activation(name: str) -> Activation:
-    if name not in ACTIVATIONS:
-        raise KeyError(f"unknown activation {name!r}; known: {sorted(ACTIVATIONS)}")
     return ACTIVATIONS[name]()

@@ -10,10 +10,11 @@ from collections.abc import Callable
 import torch
 from torch import Tensor
 
+from quadnn.registry import Registry
 from quadnn.so3 import rotmat_to_euler
 
 FeatureFn = Callable[..., Tensor]
-FEATURES: dict[str, tuple[int, FeatureFn]] = {}
+FEATURES = Registry("network feature")  # name -> (n_in, fn)
 
 
 def register(name: str, n_in: int):

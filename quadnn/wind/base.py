@@ -7,16 +7,10 @@ from typing import Protocol
 
 import numpy as np
 
-WIND_MODELS: dict[str, type[WindModel]] = {}
+from quadnn.registry import Registry
 
-
-def register(name: str):
-    def deco(cls):
-        cls.kind = name
-        WIND_MODELS[name] = cls
-        return cls
-
-    return deco
+WIND_MODELS = Registry("wind kind")
+register = WIND_MODELS.register
 
 
 class WindSampler(Protocol):  # noqa: D101
@@ -25,8 +19,6 @@ class WindSampler(Protocol):  # noqa: D101
 
 
 class WindModel:
-    kind = "abstract"
-
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         """Start one realisation per vehicle; vehicle ``i`` draws only from ``rngs[i]``."""
         raise NotImplementedError
@@ -37,8 +29,6 @@ class WindModel:
 
 class Sum(WindModel):
     """Sum of wind models; each part draws from its own child generator of the seed."""
-
-    kind = "sum"
 
     def __init__(self, parts: Sequence[WindModel]) -> None:
         self.parts = list(parts)
@@ -68,8 +58,6 @@ def make_wind(spec: Mapping | Sequence[Mapping] | None) -> WindModel:
         return models[0] if len(models) == 1 else Sum(models)
     spec = dict(spec)
     kind = spec.pop("kind", None)
-    if kind not in WIND_MODELS:
-        raise KeyError(f"unknown wind kind {kind!r}; known: {sorted(WIND_MODELS)}")
     cls = WIND_MODELS[kind]
     try:
         return cls(**spec)

@@ -1,0 +1,23 @@
+"""Name -> plug-in tables: activations, network features, controllers, trajectories, wind models."""
+
+from __future__ import annotations
+
+
+class Registry(dict):
+    """A ``dict`` filled by the :meth:`register` decorator; a missing name fails listing the known ones."""
+
+    def __init__(self, what: str) -> None:
+        super().__init__()
+        self.what = what
+
+    def register(self, name: str):
+        """``@TABLE.register("name")`` stores the decorated class or function under ``name``."""
+
+        def deco(obj):
+            self[name] = obj
+            return obj
+
+        return deco
+
+    def __missing__(self, name):
+        raise KeyError(f"unknown {self.what} {name!r}; known: {sorted(self)}")
