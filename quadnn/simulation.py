@@ -259,11 +259,11 @@ def _fly(
 
         bar = tqdm(total=n_steps, unit="step", mininterval=0.5, leave=False)
     tick = max(n_steps // 100, 1)
-    last = None
     all_alive = True
     with torch.inference_mode():
         for k in range(n_steps + 1):
             t = k * dt
+            vw = sampler(t)  # (B, 3), also at the last row, so every logged row has its wind
             c0 = time.perf_counter()
             xd, b1d = trajectory(t)
             omega_t, block_t = control(y, xd, b1d)
@@ -289,15 +289,15 @@ def _fly(
                         status[i], reason[i], t_end[i], alive[i] = "diverged", f"{why} at t={t:.3f} s", t, False
                         final_norms[i] = block[i, i_norms : i_norms + 4]
             if log is not None and k % log_every == 0:
-                row[:, 0] = t
-                row[:, 1:19] = plant.out[:, :18]
-                row[:, 19:25] = xd.numpy()[..., :2, :].reshape(*xd.shape[:-2], 6)
-                row[:, I_BLOCK : I_BLOCK + N_LOGGED] = block[:, :N_LOGGED]
-                row[:, I_DELTA : I_DELTA + 6] = plant.out[:, d12]
                 last = log[k // log_every]
-                if logged.all():
-                    last[:] = row
-                else:
+                dst = last if logged.all() else row  # straight into the log unless some vehicles stopped
+                dst[:, 0] = t
+                dst[:, 1:19] = plant.out[:, :18]
+                dst[:, 19:25] = xd.numpy()[..., :2, :].reshape(*xd.shape[:-2], 6)
+                dst[:, I_BLOCK : I_BLOCK + N_LOGGED] = block[:, :N_LOGGED]
+                dst[:, I_VW : I_VW + 3] = vw
+                dst[:, I_DELTA : I_DELTA + 6] = plant.out[:, d12]
+                if dst is row:
                     last[logged] = row[logged]
             c2 = time.perf_counter()
             if k == n_steps or not alive.any():
@@ -307,12 +307,6 @@ def _fly(
                 break
             metrics.add(ex_n, eR_n, block[:, i_sat], alive)
 
-            vw = sampler(t)
-            if log is not None and k % log_every == 0:
-                if all_alive:
-                    last[:, I_VW : I_VW + 3] = vw
-                else:
-                    last[alive, I_VW : I_VW + 3] = vw[alive]
             c3 = time.perf_counter()
             if all_alive and not alive.all():
                 all_alive = False

@@ -71,7 +71,6 @@ class AdaptiveController(GeometricController):
     def law(self, x, v, R, Omega, xd, b1d, state: tuple[Tensor, ...], p: Tensor):
         W1, V1, W2, V2, e_prev = state
         n = len(GeometricController.PARAMETERS)
-        m, g, J1, J2, J3, kx, kv, kR, kOmega = p[:n].unbind(0)
         c1, gw1, gv1, k1, Wm1, Vm1, c2, gw2, gv2, k2, Wm2, Vm2, dt = p[n:].unbind(0)
         (_, net1, feat1), (_, net2, feat2) = self.nets
         errs = e_prev.unflatten(-1, (4, 3)).unbind(-2)
@@ -79,8 +78,7 @@ class AdaptiveController(GeometricController):
         x2 = feat2(x, v, R, Omega, *errs)
         D1, h1 = ann.forward(x1, W1, V1, net1.activation)  # eq. OENN, Delta_bar_1
         D2, h2 = ann.forward(x2, W2, V2, net2.activation)  # Delta_bar_2
-        J = torch.stack([J1, J2, J3])
-        out: ControlOutput = geometric_control(x, v, R, Omega, xd, b1d, m, J, g, kx, kv, kR, kOmega, D1, D2)
+        out: ControlOutput = geometric_control(x, v, R, Omega, xd, b1d, *self.unpack(p), D1, D2)
         a1 = out.ev + c1 * out.ex  # eq. a1a2
         a2 = out.eOmega + c2 * out.eR
         dW1, dV1 = ann.rates(x1, a1, h1, W1, V1, gw1, gv1, k1, Wm1, Vm1)  # eqs. Wdot, Vdot, projected

@@ -125,9 +125,14 @@ class GeometricController:
     def initial_state(self, seeds: list[int]) -> tuple[Tensor, ...]:
         return ()
 
+    @staticmethod
+    def unpack(p: Tensor) -> tuple[Tensor, ...]:
+        """``(m, J (3,), g, kx, kv, kR, kOmega)`` from the first ``len(PARAMETERS)`` entries of ``p``."""
+        m, g, kx, kv, kR, kOmega = p[0], p[1], p[5], p[6], p[7], p[8]
+        return m, p[2:5], g, kx, kv, kR, kOmega
+
     def law(self, x, v, R, Omega, xd, b1d, state: tuple[Tensor, ...], p: Tensor):
-        m, g, J1, J2, J3, kx, kv, kR, kOmega = p.unbind(0)
         z = torch.zeros_like(x)
-        out = geometric_control(x, v, R, Omega, xd, b1d, m, torch.stack([J1, J2, J3]), g, kx, kv, kR, kOmega, z, z)
+        out = geometric_control(x, v, R, Omega, xd, b1d, *self.unpack(p), z, z)
         out.weight_norms = torch.zeros_like(x[..., :1]).expand(*x.shape[:-1], 4)
         return out, ()
