@@ -12,7 +12,6 @@ checkout; a file lock makes parallel sweep jobs compile each artifact once.
 
 from __future__ import annotations
 
-import fcntl
 import hashlib
 import inspect
 import json
@@ -24,6 +23,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import torch
+
+from quadnn.locking import locked
 
 ROOT = Path(__file__).resolve().parent.parent
 _LOADED: dict[str, Callable] = {}
@@ -89,14 +90,9 @@ def compiled(
     if key in _LOADED:
         return _LOADED[key]
     path = cache_dir() / f"{label.replace(' ', '_')}-{key}.pt2"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path.parent / f".{path.stem}.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            if not path.exists():
-                _compile(module, example, batched, path, label)
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+    with locked(path.parent / f".{path.stem}.lock"):
+        if not path.exists():
+            _compile(module, example, batched, path, label)
     runner = _load(path)
     _LOADED[key] = runner
     return runner

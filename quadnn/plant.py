@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import copy
 import ctypes
-import fcntl
 import importlib.util
 import os
 import shutil
@@ -28,6 +27,8 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+
+from quadnn.locking import locked
 
 ROOT = Path(__file__).resolve().parent.parent
 FMU_NAME = "QuadrotorWind.fmu"
@@ -84,14 +85,9 @@ def default_fmu_path() -> Path:
             f"{target} is missing and fmu/build.py is not next to the package; "
             "set QUADNN_FMU to the path of a QuadrotorWind.fmu"
         )
-    target.parent.mkdir(parents=True, exist_ok=True)
-    with open(target.parent / ".build.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            if builder.is_stale(target):
-                builder.build(target)
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+    with locked(target.parent / ".build.lock"):
+        if builder.is_stale(target):
+            builder.build(target)
     return target
 
 
