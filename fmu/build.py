@@ -1,8 +1,12 @@
-"""Build ``build/QuadrotorWind.fmu`` (FMI 2.0, Model Exchange + Co-Simulation) from ``fmu/``.
+"""Build ``QuadrotorWind.fmu`` (FMI 2.0, Model Exchange + Co-Simulation) from ``fmu/``.
 
-    python fmu/build.py            # build if missing or older than its sources
-    python fmu/build.py --force    # always rebuild
-    python fmu/build.py --sanitize # also build build/leak_check (AddressSanitizer/LeakSanitizer)
+    python fmu/build.py            # build into the cache unless it is there (prints the path)
+    python fmu/build.py --out F    # build into F (e.g. build/QuadrotorWind.fmu to hand it on)
+    python fmu/build.py --sanitize # also build the leak_check driver (AddressSanitizer/LeakSanitizer)
+
+The default target is content-addressed: ``<quadnn cache>/fmu/<hash of the sources>/``
+(:mod:`quadnn.cache`), so an installed package builds once per source version and never writes
+into its own directory; ``python -m quadnn.fmu.build`` does the same from an installed package.
 
 Compiles with the machine's gcc against the FMI headers shipped in the installed fmpy package
 (``fmpy/c-code``) and packs ``binaries/linux64``, ``sources/`` (so an importer can rebuild it,
@@ -12,6 +16,7 @@ e.g. ``fmpy compile``) and ``modelDescription.xml`` into the archive.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import os
 import shutil
 import subprocess
@@ -21,13 +26,36 @@ import zipfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
+if __package__:  # quadnn.fmu, installed or mapped from the checkout
+    from . import variables
+else:  # python fmu/build.py
+    sys.path.insert(0, str(HERE))
+    import variables  # noqa: E402
 
-import variables  # noqa: E402
-
-FMU_PATH = ROOT / "build" / f"{variables.MODEL_IDENTIFIER}.fmu"
 SOURCES = [HERE / "src" / name for name in ("fmi2.c", "quadrotor.c", "quadrotor.h", "variables.h")]
+FMU_NAME = f"{variables.MODEL_IDENTIFIER}.fmu"
+
+
+def source_digest() -> str:
+    """SHA-256 (first 16 hex digits) of everything the FMU is built from."""
+    h = hashlib.sha256()
+    for p in [*SOURCES, HERE / "modelDescription.xml"]:
+        h.update(p.name.encode() + b"\0" + p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def cache_dir() -> Path:
+    """``$QUADNN_CACHE`` or the user cache directory (same rule as :mod:`quadnn.cache`)."""
+    import platformdirs
+
+    return Path(os.environ.get("QUADNN_CACHE") or platformdirs.user_cache_dir("quadnn"))
+
+
+def default_target() -> Path:
+    """``<cache>/fmu/<source digest>/QuadrotorWind.fmu``."""
+    return cache_dir() / "fmu" / source_digest() / FMU_NAME
+
+
 CFLAGS = ["-O2", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror"]
 
 
@@ -45,7 +73,7 @@ def inputs() -> list[Path]:
     return [*SOURCES, HERE / "modelDescription.xml", HERE / "variables.py", Path(__file__)]
 
 
-def is_stale(target: Path = FMU_PATH) -> bool:
+def is_stale(target: Path) -> bool:
     """True when the FMU is missing or older than any of its sources."""
     if not target.exists():
         return True
@@ -63,9 +91,10 @@ def _compile(out: Path, extra: list[str], sources: list[Path], shared: bool = Tr
     subprocess.run(cmd, check=True)
 
 
-def build(target: Path = FMU_PATH) -> Path:
-    """Compile the shared library and pack the FMU; returns its path."""
+def build(target: Path | None = None) -> Path:
+    """Compile the shared library and pack the FMU (default :func:`default_target`); returns its path."""
     variables.main([])  # regenerate modelDescription.xml and variables.h if the table changed
+    target = target or default_target()
     target.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         stage = Path(tmp)
@@ -87,7 +116,7 @@ def build(target: Path = FMU_PATH) -> Path:
 
 def build_leak_check() -> Path:
     """A C driver that runs instantiate/reset/terminate cycles under AddressSanitizer."""
-    out = ROOT / "build" / "leak_check"
+    out = cache_dir() / "leak_check" / source_digest() / "leak_check"
     out.parent.mkdir(parents=True, exist_ok=True)
     _compile(
         out,
@@ -98,17 +127,19 @@ def build_leak_check() -> Path:
     return out
 
 
-def ensure_built(target: Path = FMU_PATH) -> Path:
-    """Build the FMU if it is missing or older than its sources."""
+def ensure_built(target: Path | None = None) -> Path:
+    """Build the FMU if it is missing or older than its sources (default target: the cache)."""
+    target = target or default_target()
     return build(target) if is_stale(target) else target
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--force", action="store_true", help="rebuild even if up to date")
-    ap.add_argument("--sanitize", action="store_true", help="also build build/leak_check")
+    ap.add_argument("--out", type=Path, help="where to write the .fmu (default: the cache)")
+    ap.add_argument("--sanitize", action="store_true", help="also build the leak_check driver")
     args = ap.parse_args()
-    path = build() if args.force else ensure_built()
+    path = build(args.out) if args.force else ensure_built(args.out)
     print(f"built {path}" if path.exists() else "failed")
     if args.sanitize:
         print(f"built {build_leak_check()}")

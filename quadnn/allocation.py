@@ -6,12 +6,12 @@ second row ``[0 -dh 0 -dh]`` is singular (shared/DESIGN.md section 3).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import torch
 from torch import Tensor
 
 from quadnn.so3 import matmul
-
-Number = float | Tensor
 
 E3 = (0.0, 0.0, 1.0)
 
@@ -33,16 +33,23 @@ def allocation_matrix(r: Tensor, C_TQ: float) -> Tensor:
     return torch.cat([torch.ones(1, 4, dtype=r.dtype), arm.T], dim=0)
 
 
-def allocate(
-    f: Tensor, M: Tensor, B_inv_T: Tensor, C_T_prime: Number, omega_min: Number, omega_max: Number
-) -> tuple[Tensor, Tensor]:
+class AllocationParams(NamedTuple):
+    """What :func:`allocate` reads, as tensors."""
+
+    C_T_prime: Tensor  # N s^2, thrust constant of the simplified model
+    omega_min: Tensor  # rad/s, motor limits
+    omega_max: Tensor
+    B_inv_T: Tensor  # (4, 4), transpose of the inverse allocation matrix
+
+
+def allocate(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor]:
     """Rotor speeds ``omega = sqrt(clip(T', 0) / C'_T)``, saturated: ``(*b,), (*b, 3) -> (*b, 4), (*b,) bool``.
 
     ``T' = B^-1 [f, M]``; ``saturated`` when a speed was clipped or a rotor would need to push.
     """
-    T = matmul(torch.cat([f[..., None], M], dim=-1).unsqueeze(-2), B_inv_T).squeeze(-2)
-    omega = (T.clamp_min(0.0) / C_T_prime).sqrt()
-    clipped = omega.clamp(omega_min, omega_max)
+    T = matmul(torch.cat([f[..., None], M], dim=-1).unsqueeze(-2), p.B_inv_T).squeeze(-2)
+    omega = (T.clamp_min(0.0) / p.C_T_prime).sqrt()
+    clipped = omega.clamp(p.omega_min, p.omega_max)
     saturated = ((clipped != omega) | (T < 0)).any(-1)
     return clipped, saturated
 
@@ -56,11 +63,11 @@ class Allocator:
         self.C_T_prime = C_T_prime
         self.omega_min, self.omega_max = omega_min, omega_max
 
-    def parameters(self) -> Tensor:
-        """``[C'_T, omega_min, omega_max, vec(B^-T)]``, ``(19,)``: what :func:`allocate` reads."""
-        head = torch.tensor([self.C_T_prime, self.omega_min, self.omega_max], dtype=torch.float64)
-        return torch.cat([head, self.B_inv_T.flatten()])
+    def parameters(self) -> AllocationParams:
+        """What :func:`allocate` reads, by name."""
+        t = (torch.tensor(float(v), dtype=torch.float64) for v in (self.C_T_prime, self.omega_min, self.omega_max))
+        return AllocationParams(*t, self.B_inv_T)
 
     def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor]:
         """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool``."""
-        return allocate(f, M, self.B_inv_T, self.C_T_prime, self.omega_min, self.omega_max)
+        return allocate(f, M, self.parameters())

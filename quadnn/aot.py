@@ -6,8 +6,11 @@ compiles it to a shared library with the system C++ compiler (gcc, OpenMP) and l
 an eager period (benchmarks/closed_loop.py measures both). Gains, masses and the time step are
 inputs of the graph, not constants, so one artifact serves a whole gain sweep; what changes the
 graph (controller, features, widths, activations, the code itself, torch, the CPU's vector
-instruction set) is the cache key. Artifacts live in ``$QUADNN_CACHE`` or ``build/aot/`` of the
-checkout; a file lock makes parallel sweep jobs compile each artifact once.
+instruction set) is the cache key. Artifacts live in the per-user cache (:mod:`quadnn.cache`);
+a file lock makes parallel sweep jobs compile each artifact once.
+
+Inputs and outputs may be pytrees (NamedTuples of tensors): :func:`compiled` flattens them with
+one generic function (:mod:`quadnn.tree`) and the artifact runs on the flat leaves.
 """
 
 from __future__ import annotations
@@ -24,15 +27,16 @@ from pathlib import Path
 
 import torch
 
+from quadnn import cache, tree
 from quadnn.locking import locked
 
-ROOT = Path(__file__).resolve().parent.parent
-_LOADED: dict[str, Callable] = {}
+PACKAGE = Path(__file__).resolve().parent
+_LOADED: dict[str, FlatRunner] = {}
 
 
 def cache_dir() -> Path:
-    """``$QUADNN_CACHE`` if set, else ``build/aot`` next to the package."""
-    return Path(os.environ.get("QUADNN_CACHE") or ROOT / "build" / "aot")
+    """Where the artifacts go: ``<quadnn cache>/aot`` (:func:`quadnn.cache.cache_root`)."""
+    return cache.cache_root() / "aot"
 
 
 def _vec_isa() -> str:
@@ -43,7 +47,17 @@ def _vec_isa() -> str:
     return f"{platform.machine()}-{torch.backends.cpu.get_cpu_capability()}"
 
 
-GRAPH_SOURCES = ("aot.py", "period.py", "allocation.py", "so3.py", "jet.py", "controllers", "nn")
+GRAPH_SOURCES = (
+    "aot.py",
+    "tree.py",
+    "layout.py",
+    "period.py",
+    "allocation.py",
+    "so3.py",
+    "jet.py",
+    "controllers",
+    "nn",
+)
 
 
 def _source_digest(objects: Sequence[object]) -> str:
@@ -51,7 +65,7 @@ def _source_digest(objects: Sequence[object]) -> str:
     of the source of ``objects`` (the controller class, activations, features: user plug-ins
     may live outside the package)."""
     h = hashlib.sha256()
-    pkg = ROOT / "quadnn"
+    pkg = PACKAGE
     for name in GRAPH_SOURCES:
         files = [pkg / name] if name.endswith(".py") else sorted((pkg / name).rglob("*.py"))
         for f in files:
@@ -77,23 +91,62 @@ def cache_key(structure: tuple, plugins: Sequence[object] = ()) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:24]
 
 
+class _Flat(torch.nn.Module):
+    """``module`` on flat leaves: rebuilds the pytree arguments, flattens the outputs."""
+
+    def __init__(self, module: torch.nn.Module, in_spec: tree.TreeSpec) -> None:
+        super().__init__()
+        self.module, self.in_spec = module, in_spec
+        self.out_spec: tree.TreeSpec | None = None
+
+    def forward(self, *leaves: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        out, self.out_spec = tree.flatten(self.module(*tree.unflatten(list(leaves), self.in_spec)))
+        return tuple(out)
+
+
+class FlatRunner:
+    """A loaded artifact: :meth:`run` on flat tensors returns the flat outputs; :meth:`__call__`
+    takes and returns the pytrees of the traced module."""
+
+    def __init__(self, run: Callable[..., list[torch.Tensor]], in_spec: tree.TreeSpec, out_spec: tree.TreeSpec):
+        self.run, self.in_spec, self.out_spec = run, in_spec, out_spec
+        self.build_seconds = 0.0
+
+    def __call__(self, *args: object) -> object:
+        leaves, spec = tree.flatten(args)
+        if spec != self.in_spec:
+            raise ValueError(f"inputs of another structure than the traced ones: {spec} != {self.in_spec}")
+        return tree.unflatten(self.run(*leaves), self.out_spec)
+
+
 def compiled(
     module: torch.nn.Module,
-    example: tuple[torch.Tensor, ...],
+    example: tuple[object, ...],
     batched: Sequence[bool],
     key: str,
     label: str = "control period",
-) -> Callable:
-    """Load (or first compile) ``module`` for inputs like ``example``; the first axis of every
-    ``batched`` input is the (dynamic) batch size. Returns a callable with ``module``'s signature
-    whose outputs are a list of tensors."""
+) -> FlatRunner:
+    """Load (or first compile) ``module`` for arguments like ``example`` (tensors or pytrees of
+    tensors); every leaf of a ``batched`` argument has the (dynamic) batch size as its first axis.
+    """
     if key in _LOADED:
-        return _LOADED[key]
+        runner = _LOADED[key]
+        runner.build_seconds = 0.0
+        return runner
+    leaves, in_spec = tree.flatten(tuple(example))
+    flags = [b for arg, b in zip(example, batched, strict=True) for _ in tree.flatten(arg)[0]]
+    flat = _Flat(module, in_spec)
+    with torch.no_grad():
+        flat(*leaves)  # one eager call: the output structure
+    assert flat.out_spec is not None
     path = cache_dir() / f"{label.replace(' ', '_')}-{key}.pt2"
+    t0 = time.perf_counter()
     with locked(path.parent / f".{path.stem}.lock"):
-        if not path.exists():
-            _compile(module, example, batched, path, label)
-    runner = _load(path)
+        built = not path.exists()
+        if built:
+            _compile(flat, tuple(leaves), flags, path, label)
+    runner = FlatRunner(_load(path), in_spec, flat.out_spec)
+    runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner
 
@@ -104,12 +157,7 @@ def _compile(module, example, batched, path: Path, label: str) -> None:
     print(f"quadnn: compiling the {label} for this machine (once; about a minute) -> {path}", file=sys.stderr)
     t0 = time.perf_counter()
     B = torch.export.Dim("batch", min=1, max=1 << 20)
-    shapes = [{0: B} if b else None for b in batched]
-    params = list(inspect.signature(module.forward).parameters.values())
-    var = [i for i, q in enumerate(params) if q.kind is inspect.Parameter.VAR_POSITIONAL]
-    if var and len(shapes) > var[0]:  # export wants the specs of a non-empty ``*args`` as one tuple
-        shapes = (*shapes[: var[0]], tuple(shapes[var[0] :]))
-    shapes = tuple(shapes)
+    shapes = (tuple({0: B} if b else None for b in batched),)  # forward(*leaves): one spec for ``*args``
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.pt2")
     try:
         with torch.no_grad(), warnings.catch_warnings():

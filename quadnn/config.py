@@ -10,13 +10,15 @@ what Hydra cannot (physical ranges, registry names, trajectory and wind argument
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from quadnn.params import ConfigError, ControllerParams, NetworksParams, Vehicle
-from quadnn.simulation import SimParams
+from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimParams, Vehicle
+from quadnn.plugins import import_plugins
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind
 from quadnn.wind.dryden import SEVERITY_W20_KT
@@ -28,7 +30,7 @@ TURBULENCE = ["none", *SEVERITY_W20_KT]
 class PlantConf:
     """The FMU: its path (default: built from ``fmu/``) and model switches."""
 
-    fmu: str | None = None  # path to a QuadrotorWind.fmu; null builds/uses build/QuadrotorWind.fmu
+    fmu: str | None = None  # path to a QuadrotorWind.fmu; null: built from the package's sources into the cache
     aero: bool = True  # blade-element wind model; false: the plant equals the controller model
 
 
@@ -117,6 +119,7 @@ class Config:
     sim: SimParams = field(default_factory=SimParams)
     name: str = "flight"  # label of the run in tables and figures
     figures: bool = True  # write the per-run figures
+    plugins: list[str] = field(default_factory=list)  # modules (or .py files) imported first: user registrations
 
 
 def schema() -> DictConfig:
@@ -142,32 +145,54 @@ def register() -> None:
     ConfigStore.instance().store(name="config_schema", node=schema())
 
 
-@dataclass
+@dataclass(frozen=True)
+class PlantSpec:
+    """The one way to name the plant: an FMU file (None: the package's, built on demand) and its parameters."""
+
+    fmu: str | None
+    params: dict[str, Any]  # FMU parameter values by name (the vehicle's, dt_internal, aero)
+
+
+@dataclass(frozen=True)
 class Run:
-    """Validated objects for :func:`quadnn.simulation.fly`."""
+    """A validated run description: what :func:`quadnn.simulation.fly` flies.
+
+    Built once by :func:`build`; ``dataclasses.replace(run, trajectory=...)`` swaps a part (e.g.
+    a trajectory with a batch shape, which no config file can express).
+    """
 
     cfg: Config
-    trajectory: Any
+    vehicle: Vehicle
+    controller: ControllerParams
+    networks: NetworksParams  # resolved: each network its architecture's parameter dataclass
+    sim: SimParams
+    trajectory: Callable
     wind: WindModel
-    plant_params: dict[str, Any]
-    fmu_path: str | None = None
+    plant: PlantSpec
+
+    @property
+    def name(self) -> str:
+        return self.cfg.name
 
 
 def build(cfg: DictConfig | Config) -> Run:
-    """Turn a composed config into validated run objects; raises ConfigError naming the key."""
-    c: Config = OmegaConf.to_object(cfg) if isinstance(cfg, DictConfig) else cfg
+    """Turn a config into a validated :class:`Run`; raises ConfigError naming the key.
+
+    The only place configs are validated. ``cfg.plugins`` are imported first, so that names
+    registered there (controllers, architectures, activations, winds, trajectories) resolve.
+    """
+    import_plugins(list((cfg.get("plugins") if isinstance(cfg, DictConfig) else cfg.plugins) or []))
+    c: Config = OmegaConf.to_object(cfg) if isinstance(cfg, DictConfig) else cfg  # type: ignore[assignment]
     c.vehicle.validate()
     c.controller.validate()
-    c.network.validate()
+    networks = c.network.resolve()
     c.sim.validate()
-    if c.plant.fmu is not None:
-        from pathlib import Path
-
-        if not Path(c.plant.fmu).exists():
-            raise ConfigError(f"plant.fmu = {c.plant.fmu!r}: no such file")
+    if c.plant.fmu is not None and not Path(c.plant.fmu).exists():
+        raise ConfigError(f"plant.fmu = {c.plant.fmu!r}: no such file")
     trajectory = c.trajectory.build()
     wind = c.wind.model()
-    return Run(c, trajectory, wind, {"aero": c.plant.aero}, c.plant.fmu)
+    params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
+    return Run(c, c.vehicle, c.controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params))
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:

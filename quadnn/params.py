@@ -7,7 +7,8 @@ a wrong type fails at composition; ``validate()`` adds the physical checks Hydra
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields, is_dataclass
+from typing import Any
 
 
 class ConfigError(ValueError):
@@ -76,13 +77,19 @@ class GeometricGains:
 
 @dataclass(frozen=True)
 class NetworkParams:
-    """One adaptive network (Sec. ANN): architecture, features and adaptive-law gains."""
+    """The paper's one-hidden-layer network (Sec. ANN, architecture ``mlp``) and its adaptive-law gains.
 
+    Other architectures define their own parameter dataclass (:mod:`quadnn.nn.approximator`);
+    ``architecture`` picks one, and the keys of ``network.position`` / ``network.attitude`` are
+    checked against that architecture's fields.
+    """
+
+    architecture: str = "mlp"  # registry name, quadnn.nn.approximator.ARCHITECTURES
     activation: str = "sigmoid"  # registry name, quadnn.nn.activations
     hidden: int = 10  # N2
     features: str = "state"  # registry name, quadnn.nn.features
-    gamma_w: float = 10.0  # adaptation gain of W (eq. Wdot)
-    gamma_v: float = 1.0  # adaptation gain of V (eq. Vdot)
+    gamma_w: float = 2.0  # adaptation gain of W (eq. Wdot); README, "Choices written down"
+    gamma_v: float = 0.2  # adaptation gain of V (eq. Vdot)
     kappa: float = 0.01  # sigma-modification
     W_max: float = 30.0  # ||W|| <= W_max (gradient projection)
     V_max: float = 30.0  # ||V|| <= V_max
@@ -105,24 +112,53 @@ class NetworkParams:
                 raise ConfigError(f"{prefix}.{n} = {getattr(self, n)!r}: must be >= 0")
 
 
-def _default_position_net() -> NetworkParams:
-    return NetworkParams(features="state", gamma_w=2.0, gamma_v=0.2, c=1.0)
+#: the position network's defaults (i = 1): the paper's inputs [1, x, v]
+POSITION_NET = NetworkParams()
+#: the attitude network's defaults (i = 2): [1, E(R), Omega]; gains from the scan in the README
+ATTITUDE_NET = NetworkParams(features="euler", gamma_w=0.01, gamma_v=0.0025, kappa=0.1, W_max=5.0)
 
 
-def _default_attitude_net() -> NetworkParams:
-    return NetworkParams(features="euler", gamma_w=0.01, gamma_v=0.0025, kappa=0.1, W_max=5.0, c=1.0)
+def resolve_network(spec: Any, prefix: str) -> Any:
+    """A network's parameters from its config node (a mapping, or an architecture's dataclass).
+
+    The ``architecture`` key picks the parameter dataclass (:mod:`quadnn.nn.approximator`);
+    an unknown key fails naming the allowed ones. Returns the validated dataclass.
+    """
+    from quadnn.nn.approximator import ARCHITECTURES
+
+    if is_dataclass(spec) and not isinstance(spec, type):
+        params = spec
+    else:
+        d = dict(spec)
+        arch = d.get("architecture", "mlp")
+        if arch not in ARCHITECTURES:
+            raise ConfigError(f"{prefix}.architecture = {arch!r}: allowed {sorted(ARCHITECTURES)}")
+        cls = ARCHITECTURES[arch].Params
+        allowed = [f.name for f in fields(cls)]
+        unknown = sorted(set(d) - set(allowed))
+        if unknown:
+            raise ConfigError(f"{prefix}.{unknown[0]}: not a key of architecture {arch!r}; allowed {allowed}")
+        params = cls(**d)
+    params.validate(prefix)
+    return params
 
 
 @dataclass(frozen=True)
 class NetworksParams:
-    """The two networks: ``position`` (i = 1, Delta_bar_1) and ``attitude`` (i = 2, Delta_bar_2)."""
+    """The two networks: ``position`` (i = 1, Delta_bar_1) and ``attitude`` (i = 2, Delta_bar_2).
 
-    position: NetworkParams = field(default_factory=_default_position_net)
-    attitude: NetworkParams = field(default_factory=_default_attitude_net)
+    In the Hydra schema each is an open mapping (architectures have their own keys); after
+    :meth:`resolve` each is its architecture's parameter dataclass.
+    """
 
-    def validate(self, prefix: str = "network") -> None:
-        self.position.validate(f"{prefix}.position")
-        self.attitude.validate(f"{prefix}.attitude")
+    position: Any = field(default_factory=lambda: asdict(POSITION_NET))
+    attitude: Any = field(default_factory=lambda: asdict(ATTITUDE_NET))
+
+    def resolve(self, prefix: str = "network") -> NetworksParams:
+        """Both networks as validated parameter dataclasses; raises ConfigError naming the key."""
+        return NetworksParams(
+            resolve_network(self.position, f"{prefix}.position"), resolve_network(self.attitude, f"{prefix}.attitude")
+        )
 
 
 @dataclass(frozen=True)
@@ -138,3 +174,33 @@ class ControllerParams:
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
         self.gains.validate(f"{prefix}.gains")
+
+
+BACKENDS = ("eager", "compiled")
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """Time grid, seed, backend and the divergence limits of one flight (``conf/sim/default.yaml``)."""
+
+    duration: float = 25.0  # s
+    rate: float = 500.0  # Hz, control rate (README, "Choices written down")
+    dt_internal: float = 0.002  # s, largest internal step of the FMU integrator (one CF4 step per period)
+    seed: int = 0  # turbulence and initial weights
+    transient: float = 5.0  # s, excluded from the "after transient" metrics
+    max_position_error: float = 10.0  # m, beyond this a run is marked diverged
+    log_every: int = 1  # keep every n-th step in the time series (0: no time series)
+    backend: str = "eager"  # "eager" (reference) or "compiled" (AOTInductor, quadnn.aot)
+    start_on_trajectory: bool = True  # v(0) = xd'(0); false: start at rest at xd(0)
+    x0_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, initial position minus xd(0)
+
+    def validate(self, prefix: str = "sim") -> None:
+        _positive(self, "duration", "rate", "dt_internal", "max_position_error", prefix=prefix)
+        if not (isinstance(self.log_every, int) and self.log_every >= 0):
+            raise ConfigError(f"{prefix}.log_every = {self.log_every!r}: must be an integer >= 0")
+        if len(self.x0_offset) != 3:
+            raise ConfigError(f"{prefix}.x0_offset = {self.x0_offset!r}: must be three numbers (m)")
+        if self.backend not in BACKENDS:
+            raise ConfigError(f"{prefix}.backend = {self.backend!r}: allowed values are {list(BACKENDS)}")
+        if not 0 <= self.transient < self.duration:
+            raise ConfigError(f"{prefix}.transient = {self.transient!r}: must be in [0, duration)")

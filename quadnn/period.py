@@ -1,15 +1,14 @@
 """One control period as one pure function of tensors, run eagerly or compiled ahead of time.
 
-``Period.forward(y, xd, b1d, p, *state) -> (omega, block, *next_state)`` evaluates the
-controller's law (its networks included) on the plant outputs, allocates rotor speeds and packs
-what the log and the metrics need into one ``block``:
+``Period.forward(y, xd, b1d, p, state) -> (omega, block, next_state)`` evaluates the
+controller's law (its approximators included) on the plant outputs, allocates rotor speeds and
+packs what the log and the metrics need into one ``block``:
 
-- ``y (B, 18)``: plant outputs ``x, v, vec(R)`` (row-major), ``Omega``;
+- ``y (B, 18)``: the plant's states (:data:`quadnn.layout.STATES`);
 - ``xd (B, 5, 3)``, ``b1d (B, 3, 3)``: the reference jets;
-- ``p (P,)``: the controller's :meth:`parameters` followed by the allocation's;
-- ``state``: the controller's per-vehicle state (the network weights), returned advanced by one
-  period;
-- ``block (B, len(BLOCK_COLUMNS))``.
+- ``p``: :class:`PeriodParams`, the controller's ``parameters(dt)`` and the allocation's, by name;
+- ``state``: the controller's per-vehicle state (any pytree), returned advanced by one period;
+- ``block (B, len(columns))``, the columns named by :func:`block_columns`.
 
 :class:`ControlStep` holds the state and runs the eager module (the reference) or its
 AOTInductor build (:mod:`quadnn.aot`); both run exactly this function.
@@ -17,88 +16,122 @@ AOTInductor build (:mod:`quadnn.aot`); both run exactly this function.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any, NamedTuple
+
 import torch
 from torch import Tensor, nn
 
-from quadnn import aot
-from quadnn.allocation import Allocator, allocate
+from quadnn import aot, layout, tree
+from quadnn.allocation import AllocationParams, Allocator, allocate
+from quadnn.params import BACKENDS
 
 V3 = ("1", "2", "3")
-BLOCK_COLUMNS = (
+#: the block's columns every controller produces, in order; the controller's own
+#: ``log_columns()`` follow, then :data:`METRIC_COLUMNS`
+CORE_COLUMNS = (
     [f"ex_{i}" for i in V3] + [f"ev_{i}" for i in V3] + [f"eR_{i}" for i in V3] + [f"eOmega_{i}" for i in V3]
     + ["Psi", "f"] + [f"M_{i}" for i in V3] + [f"omega_{j}" for j in ("1", "2", "3", "4")] + ["saturated"]
     + [f"Delta1_bar_{i}" for i in V3] + [f"Delta2_bar_{i}" for i in V3]
-    + ["norm_W1", "norm_V1", "norm_W2", "norm_V2", "ex_norm", "eR_norm"]
 )  # fmt: skip
-N_LOGGED = len(BLOCK_COLUMNS) - 2  # the two norms are for the metrics only
-BACKENDS = ("eager", "compiled")
+#: for the online metrics only, not logged
+METRIC_COLUMNS = ["ex_norm", "eR_norm"]
+
+
+def block_columns(controller: Any) -> list[str]:
+    """Names of the columns of ``block`` for ``controller``."""
+    return CORE_COLUMNS + list(controller.log_columns()) + METRIC_COLUMNS
+
+
+class PeriodParams(NamedTuple):
+    controller: Any  # the controller's parameters(dt) pytree
+    allocation: AllocationParams
 
 
 class Period(nn.Module):
     """The law of ``controller`` followed by the allocation; see the module docstring."""
 
-    def __init__(self, controller, n_controller_params: int) -> None:
+    def __init__(self, controller: Any) -> None:
         super().__init__()
-        self.controller, self.nc = controller, n_controller_params
+        self.controller = controller
+        self.extra = tuple(controller.log_columns())
 
-    def forward(self, y: Tensor, xd: Tensor, b1d: Tensor, p: Tensor, *state: Tensor):
-        x, v, R, Omega = y[:, 0:3], y[:, 3:6], y[:, 6:15].unflatten(-1, (3, 3)), y[:, 15:18]
-        out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p[: self.nc])
-        pa = p[self.nc :]
-        omega, sat = allocate(out.f, out.M, pa[3:].view(4, 4), pa[0], pa[1], pa[2])
+    def forward(self, y: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any) -> tuple[Tensor, Tensor, Any]:
+        x, v, R, Omega = layout.state_parts(y)
+        out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
+        omega, sat = allocate(out.f, out.M, p.allocation)
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,
-                sat[:, None].to(y.dtype), out.Delta1_bar, out.Delta2_bar, out.weight_norms,
+                sat[:, None].to(y.dtype), out.Delta1_bar, out.Delta2_bar,
+                *(out.extra[k][:, None] for k in self.extra),
                 torch.linalg.vector_norm(out.ex, dim=-1, keepdim=True),
                 torch.linalg.vector_norm(out.eR, dim=-1, keepdim=True),
             ],
             dim=-1,
         )  # fmt: skip
-        return (omega, block, *nxt)
+        return omega, block, nxt
 
 
 class ControlStep:
     """The controller of a batch of ``len(seeds)`` vehicles, one :class:`Period` per call.
 
-    ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(BLOCK_COLUMNS)))`` advances the state
-    by one period. ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
+    ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(columns)))`` advances the state by
+    one period. ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
     artifact; the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``).
     """
 
-    def __init__(self, controller, allocator: Allocator, dt: float, seeds: list[int], backend: str = "eager") -> None:
+    def __init__(
+        self, controller: Any, allocator: Allocator, dt: float, seeds: Sequence[int], backend: str = "eager"
+    ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"sim.backend = {backend!r}: allowed values are {list(BACKENDS)}")
         self.B = len(seeds)
-        pc = controller.parameters(dt)
-        self.p = torch.cat([pc, allocator.parameters()])
-        self.state = tuple(controller.initial_state(seeds))
-        self.module = Period(controller, len(pc))
+        self.p = PeriodParams(controller.parameters(dt), allocator.parameters())
+        self.columns = block_columns(controller)
+        self.module = Period(controller)
         self.backend = backend
-        if backend == "eager":
-            self.fn = self.module
-        else:
-            B = max(self.B, 2)  # trace with a batch > 1 so the batch axis stays symbolic
-            y = torch.zeros(B, 18, dtype=torch.float64)
-            y[:, 6:15] = torch.eye(3, dtype=torch.float64).flatten()  # R = I
-            example = (
-                y,
-                torch.zeros(B, 5, 3, dtype=torch.float64),
-                torch.eye(3, dtype=torch.float64).expand(B, 3, 3).contiguous(),
-                self.p,
-                *(s[:1].expand(B, *s.shape[1:]).contiguous() for s in self.state),
-            )
-            plugins = controller.plugins() if hasattr(controller, "plugins") else (type(controller),)
-            key = aot.cache_key(controller.structure(), plugins)
-            batched = [True, True, True, False] + [True] * len(self.state)
-            self.fn = aot.compiled(self.module, example, batched, key, f"{controller.name} control period")
+        state = controller.initial_state(seeds)
+        self._leaves, self._spec = tree.flatten(state)  # the compiled backend keeps the state flat
+        self._state = state
+        self.build_seconds = 0.0  # one-off compile time (0 when loaded from the cache)
+        if backend == "compiled":
+            self._p_leaves, _ = tree.flatten(self.p)
+            self.fn = self._compiled(controller)
+
+    def _compiled(self, controller: Any) -> aot.FlatRunner:
+        B = max(self.B, 2)  # trace with a batch > 1 so the batch axis stays symbolic
+        y = torch.zeros(B, layout.N_STATES, dtype=torch.float64)
+        y[:, layout.OUT["R"]] = torch.eye(3, dtype=torch.float64).flatten()  # R = I
+        state = tree.map_tensors(lambda s: s[:1].expand(B, *s.shape[1:]).contiguous(), self._state)
+        example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), torch.eye(3, dtype=torch.float64).expand(B, 3, 3))
+        key = aot.cache_key((controller.structure(), str(self._spec)), controller.plugins())
+        runner = aot.compiled(
+            self.module,
+            (*example, self.p, state),
+            (True, True, True, False, True),
+            key,
+            f"{controller.name} control period",
+        )
+        self.build_seconds = runner.build_seconds
+        return runner
+
+    @property
+    def state(self) -> Any:
+        """The controller's state (a pytree of ``(B, ...)`` tensors)."""
+        if self.backend == "compiled":
+            return tree.unflatten(self._leaves, self._spec)
+        return self._state
 
     def __call__(self, y: Tensor, xd: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor]:
         B = self.B
+        y = y[:, layout.STATE]  # the states: plant outputs may carry diagnostics after them
         xd = xd.expand(B, 5, 3)
         b1d = b1d.expand(B, 3, 3)
-        if self.backend == "compiled":  # the artifact reads dense inputs
-            y, xd, b1d = y.contiguous(), xd.contiguous(), b1d.contiguous()
-        omega, block, *nxt = self.fn(y, xd, b1d, self.p, *self.state)
-        self.state = tuple(nxt)
-        return omega, block
+        if self.backend == "eager":
+            omega, block, self._state = self.module(y, xd, b1d, self.p, self._state)
+            return omega, block
+        # the artifact reads dense inputs, flat: y, xd, b1d, the parameters' leaves, the state's
+        out = self.fn.run(y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves)
+        self._leaves = out[2:]
+        return out[0], out[1]

@@ -4,15 +4,15 @@ A thin layer over fmpy's ``FMU2Slave`` for the simulation loop: value references
 once by name, one instance is reused across runs with ``reset()``, each ``step`` sets all
 inputs in one ``fmi2SetReal``, advances with one ``fmi2DoStep`` and reads all outputs with one
 ``fmi2GetReal`` into a preallocated array (no per-step allocation), and a context manager
-always frees the instance. The FMU is built from ``fmu/`` on first use when it is missing or
-older than its sources.
+always frees the instance. The FMU is built from its sources (``quadnn.fmu``, the checkout's
+``fmu/``) into the per-user cache on first use. Names and order of inputs and outputs come from
+:mod:`quadnn.layout`, generated from ``fmu/variables.py``.
 """
 
 from __future__ import annotations
 
 import copy
 import ctypes
-import importlib.util
 import os
 import shutil
 from collections.abc import Mapping, Sequence
@@ -28,25 +28,14 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
 )
 
+from quadnn import layout
 from quadnn.locking import locked
 
-ROOT = Path(__file__).resolve().parent.parent
-FMU_NAME = "QuadrotorWind.fmu"
-
-#: Outputs read every step, in this order (``Plant.out``).
-STATE_NAMES = (
-    [f"x_{i}" for i in (1, 2, 3)]
-    + [f"v_{i}" for i in (1, 2, 3)]
-    + [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
-    + [f"Omega_{i}" for i in (1, 2, 3)]
-)
-DIAGNOSTIC_NAMES = (
-    [f"{q}_{j}" for q in ("T", "Q", "C_T", "lambda", "alpha") for j in (1, 2, 3, 4)]
-    + [f"{q}_{i}" for q in ("F", "M", "Delta1", "Delta2") for i in (1, 2, 3)]
-    + ["inflow_residual"]
-)
-OUTPUT_NAMES = tuple(STATE_NAMES + DIAGNOSTIC_NAMES)
-INPUT_NAMES = ("omega_1", "omega_2", "omega_3", "omega_4", "vw_1", "vw_2", "vw_3")
+#: Outputs read every step, in this order (``Plant.out``), and the inputs (quadnn.layout).
+STATE_NAMES = layout.STATES
+DIAGNOSTIC_NAMES = layout.DIAGNOSTICS
+OUTPUT_NAMES = layout.OUTPUTS
+INPUT_NAMES = layout.INPUTS
 
 
 class PlantError(RuntimeError):
@@ -60,35 +49,30 @@ class PlantError(RuntimeError):
         self.vehicles = list(vehicles)
 
 
-def _load_builder():
-    spec = importlib.util.spec_from_file_location("_quadnn_fmu_build", ROOT / "fmu" / "build.py")
-    if spec is None or spec.loader is None or not (ROOT / "fmu" / "build.py").exists():
-        return None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def default_fmu_path() -> Path:
-    """``$QUADNN_FMU`` if set, else ``build/QuadrotorWind.fmu``, (re)built when stale.
+    """``$QUADNN_FMU`` if set, else the FMU built from the package's sources into the cache.
 
-    A file lock serialises the build, so parallel sweep jobs started together build it once.
+    The cached FMU's directory is named by the hash of its sources, so a changed source builds
+    a new one; a file lock serialises the build, so parallel sweep jobs build it once.
     """
     if os.environ.get("QUADNN_FMU"):
         return Path(os.environ["QUADNN_FMU"])
-    target = ROOT / "build" / FMU_NAME
-    builder = _load_builder()
-    if builder is None:
-        if target.exists():
-            return target
-        raise FileNotFoundError(
-            f"{target} is missing and fmu/build.py is not next to the package; "
-            "set QUADNN_FMU to the path of a QuadrotorWind.fmu"
-        )
+    from quadnn.fmu import build as builder
+
+    target = builder.default_target()
+    if target.exists():
+        return target
     with locked(target.parent / ".build.lock"):
-        if builder.is_stale(target):
+        if not target.exists():
             builder.build(target)
     return target
+
+
+_LIBC = ctypes.CDLL(None)
+_LIBC.calloc.restype = ctypes.c_void_p  # the default int return type would truncate the pointer
+_LIBC.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
+_LIBC.free.restype = None
+_LIBC.free.argtypes = [ctypes.c_void_p]
 
 
 class Plant:
@@ -123,8 +107,8 @@ class Plant:
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = self._logger
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(ctypes.CDLL(None).calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(ctypes.CDLL(None).free)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(_LIBC.calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(_LIBC.free)
         # No fmpy logger proxy here: it keeps one process-wide pointer to the last callback it
         # wrapped, which dangles once that Plant is freed. The QuadrotorWind FMU formats its
         # messages itself and passes no variadic arguments, so a plain ctypes callback is enough.
@@ -248,11 +232,9 @@ class Plant:
 
         Returns ``out`` (len(OUTPUT_NAMES),), overwritten by the next call.
         """
-        inp = self.inputs
-        inp[:4] = omega
-        inp[4:] = vw
+        layout.set_inputs(self.inputs, omega, vw)
         c = self._comp
-        self._check(self._set_real(c, self._vr_in, 7, self._in_ptr), "fmi2SetReal")
+        self._check(self._set_real(c, self._vr_in, len(self._vr_in), self._in_ptr), "fmi2SetReal")
         self._check(self._do_step(c, self.time, h, 1), "fmi2DoStep")
         self._check(self._get_real(c, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
         self.time += h
@@ -260,9 +242,8 @@ class Plant:
 
     def evaluate(self, omega: Sequence[float], vw: Sequence[float]) -> np.ndarray:
         """Set the inputs and read the outputs at the current state, without advancing time."""
-        self.inputs[:4] = omega
-        self.inputs[4:] = vw
-        self._check(self._set_real(self._comp, self._vr_in, 7, self._in_ptr), "fmi2SetReal")
+        layout.set_inputs(self.inputs, omega, vw)
+        self._check(self._set_real(self._comp, self._vr_in, len(self._vr_in), self._in_ptr), "fmi2SetReal")
         self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
         return self.out
 
@@ -275,13 +256,8 @@ class Plant:
 
     def state(self) -> dict[str, np.ndarray]:
         """The current state as ``x (3,), v (3,), R (3, 3), Omega (3,)``."""
-        o = self.out
-        return {
-            "x": o[0:3].copy(),
-            "v": o[3:6].copy(),
-            "R": o[6:15].reshape(3, 3).copy(),
-            "Omega": o[15:18].copy(),
-        }
+        x, v, R, Omega = layout.state_parts(self.out)
+        return {"x": x.copy(), "v": v.copy(), "R": R.copy(), "Omega": Omega.copy()}
 
 
 class BatchPlant:
@@ -301,10 +277,12 @@ class BatchPlant:
         params: Mapping[str, float] | None = None,
         threads: int = 1,
     ) -> None:
-        path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
-        self._unzip = extract(str(path))
-        md = read_model_description(str(path))  # parsed once for all instances
         self.plants: list[Plant] = []
+        self._pool = None
+        self._unzip = ""
+        path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
+        md = read_model_description(str(path))  # parsed once for all instances
+        self._unzip = extract(str(path))
         try:
             for i in range(n):
                 self.plants.append(
@@ -343,7 +321,6 @@ class BatchPlant:
         self.out = np.zeros((n, len(OUTPUT_NAMES)))
         self.inputs = np.zeros((n, len(INPUT_NAMES)))
         self.threads = max(1, int(threads))
-        self._pool = None
         self.time = 0.0
         self._vr_state = first._vr_array(STATE_NAMES)  # OUTPUT_NAMES starts with the states
         self.diagnostics = True
@@ -371,7 +348,8 @@ class BatchPlant:
         self.active = np.flatnonzero(mask)
         self._all = len(self.active) == self.n
         k = len(self.active)
-        self._in_c = self.inputs if self._all else np.zeros((k, 7))
+        n_in = len(INPUT_NAMES)
+        self._in_c = self.inputs if self._all else np.zeros((k, n_in))
         self._out_c = self.out if self._all else self.out[self.active].copy()
         self._status = np.zeros(k, dtype=np.int32)
         comps = [self.plants[i]._comp for i in self.active]
@@ -385,7 +363,7 @@ class BatchPlant:
             (
                 ctypes.cast(ctypes.c_void_p(base + a * vsize), ctypes.POINTER(ctypes.c_void_p)),
                 b - a,
-                ctypes.cast(ctypes.c_void_p(self._in_c.ctypes.data + a * 7 * dsize), dp),
+                ctypes.cast(ctypes.c_void_p(self._in_c.ctypes.data + a * n_in * dsize), dp),
                 ctypes.cast(ctypes.c_void_p(self._out_c.ctypes.data + a * self.out.shape[1] * dsize), dp),
                 ctypes.cast(ctypes.c_void_p(self._status.ctypes.data + a * 4), ip),
             )
@@ -431,14 +409,13 @@ class BatchPlant:
         Raises :class:`PlantError` naming the failing vehicles; their outputs are left as they were.
         """
         if self._all:
-            self.inputs[:, :4] = omega
-            self.inputs[:, 4:] = vw
+            layout.set_inputs(self.inputs, omega, vw)
         else:
-            self._in_c[:, :4] = omega[self.active]
-            self._in_c[:, 4:] = vw[self.active]
+            layout.set_inputs(self._in_c, omega[self.active], vw[self.active])
         if self._fn is None:  # an FMU without the extension: one FMI call per instance
             for j, i in enumerate(self.active):
-                self._out_c[j] = self.plants[i].step(self._in_c[j, :4], self._in_c[j, 4:], h)
+                u = self._in_c[j]
+                self._out_c[j] = self.plants[i].step(u[layout.IN["omega"]], u[layout.IN["vw"]], h)
             worst = 0
         elif len(self._chunks) == 1:
             worst = self._run_chunk(self._chunks[0], h)

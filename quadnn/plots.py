@@ -57,13 +57,15 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
     fig.suptitle(f"{title} true vs estimated disturbance")
     paths.append(_save(fig, out / "disturbance.png"))
 
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    for k in ("W1", "V1", "W2", "V2"):
-        ax.plot(t, ts[f"norm_{k}"], label=f"||{k}||")
-    ax.set_xlabel("t [s]")
-    ax.set_title(f"{title} network weight norms")
-    ax.legend()
-    paths.append(_save(fig, out / "weights.png"))
+    norms = [c for c in ts.columns if c.startswith("norm_")]  # one per adapted weight, from the approximators
+    if norms:
+        fig, ax = plt.subplots(figsize=(8, 3.5))
+        for c in norms:
+            ax.plot(t, ts[c], label=f"||{c[5:]}||")
+        ax.set_xlabel("t [s]")
+        ax.set_title(f"{title} network weight norms")
+        ax.legend()
+        paths.append(_save(fig, out / "weights.png"))
 
     fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     for j in ("1", "2", "3", "4"):

@@ -16,24 +16,15 @@ from quadnn.config import build, flatten
 from quadnn.params import ConfigError
 from quadnn.plots import flight_figures
 from quadnn.simulation import fly
+from quadnn.status import Status
 
 log = logging.getLogger("quadnn")
 TIMING = [f"us_per_step_{k}" for k in ("controller", "plant", "logging", "total")]
 ROOT = Path(__file__).resolve().parent.parent
-METRICS = [
-    "rmse_ex",
-    "max_ex",
-    "rmse_eR",
-    "max_eR",
-    "rmse_ex_all",
-    "saturation_share",
-    "final_norm_W1",
-    "final_norm_V1",
-    "final_norm_W2",
-    "final_norm_V2",
-    "t_end",
-    "real_time_factor",
-]
+#: the metrics every summary row has; ``final_norm_<weight><i>`` columns follow from the
+#: controller's approximators (none for the plain geometric controller)
+METRICS = ["rmse_ex", "max_ex", "rmse_eR", "max_eR", "rmse_ex_all", "saturation_share", "t_end", "real_time_factor",
+           "build_time"]  # fmt: skip
 
 
 def git_revision() -> str:
@@ -56,7 +47,7 @@ def git_revision() -> str:
 
 def summary_row(
     cfg: DictConfig,
-    status: str,
+    status: Status | str,
     reason: str,
     metrics: dict[str, Any],
     wall_time: float,
@@ -65,13 +56,14 @@ def summary_row(
 ) -> pd.DataFrame:
     row: dict[str, Any] = {
         "name": cfg.get("name", "flight"),
-        "status": status,
+        "status": str(status),
         "reason": reason,
         "seed": int(cfg.sim.seed),
         "git_rev": git_revision(),
         "wall_time": wall_time,
     }
     row.update({m: metrics.get(m, float("nan")) for m in METRICS + TIMING})
+    row.update({m: v for m, v in metrics.items() if m.startswith("final_norm_")})
     row["overrides"] = " ".join(overrides or [])
     row.update({f"choice.{k}": v for k, v in (choices or {}).items()})
     try:
@@ -106,19 +98,7 @@ def run_flight(
     run = build(cfg)  # ConfigError here: nothing has started
     t0 = time.perf_counter()
     try:
-        res = fly(
-            run.cfg.vehicle,
-            run.cfg.controller,
-            run.cfg.network,
-            run.trajectory,
-            run.wind,
-            run.cfg.sim,
-            progress=progress,
-            plant_params=run.plant_params,
-            fmu_path=run.fmu_path,
-            threads=threads,
-            on_progress=_log_progress if not progress else None,
-        )
+        res = fly(run, progress=progress, threads=threads, on_progress=_log_progress if not progress else None)
         s = res.summary.iloc[0].to_dict()
         status, reason = s["status"], s["reason"]
         if res.timeseries is not None:
@@ -133,8 +113,9 @@ def run_flight(
         raise
     except Exception as exc:  # a failed job is a result too: keep its reason
         log.error("flight failed: %s", exc)
-        s, status, reason = {}, "failed", f"{type(exc).__name__}: {exc}"[:500]
+        s, status, reason = {}, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500]
         (out_dir / "error.txt").write_text(traceback.format_exc())
-    row = summary_row(cfg, status, reason, s, time.perf_counter() - t0, overrides, choices)
+    wall = float(s.get("wall_time", time.perf_counter() - t0))  # the flight's, one-off builds excluded
+    row = summary_row(cfg, status, reason, s, wall, overrides, choices)
     row.to_parquet(out_dir / "summary.parquet", index=False)
     return row

@@ -1,25 +1,25 @@
-"""The closed loop: controller and networks on torch, the FMU plant, wind fed to the plant each step.
+"""The closed loop: controller and approximators on torch, the FMU plant, wind fed to the plant each step.
 
-The loop owns time: each control period ``dt = 1 / rate`` it reads the plant's outputs, evaluates
-the controller (which computes its networks' weight rates), allocates rotor speeds, samples the
-wind, advances the plant by ``dt`` with inputs held (zero-order hold), then integrates the
-weights. Default rate 500 Hz: the fastest closed-loop attitude pole with the Lee 2010 gains is
-about ``kOmega/J ~ 30 rad/s`` (5 Hz), so 500 Hz keeps the sample-and-hold delay two orders of
-magnitude faster than the loop, as on the FDCL flight software, and fits the motor-update rates
-of common ESCs.
+The loop owns time. Each control period ``dt = 1 / rate``, at ``t_k = k dt``:
 
-Rows of the time series at time ``t_k`` hold the state at ``t_k``, the control computed from it,
-and the plant's diagnostics (true ``Delta_1``, ``Delta_2``) evaluated at ``t_k`` with the rotor
-speeds held over the previous period.
+1. sample the wind at ``t_k`` (so every logged row carries the wind the plant is fed next);
+2. evaluate the reference at ``t_k`` and the control period on the plant's outputs at ``t_k``: the
+   law (which also advances its approximators' weights by one Euler step of their projected
+   laws) and the allocation;
+3. check for divergence, log the row, add the step to the online metrics;
+4. advance the plant by ``dt`` with rotor speeds and wind held (zero-order hold).
+
+The parts: :class:`Flight` (one run on an open plant: setup and :meth:`Flight.step`),
+:class:`~quadnn.recorder.Recorder` (time series + online metrics),
+:class:`~quadnn.monitor.DivergenceMonitor` and :class:`~quadnn.status.Status`.
 """
 
 from __future__ import annotations
 
 import gc
-import math
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,49 +27,23 @@ import pandas as pd
 import torch
 
 from quadnn.allocation import Allocator, rotor_positions
+from quadnn.config import Run
 from quadnn.controllers import make_controller
-from quadnn.params import ConfigError, ControllerParams, NetworksParams, Vehicle
-from quadnn.period import BACKENDS, BLOCK_COLUMNS, N_LOGGED, ControlStep
+from quadnn.monitor import DivergenceMonitor
+from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
-from quadnn.wind import WindModel
-
-
-@dataclass(frozen=True)
-class SimParams:
-    """Time grid, seed and the divergence limits."""
-
-    duration: float = 20.0  # s
-    rate: float = 500.0  # Hz, control rate (see the module docstring)
-    dt_internal: float = 0.002  # s, largest internal step of the FMU integrator
-    seed: int = 0  # turbulence and initial weights
-    transient: float = 5.0  # s, excluded from the "after transient" metrics
-    max_position_error: float = 10.0  # m, beyond this a run is marked diverged
-    log_every: int = 1  # keep every n-th step in the time series (0: no time series)
-    backend: str = "eager"  # "eager" (reference) or "compiled" (AOTInductor, quadnn.aot)
-    start_on_trajectory: bool = True  # v(0) = xd'(0); false: start at rest at xd(0)
-    x0_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, initial position minus xd(0)
-
-    def validate(self, prefix: str = "sim") -> None:
-        for n in ("duration", "rate", "dt_internal", "max_position_error"):
-            v = getattr(self, n)
-            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
-                raise ConfigError(f"{prefix}.{n} = {v!r}: must be a finite number > 0")
-        if not (isinstance(self.log_every, int) and self.log_every >= 0):
-            raise ConfigError(f"{prefix}.log_every = {self.log_every!r}: must be an integer >= 0")
-        if len(self.x0_offset) != 3:
-            raise ConfigError(f"{prefix}.x0_offset = {self.x0_offset!r}: must be three numbers (m)")
-        if self.backend not in BACKENDS:
-            raise ConfigError(f"{prefix}.backend = {self.backend!r}: allowed values are {list(BACKENDS)}")
-        if not 0 <= self.transient < self.duration:
-            raise ConfigError(f"{prefix}.transient = {self.transient!r}: must be in [0, duration)")
+from quadnn.recorder import Recorder
 
 
 @dataclass
 class Timing:
-    controller: float = 0.0  # s, controller + networks + allocation
-    plant: float = 0.0  # s, wind sampling + FMU step
-    logging: float = 0.0  # s
-    total: float = 0.0
+    """Wall time of the loop's parts (s) and the number of periods flown."""
+
+    controller: float = 0.0  # controller + approximators + allocation
+    plant: float = 0.0  # FMU step
+    logging: float = 0.0  # divergence check, log row
+    total: float = 0.0  # the whole flight, one-off builds excluded
+    build: float = 0.0  # one-off builds (the compiled control period), not in ``total``
     steps: int = 0
 
     def per_step_us(self) -> dict[str, float]:
@@ -84,106 +58,161 @@ class FlightResult:
     timing: Timing = field(default_factory=Timing)
 
 
-V3 = ("1", "2", "3")
-LOG_COLUMNS = (
-    ["t"] + [f"x_{i}" for i in V3] + [f"v_{i}" for i in V3] + [f"R_{i}{j}" for i in V3 for j in V3]
-    + [f"Omega_{i}" for i in V3] + [f"xd_{i}" for i in V3] + [f"vd_{i}" for i in V3]
-    + BLOCK_COLUMNS[:N_LOGGED]  # errors, f, M, rotor speeds, saturation, estimates, weight norms
-    + [f"vw_{i}" for i in V3] + [f"Delta1_{i}" for i in V3] + [f"Delta2_{i}" for i in V3]
-)  # fmt: skip
-I_BLOCK = LOG_COLUMNS.index("ex_1")
-I_VW = LOG_COLUMNS.index("vw_1")
-I_DELTA = LOG_COLUMNS.index("Delta1_1")
-
-
 def fly(
-    vehicle: Vehicle,
-    controller: ControllerParams,
-    networks: NetworksParams,
-    trajectory: Callable,
-    wind: WindModel,
-    sim: SimParams = SimParams(),
+    run: Run,
     batch: int = 1,
-    threads: int = 1,
+    seeds: Sequence[int] | None = None,
+    x0_offsets: np.ndarray | None = None,
     progress: bool = False,
-    plant: BatchPlant | None = None,
-    plant_params: dict | None = None,
-    fmu_path: str | None = None,
     on_progress: Callable[[float], None] | None = None,
-    seeds: list[int] | None = None,
-    x0_offset: np.ndarray | None = None,
     workers: int = 1,
+    threads: int = 1,
 ) -> FlightResult:
-    """Fly ``batch`` vehicles with the same configuration.
+    """Fly ``batch`` vehicles of one validated run description (:func:`quadnn.config.build`).
 
     Vehicle ``i`` draws its turbulence and initial weights from ``seeds[i]`` only (default
-    ``sim.seed + i``), so a vehicle flies the same in a batch as alone; ``trajectory`` may carry a
-    batch shape; ``x0_offset`` (``(3,)`` or ``(batch, 3)`` m) moves the start away from ``x_d(0)``.
-
-    Returns the time series (if ``sim.log_every``), the per-vehicle summary and the timing.
-    A vehicle whose state becomes non-finite, whose position error exceeds
-    ``sim.max_position_error`` or which turns upside down stops, is marked ``diverged`` with the
-    reason, and keeps what it logged.
-
-    ``workers > 1`` splits the batch into that many contiguous groups, each flown in its own
-    process (one core each: torch and the FMU single-threaded there); the results are the same
-    as one process's, vehicle by vehicle, because each vehicle depends on its seed only.
+    ``sim.seed + i``), so it flies the same in a batch as alone; ``run.trajectory`` may carry a
+    batch shape. ``x0_offsets`` (``(3,)`` or ``(batch, 3)`` m) replaces ``sim.x0_offset``: the
+    start minus ``x_d(0)``. A vehicle that leaves the envelope stops, is marked ``diverged`` with
+    the reason, and keeps what it logged. ``workers > 1`` splits the batch over that many
+    processes (one core each); results are the same, vehicle by vehicle. ``threads`` steps the
+    plant instances on that many threads.
     """
-    vehicle.validate()
-    controller.validate()
-    networks.validate()
-    sim.validate()
-    seeds = [sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
+    seeds = [run.sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
     if len(seeds) != batch:
         raise ValueError(f"{len(seeds)} seeds for a batch of {batch}")
+    offsets = np.broadcast_to(np.asarray(run.sim.x0_offset if x0_offsets is None else x0_offsets, float), (batch, 3))
     if workers > 1 and batch > 1:
-        if plant is not None or trajectory(0.0)[0].dim() > 2:
-            raise ValueError("workers > 1 needs an unbatched trajectory and no plant passed in")
-        return _fly_in_processes(
-            min(workers, batch), vehicle, controller, networks, trajectory, wind, sim,
-            plant_params, fmu_path, seeds, x0_offset,
-        )  # fmt: skip
-    own_plant = plant is None
-    if own_plant:
-        params = {**vehicle.fmu_params(), "dt_internal": sim.dt_internal, **(plant_params or {})}
-        plant = BatchPlant(batch, fmu_path=fmu_path, params=params, threads=threads)
+        return _fly_in_processes(run, min(workers, batch), seeds, offsets)
     gc_was_on = gc.isenabled()
     gc.disable()  # the loop makes no reference cycles: collections would only cost time (~3 %)
     try:
-        return _fly(
-            plant, vehicle, controller, networks, trajectory, wind, sim, seeds, progress, on_progress, x0_offset
-        )
+        with BatchPlant(batch, fmu_path=run.plant.fmu, params=run.plant.params, threads=threads) as plant:
+            return Flight(run, plant, seeds, offsets).fly(progress, on_progress)
     finally:
         if gc_was_on:
             gc.enable()
-        if own_plant:
-            plant.close()
+
+
+class Flight:
+    """One flight of ``len(seeds)`` vehicles on an open plant: set up in the constructor, then
+    :meth:`step` per period or :meth:`fly` to the end."""
+
+    def __init__(self, run: Run, plant: BatchPlant, seeds: Sequence[int], x0_offsets: np.ndarray) -> None:
+        t0 = time.perf_counter()
+        self.run, self.plant, self.seeds, sim = run, plant, list(seeds), run.sim
+        self.B, self.dt = len(seeds), 1.0 / sim.rate
+        self.n_steps = int(round(sim.duration * sim.rate))
+        C_T_prime, C_TQ = plant.plants[0].get(["C_T_prime", "C_TQ"])
+        v = run.vehicle
+        alloc = Allocator(rotor_positions(v.d_h, v.d_v), C_T_prime, C_TQ, v.omega_min, v.omega_max)
+        self.control = ControlStep(make_controller(v, run.controller, run.networks), alloc, self.dt, seeds, sim.backend)
+        xd0, _ = run.trajectory(0.0)
+        x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (self.B, 3)) + x0_offsets
+        v0 = np.broadcast_to(xd0[..., 1, :].numpy(), (self.B, 3)) if sim.start_on_trajectory else None
+        plant.reset(x0=x0, v0=v0)
+        plant.diagnostics = bool(sim.log_every)  # true Delta_1, Delta_2 are only needed for the time series
+        self.sampler = run.wind.sampler(self.dt, [np.random.default_rng(s) for s in seeds])
+        self.y = torch.from_numpy(plant.out)  # shares memory with the plant's output buffer
+        self.recorder = Recorder(
+            self.B, self.n_steps, self.control.columns, sim.log_every, int(round(sim.transient * sim.rate))
+        )
+        self.monitor = DivergenceMonitor(self.B, sim.max_position_error, sim.duration)
+        self.col = self.recorder.col
+        self.timing = Timing(build=self.control.build_seconds)
+        self.setup_seconds = time.perf_counter() - t0 - self.control.build_seconds
+
+    def step(self, k: int) -> bool:
+        """Period ``k``: control, check, log, and (unless it is the last row) advance the plant.
+        Returns False when the flight is over (last row, or no vehicle left flying)."""
+        t, plant, mon, rec, tm = k * self.dt, self.plant, self.monitor, self.recorder, self.timing
+        vw = self.sampler(t)  # (B, 3), also at the last row, so every logged row has its wind
+        c0 = time.perf_counter()
+        xd, b1d = self.run.trajectory(t)
+        omega, block_t = self.control(self.y, xd, b1d)
+        c1 = time.perf_counter()
+        block = block_t.numpy()
+        ex_n, eR_n = block[:, self.col["ex_norm"]], block[:, self.col["eR_norm"]]
+        logged = mon.alive.copy()  # the step that trips a limit is still logged
+        rec.freeze(mon.check(t, plant.out, ex_n), block)
+        rec.record(k, t, plant.out, xd.numpy(), block, vw, logged)
+        c2 = time.perf_counter()
+        tm.controller += c1 - c0
+        tm.logging += c2 - c1
+        if k == self.n_steps or not mon.alive.any():
+            rec.freeze(np.flatnonzero(mon.alive), block)
+            return False
+        rec.metrics.add(ex_n, eR_n, block[:, self.col["saturated"]], mon.alive)
+        if len(plant.active) != mon.alive.sum():
+            plant.set_active(mon.alive)
+        c3 = time.perf_counter()
+        try:
+            plant.step(omega.numpy(), vw, self.dt)
+        except PlantError as exc:
+            mon.stop(exc.vehicles, t + self.dt, f"plant: {exc}"[:300])
+            rec.freeze(exc.vehicles, block)
+        tm.plant += time.perf_counter() - c3
+        tm.steps += 1
+        return True
+
+    def fly(self, progress: bool = False, on_progress: Callable[[float], None] | None = None) -> FlightResult:
+        """Every period to the end; a progress bar (``progress``) or a callback with the fraction done."""
+        wall0 = time.perf_counter()
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=self.n_steps, unit="step", mininterval=0.5, leave=False)
+        tick = max(self.n_steps // 100, 1)
+        with torch.inference_mode():
+            for k in range(self.n_steps + 1):
+                if not self.step(k):
+                    break
+                if k % tick == 0:
+                    if bar is not None:
+                        bar.update(tick)
+                    if on_progress is not None:
+                        on_progress(k / self.n_steps)
+        if bar is not None:
+            bar.close()
+        self.timing.total = time.perf_counter() - wall0 + self.setup_seconds
+        return FlightResult(self.recorder.timeseries(self.B), self.summary(), self.timing)
+
+    def summary(self) -> pd.DataFrame:
+        """One row per vehicle: status, reason, end time, metrics, timing."""
+        mon, total = self.monitor, self.timing.total
+        return pd.DataFrame({
+            "vehicle": np.arange(self.B),
+            "seed": self.seeds,
+            "status": mon.status.astype(str),
+            "reason": mon.reason.astype(str),
+            "t_end": mon.t_end,
+            **self.recorder.summary_metrics(mon.t_end, self.run.sim.rate),
+            "wall_time": total,
+            "build_time": self.timing.build,
+            "real_time_factor": self.run.sim.duration / total if total > 0 else np.inf,
+        })  # fmt: skip
 
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def _fly_group(kwargs: dict) -> FlightResult:
+def _fly_group(job: tuple[Run, list[int], np.ndarray]) -> FlightResult:
+    run, seeds, offsets = job
     torch.set_num_threads(1)
-    return fly(**kwargs, batch=len(kwargs["seeds"]))
+    return fly(run, batch=len(seeds), seeds=seeds, x0_offsets=offsets)
 
 
-def _fly_in_processes(
-    workers, vehicle, controller, networks, trajectory, wind, sim, plant_params, fmu_path, seeds, x0_offset
-) -> FlightResult:
+def _fly_in_processes(run: Run, workers: int, seeds: list[int], offsets: np.ndarray) -> FlightResult:
     """:func:`fly` with the batch split over ``workers`` spawned processes; results merged in vehicle order."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
+    if run.trajectory(0.0)[0].dim() > 2:
+        raise ValueError("workers > 1 needs an unbatched trajectory")
     t0 = time.perf_counter()
     bounds = np.linspace(0, len(seeds), workers + 1).astype(int)
-    offsets = None if x0_offset is None else np.broadcast_to(np.asarray(x0_offset, float), (len(seeds), 3))
-    common = dict(vehicle=vehicle, controller=controller, networks=networks, trajectory=trajectory, wind=wind,
-                  sim=sim, plant_params=plant_params, fmu_path=fmu_path)  # fmt: skip
-    jobs = [
-        {**common, "seeds": seeds[a:b], "x0_offset": None if offsets is None else offsets[a:b]}
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True)
-    ]
+    jobs = [(run, seeds[a:b], offsets[a:b]) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
     # one thread per process for every numerical library: idle BLAS threads spin and take the
     # cores the other workers need (the children read these when they start)
     saved = {k: os.environ.get(k) for k in _THREAD_VARS}
@@ -197,211 +226,26 @@ def _fly_in_processes(
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-    timing = Timing()
+    return _merge(parts, bounds, run.sim.duration, time.perf_counter() - t0)
+
+
+def _merge(parts: list[FlightResult], bounds: np.ndarray, duration: float, wall: float) -> FlightResult:
+    """One result from the groups' results, vehicles renumbered in batch order."""
+    timing = Timing(build=max(r.timing.build for r in parts))
     for r in parts:  # per-step costs of one process (the mean over processes)
         for k in ("controller", "plant", "logging"):
-            setattr(timing, k, getattr(timing, k) + getattr(r.timing, k) / workers)
+            setattr(timing, k, getattr(timing, k) + getattr(r.timing, k) / len(parts))
     timing.steps = max(r.timing.steps for r in parts)
-    timing.total = time.perf_counter() - t0
+    timing.total = wall - timing.build
     summaries, series = [], []
-    for (a, _), r in zip(zip(bounds[:-1], bounds[1:], strict=True), parts, strict=True):
+    for a, r in zip(bounds[:-1], parts, strict=True):
         summaries.append(r.summary.assign(vehicle=r.summary["vehicle"] + a))
         if r.timeseries is not None:
             series.append(r.timeseries.assign(vehicle=r.timeseries["vehicle"] + a))
     summary = pd.concat(summaries, ignore_index=True)
     summary["wall_time"] = timing.total
-    summary["real_time_factor"] = sim.duration / timing.total
+    summary["real_time_factor"] = duration / timing.total
     return FlightResult(pd.concat(series, ignore_index=True) if series else None, summary, timing)
 
 
-def _fly(
-    plant, vehicle, cparams, nparams, trajectory, wind, sim, seeds, progress, on_progress, x0_offset
-) -> FlightResult:
-    """The loop of :func:`fly` on an open plant."""
-    wall0 = time.perf_counter()
-    B = len(seeds)
-    dt = 1.0 / sim.rate
-    n_steps = int(round(sim.duration * sim.rate))
-    C_T_prime, C_TQ = plant.plants[0].get(["C_T_prime", "C_TQ"])
-    J = torch.tensor(vehicle.J, dtype=torch.float64)
-    ctrl = make_controller(cparams, nparams, vehicle.m, J, vehicle.g)
-    alloc = Allocator(rotor_positions(vehicle.d_h, vehicle.d_v), C_T_prime, C_TQ, vehicle.omega_min, vehicle.omega_max)
-    control = ControlStep(ctrl, alloc, dt, seeds, sim.backend)
-    xd0, _ = trajectory(0.0)
-    x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (B, 3)) + np.asarray(sim.x0_offset, float)
-    if x0_offset is not None:
-        x0 = x0 + np.broadcast_to(np.asarray(x0_offset, float), (B, 3))
-    v0 = np.broadcast_to(xd0[..., 1, :].numpy(), (B, 3)) if sim.start_on_trajectory else None
-    plant.reset(x0=x0, v0=v0)
-    plant.diagnostics = bool(sim.log_every)  # true Delta_1, Delta_2 are only needed for the time series
-    sampler = wind.sampler(dt, [np.random.default_rng(s) for s in seeds])
-
-    y = torch.from_numpy(plant.out)[:, :18]  # shares memory with the plant's output buffer
-    ix = plant.index
-    d12 = slice(ix["Delta1_1"], ix["Delta1_1"] + 6)  # Delta1_1..3, Delta2_1..3 are adjacent
-    assert ix["Delta2_1"] == ix["Delta1_1"] + 3
-    i_sat, i_norms = BLOCK_COLUMNS.index("saturated"), BLOCK_COLUMNS.index("norm_W1")
-    row = np.zeros((B, len(LOG_COLUMNS)))
-
-    log_every = sim.log_every
-    n_log = (n_steps + log_every - 1) // log_every + 1 if log_every else 0
-    log = np.full((n_log, B, len(LOG_COLUMNS)), np.nan) if n_log else None
-    status = np.array(["ok"] * B, dtype=object)
-    reason = np.array([""] * B, dtype=object)
-    t_end = np.full(B, sim.duration)
-    alive = np.ones(B, dtype=bool)
-    final_norms = np.zeros((B, 4))
-    metrics = _Metrics(B, k_transient=int(round(sim.transient * sim.rate)))
-    timing = Timing()
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=n_steps, unit="step", mininterval=0.5, leave=False)
-    tick = max(n_steps // 100, 1)
-    all_alive = True
-    with torch.inference_mode():
-        for k in range(n_steps + 1):
-            t = k * dt
-            vw = sampler(t)  # (B, 3), also at the last row, so every logged row has its wind
-            c0 = time.perf_counter()
-            xd, b1d = trajectory(t)
-            omega_t, block_t = control(y, xd, b1d)
-            c1 = time.perf_counter()
-
-            block = block_t.numpy()
-            ex_n, eR_n = block[:, -2], block[:, -1]
-            logged = alive.copy()  # the step that trips a limit is still logged
-            # fast test first (a NaN fails every comparison), the per-vehicle masks only when it fails
-            if not (
-                ex_n.max() <= sim.max_position_error
-                and plant.out[:, 14].min() >= 0
-                and math.isfinite(plant.out[:, :18].sum())
-            ):
-                finite = np.isfinite(plant.out[:, :18]).all(-1) & np.isfinite(ex_n)
-                limits = (
-                    (~finite, "non-finite state"),
-                    (ex_n > sim.max_position_error, f"position error > {sim.max_position_error} m"),
-                    (plant.out[:, 14] < 0, "flipped over (R_33 < 0)"),  # b3 points up
-                )
-                for mask, why in limits:
-                    for i in np.flatnonzero(alive & mask):
-                        status[i], reason[i], t_end[i], alive[i] = "diverged", f"{why} at t={t:.3f} s", t, False
-                        final_norms[i] = block[i, i_norms : i_norms + 4]
-            if log is not None and k % log_every == 0:
-                last = log[k // log_every]
-                dst = last if logged.all() else row  # straight into the log unless some vehicles stopped
-                dst[:, 0] = t
-                dst[:, 1:19] = plant.out[:, :18]
-                dst[:, 19:25] = xd.numpy()[..., :2, :].reshape(*xd.shape[:-2], 6)
-                dst[:, I_BLOCK : I_BLOCK + N_LOGGED] = block[:, :N_LOGGED]
-                dst[:, I_VW : I_VW + 3] = vw
-                dst[:, I_DELTA : I_DELTA + 6] = plant.out[:, d12]
-                if dst is row:
-                    last[logged] = row[logged]
-            c2 = time.perf_counter()
-            if k == n_steps or not alive.any():
-                final_norms[alive] = block[alive, i_norms : i_norms + 4]
-                timing.controller += c1 - c0
-                timing.logging += c2 - c1
-                break
-            metrics.add(ex_n, eR_n, block[:, i_sat], alive)
-
-            c3 = time.perf_counter()
-            if all_alive and not alive.all():
-                all_alive = False
-            if not all_alive and len(plant.active) != alive.sum():
-                plant.set_active(alive)
-            try:
-                plant.step(omega_t.numpy(), vw, dt)
-            except PlantError as exc:
-                for i in exc.vehicles:
-                    status[i], reason[i], t_end[i], alive[i] = (
-                        "diverged",
-                        f"plant: {exc}"[:300],
-                        t + dt,
-                        False,
-                    )
-                    final_norms[i] = block[i, i_norms : i_norms + 4]
-            c4 = time.perf_counter()
-            timing.controller += c1 - c0
-            timing.logging += c2 - c1
-            timing.plant += c4 - c3
-            timing.steps += 1
-            if bar is not None and k % tick == 0:
-                bar.update(tick)
-            if on_progress is not None and k % tick == 0:
-                on_progress(k / n_steps)
-    if bar is not None:
-        bar.close()
-    timing.total = time.perf_counter() - wall0
-
-    acc = metrics.flush()
-    n = np.maximum(acc["n"], 1)
-    norms = dict(zip(("W1", "V1", "W2", "V2"), final_norms.T, strict=True))
-    steps_flown = np.round(t_end * sim.rate)
-    summary = pd.DataFrame({
-        "vehicle": np.arange(B),
-        "seed": seeds,
-        "status": status.astype(str),
-        "reason": reason.astype(str),
-        "t_end": t_end,
-        "rmse_ex": np.sqrt(acc["ex2"] / n),
-        "max_ex": acc["exmax"],
-        "rmse_eR": np.sqrt(acc["eR2"] / n),
-        "max_eR": acc["eRmax"],
-        "rmse_ex_all": np.sqrt(acc["ex2_all"] / np.maximum(steps_flown, 1)),
-        "saturation_share": acc["sat"] / np.maximum(steps_flown, 1),
-        **{f"final_norm_{k}": v for k, v in norms.items()},
-        "wall_time": timing.total,
-        "real_time_factor": sim.duration / timing.total if timing.total > 0 else np.inf,
-    })  # fmt: skip
-    mask = (~np.isfinite(summary["rmse_ex"])) | (summary["status"] != "ok")
-    summary.loc[mask & (acc["n"] == 0), ["rmse_ex", "rmse_eR"]] = np.nan
-    ts = None
-    if log is not None:
-        n_rows = min(n_log, k // log_every + 1)
-        arr = log[:n_rows]
-        ts = pd.DataFrame(arr.transpose(1, 0, 2).reshape(-1, len(LOG_COLUMNS)), columns=list(LOG_COLUMNS))
-        ts.insert(0, "vehicle", np.repeat(np.arange(B), n_rows))
-        ts = ts.dropna(subset=["t"]).reset_index(drop=True)
-        ts["saturated"] = ts["saturated"].astype(bool)
-    return FlightResult(ts, summary, timing)
-
-
-class _Metrics:
-    """Per-vehicle sums for the summary: ``|e_x|^2`` (all steps and after the transient), ``|e_R|^2``,
-    maxima, saturated steps, counted while the vehicle is alive.
-
-    Each period writes one row of a small history; every ``chunk`` periods the rows are reduced
-    at once (three row writes per period instead of a dozen array operations).
-    """
-
-    def __init__(self, B: int, k_transient: int, chunk: int = 256) -> None:
-        self.h = np.zeros((chunk, 4, B))  # |e_x|, |e_R|, saturated, alive
-        self.j, self.k0, self.k_tr = 0, 0, k_transient
-        self.acc = {k: np.zeros(B) for k in ("ex2", "ex2_all", "eR2", "exmax", "eRmax", "sat", "n")}
-
-    def add(self, ex_n: np.ndarray, eR_n: np.ndarray, sat: np.ndarray, alive: np.ndarray) -> None:
-        h = self.h[self.j]
-        h[0], h[1], h[2], h[3] = ex_n, eR_n, sat, alive
-        self.j += 1
-        if self.j == len(self.h):
-            self.flush()
-
-    def flush(self) -> dict[str, np.ndarray]:
-        h, acc = self.h[: self.j], self.acc
-        alive = h[:, 3] > 0
-        after = alive & (self.k0 + np.arange(self.j) >= self.k_tr)[:, None]
-        ex, eR = h[:, 0], h[:, 1]
-        acc["ex2_all"] += np.where(alive, ex * ex, 0.0).sum(0)
-        acc["sat"] += np.where(alive, h[:, 2], 0.0).sum(0)
-        acc["ex2"] += np.where(after, ex * ex, 0.0).sum(0)
-        acc["eR2"] += np.where(after, eR * eR, 0.0).sum(0)
-        if self.j:
-            np.maximum(acc["exmax"], np.where(after, ex, 0.0).max(0), out=acc["exmax"])
-            np.maximum(acc["eRmax"], np.where(after, eR, 0.0).max(0), out=acc["eRmax"])
-        acc["n"] += after.sum(0)
-        self.k0 += self.j
-        self.j = 0
-        return acc
+__all__ = ["fly", "Flight", "FlightResult", "Timing"]

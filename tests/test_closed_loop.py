@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
 
+from flights import make_run
 from quadnn.config import GustConf, WindConf
-from quadnn.params import ControllerParams, NetworksParams, Vehicle
-from quadnn.simulation import LOG_COLUMNS, SimParams, fly
+from quadnn.params import SimParams, Vehicle
+from quadnn.simulation import fly
 from quadnn.trajectory import figure8, lissajous
 from quadnn.wind import make_wind
 
-VEH = Vehicle()
-NETS = NetworksParams()
+
+def _cols(ts):
+    return [c for c in ts.columns if c != "vehicle"]
 
 
 def _ex_norm(ts):
@@ -26,15 +30,14 @@ def test_converges_within_1cm_when_the_plant_equals_the_model(controller):
     # Start 0.37 m off the trajectory; the position network learns from that transient and its
     # sigma-modification leaks the learnt estimate away (rate kappa gamma_w = 0.02/s), so the
     # adaptive controller takes longer than the plain one: both are within 1 cm after 20 s.
-    res = fly(
-        VEH,
-        ControllerParams(name=controller),
-        NETS,
-        figure8(center=(0, 0, -2), size=1.0, period=10.0),
-        make_wind(None),
-        SimParams(duration=25.0, transient=20.0, x0_offset=(0.3, -0.2, 0.1)),
-        plant_params={"aero": False},
+    run = make_run(
+        controller,
+        trajectory=figure8(center=(0, 0, -2), size=1.0, period=10.0),
+        wind=make_wind(None),
+        sim=SimParams(duration=25.0, transient=20.0, x0_offset=(0.3, -0.2, 0.1)),
+        aero=False,
     )
+    res = fly(run)
     ts = res.timeseries
     assert res.summary.status.iloc[0] == "ok"
     assert _ex_norm(ts[ts.t < 1.0]).max() > 0.3  # it did start off the trajectory
@@ -50,12 +53,13 @@ def test_a_batch_of_16_vehicles_equals_16_single_runs():
     seeds = list(range(100, 116))
     wind = WindConf(speed=6.0, turbulence="light", gust=GustConf(start=0.3, duration=0.4)).model()
     sim = SimParams(duration=0.8, transient=0.2)
-    ctrl = ControllerParams(name="adaptive")
-    batch = fly(VEH, ctrl, NETS, lissajous(amplitude=sizes), wind, sim, batch=16, seeds=seeds, x0_offset=offsets)
+    run = make_run("adaptive", wind=wind, sim=sim)
+    batch = fly(replace(run, trajectory=lissajous(amplitude=sizes)), batch=16, seeds=seeds, x0_offsets=offsets)
+    cols = _cols(batch.timeseries)
     for i in (0, 5, 15):  # three of the sixteen, alone (all sixteen: same code path, 3x the test time)
-        one = fly(VEH, ctrl, NETS, lissajous(amplitude=sizes[i]), wind, sim, seeds=[seeds[i]], x0_offset=offsets[i])
-        a = batch.timeseries[batch.timeseries.vehicle == i][list(LOG_COLUMNS)].to_numpy(float)
-        b = one.timeseries[list(LOG_COLUMNS)].to_numpy(float)
+        one = fly(replace(run, trajectory=lissajous(amplitude=sizes[i])), seeds=[seeds[i]], x0_offsets=offsets[i])
+        a = batch.timeseries[batch.timeseries.vehicle == i][cols].to_numpy(float)
+        b = one.timeseries[cols].to_numpy(float)
         # the batch reorders floating-point reductions (BLAS); 1e-9 is far below any physical scale
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
         for col in ("rmse_ex", "max_ex", "rmse_eR", "final_norm_W1", "final_norm_V2"):
@@ -68,10 +72,9 @@ def test_a_batch_split_over_processes_equals_one_process():
     # size changes only the order of BLAS/torch reductions (see the batch test): 1e-9
     wind = WindConf(speed=6.0, turbulence="light").model()
     sim = SimParams(duration=0.3, transient=0.1)
-    one, split = (
-        fly(VEH, ControllerParams(), NETS, figure8(), wind, sim, batch=3, seeds=[7, 8, 9], workers=w) for w in (1, 2)
-    )
-    cols = list(LOG_COLUMNS)
+    run = make_run(trajectory=figure8(), wind=wind, sim=sim)
+    one, split = (fly(run, batch=3, seeds=[7, 8, 9], workers=w) for w in (1, 2))
+    cols = _cols(one.timeseries)
     a, b = (r.timeseries[cols].to_numpy(float) for r in (split, one))
     np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
     np.testing.assert_array_equal(split.summary.vehicle, [0, 1, 2])
@@ -83,11 +86,9 @@ def test_a_batch_split_over_processes_equals_one_process():
 
 def test_runs_are_reproducible_bit_for_bit():
     wind = WindConf(speed=8.0, turbulence="light").model()
-    runs = [
-        fly(VEH, ControllerParams(), NETS, figure8(), wind, SimParams(duration=0.5, transient=0.1, seed=3))
-        for _ in range(2)
-    ]
-    a, b = (r.timeseries[list(LOG_COLUMNS)].to_numpy(float) for r in runs)
+    run = make_run(trajectory=figure8(), wind=wind, sim=SimParams(duration=0.5, transient=0.1, seed=3))
+    runs = [fly(run) for _ in range(2)]
+    a, b = (r.timeseries[_cols(r.timeseries)].to_numpy(float) for r in runs)
     np.testing.assert_array_equal(a, b)
     vw = runs[0].timeseries[["vw_1", "vw_2", "vw_3"]]  # the wind fed to the FMU is logged
     assert 6.0 < vw.vw_1.mean() < 10.0 and vw.vw_1.std() > 0.05 and vw.vw_2.std() > 0.05
@@ -95,14 +96,8 @@ def test_runs_are_reproducible_bit_for_bit():
 
 def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
     weak = Vehicle(omega_max=500.0)  # 4 C'_T 500^2 = 13.7 N < m g = 42.6 N: it falls
-    res = fly(
-        weak,
-        ControllerParams(name="geometric"),
-        NETS,
-        figure8(),
-        make_wind(None),
-        SimParams(duration=10.0, transient=1.0, max_position_error=2.0, start_on_trajectory=False),
-    )
+    sim = SimParams(duration=10.0, transient=1.0, max_position_error=2.0, start_on_trajectory=False)
+    res = fly(make_run("geometric", vehicle=weak, trajectory=figure8(), wind=make_wind(None), sim=sim))
     s = res.summary.iloc[0]
     assert s.status == "diverged" and "position error > 2.0 m" in s.reason
     # free fall with full thrust 13.7 N up: a = g - 13.7/m = 6.65 m/s^2, 2 m in sqrt(2 * 2 / 6.65) = 0.78 s
@@ -115,14 +110,9 @@ def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
 
 def test_saturation_is_logged_when_it_bites():
     # figure-eight peaks need ~47.6 N (|a| = 11 m/s^2 with m = 4.34 kg); 920 rad/s gives 46.5 N
-    res = fly(
-        Vehicle(omega_max=920.0),
-        ControllerParams(name="geometric"),
-        NETS,
-        figure8(size=2.0, period=6.0),
-        make_wind(None),
-        SimParams(duration=6.0, transient=1.0),
-    )
+    sim = SimParams(duration=6.0, transient=1.0)
+    traj = figure8(size=2.0, period=6.0)
+    res = fly(make_run("geometric", vehicle=Vehicle(omega_max=920.0), trajectory=traj, wind=make_wind(None), sim=sim))
     ts = res.timeseries
     assert 0.0 < res.summary.saturation_share.iloc[0] < 1.0
     w = ts[["omega_1", "omega_2", "omega_3", "omega_4"]].to_numpy()
@@ -136,7 +126,7 @@ def test_the_adaptive_controller_halves_the_position_error_in_the_paper_scenario
     traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)
     sim = SimParams(duration=25.0, transient=5.0, log_every=0)
     rmse = {
-        c: fly(VEH, ControllerParams(name=c), NETS, traj, wind, sim).summary.rmse_ex.iloc[0]
+        c: fly(make_run(c, trajectory=traj, wind=wind, sim=sim)).summary.rmse_ex.iloc[0]
         for c in ("geometric", "adaptive")
     }
     assert rmse["adaptive"] <= 0.5 * rmse["geometric"], rmse

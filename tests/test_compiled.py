@@ -2,8 +2,8 @@
 
 Expected numbers come from the eager functions themselves; the tolerance 1e-11 covers Inductor's
 reassociation of floating-point sums (measured differences ~1e-13 on these magnitudes), far
-below anything physical. The first run of this file compiles two artifacts (~1 min each) into
-build/aot; later runs load them.
+below anything physical. The first run of this file compiles its artifacts (~30 s each) into
+the user cache (quadnn.cache); later runs load them.
 """
 
 from __future__ import annotations
@@ -13,13 +13,14 @@ import dataclasses
 import pytest
 import torch
 
-from quadnn import aot
+from flights import make_run
+from quadnn import aot, layout, tree
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import GustConf, WindConf
-from quadnn.controllers import make_controller
-from quadnn.params import ConfigError, ControllerParams, GeometricGains, NetworkParams, NetworksParams, Vehicle
-from quadnn.period import BLOCK_COLUMNS, ControlStep
-from quadnn.simulation import SimParams, fly
+from quadnn.controllers import GeometricController, make_controller
+from quadnn.params import ConfigError, ControllerParams, GeometricGains, NetworksParams, SimParams, Vehicle
+from quadnn.period import ControlStep
+from quadnn.simulation import fly
 from quadnn.so3 import rotvec_to_rotmat
 from quadnn.trajectory import figure8
 
@@ -27,20 +28,24 @@ VEH = Vehicle()
 TOL = {"rtol": 1e-11, "atol": 1e-11}
 
 
-def _step(name: str, backend: str, seeds, gains=None, networks=None) -> ControlStep:
-    J = torch.tensor(VEH.J, dtype=torch.float64)
+def _step(name: str, backend: str, seeds, gains=None, networks=None, controller=None) -> ControlStep:
     cp = ControllerParams(name=name, gains=gains or GeometricGains())
-    ctrl = make_controller(cp, networks or NetworksParams(), VEH.m, J, VEH.g)
+    ctrl = controller or make_controller(VEH, cp, networks)
     alloc = Allocator(rotor_positions(VEH.d_h, VEH.d_v), 1.37e-5, 0.0105, VEH.omega_min, VEH.omega_max)
     return ControlStep(ctrl, alloc, 0.002, list(seeds), backend)
 
 
 def _states(B: int, k: int) -> torch.Tensor:
-    """Plausible plant outputs ``(B, 18)``: near the figure-eight, tilted, rotating."""
+    """Plausible plant states ``(B, 18)``: near the figure-eight, tilted, rotating."""
     g = torch.Generator().manual_seed(100 + k)
     r = lambda *s: torch.randn(*s, generator=g, dtype=torch.float64)  # noqa: E731
     R = rotvec_to_rotmat(0.3 * r(B, 3))
     return torch.cat([0.2 * r(B, 3) + torch.tensor([0, 0, -2.0]), r(B, 3), R.flatten(-2), 0.5 * r(B, 3)], -1)
+
+
+def _net(**kw) -> dict:
+    """A network config node (the schema's open mapping) with the default position values and ``kw``."""
+    return {**NetworksParams().position, **kw}
 
 
 @pytest.mark.parametrize("name", ["geometric", "adaptive"])
@@ -56,17 +61,17 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
             (w_e, blk_e), (w_c, blk_c) = eager(y, xd, b1d), compiled(y, xd, b1d)
             torch.testing.assert_close(w_c, w_e, **TOL)
             torch.testing.assert_close(blk_c, blk_e, **TOL)
-            for a, b in zip(compiled.state, eager.state, strict=True):
+            for a, b in zip(tree.flatten(compiled.state)[0], tree.flatten(eager.state)[0], strict=True):
                 torch.testing.assert_close(a, b, **TOL)
-    assert blk_e.shape == (B, len(BLOCK_COLUMNS))
+    assert blk_e.shape == (B, len(eager.columns))
     if name == "adaptive":
-        assert float(blk_e[:, BLOCK_COLUMNS.index("norm_W1")].max()) > 0  # the weights did move
+        assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
 
 
 def test_gains_are_inputs_of_the_compiled_graph_not_constants():
     # one artifact (same cache key) serves a gain sweep: other gains give the eager result of those gains
     gains = GeometricGains(kx=9.0, kv=3.0, kR=4.0, kOmega=1.5)
-    nets = NetworksParams(position=NetworkParams(gamma_w=2.0, c=0.5))
+    nets = NetworksParams(position=_net(gamma_w=2.0, c=0.5))
     e, c = _step("adaptive", "eager", [0], gains, nets), _step("adaptive", "compiled", [0], gains, nets)
     default = _step("adaptive", "eager", [0])
     xd, b1d = figure8(center=(0, 0, -2), size=2.0, period=10.0)(0.3)
@@ -79,18 +84,16 @@ def test_gains_are_inputs_of_the_compiled_graph_not_constants():
 
 
 def test_cache_key_follows_the_structure_not_the_numbers():
-    J = torch.tensor(VEH.J, dtype=torch.float64)
-
     def key(nets, gains=None):
-        ctrl = make_controller(ControllerParams(gains=gains or GeometricGains()), nets, VEH.m, J, VEH.g)
+        ctrl = make_controller(VEH, ControllerParams(gains=gains or GeometricGains()), nets)
         return aot.cache_key(ctrl.structure())
 
     base = NetworksParams()
     assert key(base) == key(base, GeometricGains(kx=1.0))
-    assert key(base) == key(dataclasses.replace(base, position=NetworkParams(gamma_w=1.0)))
-    assert key(base) != key(dataclasses.replace(base, position=NetworkParams(activation="tanh")))
-    assert key(base) != key(dataclasses.replace(base, position=NetworkParams(hidden=12)))
-    assert key(base) != key(dataclasses.replace(base, attitude=NetworkParams(features="rotmat")))
+    assert key(base) == key(dataclasses.replace(base, position=_net(gamma_w=1.0)))
+    assert key(base) != key(dataclasses.replace(base, position=_net(activation="tanh")))
+    assert key(base) != key(dataclasses.replace(base, position=_net(hidden=12)))
+    assert key(base) != key(dataclasses.replace(base, attitude=_net(features="rotmat")))
 
 
 def test_closed_loop_on_the_compiled_backend_flies_like_the_eager_one():
@@ -98,7 +101,7 @@ def test_closed_loop_on_the_compiled_backend_flies_like_the_eager_one():
     traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)
     sim = SimParams(duration=1.5, transient=0.5, seed=2)
     runs = {
-        b: fly(VEH, ControllerParams(), NetworksParams(), traj, wind, dataclasses.replace(sim, backend=b), batch=2)
+        b: fly(make_run(trajectory=traj, wind=wind, sim=dataclasses.replace(sim, backend=b)), batch=2)
         for b in ("eager", "compiled")
     }
     te, tc = (runs[b].timeseries.drop(columns=["saturated"]) for b in ("eager", "compiled"))
@@ -112,22 +115,43 @@ def test_unknown_backend_fails_before_anything_runs():
         SimParams(backend="jit").validate()
 
 
-@pytest.mark.parametrize("name", ["geometric", "adaptive"])
-def test_parameter_vector_matches_its_documented_layout(name):
-    # the law unpacks p by position: every named entry must hold the number of that name
-    gains = GeometricGains(kx=11.0, kv=4.0, kR=7.0, kOmega=2.0)
-    nets = NetworksParams(
-        position=NetworkParams(gamma_w=2.5, gamma_v=0.3, kappa=0.02, W_max=20.0, V_max=21.0, c=0.7),
-        attitude=NetworkParams(features="euler", gamma_w=0.05, gamma_v=0.004, kappa=0.2, W_max=4.0, c=0.9),
+@dataclasses.dataclass(frozen=True)
+class GainsWithYawDamping(GeometricGains):
+    """The one place the new gain is declared: a field of the gains dataclass."""
+
+    k_yaw: float = 0.0  # N m s/rad, extra damping of the yaw rate
+
+
+class YawDamped(GeometricController):
+    """The geometric law plus ``-k_yaw Omega_3 b3``, read by name from the parameters."""
+
+    name = "yaw_damped"
+
+    def law(self, x, v, R, Omega, xd, b1d, state, p):
+        out, nxt = super().law(x, v, R, Omega, xd, b1d, state, p)
+        out.M = out.M - p.gains.k_yaw * Omega * torch.tensor([0.0, 0.0, 1.0], dtype=Omega.dtype)
+        return out, nxt
+
+
+def test_a_gain_added_in_one_place_reaches_both_backends():
+    # eager and compiled agree for k_yaw = 0.8, and differ from k_yaw = 0 by exactly the added
+    # term: -k_yaw Omega_3 changes M_3 and hence the rotor speeds
+    seeds, traj = [0, 1], figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    mk = lambda k, backend: _step(  # noqa: E731
+        "geometric", backend, seeds, controller=YawDamped(VEH.m, VEH.J, VEH.g, GainsWithYawDamping(k_yaw=k))
     )
-    J = torch.tensor(VEH.J, dtype=torch.float64)
-    ctrl = make_controller(ControllerParams(name=name, gains=gains), nets, VEH.m, J, VEH.g)
-    p = dict(zip(type(ctrl).PARAMETERS, ctrl.parameters(0.004).tolist(), strict=True))
-    expected = {"m": VEH.m, "g": VEH.g, "J_1": VEH.J[0], "J_3": VEH.J[2], "kx": 11.0, "kOmega": 2.0}
-    if name == "adaptive":
-        expected |= {"c_1": 0.7, "gamma_w_1": 2.5, "gamma_v_1": 0.3, "kappa_1": 0.02, "W_max_1": 20.0}
-        expected |= {"V_max_1": 21.0, "c_2": 0.9, "gamma_w_2": 0.05, "kappa_2": 0.2, "W_max_2": 4.0, "dt": 0.004}
-    assert {k: p[k] for k in expected} == expected
+    e, c, zero = mk(0.8, "eager"), mk(0.8, "compiled"), mk(0.0, "compiled")
+    assert c.fn is zero.fn  # one artifact: the gain is an input of the graph
+    xd, b1d = traj(0.2)
+    y = _states(2, 3)
+    with torch.inference_mode():
+        (we, be), (wc, bc), (_, b0) = e(y, xd, b1d), c(y, xd, b1d), zero(y, xd, b1d)
+    torch.testing.assert_close(bc, be, **TOL)
+    torch.testing.assert_close(wc, we, **TOL)
+    M3 = e.columns.index("M_3")
+    Omega_3 = y[:, layout.OUTPUT_INDEX["Omega_3"]]
+    torch.testing.assert_close(be[:, M3] - b0[:, M3], -0.8 * Omega_3, rtol=1e-12, atol=1e-12)
+    assert any(n.endswith(".k_yaw") for n in tree.leaf_names(e.p))  # a named leaf, not a position
 
 
 def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatch):
@@ -139,4 +163,4 @@ def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatc
     monkeypatch.setenv("QUADNN_CACHE", str(tmp_path))
     with pytest.raises(RuntimeError, match=r"compiling the branchy law failed .*sim\.backend=eager"):
         aot.compiled(Branchy(), (torch.ones(3, 2, dtype=torch.float64),), [True], "k", "branchy law")
-    assert not list(tmp_path.glob("*.pt2"))  # nothing half-written is left to be loaded later
+    assert not list(tmp_path.rglob("*.pt2"))  # nothing half-written is left to be loaded later

@@ -12,7 +12,7 @@ from omegaconf.errors import ConfigKeyError, ValidationError
 from quadnn import config as qconfig
 from quadnn.params import ConfigError
 
-CONF = Path(__file__).resolve().parent.parent / "conf"
+CONF = Path(__file__).resolve().parent.parent / "conf"  # the checkout's; installed: quadnn.conf.CONF_DIR
 GROUPS = ["vehicle", "plant", "controller", "network", "wind", "trajectory", "sim"]
 qconfig.register()
 
@@ -108,7 +108,37 @@ def test_structured_schema_rejects_unknown_keys_directly():
     with pytest.raises(ConfigKeyError):
         OmegaConf.merge(qconfig.schema(), {"sim": {"durration": 3}})
     with pytest.raises(ValidationError):
-        OmegaConf.merge(qconfig.schema(), {"network": {"position": {"hidden": "wide"}}})
+        OmegaConf.merge(qconfig.schema(), {"sim": {"rate": "fast"}})
+    # a network node is an open mapping (architectures have their own keys): checked in build()
+    with pytest.raises(ConfigError, match=r"network\.position\.hidden = 'wide': must be an integer >= 1"):
+        qconfig.build(_compose("network.position.hidden=wide"))
+
+
+@pytest.mark.parametrize("group", ["vehicle", "controller", "network", "sim", "plant"])
+def test_the_default_config_files_agree_with_the_dataclass_defaults(group):
+    # the parameter dataclasses are the source of every default; the default option of each
+    # group (conf/config.yaml) may restate them for the reader, but must not disagree
+    composed = {k: v for k, v in qconfig.flatten(_compose()).items() if k.startswith(group + ".")}
+    source = {k: v for k, v in qconfig.flatten(qconfig.Config()).items() if k.startswith(group + ".")}
+    assert composed == source
+
+
+def test_the_fmu_parameter_defaults_agree_with_the_vehicle_dataclass():
+    from quadnn.fmu import variables
+    from quadnn.params import Vehicle
+
+    starts = {v.name: v.start for v in variables.PARAMETERS}
+    for name, value in Vehicle().fmu_params().items():
+        assert starts[name] == value, name
+
+
+def test_config_validation_imports_no_simulation_module():
+    import subprocess
+    import sys
+
+    code = "import sys, quadnn.config; print(sorted(m for m in sys.modules if m.startswith('quadnn.simulation')))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
 
 
 def test_flatten_gives_one_column_per_leaf():

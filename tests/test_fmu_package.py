@@ -125,7 +125,7 @@ def test_fmpy_compile_from_sources_gives_the_same_model(fmu_path, tmp_path):
 def test_stale_detection_rebuilds_when_a_source_is_newer(tmp_path):
     target = tmp_path / "Q.fmu"
     assert build.is_stale(target)  # missing
-    shutil.copy2(build.FMU_PATH if build.FMU_PATH.exists() else build.build(), target)
+    shutil.copy2(build.ensure_built(), target)
     newest = max(p.stat().st_mtime for p in build.inputs())
     import os
 

@@ -7,7 +7,7 @@ import math
 import torch
 
 from quadnn.allocation import Allocator, allocation_matrix, rotor_positions
-from quadnn.controllers.geometric import geometric_control
+from quadnn.controllers.geometric import GeometricController, geometric_control
 from quadnn.params import GeometricGains, Vehicle
 from quadnn.so3 import hat, rotvec_to_rotmat, vee
 from quadnn.trajectory import figure8, hover
@@ -20,8 +20,11 @@ Z3 = torch.zeros(3, dtype=torch.float64)
 E3 = torch.tensor([0.0, 0.0, 1.0], dtype=torch.float64)
 
 
+P = GeometricController(VEH.m, VEH.J, VEH.g, G).geometric_parameters()  # the law's parameters, by name
+
+
 def _ctrl(x, v, R, W, xd, b1d, D1=Z3, D2=Z3):
-    return geometric_control(x, v, R, W, xd, b1d, VEH.m, J, VEH.g, G.kx, G.kv, G.kR, G.kOmega, D1, D2)
+    return geometric_control(x, v, R, W, xd, b1d, P, D1, D2)
 
 
 def test_hover_equilibrium_gives_weight_and_zero_moment():

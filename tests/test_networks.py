@@ -7,8 +7,10 @@ import math
 import pytest
 import torch
 
+from quadnn.nn import ARCHITECTURES, make_approximator
 from quadnn.nn.activations import ACTIVATIONS, make_activation
-from quadnn.nn.adaptive import AdaptiveNetwork, project
+from quadnn.nn.adaptive import MLP, MLPState, project
+from quadnn.params import ConfigError, NetworkParams, NetworksParams
 
 
 @pytest.mark.parametrize("name", sorted(ACTIVATIONS))
@@ -24,19 +26,30 @@ def test_paper_sigmoid_bounds():
     assert s.max() <= 1 and ds.max() <= 0.25 + 1e-16  # |sigma| <= 1, |sigma'| <= 1/4 (appendix)
 
 
+def _mlp(n_in, hidden, n_out, activation="sigmoid", **gains) -> MLP:
+    return MLP(NetworkParams(activation=activation, hidden=hidden, **gains), n_in, n_out)
+
+
+def _advance(net, state, x, a, dt):
+    """One period of the protocol: forward, projected rates, Euler step."""
+    _, cache = net.forward(x, state)
+    return net.step(state, net.rates(x, a, cache, state, net.gains()), torch.tensor(dt), net.gains())
+
+
 def test_update_laws_match_hand_computation_for_a_tiny_network():
     # N1 = 1, N2 = 1, N3 = 1: every term of eqs. Wdot, Vdot by hand, sigmoid
-    net = AdaptiveNetwork(1, 1, 1, "sigmoid", gamma_w=2.0, gamma_v=3.0, kappa=0.1, W_max=1e3, V_max=1e3)
-    net.W = torch.tensor([[0.5], [-1.2]], dtype=torch.float64)
-    net.V = torch.tensor([[0.3], [0.7]], dtype=torch.float64)
+    net = _mlp(1, 1, 1, gamma_w=2.0, gamma_v=3.0, kappa=0.1, W_max=1e3, V_max=1e3)
+    state = MLPState(
+        torch.tensor([[0.5], [-1.2]], dtype=torch.float64), torch.tensor([[0.3], [0.7]], dtype=torch.float64)
+    )
     x = torch.tensor([1.0, 0.4], dtype=torch.float64)
     a = torch.tensor([0.25], dtype=torch.float64)
-    out, h = net(x)
+    out, h = net.forward(x, state)
     z = 0.3 + 0.7 * 0.4
     s = 1 / (1 + math.exp(-z))
     ds = s * (1 - s)
     assert out.item() == pytest.approx(0.5 - 1.2 * s, rel=1e-15)  # W^T [1, s]
-    dW, dV = net.rates(x, a, h)
+    dW, dV = net.rates(x, a, h, state, net.gains())
     dW_hand = [-2.0 * (1.0 * 0.25 + 0.1 * 0.5), -2.0 * ((s - ds * z) * 0.25 + 0.1 * -1.2)]
     back = ds * (-1.2 * 0.25)
     dV_hand = [-3.0 * (1.0 * back + 0.1 * 0.3), -3.0 * (0.4 * back + 0.1 * 0.7)]
@@ -45,35 +58,36 @@ def test_update_laws_match_hand_computation_for_a_tiny_network():
 
 
 def test_sigma_modification_decays_weights_geometrically_when_errors_vanish():
-    net = AdaptiveNetwork(6, 8, 3, gamma_w=4.0, gamma_v=2.0, kappa=0.5)
-    net.reset([torch.Generator().manual_seed(1)])
-    net.W = torch.full_like(net.W, 0.2)
-    W0, V0 = net.W.clone(), net.V.clone()
+    net = _mlp(6, 8, 3, gamma_w=4.0, gamma_v=2.0, kappa=0.5)
+    W, V = net.initial_state([torch.Generator().manual_seed(1)])
+    state = W0, V0 = MLPState(torch.full_like(W, 0.2), V)
     x = torch.randn(1, 7, dtype=torch.float64, generator=torch.Generator().manual_seed(2))
     dt = 1e-3
     for _ in range(100):
-        _, h = net(x)
-        net.advance(*net.rates(x, torch.zeros(1, 3, dtype=torch.float64), h), dt)
-    torch.testing.assert_close(net.W, W0 * (1 - dt * 0.5 * 4.0) ** 100, rtol=1e-12, atol=0)
-    torch.testing.assert_close(net.V, V0 * (1 - dt * 0.5 * 2.0) ** 100, rtol=1e-12, atol=0)
+        state = _advance(net, state, x, torch.zeros(1, 3, dtype=torch.float64), dt)
+    torch.testing.assert_close(state.W, W0 * (1 - dt * 0.5 * 4.0) ** 100, rtol=1e-12, atol=0)
+    torch.testing.assert_close(state.V, V0 * (1 - dt * 0.5 * 2.0) ** 100, rtol=1e-12, atol=0)
 
 
-def test_projection_keeps_the_bound_at_every_step_under_adversarial_errors():
+@pytest.mark.parametrize("name", sorted(ARCHITECTURES))
+def test_projection_keeps_the_bound_at_every_step_under_adversarial_errors(name):
+    # every registered architecture: huge random errors drive the weights into their bounds,
+    # which must hold after every step (weight norms as the architecture reports them)
     gen = torch.Generator().manual_seed(7)
-    net = AdaptiveNetwork(6, 10, 3, gamma_w=50.0, gamma_v=50.0, kappa=0.0, W_max=2.0, V_max=3.0)
-    net.reset([torch.Generator().manual_seed(s) for s in range(32)])
-    hit_w = hit_v = False
+    params = ARCHITECTURES[name].Params(gamma_w=50.0, gamma_v=50.0, kappa=0.0, W_max=2.0, V_max=3.0)
+    net = make_approximator(params, 6, 3)
+    state = net.initial_state([torch.Generator().manual_seed(s) for s in range(32)])
+    bound = {"W": 2.0, "V": 3.0}
+    hit = dict.fromkeys(bound, False)
     for _ in range(2000):
         x = torch.cat([torch.ones(32, 1), 5 * torch.randn(32, 6, generator=gen)], -1).double()
         a = 100 * torch.randn(32, 3, generator=gen, dtype=torch.float64)  # huge, random errors
-        _, h = net(x)
-        net.advance(*net.rates(x, a, h), 1e-2)
-        nW, nV = net.norms()
-        assert torch.all(nW <= 2.0 * (1 + 1e-12)) and torch.all(nV <= 3.0 * (1 + 1e-12))
-        hit_w |= bool((nW > 2.0 * (1 - 1e-6)).any())
-        hit_v |= bool((nV > 3.0 * (1 - 1e-6)).any())
-    assert hit_w and hit_v  # the bounds were reached, so the projection was exercised
-    assert net.W.grad_fn is None and not net.W.requires_grad  # no autograd graph
+        state = _advance(net, state, x, a, 1e-2)
+        for k, n in net.weight_norms(state).items():
+            assert torch.all(n <= bound[k[0]] * (1 + 1e-12)), k
+            hit[k[0]] |= bool((n > bound[k[0]] * (1 - 1e-6)).any())
+    assert all(hit.values())  # the bounds were reached, so the projection was exercised
+    assert all(not t.requires_grad and t.grad_fn is None for t in state)  # no autograd graph
 
 
 def test_projection_removes_only_the_outward_normal_component():
@@ -89,24 +103,31 @@ def test_projection_removes_only_the_outward_normal_component():
 
 def test_batched_network_equals_looped():
     gens = [torch.Generator().manual_seed(s) for s in range(5)]
-    net = AdaptiveNetwork(6, 4, 3)
-    net.reset(gens)
+    net = _mlp(6, 4, 3)
+    state = net.initial_state(gens)
     g = torch.Generator().manual_seed(11)
     x = torch.randn(5, 7, dtype=torch.float64, generator=g)
     a = torch.randn(5, 3, dtype=torch.float64, generator=g)
-    out, h = net(x)
-    dW, dV = net.rates(x, a, h)
+    out, h = net.forward(x, state)
+    dW, dV = net.rates(x, a, h, state, net.gains())
     # torch's reduction kernels may sum a batch of 5 and a batch of 1 in different orders: a few
     # ulps (rtol 1e-14 ~ 45 ulps), nothing more
     tol = {"rtol": 1e-14, "atol": 1e-15}
     for i in range(5):
-        single = AdaptiveNetwork(6, 4, 3)
-        single.reset([torch.Generator().manual_seed(i)])
-        o, hi = single(x[i : i + 1])
-        w, v = single.rates(x[i : i + 1], a[i : i + 1], hi)
+        single = net.initial_state([torch.Generator().manual_seed(i)])
+        o, hi = net.forward(x[i : i + 1], single)
+        w, v = net.rates(x[i : i + 1], a[i : i + 1], hi, single, net.gains())
         torch.testing.assert_close(o[0], out[i], **tol)
         torch.testing.assert_close(w[0], dW[i], **tol)
         torch.testing.assert_close(v[0], dV[i], **tol)
+
+
+def test_an_unknown_network_key_fails_naming_the_allowed_ones():
+    # +network.position.hidden2=5 on the paper's mlp: the key is named with the allowed ones
+    with pytest.raises(ConfigError, match=r"network\.position\.hidden2: not a key of architecture 'mlp'; allowed \["):
+        NetworksParams(position={**NetworksParams().position, "hidden2": 5}).resolve()
+    with pytest.raises(ConfigError, match=r"network\.attitude\.architecture = 'cnn': allowed \['mlp'"):
+        NetworksParams(attitude={"architecture": "cnn"}).resolve()
 
 
 def test_unknown_activation_lists_the_known_ones():

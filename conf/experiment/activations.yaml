@@ -1,5 +1,5 @@
 # @package _global_
-# activation x hidden width of both networks, adaptive controller, paper wind (24 jobs):
+# activation x hidden width of both networks, adaptive controller, paper wind (15 jobs):
 #   python experiments/fly.py -m experiment=activations
 defaults:
   - override /controller: adaptive

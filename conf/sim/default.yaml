@@ -1,4 +1,4 @@
-duration: 25.0          # s
+duration: 25.0          # s  (restates quadnn.params.SimParams; a test keeps them equal)
 rate: 500.0             # Hz (quadnn/simulation.py says why)
 dt_internal: 0.002      # s, FMU internal step (one CF4 step per control period)
 seed: 0

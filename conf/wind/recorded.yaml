@@ -3,4 +3,4 @@ speed: 0.0
 turbulence: light
 gust: null
 extra:
-  - {kind: csv, path: experiments/data/wind_profile.csv}  # relative paths: from the repository root
+  - {kind: csv, path: wind_profile.csv}  # relative: from the cwd, else the package's quadnn/data/

@@ -1,43 +1,47 @@
 """Controllers by registry name.
 
-To add one: a class with ``name``, ``structure()`` (what its graph depends on besides tensors),
-``parameters(dt) -> (P,)`` (the numbers its law reads), ``initial_state(seeds) -> tuple of
-(B, ...)`` tensors and a pure ``law(x, v, R, Omega, xd, b1d, state, p) -> (ControlOutput,
-next_state)`` written in batched torch ops (see :class:`GeometricController`), and a builder
-registered in :data:`CONTROLLERS`. Both backends of :mod:`quadnn.period` then run it.
+To add one: a class implementing :class:`~quadnn.controllers.protocol.Controller` (subclass
+:class:`GeometricController` for its helpers) and a builder ``(vehicle, controller, networks) ->
+controller`` registered with ``@register("name")``, plus ``conf/controller/<name>.yaml`` with
+``name: <name>``. Both backends of :mod:`quadnn.period` then run it.
 """
 
 from __future__ import annotations
 
-import torch
+from typing import Any
 
 from quadnn.controllers.adaptive import AdaptiveController
-from quadnn.controllers.geometric import ControlOutput, GeometricController, geometric_control
+from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
+from quadnn.controllers.protocol import Controller, ControlOutput
+from quadnn.params import ControllerParams, NetworksParams, Vehicle
 from quadnn.registry import Registry
 
-CONTROLLERS = Registry("controller")  # name -> builder(params, networks, m, J, g)
+CONTROLLERS = Registry("controller")  # name -> builder(vehicle, controller params, resolved networks)
 register = CONTROLLERS.register
 
 
 @register("geometric")
-def _geometric(params, networks, m: float, J: torch.Tensor, g: float) -> GeometricController:
-    return GeometricController(m, J, g, params.gains)
+def _geometric(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> GeometricController:
+    return GeometricController(vehicle.m, vehicle.J, vehicle.g, params.gains)
 
 
 @register("adaptive")
-def _adaptive(params, networks, m: float, J: torch.Tensor, g: float) -> AdaptiveController:
-    return AdaptiveController(m, J, g, params.gains, networks.position, networks.attitude)
+def _adaptive(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> AdaptiveController:
+    return AdaptiveController(vehicle.m, vehicle.J, vehicle.g, params.gains, networks.position, networks.attitude)
 
 
-def make_controller(params, networks, m: float, J: torch.Tensor, g: float):
-    """Build ``params.name`` with its gains; ``networks`` (:class:`~quadnn.params.NetworksParams`) if it uses them."""
-    return CONTROLLERS[params.name](params, networks, m, J, g)
+def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Any:
+    """Build ``params.name`` for ``vehicle``; ``networks`` (resolved) if it uses them."""
+    nets = (networks or NetworksParams()).resolve()
+    return CONTROLLERS[params.name](vehicle, params, nets)
 
 
 __all__ = [
     "CONTROLLERS",
     "ControlOutput",
+    "Controller",
     "GeometricController",
+    "GeometricParams",
     "AdaptiveController",
     "geometric_control",
     "make_controller",

@@ -1,95 +1,106 @@
-"""The geometric adaptive controller: eqs. f, A, Mc with two adaptive networks (Sec. ANN, eqs. a1a2)."""
+"""The geometric adaptive controller: eqs. f, A, Mc with two adaptive approximators (Sec. ANN, eqs. a1a2)."""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, NamedTuple
 
 import torch
 from torch import Tensor
 
-from quadnn.controllers.geometric import ControlOutput, GeometricController, geometric_control
-from quadnn.nn import adaptive as ann
-from quadnn.nn.adaptive import AdaptiveNetwork
+from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
+from quadnn.controllers.protocol import ControlOutput
+from quadnn.nn.approximator import Approximator, make_approximator
 from quadnn.nn.features import FEATURES
-from quadnn.params import GeometricGains, NetworkParams
 
-NET_PARAMETERS = ("c", "gamma_w", "gamma_v", "kappa", "W_max", "V_max")
+NETWORKS = ("1", "2")  # i = 1 position (Delta_bar_1), i = 2 attitude (Delta_bar_2)
+
+
+class AdaptiveParams(NamedTuple):
+    """The geometric law's parameters, each network's gains and ``c_i`` (eq. a1a2), and ``dt``."""
+
+    geometric: GeometricParams
+    position: Any  # the position approximator's gains pytree
+    attitude: Any
+    c1: Tensor
+    c2: Tensor
+    dt: Tensor  # s, the control period (explicit Euler step of the laws)
+
+
+class AdaptiveState(NamedTuple):
+    """Per vehicle: each approximator's state (any pytree) and the previous period's errors."""
+
+    position: Any
+    attitude: Any
+    errors: Tensor  # (B, 12) e_x, e_v, e_R, e_Omega of the previous period (the error features read it)
 
 
 class AdaptiveController(GeometricController):
-    """Geometric controller plus ``Delta_bar_1`` (position) and ``Delta_bar_2`` (attitude) networks.
+    """Geometric controller plus the ``Delta_bar_1`` (position) and ``Delta_bar_2`` (attitude) approximators.
 
-    State per vehicle: the weights ``W1, V1, W2, V2`` and the errors ``(e_x, e_v, e_R, e_Omega)``
-    of the previous period, which the ``errors`` / ``attitude_errors`` features read (the paper's
-    features do not). One :meth:`law` evaluates both networks on the current state, the control,
-    and the weights of the next period by one explicit Euler step of the projected laws.
+    ``position`` and ``attitude`` are resolved network parameter dataclasses (any registered
+    architecture, :mod:`quadnn.nn.approximator`). One :meth:`law` evaluates both approximators on
+    the current state, the control, and the approximators' states for the next period by one
+    explicit Euler step of their projected laws.
     """
 
     name = "adaptive"
-    PARAMETERS = (
-        GeometricController.PARAMETERS
-        + tuple(f"{k}_1" for k in NET_PARAMETERS)
-        + tuple(f"{k}_2" for k in NET_PARAMETERS)
-        + ("dt",)
-    )
 
-    def __init__(
-        self,
-        m: float,
-        J: Tensor,
-        g: float,
-        gains: GeometricGains,
-        position: NetworkParams,
-        attitude: NetworkParams,
-    ) -> None:
+    def __init__(self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any) -> None:
         super().__init__(m, J, g, gains)
-        self.nets = []
-        for p in (position, attitude):
-            n_in, fn = FEATURES[p.features]
-            net = AdaptiveNetwork(
-                n_in, p.hidden, 3, p.activation, p.gamma_w, p.gamma_v, p.kappa, p.W_max, p.V_max, p.init_scale
-            )
-            self.nets.append((p, net, fn))
+        self.net_params = (position, attitude)
+        self.features = tuple(FEATURES[p.features] for p in self.net_params)
+        self.nets: tuple[Approximator, ...] = tuple(
+            make_approximator(p, n_in, 3) for p, (n_in, _) in zip(self.net_params, self.features, strict=True)
+        )
 
-    def parameters(self, dt: float) -> Tensor:
-        nets = [float(getattr(p, k)) for p, _, _ in self.nets for k in NET_PARAMETERS]
-        return torch.cat([super().parameters(dt), torch.tensor([*nets, dt], dtype=torch.float64)])
+    def parameters(self, dt: float) -> AdaptiveParams:
+        c1, c2, dt_ = (torch.tensor(float(v), dtype=torch.float64) for v in (*(p.c for p in self.net_params), dt))
+        return AdaptiveParams(self.geometric_parameters(), self.nets[0].gains(), self.nets[1].gains(), c1, c2, dt_)
 
     def structure(self) -> tuple:
-        return (self.name,) + tuple((p.features, p.hidden, p.activation) for p, _, _ in self.nets)
+        return (self.name,) + tuple(
+            (p.features, net.structure()) for p, net in zip(self.net_params, self.nets, strict=True)
+        )
 
     def plugins(self) -> tuple:
-        return super().plugins() + tuple(x for _, net, fn in self.nets for x in (type(net.activation), fn))
+        return super().plugins() + tuple(
+            x for net, (_, fn) in zip(self.nets, self.features, strict=True) for x in (*net.plugins(), fn)
+        )
 
-    def initial_state(self, seeds: list[int]) -> tuple[Tensor, ...]:
-        """Zero ``W``; seeded Gaussian ``V`` (one generator per vehicle, shared by both nets); zero errors."""
+    def initial_state(self, seeds: Sequence[int]) -> AdaptiveState:
+        """Each approximator's seeded state (one generator per vehicle, shared by both, position
+        first); zero errors."""
         gens = [torch.Generator().manual_seed(int(s)) for s in seeds]
-        weights = []
-        for _, net, _ in self.nets:
-            net.reset(gens)
-            weights += [net.W.clone(), net.V.clone()]
-        return (*weights, torch.zeros(len(seeds), 12, dtype=torch.float64))
+        pos, att = (net.initial_state(gens) for net in self.nets)
+        return AdaptiveState(pos, att, torch.zeros(len(seeds), 12, dtype=torch.float64))
 
-    def law(self, x, v, R, Omega, xd, b1d, state: tuple[Tensor, ...], p: Tensor):
-        W1, V1, W2, V2, e_prev = state
-        n = len(GeometricController.PARAMETERS)
-        c1, gw1, gv1, k1, Wm1, Vm1, c2, gw2, gv2, k2, Wm2, Vm2, dt = p[n:].unbind(0)
-        (_, net1, feat1), (_, net2, feat2) = self.nets
-        errs = e_prev.unflatten(-1, (4, 3)).unbind(-2)
+    def log_columns(self) -> tuple[str, ...]:
+        gens = [torch.Generator().manual_seed(0)]
+        return tuple(
+            f"norm_{k}{i}"
+            for i, net in zip(NETWORKS, self.nets, strict=True)
+            for k in net.weight_norms(net.initial_state(gens))
+        )
+
+    def law(self, x, v, R, Omega, xd, b1d, state: AdaptiveState, p: AdaptiveParams) -> tuple[ControlOutput, Any]:
+        errs = state.errors.unflatten(-1, (4, 3)).unbind(-2)
+        (_, feat1), (_, feat2) = self.features
+        net1, net2 = self.nets
         x1 = feat1(x, v, R, Omega, *errs)
         x2 = feat2(x, v, R, Omega, *errs)
-        D1, h1 = ann.forward(x1, W1, V1, net1.activation)  # eq. OENN, Delta_bar_1
-        D2, h2 = ann.forward(x2, W2, V2, net2.activation)  # Delta_bar_2
-        out: ControlOutput = geometric_control(x, v, R, Omega, xd, b1d, *self.unpack(p), D1, D2)
-        a1 = out.ev + c1 * out.ex  # eq. a1a2
-        a2 = out.eOmega + c2 * out.eR
-        dW1, dV1 = ann.rates(x1, a1, h1, W1, V1, gw1, gv1, k1, Wm1, Vm1)  # eqs. Wdot, Vdot, projected
-        dW2, dV2 = ann.rates(x2, a2, h2, W2, V2, gw2, gv2, k2, Wm2, Vm2)
-        W1n, V1n = ann.euler_step(W1, dW1, V1, dV1, dt, Wm1, Vm1)
-        W2n, V2n = ann.euler_step(W2, dW2, V2, dV2, dt, Wm2, Vm2)
-        out.weight_norms = torch.stack([_norm(W1), _norm(V1), _norm(W2), _norm(V2)], -1)
-        e = torch.cat([out.ex, out.ev, out.eR, out.eOmega], -1)
-        return out, (W1n, V1n, W2n, V2n, e)
-
-
-def _norm(Z: Tensor) -> Tensor:
-    """Frobenius norm over the last two axes, ``(*b, r, c) -> (*b,)``."""
-    return (Z * Z).sum((-1, -2)).sqrt()
+        D1, h1 = net1.forward(x1, state.position)  # eq. OENN, Delta_bar_1
+        D2, h2 = net2.forward(x2, state.attitude)  # Delta_bar_2
+        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2)
+        a1 = out.ev + p.c1 * out.ex  # eq. a1a2
+        a2 = out.eOmega + p.c2 * out.eR
+        r1 = net1.rates(x1, a1, h1, state.position, p.position)  # eqs. Wdot, Vdot, projected
+        r2 = net2.rates(x2, a2, h2, state.attitude, p.attitude)
+        for i, net, s in zip(NETWORKS, self.nets, (state.position, state.attitude), strict=True):
+            out.extra.update({f"norm_{k}{i}": n for k, n in net.weight_norms(s).items()})
+        nxt = AdaptiveState(
+            net1.step(state.position, r1, p.dt, p.position),
+            net2.step(state.attitude, r2, p.dt, p.attitude),
+            torch.cat([out.ex, out.ev, out.eR, out.eOmega], -1),
+        )
+        return out, nxt

@@ -10,49 +10,39 @@ the product rules of :mod:`quadnn.jet`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from typing import Any, NamedTuple
 
 import torch
 from torch import Tensor
 
-from quadnn import jet
+from quadnn import jet, tree
+from quadnn.controllers.protocol import ControlOutput
+from quadnn.params import GeometricGains
 from quadnn.so3 import matmul, matvec, vee
 
-Number = float | Tensor
 
+class GeometricParams(NamedTuple):
+    """What eqs. f, A, Mc read: the model and the gains, as tensors (0-d, ``J`` (3,))."""
 
-@dataclass
-class ControlOutput:
-    """Everything one control evaluation produces; shapes for batch ``*b``."""
-
-    f: Tensor  # (*b,) N, total thrust, eq. f
-    M: Tensor  # (*b, 3) N m, eq. Mc
-    ex: Tensor  # (*b, 3) m, eq. ex
-    ev: Tensor  # (*b, 3) m/s, eq. ev
-    eR: Tensor  # (*b, 3), eq. eR
-    eOmega: Tensor  # (*b, 3) rad/s, eq. eomega
-    Psi: Tensor  # (*b,), eq. Psi
-    Rc: Tensor  # (*b, 3, 3)
-    Omega_c: Tensor  # (*b, 3) rad/s
-    dOmega_c: Tensor  # (*b, 3) rad/s^2
-    Delta1_bar: Tensor  # (*b, 3) N
-    Delta2_bar: Tensor  # (*b, 3) N m
-    weight_norms: Tensor | None = None  # (*b, 4) ||W1||, ||V1||, ||W2||, ||V2|| the output was computed with
+    m: Tensor  # kg
+    g: Tensor  # m/s^2
+    J: Tensor  # (3,) kg m^2, principal moments (the body axes are principal, shared/DESIGN.md section 1)
+    gains: Any  # the gains dataclass with tensor fields (GeometricGains: kx, kv, kR, kOmega)
 
 
 def geometric_control(
     x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
-    m: Number, J: Tensor, g: Number, kx: Number, kv: Number, kR: Number, kOmega: Number,
-    Delta1_bar: Tensor, Delta2_bar: Tensor,
+    p: GeometricParams, Delta1_bar: Tensor, Delta2_bar: Tensor,
 ) -> ControlOutput:  # fmt: skip
     """One evaluation of eqs. f, A, Mc.
 
     x, v, Omega: (*b, 3); R: (*b, 3, 3); xd: (*b, 5, 3) desired position and 4 derivatives;
-    b1d: (*b, 3, 3) heading and 2 derivatives; J: (3,) principal moments of inertia (kg m^2;
-    the body axes are principal, shared/DESIGN.md section 1); Delta*_bar: (*b, 3). The scalars
-    are numbers or 0-d tensors (the compiled backend passes tensors, so gains are inputs of the
-    compiled graph rather than constants baked into it).
+    b1d: (*b, 3, 3) heading and 2 derivatives; Delta*_bar: (*b, 3). ``p`` holds tensors (inputs
+    of the compiled graph rather than constants baked into it); numbers work too.
     """
+    m, g, J = p.m, p.g, p.J
+    kx, kv, kR, kOmega = p.gains.kx, p.gains.kv, p.gains.kR, p.gains.kOmega
     xd0, xd1, xd2, xd3, xd4 = xd.unbind(-2)
     ex = x - xd0  # eq. ex
     ev = v - xd1  # eq. ev
@@ -96,43 +86,36 @@ def geometric_control(
 
 
 class GeometricController:
-    """The plain geometric controller: ``Delta_bar = 0``; no state.
+    """The plain geometric controller: ``Delta_bar = 0``; no state. A :class:`~quadnn.controllers.protocol.Controller`.
 
-    The controller protocol (see :mod:`quadnn.controllers`): ``parameters(dt)`` packs the numbers
-    the law reads into one tensor, ``initial_state(seeds)`` gives the per-vehicle state, and
-    ``law(x, v, R, Omega, xd, b1d, state, p)`` is one pure evaluation returning the output and
-    the state of the next period.
+    ``gains`` is any dataclass with at least ``kx, kv, kR, kOmega``; every field becomes a
+    tensor of :class:`GeometricParams` ``.gains``, so a subclass adds a gain by adding a field.
     """
 
     name = "geometric"
-    PARAMETERS = ("m", "g", "J_1", "J_2", "J_3", "kx", "kv", "kR", "kOmega")
 
-    def __init__(self, m: float, J: Tensor, g: float, gains) -> None:
-        self.m, self.J, self.g, self.gains = m, torch.as_tensor(J, dtype=torch.float64), g, gains
+    def __init__(self, m: float, J: Sequence[float], g: float, gains: Any = None) -> None:
+        self.m, self.J, self.g = float(m), tuple(float(j) for j in J), float(g)
+        self.gains = gains if gains is not None else GeometricGains()
 
-    def parameters(self, dt: float) -> Tensor:
-        g = self.gains
-        return torch.tensor([self.m, self.g, *self.J.tolist(), g.kx, g.kv, g.kR, g.kOmega], dtype=torch.float64)
+    def parameters(self, dt: float) -> Any:
+        return self.geometric_parameters()
+
+    def geometric_parameters(self) -> GeometricParams:
+        return GeometricParams(*tree.tensors((self.m, self.g)), tree.tensors(self.J), tree.tensors(self.gains))
 
     def structure(self) -> tuple:
-        """What the law's graph depends on besides the tensors (the compiled backend's cache key)."""
         return (self.name,)
 
     def plugins(self) -> tuple:
-        """Classes and functions whose source the graph is traced from (also part of the cache key)."""
         return (type(self),)
 
-    def initial_state(self, seeds: list[int]) -> tuple[Tensor, ...]:
+    def initial_state(self, seeds: Sequence[int]) -> Any:
         return ()
 
-    @staticmethod
-    def unpack(p: Tensor) -> tuple[Tensor, ...]:
-        """``(m, J (3,), g, kx, kv, kR, kOmega)`` from the first ``len(PARAMETERS)`` entries of ``p``."""
-        m, g, kx, kv, kR, kOmega = p[0], p[1], p[5], p[6], p[7], p[8]
-        return m, p[2:5], g, kx, kv, kR, kOmega
+    def log_columns(self) -> tuple[str, ...]:
+        return ()
 
-    def law(self, x, v, R, Omega, xd, b1d, state: tuple[Tensor, ...], p: Tensor):
+    def law(self, x, v, R, Omega, xd, b1d, state: Any, p: Any) -> tuple[ControlOutput, Any]:
         z = torch.zeros_like(x)
-        out = geometric_control(x, v, R, Omega, xd, b1d, *self.unpack(p), z, z)
-        out.weight_norms = torch.zeros_like(x[..., :1]).expand(*x.shape[:-1], 4)
-        return out, ()
+        return geometric_control(x, v, R, Omega, xd, b1d, p, z, z), ()

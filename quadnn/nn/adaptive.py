@@ -1,18 +1,21 @@
 """The paper's multilayer network with weights adapted online (eqs. OENN, Wdot, Vdot, NNbound).
 
 ``Delta_bar = W^T sigma(V^T x_nn)`` with ``sigma(z) = [1, s(z_1) .. s(z_N2)]``. ``W`` and ``V``
-are buffers, advanced by the adaptive laws under ``torch.no_grad()``; there is no autograd graph
-and no optimiser. Shapes: ``W (*b, N2 + 1, N3)``, ``V (*b, N1 + 1, N2)``.
+are state, advanced by the adaptive laws (pure functions of tensors, run under no-grad or
+inference mode); there is no autograd graph and no optimiser. Shapes: ``W (*b, N2 + 1, N3)``, ``V (*b, N1 + 1, N2)``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import torch
 from torch import Tensor, nn
 
 from quadnn.nn.activations import Activation, make_activation
+from quadnn.nn.approximator import frobenius, register
+from quadnn.params import NetworkParams
 from quadnn.so3 import matmul
 
 
@@ -82,65 +85,67 @@ def euler_step(
     return retract(W + dt * dW, W_max), retract(V + dt * dV, V_max)
 
 
-class AdaptiveNetwork(nn.Module):
-    """One of the paper's two networks (``i = 1`` position, ``i = 2`` attitude).
+class MLPGains(NamedTuple):
+    """The numbers of eqs. Wdot, Vdot and the bounds, as 0-d tensors."""
 
-    Parameters: ``n_in`` = N1 (inputs without the leading 1), ``n_hidden`` = N2, ``n_out`` = N3;
-    ``gamma_w, gamma_v, kappa`` the adaptive-law gains; ``W_max, V_max`` the bounds.
+    gamma_w: Tensor
+    gamma_v: Tensor
+    kappa: Tensor
+    W_max: Tensor
+    V_max: Tensor
+
+
+class MLPState(NamedTuple):
+    """The weights, ``W (*b, N2 + 1, N3)`` and ``V (*b, N1 + 1, N2)``."""
+
+    W: Tensor
+    V: Tensor
+
+
+@register("mlp")
+class MLP(nn.Module):
+    """The paper's network (``i = 1`` position, ``i = 2`` attitude): an :class:`~quadnn.nn.approximator.Approximator`.
+
+    ``n_in`` = N1 (features without the leading 1), ``params.hidden`` = N2, ``n_out`` = N3. A
+    torch module with no parameters for autograd: the weights are state, advanced by the
+    projected laws (:func:`rates`, :func:`euler_step`) under no-grad.
     """
 
-    def __init__(
-        self,
-        n_in: int,
-        n_hidden: int,
-        n_out: int,
-        activation: str | Activation = "sigmoid",
-        gamma_w: float = 10.0,
-        gamma_v: float = 1.0,
-        kappa: float = 0.01,
-        W_max: float = 30.0,
-        V_max: float = 30.0,
-        init_scale: float = 0.1,
-    ) -> None:
+    Params = NetworkParams
+
+    def __init__(self, params: NetworkParams, n_in: int, n_out: int) -> None:
         super().__init__()
-        self.sizes = (n_in, n_hidden, n_out)
-        self.activation = make_activation(activation) if isinstance(activation, str) else activation
-        self.gamma_w, self.gamma_v, self.kappa = gamma_w, gamma_v, kappa
-        self.W_max, self.V_max, self.init_scale = W_max, V_max, init_scale
-        self.register_buffer("W", torch.zeros(n_hidden + 1, n_out, dtype=torch.float64))
-        self.register_buffer("V", torch.zeros(n_in + 1, n_hidden, dtype=torch.float64))
+        self.params, self.n_in, self.n_out = params, n_in, n_out
+        self.activation = make_activation(params.activation)
 
-    @torch.no_grad()
-    def reset(self, generators: list[torch.Generator] | None = None) -> None:
-        """Zero ``W``; seeded Gaussian ``V`` with std ``init_scale``, retracted into its bound.
+    def structure(self) -> tuple:
+        return ("mlp", self.n_in, self.params.hidden, self.n_out, self.params.activation)
 
-        One generator per vehicle gives batch shape ``(len(generators),)``; ``None`` gives ``()``.
-        """
-        n_in, n_h, n_out = self.sizes
-        gens = generators if generators is not None else [None]
-        V = torch.stack([torch.randn(n_in + 1, n_h, dtype=torch.float64, generator=g) for g in gens])
-        if generators is None:
-            V = V[0]
-        self.W = torch.zeros(*V.shape[:-2], n_h + 1, n_out, dtype=torch.float64)
-        self.V = retract(V * self.init_scale, self.V_max)
+    def plugins(self) -> tuple:
+        return (type(self), type(self.activation))
 
-    @torch.no_grad()
-    def forward(self, x_nn: Tensor) -> tuple[Tensor, Hidden]:
-        """``x_nn (*b, N1 + 1) -> Delta_bar (*b, N3)`` and the hidden values (eq. OENN)."""
-        return forward(x_nn, self.W, self.V, self.activation)
+    def gains(self) -> MLPGains:
+        p = self.params
+        return MLPGains(
+            *(torch.tensor(float(v), dtype=torch.float64) for v in (p.gamma_w, p.gamma_v, p.kappa, p.W_max, p.V_max))
+        )
 
-    @torch.no_grad()
-    def rates(self, x_nn: Tensor, a: Tensor, h: Hidden) -> tuple[Tensor, Tensor]:
-        """Projected eqs. Wdot, Vdot at the current weights; see :func:`rates`."""
-        return rates(x_nn, a, h, self.W, self.V, self.gamma_w, self.gamma_v, self.kappa, self.W_max, self.V_max)
+    def initial_state(self, generators: Sequence[torch.Generator]) -> MLPState:
+        """Zero ``W``; seeded Gaussian ``V`` with std ``init_scale``, retracted into its bound."""
+        n_h = self.params.hidden
+        V = torch.stack([torch.randn(self.n_in + 1, n_h, dtype=torch.float64, generator=g) for g in generators])
+        W = torch.zeros(len(generators), n_h + 1, self.n_out, dtype=torch.float64)
+        return MLPState(W, retract(V * self.params.init_scale, self.params.V_max))
 
-    @torch.no_grad()
-    def advance(self, dW: Tensor, dV: Tensor, dt: float) -> None:
-        """Explicit Euler step of the weights (the simulation loop owns time)."""
-        W, V = euler_step(self.W, dW, self.V, dV, dt, self.W_max, self.V_max)
-        self.W.copy_(W)  # in place: re-registering the buffers costs more than the update itself
-        self.V.copy_(V)
+    def forward(self, x_nn: Tensor, state: MLPState) -> tuple[Tensor, Hidden]:
+        return forward(x_nn, state.W, state.V, self.activation)
 
-    def norms(self) -> tuple[Tensor, Tensor]:
-        """``(||W||_F, ||V||_F)``, each ``(*b,)``."""
-        return torch.linalg.matrix_norm(self.W), torch.linalg.matrix_norm(self.V)
+    def rates(self, x_nn: Tensor, a: Tensor, cache: Hidden, state: MLPState, gains: MLPGains) -> MLPState:
+        g = gains
+        return MLPState(*rates(x_nn, a, cache, state.W, state.V, g.gamma_w, g.gamma_v, g.kappa, g.W_max, g.V_max))
+
+    def step(self, state: MLPState, rates: MLPState, dt: Tensor, gains: MLPGains) -> MLPState:
+        return MLPState(*euler_step(state.W, rates.W, state.V, rates.V, dt, gains.W_max, gains.V_max))
+
+    def weight_norms(self, state: MLPState) -> dict[str, Tensor]:
+        return {"W": frobenius(state.W), "V": frobenius(state.V)}

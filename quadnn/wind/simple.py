@@ -80,16 +80,16 @@ class CSVProfile(WindModel):
     """Recorded wind from a CSV with columns ``t, vw_1, vw_2, vw_3`` (s, m/s inertial).
 
     Linear interpolation in time; the first and last samples are held outside the record. A
-    relative ``path`` is taken from the repository root when it does not exist from the cwd.
+    relative ``path`` that does not exist from the cwd is looked up in the package's ``quadnn/data/``.
     """
 
     def __init__(self, path: str, time_scale: float = 1.0) -> None:
         import pandas as pd
 
         self.path = Path(path)
-        root_relative = Path(__file__).resolve().parents[2] / self.path
-        if not self.path.is_absolute() and not self.path.exists() and root_relative.exists():
-            self.path = root_relative
+        shipped = Path(__file__).resolve().parents[1] / "data" / self.path.name  # quadnn/data/
+        if not self.path.is_absolute() and not self.path.exists() and shipped.exists():
+            self.path = shipped
         if not self.path.exists():
             raise FileNotFoundError(f"wind profile {self.path} does not exist")
         df = pd.read_csv(self.path)

@@ -1,0 +1,1 @@
+"""The command-line applications: ``quadnn-fly`` (Hydra), ``quadnn-collect``, ``quadnn-paper``."""

@@ -1,0 +1,55 @@
+"""Gather a sweep directory into ``DIR/results.parquet`` and print it.
+
+    quadnn-collect multirun/paper_wind-1a2b3c4d
+
+Failed, diverged and missing jobs are kept and marked; safe to re-run. For sweeps over
+``wind.speed`` it also writes ``DIR/rmse_vs_wind.png`` and prints the mean and spread over seeds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from quadnn.sweep import aggregate, collect, table
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep_dir", type=Path)
+    args = ap.parse_args(argv)
+    try:
+        results = collect(args.sweep_dir)
+    except FileNotFoundError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(table(results))
+    print()
+    print(results["status"].value_counts().to_string())
+    # the swept dimension decides the summary: wind speed per controller, or activation x width
+    for swept, by in (
+        ("wind.speed", ["controller.name", "wind.speed"]),
+        ("network.position.activation", ["network.position.activation", "network.position.hidden"]),
+    ):
+        if swept in results and results[swept].nunique() > 1:
+            agg = aggregate(results, by)
+            print()
+            print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+            agg.to_parquet(args.sweep_dir / "aggregate.parquet", index=False)
+            if swept == "wind.speed":
+                from quadnn.plots import rmse_vs_wind
+
+                print(f"figure: {rmse_vs_wind(results, args.sweep_dir)}")
+            break
+    print(f"results: {args.sweep_dir / 'results.parquet'}")
+    return 0
+
+
+def cli() -> None:
+    """The ``quadnn-collect`` console script."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    cli()

@@ -1,0 +1,107 @@
+"""The paper's wind-rejection scenario with both controllers, side by side (the README's main job).
+
+    quadnn-paper [--out results/paper] [overrides ...]      (or python experiments/paper.py)
+
+Composes the package's ``conf/`` with ``experiment=paper_scenario`` (figure-eight, 25 s, 8 m/s mean wind,
+light Dryden turbulence, a 3 m/s cross gust at 12 s) once with ``controller=geometric`` and once
+with ``controller=adaptive``; extra Hydra overrides apply to both (e.g. ``wind.speed=12``).
+Prints the side-by-side table and writes ``summary.parquet``, one ``timeseries_<controller>.parquet``
+each, ``figures/`` per controller and ``comparison.png``.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads spin and steal the cores
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+from hydra import compose, initialize_config_dir
+
+from quadnn import config as qconfig
+from quadnn.conf import CONF_DIR
+from quadnn.params import ConfigError
+from quadnn.plots import comparison_figures
+from quadnn.results import run_flight
+
+CONTROLLERS = ("geometric", "adaptive")
+SHOW = ["rmse_ex", "max_ex", "rmse_eR", "max_eR", "rmse_ex_all", "saturation_share", "final_norm_W1",
+        "final_norm_W2", "real_time_factor", "status", "wall_time"]  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", type=Path, default=Path("results") / "paper")
+    ap.add_argument("--quiet", action="store_true", help="no progress bars")
+    ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to both runs")
+    args = ap.parse_args(argv)
+    import torch
+
+    torch.set_num_threads(1)
+    qconfig.register()
+    rows, series = [], {}
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfgs = {}
+        for name in CONTROLLERS:  # compose and validate both before flying either
+            overrides = [
+                "experiment=paper_scenario",
+                f"controller={name}",
+                f"name=paper_{name}",
+                *args.overrides,
+            ]
+            try:
+                cfgs[name] = compose("config", overrides=overrides)
+                qconfig.build(cfgs[name])
+            except ConfigError as exc:
+                print(f"invalid configuration: {exc}", file=sys.stderr)
+                return 2
+        for name, cfg in cfgs.items():
+            print(f"flying {name} ({cfg.sim.duration:g} s at {cfg.sim.rate:g} Hz) ...", flush=True)
+            out = args.out / name
+            row = run_flight(
+                cfg,
+                out,
+                progress=not args.quiet,
+                overrides=list(args.overrides),
+                choices={"controller": name},
+            )
+            rows.append(row)
+            ts = pd.read_parquet(out / "timeseries.parquet") if (out / "timeseries.parquet").exists() else None
+            if ts is not None:
+                series[name] = ts
+                ts.to_parquet(args.out / f"timeseries_{name}.parquet", index=False)
+    summary = pd.concat(rows, ignore_index=True)
+    summary.to_parquet(args.out / "summary.parquet", index=False)
+    table = summary.set_index("controller.name")[[c for c in SHOW if c in summary]].T
+    transient = float(cfgs["adaptive"].sim.transient)
+    print()
+    print(
+        f"Paper scenario: figure-eight in {cfgs['adaptive'].wind.speed:g} m/s wind + light turbulence + gust; "
+        f"metrics after the first {transient:g} s"
+    )
+    print(table.to_string(float_format=lambda v: f"{v:.4g}"))
+    ok = (summary["status"] == "ok").all()
+    if ok:
+        ratio = (
+            summary.set_index("controller.name").loc["adaptive", "rmse_ex"]
+            / summary.set_index("controller.name").loc["geometric", "rmse_ex"]
+        )
+        print(f"\nadaptive / geometric position RMSE: {ratio:.3f}")
+    if series:
+        comparison_figures(series, args.out / "figures", transient=transient)
+    print(f"\ntables: {args.out}/summary.parquet, {args.out}/timeseries_*.parquet")
+    print(f"figures: {args.out}/figures/comparison.png, {args.out}/<controller>/figures/*.png")
+    return 0 if ok else 1
+
+
+def cli() -> None:
+    """The ``quadnn-paper`` console script."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    cli()

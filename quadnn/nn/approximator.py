@@ -1,0 +1,81 @@
+"""The adaptive-approximator protocol and the architecture registry.
+
+An approximator estimates one disturbance, ``Delta_bar = f(x_nn; state)``, and adapts its own
+state (its weights) by projection-bounded laws driven by the error signal ``a`` (eq. a1a2).
+Everything it exchanges with the controller is a pytree of tensors (:mod:`quadnn.tree`), so a
+new architecture may keep state of any shape: the controller, both backends and the log take
+it as it comes. Weight-norm log columns come from :meth:`Approximator.weight_norms`.
+
+To add an architecture: one module with a parameter dataclass (its config keys, with a
+``validate(prefix)`` method and an ``architecture`` field) and a class implementing
+:class:`Approximator`, registered with ``@register("name")``; then one config file
+``conf/network/<name>.yaml`` (or ``network.position.architecture=name``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, Protocol, runtime_checkable
+
+import torch
+from torch import Tensor
+
+from quadnn.registry import Registry
+
+ARCHITECTURES = Registry("network architecture")  # name -> class with .Params and (params, n_in, n_out)
+register = ARCHITECTURES.register
+
+
+@runtime_checkable
+class Approximator(Protocol):
+    """One adaptive network; shapes for a batch ``*b`` of vehicles.
+
+    ``x_nn (*b, n_in + 1)`` (a leading 1, then the features), ``a (*b, n_out)``; ``state`` and
+    the rates are pytrees of ``(*b, ...)`` tensors of the same structure; ``gains`` a pytree of
+    0-d tensors (graph inputs of the compiled backend, so a gain sweep reuses one artifact).
+    """
+
+    n_in: int
+    n_out: int
+
+    def structure(self) -> tuple:
+        """What the computation graph depends on besides tensors (widths, activations...)."""
+        ...
+
+    def plugins(self) -> tuple:
+        """Classes/functions whose source the graph is traced from (compiled cache key)."""
+        ...
+
+    def gains(self) -> Any:
+        """The law's numbers as a pytree of tensors (adaptation gains, bounds)."""
+        ...
+
+    def initial_state(self, generators: Sequence[torch.Generator]) -> Any:
+        """Seeded initial state, one generator per vehicle: batch shape ``(len(generators),)``."""
+        ...
+
+    def forward(self, x_nn: Tensor, state: Any) -> tuple[Tensor, Any]:
+        """``Delta_bar (*b, n_out)`` and whatever the rates need from the forward pass."""
+        ...
+
+    def rates(self, x_nn: Tensor, a: Tensor, cache: Any, state: Any, gains: Any) -> Any:
+        """Projected adaptive-law rates, a pytree like ``state``."""
+        ...
+
+    def step(self, state: Any, rates: Any, dt: Tensor, gains: Any) -> Any:
+        """The state one period ``dt`` later, inside its bounds."""
+        ...
+
+    def weight_norms(self, state: Any) -> dict[str, Tensor]:
+        """Name -> ``(*b,)`` norm, one per adapted weight (log columns ``norm_<name><i>``)."""
+        ...
+
+
+def make_approximator(params: Any, n_in: int, n_out: int) -> Approximator:
+    """The registered architecture ``params.architecture`` for ``n_in`` features and ``n_out`` outputs."""
+    return ARCHITECTURES[params.architecture](params, n_in, n_out)
+
+
+def frobenius(Z: Tensor) -> Tensor:
+    """Frobenius norm over the last two axes, ``(*b, r, c) -> (*b,)``."""
+    return (Z * Z).sum((-1, -2)).sqrt()
