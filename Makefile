@@ -1,12 +1,13 @@
 # The two commands of the README:
 #   make paper   set up .venv (pinned by constraints.txt) and run the paper's wind-rejection scenario
-#   make test    set up .venv and run ruff and the test suite
+#   make test    set up .venv and run the generated-file check, ruff, mypy and the whole test suite
+#   make test-fast   the inner loop (< 60 s once set up): ruff, mypy, the suite without the slow tests
 PYTHON ?= $(shell command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
 EXTRAS ?= test,optuna
 
-.PHONY: paper test setup fmu bench sweep clean
+.PHONY: paper test test-fast setup fmu bench sweep clean
 
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
@@ -18,7 +19,7 @@ $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 setup: $(VENV)/.installed-$(EXTRAS)
 
 fmu: setup
-	$(PY) fmu/build.py
+	$(PY) fmu/build.py --out build/QuadrotorWind.fmu
 
 paper: setup
 	$(PY) experiments/paper.py
@@ -27,7 +28,13 @@ test: setup
 	$(PY) fmu/variables.py --check
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 	$(PY) -m pytest -q
+
+test-fast: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy
+	$(PY) -m pytest -q -m "not slow" -x
 
 bench: setup
 	$(PY) benchmarks/plant_step.py
@@ -36,5 +43,5 @@ bench: setup
 sweep: setup
 	$(PY) experiments/fly.py -m experiment=paper_wind
 
-clean:
+clean:  # the FMU and compiled graphs live in the user cache: rm -rf ~/.cache/quadnn
 	rm -rf build outputs multirun results

@@ -7,7 +7,7 @@ controller + networks (+ allocation), plant (FMU step) and logging, and the real
 the whole run, for both backends; (2) vehicle-steps per second and wall time for batches flying
 the same scenario (no time series, online metrics only) on the compiled backend, the batch
 split over ``--workers`` processes. The compiled artifacts are built first (once per machine,
-cached in build/aot) and that one-off time is printed separately.
+cached in the user cache, quadnn.cache) and that one-off time is printed separately.
 """
 
 from __future__ import annotations
@@ -18,18 +18,25 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads spin and
 
 import argparse
 import time
+from dataclasses import replace
 
 import torch
 
-from quadnn.config import GustConf, WindConf
-from quadnn.params import ControllerParams, NetworksParams, Vehicle
-from quadnn.simulation import SimParams, fly
-from quadnn.trajectory import figure8
+from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
+from quadnn.params import ControllerParams, SimParams
+from quadnn.simulation import fly
 
 
-def scenario():
-    wind = WindConf(speed=8.0, turbulence="light", gust=GustConf()).model()
-    return figure8(center=(0, 0, -2), size=2.0, period=10.0), wind
+def run_of(controller: str, sim: SimParams):
+    """The paper scenario (conf/experiment/paper_scenario.yaml) as a validated run."""
+    return build(
+        Config(
+            controller=ControllerParams(name=controller),
+            wind=WindConf(speed=8.0, turbulence="light", gust=GustConf()),
+            trajectory=TrajectoryConf("figure8", {"center": [0, 0, -2], "size": 2.0, "period": 10.0}),
+            sim=sim,
+        )
+    )
 
 
 def main() -> None:
@@ -39,7 +46,6 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes for the batches")
     ap.add_argument("--backends", default="eager,compiled", help="for table (1)")
     args = ap.parse_args()
-    traj, wind = scenario()
     sim = SimParams(duration=args.duration, transient=min(5.0, args.duration / 2))
     torch.set_num_threads(1)
     print(f"torch {torch.__version__}, {os.cpu_count()} cores; paper scenario, {args.duration:g} s at 500 Hz")
@@ -47,7 +53,7 @@ def main() -> None:
     t0 = time.perf_counter()  # build or load the artifacts once, outside the timed runs
     for name in ("geometric", "adaptive"):
         short = SimParams(duration=0.01, transient=0.0, backend="compiled", log_every=0)
-        fly(Vehicle(), ControllerParams(name=name), NetworksParams(), traj, wind, short)
+        fly(run_of(name, short))
     print(f"compiled backend ready in {time.perf_counter() - t0:.1f} s (first build on a machine ~40 s per controller)")
 
     print("\n(1) one vehicle, one core, time series logged every step")
@@ -57,8 +63,7 @@ def main() -> None:
     )
     for backend in args.backends.split(","):
         for name in ("geometric", "adaptive"):
-            s = SimParams(**{**sim.__dict__, "backend": backend})
-            r = fly(Vehicle(), ControllerParams(name=name), NetworksParams(), traj, wind, s)
+            r = fly(run_of(name, replace(sim, backend=backend)))
             t = r.timing.per_step_us()
             print(
                 f"{name:>10} {backend:>9} {t['controller']:>13.0f} {t['plant']:>9.0f} {t['logging']:>11.0f} "
@@ -72,16 +77,7 @@ def main() -> None:
     for n in (int(b) for b in args.batches.split(",")):
         workers = 1 if n < 100 else args.workers  # process start-up (~3 s) only pays off for big batches
         t0 = time.perf_counter()
-        r = fly(
-            Vehicle(),
-            ControllerParams(),
-            NetworksParams(),
-            traj,
-            wind,
-            SimParams(**{**sim.__dict__, "log_every": 0, "backend": "compiled"}),
-            batch=n,
-            workers=workers,
-        )
+        r = fly(run_of("adaptive", replace(sim, log_every=0, backend="compiled")), batch=n, workers=workers)
         wall = time.perf_counter() - t0
         steps = r.timing.steps * n
         t = r.timing.per_step_us()

@@ -65,8 +65,11 @@ class Allocator:
 
     def parameters(self) -> AllocationParams:
         """What :func:`allocate` reads, by name."""
-        t = (torch.tensor(float(v), dtype=torch.float64) for v in (self.C_T_prime, self.omega_min, self.omega_max))
-        return AllocationParams(*t, self.B_inv_T)
+
+        def t(v: float) -> Tensor:
+            return torch.tensor(float(v), dtype=torch.float64)
+
+        return AllocationParams(t(self.C_T_prime), t(self.omega_min), t(self.omega_max), self.B_inv_T)
 
     def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor]:
         """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool``."""

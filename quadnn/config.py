@@ -199,16 +199,16 @@ def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:
     """The resolved config as flat ``a.b.c`` columns (lists as strings) for the summary row."""
     node = OmegaConf.structured(cfg) if not isinstance(cfg, DictConfig) else cfg
     data = OmegaConf.to_container(node, resolve=True)
-    out: dict[str, Any] = {}
+    columns: dict[str, Any] = {}
 
     def walk(d, p):
         if isinstance(d, dict):
             for k, v in d.items():
                 walk(v, f"{p}{k}.")
         elif isinstance(d, list):
-            out[p[:-1]] = str(d)
+            columns[p[:-1]] = str(d)
         else:
-            out[p[:-1]] = d
+            columns[p[:-1]] = d
 
     walk(data, prefix)
-    return out
+    return columns

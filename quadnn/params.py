@@ -126,6 +126,7 @@ def resolve_network(spec: Any, prefix: str) -> Any:
     """
     from quadnn.nn.approximator import ARCHITECTURES
 
+    params: Any
     if is_dataclass(spec) and not isinstance(spec, type):
         params = spec
     else:

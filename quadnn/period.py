@@ -132,6 +132,7 @@ class ControlStep:
             omega, block, self._state = self.module(y, xd, b1d, self.p, self._state)
             return omega, block
         # the artifact reads dense inputs, flat: y, xd, b1d, the parameters' leaves, the state's
-        out = self.fn.run(y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves)
-        self._leaves = out[2:]
-        return out[0], out[1]
+        omega, block, *self._leaves = self.fn.run(
+            y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves
+        )
+        return omega, block

@@ -16,7 +16,9 @@ import ctypes
 import os
 import shutil
 from collections.abc import Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -103,7 +105,7 @@ class Plant:
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.params = dict(params or {})
         self.messages: list[str] = []
-        self._fmu: FMU2Slave | None = None
+        self._fmu: Any = None  # fmpy's FMU2Slave while instantiated
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = self._logger
@@ -278,7 +280,7 @@ class BatchPlant:
         threads: int = 1,
     ) -> None:
         self.plants: list[Plant] = []
-        self._pool = None
+        self._pool: ThreadPoolExecutor | None = None
         self._unzip = ""
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
         md = read_model_description(str(path))  # parsed once for all instances
@@ -301,7 +303,7 @@ class BatchPlant:
         first = self.plants[0]
         self.index = first.index
         self._vr_out = first._vr_out
-        self._fn = getattr(first._fmu.dll, "qw_batch_step", None)
+        self._fn: Any = getattr(first._fmu.dll, "qw_batch_step", None)
         if self._fn is not None:
             vp, sz, dp = ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)
             self._fn.argtypes = [
@@ -371,8 +373,6 @@ class BatchPlant:
             if b > a
         ]
         if len(self._chunks) > 1 and self._pool is None:
-            from concurrent.futures import ThreadPoolExecutor
-
             self._pool = ThreadPoolExecutor(self.threads)
 
     def reset(
@@ -420,6 +420,7 @@ class BatchPlant:
         elif len(self._chunks) == 1:
             worst = self._run_chunk(self._chunks[0], h)
         else:
+            assert self._pool is not None
             worst = max(self._pool.map(self._run_chunk, self._chunks, [h] * len(self._chunks)))
         if not self._all:
             self.out[self.active] = self._out_c

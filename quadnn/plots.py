@@ -22,9 +22,14 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
     """Per-run figures for vehicle 0: tracking, errors, disturbances, weights, rotors, wind."""
     out.mkdir(parents=True, exist_ok=True)
     ts = ts[ts["vehicle"] == ts["vehicle"].min()]
-    t = ts["t"]
-    paths = []
+    paths = [_position(ts, out, title), _disturbance(ts, out, title)]
+    weights = _weights(ts, out, title)
+    return paths + ([weights] if weights else []) + [_rotors_wind(ts, out, title)]
 
+
+def _position(ts: pd.DataFrame, out: Path, title: str) -> Path:
+    """Position against the reference, and the error norms."""
+    t = ts["t"]
     fig, axs = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     for i, ax in zip(AX, axs, strict=True):
         ax.plot(t, ts[f"xd_{i}"], "k--", lw=1, label="reference")
@@ -33,7 +38,7 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
     axs[0].legend(loc="upper right")
     axs[0].set_title(f"{title} position vs reference (e3 down)")
     axs[-1].set_xlabel("t [s]")
-    paths.append(_save(fig, out / "position.png"))
+    path = _save(fig, out / "position.png")
 
     fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     axs[0].plot(t, _norm(ts, "ex"))
@@ -42,8 +47,13 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
     axs[1].set_ylabel("|e_R|")
     axs[1].set_xlabel("t [s]")
     axs[0].set_title(f"{title} tracking errors")
-    paths.append(_save(fig, out / "errors.png"))
+    _save(fig, out / "errors.png")
+    return path
 
+
+def _disturbance(ts: pd.DataFrame, out: Path, title: str) -> Path:
+    """True (plant) against estimated disturbances, per axis."""
+    t = ts["t"]
     fig, axs = plt.subplots(2, 3, figsize=(11, 5), sharex=True)
     for row, (stem, unit) in enumerate((("Delta1", "N"), ("Delta2", "N m"))):
         for col, i in enumerate(AX):
@@ -55,18 +65,25 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
     for ax in axs[-1]:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{title} true vs estimated disturbance")
-    paths.append(_save(fig, out / "disturbance.png"))
+    return _save(fig, out / "disturbance.png")
 
-    norms = [c for c in ts.columns if c.startswith("norm_")]  # one per adapted weight, from the approximators
-    if norms:
-        fig, ax = plt.subplots(figsize=(8, 3.5))
-        for c in norms:
-            ax.plot(t, ts[c], label=f"||{c[5:]}||")
-        ax.set_xlabel("t [s]")
-        ax.set_title(f"{title} network weight norms")
-        ax.legend()
-        paths.append(_save(fig, out / "weights.png"))
 
+def _weights(ts: pd.DataFrame, out: Path, title: str) -> Path | None:
+    """The norm of every adapted weight (columns ``norm_*``, named by the approximators); None without any."""
+    norms = [c for c in ts.columns if c.startswith("norm_")]
+    if not norms:
+        return None
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    for c in norms:
+        ax.plot(ts["t"], ts[c], label=f"||{c[5:]}||")
+    ax.set_xlabel("t [s]")
+    ax.set_title(f"{title} network weight norms")
+    ax.legend()
+    return _save(fig, out / "weights.png")
+
+
+def _rotors_wind(ts: pd.DataFrame, out: Path, title: str) -> Path:
+    t = ts["t"]
     fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     for j in ("1", "2", "3", "4"):
         axs[0].plot(t, ts[f"omega_{j}"], lw=0.8, label=f"rotor {j}")
@@ -78,8 +95,7 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
     axs[1].set_xlabel("t [s]")
     axs[1].legend(ncol=3, fontsize=8)
     axs[0].set_title(f"{title} rotor speeds and wind")
-    paths.append(_save(fig, out / "rotors_wind.png"))
-    return paths
+    return _save(fig, out / "rotors_wind.png")
 
 
 def comparison_figures(runs: dict[str, pd.DataFrame], out: Path, transient: float = 5.0) -> list[Path]:

@@ -12,7 +12,7 @@ from typing import Any
 import pandas as pd
 from omegaconf import DictConfig
 
-from quadnn.config import build, flatten
+from quadnn.config import Run, build, flatten
 from quadnn.params import ConfigError
 from quadnn.plots import flight_figures
 from quadnn.simulation import fly
@@ -87,6 +87,7 @@ def run_flight(
     overrides: list[str] | None = None,
     choices: dict[str, str] | None = None,
     threads: int = 1,
+    run: Run | None = None,
 ) -> pd.DataFrame:
     """Validate, fly, and write ``timeseries.parquet``, ``summary.parquet`` and figures into ``out_dir``.
 
@@ -95,7 +96,7 @@ def run_flight(
     with its reason, and re-raised only if ``out_dir`` cannot be written.
     """
     out_dir.mkdir(parents=True, exist_ok=True)
-    run = build(cfg)  # ConfigError here: nothing has started
+    run = run or build(cfg)  # ConfigError here: nothing has started (``run``: built from ``cfg`` already)
     t0 = time.perf_counter()
     try:
         res = fly(run, progress=progress, threads=threads, on_progress=_log_progress if not progress else None)

@@ -27,7 +27,7 @@ def _register_dataclass(cls: type) -> None:
         return [getattr(obj, n) for n in names], None
 
     def unflat(values: Any, _ctx: Any) -> Any:
-        obj = object.__new__(cls)  # no __init__/__post_init__: the values are tensors now
+        obj: Any = object.__new__(cls)  # no __init__/__post_init__: the values are tensors now
         for n, v in zip(names, values, strict=True):
             object.__setattr__(obj, n, v)
         return obj

@@ -24,6 +24,7 @@ def _ex_norm(ts):
     return np.sqrt(ts.ex_1**2 + ts.ex_2**2 + ts.ex_3**2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("controller", ["geometric", "adaptive"])
 def test_converges_within_1cm_when_the_plant_equals_the_model(controller):
     # wind off and aero off: the FMU then integrates exactly the controller's model (eqs. E1-E4).
@@ -67,6 +68,7 @@ def test_a_batch_of_16_vehicles_equals_16_single_runs():
     assert batch.summary.rmse_ex.nunique() == 16  # sixteen different vehicles
 
 
+@pytest.mark.slow
 def test_a_batch_split_over_processes_equals_one_process():
     # each vehicle depends on its own seed only, so where it is flown does not matter; the group
     # size changes only the order of BLAS/torch reductions (see the batch test): 1e-9
@@ -121,6 +123,7 @@ def test_saturation_is_logged_when_it_bites():
     assert w.max() <= 920.0
 
 
+@pytest.mark.slow
 def test_the_adaptive_controller_halves_the_position_error_in_the_paper_scenario():
     wind = WindConf(speed=8.0, turbulence="light", gust=GustConf()).model()  # conf/wind/paper.yaml
     traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)

@@ -24,6 +24,7 @@ from quadnn.simulation import fly
 from quadnn.so3 import rotvec_to_rotmat
 from quadnn.trajectory import figure8
 
+pytestmark = pytest.mark.slow  # each new artifact compiles for ~30 s
 VEH = Vehicle()
 TOL = {"rtol": 1e-11, "atol": 1e-11}
 

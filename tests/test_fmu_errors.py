@@ -92,6 +92,7 @@ def test_wrong_guid_refuses_to_instantiate(fmu_path):
     assert md.guid != "{not-the-guid}"
 
 
+@pytest.mark.slow
 def test_a_thousand_lifecycles_leak_nothing_under_address_sanitizer(tmp_path):
     sys.path.insert(0, str(ROOT / "fmu"))
     import build

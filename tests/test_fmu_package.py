@@ -9,6 +9,7 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
+import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
@@ -100,6 +101,7 @@ def test_variables_have_units_descriptions_and_the_right_causality(fmu_path):
     assert {f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)} <= outputs
 
 
+@pytest.mark.slow
 def test_fmpy_compile_from_sources_gives_the_same_model(fmu_path, tmp_path):
     # strip the binary so that the result can only come from sources/
     rebuilt = tmp_path / "QuadrotorWind.fmu"

@@ -66,6 +66,7 @@ def test_invalid_config_fails_before_any_simulation(tmp_path):
     assert time.perf_counter() - t0 < 60
 
 
+@pytest.mark.slow
 def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_path):
     bad_fmu = tmp_path / "broken.fmu"
     bad_fmu.write_bytes(b"not a zip archive")
@@ -140,6 +141,7 @@ def test_default_multirun_directory_is_resumable_and_unique(tmp_path):
     assert sorted(res["sim.seed"]) == [0, 1] and (res.status == "ok").all()
 
 
+@pytest.mark.slow
 def test_submitit_launcher_in_local_mode(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
     sweep = tmp_path / "submitit"
@@ -159,6 +161,7 @@ def test_submitit_launcher_in_local_mode(tmp_path):
     assert (sweep / ".submitit").is_dir()
 
 
+@pytest.mark.slow
 def test_optuna_sweeper_tunes_the_adaptation_gains(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
     sweep = tmp_path / "optuna"

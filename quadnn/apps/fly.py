@@ -25,6 +25,7 @@ from pathlib import Path
 import hydra
 import pandas as pd
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from quadnn import config as qconfig
@@ -42,7 +43,7 @@ def main(cfg: DictConfig) -> float:
     from quadnn.results import run_flight
 
     hc = HydraConfig.get()
-    multirun = hc.mode.name == "MULTIRUN"
+    multirun = hc.mode == RunMode.MULTIRUN
     torch.set_num_threads(1)  # one thread per job: parallel jobs share the cores
     out = Path(hc.runtime.output_dir)
     done = out / "summary.parquet"

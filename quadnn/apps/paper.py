@@ -21,12 +21,14 @@ from pathlib import Path
 
 import pandas as pd
 from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig
 
 from quadnn import config as qconfig
 from quadnn.conf import CONF_DIR
 from quadnn.params import ConfigError
 from quadnn.plots import comparison_figures
 from quadnn.results import run_flight
+from quadnn.status import Status
 
 CONTROLLERS = ("geometric", "adaptive")
 SHOW = ["rmse_ex", "max_ex", "rmse_eR", "max_eR", "rmse_ex_all", "saturation_share", "final_norm_W1",
@@ -42,60 +44,55 @@ def main(argv: list[str] | None = None) -> int:
     import torch
 
     torch.set_num_threads(1)
-    qconfig.register()
+    try:
+        runs = _compose(args.overrides)  # both validated before either flies
+    except ConfigError as exc:
+        print(f"invalid configuration: {exc}", file=sys.stderr)
+        return 2
     rows, series = [], {}
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfgs = {}
-        for name in CONTROLLERS:  # compose and validate both before flying either
-            overrides = [
-                "experiment=paper_scenario",
-                f"controller={name}",
-                f"name=paper_{name}",
-                *args.overrides,
-            ]
-            try:
-                cfgs[name] = compose("config", overrides=overrides)
-                qconfig.build(cfgs[name])
-            except ConfigError as exc:
-                print(f"invalid configuration: {exc}", file=sys.stderr)
-                return 2
-        for name, cfg in cfgs.items():
-            print(f"flying {name} ({cfg.sim.duration:g} s at {cfg.sim.rate:g} Hz) ...", flush=True)
-            out = args.out / name
-            row = run_flight(
-                cfg,
-                out,
-                progress=not args.quiet,
-                overrides=list(args.overrides),
-                choices={"controller": name},
-            )
-            rows.append(row)
-            ts = pd.read_parquet(out / "timeseries.parquet") if (out / "timeseries.parquet").exists() else None
-            if ts is not None:
-                series[name] = ts
-                ts.to_parquet(args.out / f"timeseries_{name}.parquet", index=False)
+    for name, (cfg, run) in runs.items():
+        print(f"flying {name} ({run.sim.duration:g} s at {run.sim.rate:g} Hz) ...", flush=True)
+        out = args.out / name
+        row = run_flight(cfg, out, progress=not args.quiet, overrides=list(args.overrides),
+                         choices={"controller": name}, run=run)  # fmt: skip
+        rows.append(row)
+        if (out / "timeseries.parquet").exists():
+            series[name] = pd.read_parquet(out / "timeseries.parquet")
+            series[name].to_parquet(args.out / f"timeseries_{name}.parquet", index=False)
     summary = pd.concat(rows, ignore_index=True)
     summary.to_parquet(args.out / "summary.parquet", index=False)
+    adaptive = runs["adaptive"][1]
+    _report(summary, adaptive.cfg.wind.speed, adaptive.sim.transient)
+    if series:
+        comparison_figures(series, args.out / "figures", transient=adaptive.sim.transient)
+    print(f"\ntables: {args.out}/summary.parquet, {args.out}/timeseries_*.parquet")
+    print(f"figures: {args.out}/figures/comparison.png, {args.out}/<controller>/figures/*.png")
+    return 0 if (summary["status"] == Status.OK).all() else 1
+
+
+def _compose(overrides: list[str]) -> dict[str, tuple[DictConfig, qconfig.Run]]:
+    """The paper scenario for each controller, composed and validated (ConfigError if not)."""
+    qconfig.register()
+    out = {}
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        for name in CONTROLLERS:
+            cfg = compose("config", overrides=["experiment=paper_scenario", f"controller={name}",
+                                               f"name=paper_{name}", *overrides])  # fmt: skip
+            out[name] = (cfg, qconfig.build(cfg))
+    return out
+
+
+def _report(summary: pd.DataFrame, wind_speed: float, transient: float) -> None:
+    """The side-by-side table and the RMSE ratio."""
     table = summary.set_index("controller.name")[[c for c in SHOW if c in summary]].T
-    transient = float(cfgs["adaptive"].sim.transient)
-    print()
     print(
-        f"Paper scenario: figure-eight in {cfgs['adaptive'].wind.speed:g} m/s wind + light turbulence + gust; "
+        f"\nPaper scenario: figure-eight in {wind_speed:g} m/s wind + light turbulence + gust; "
         f"metrics after the first {transient:g} s"
     )
     print(table.to_string(float_format=lambda v: f"{v:.4g}"))
-    ok = (summary["status"] == "ok").all()
-    if ok:
-        ratio = (
-            summary.set_index("controller.name").loc["adaptive", "rmse_ex"]
-            / summary.set_index("controller.name").loc["geometric", "rmse_ex"]
-        )
-        print(f"\nadaptive / geometric position RMSE: {ratio:.3f}")
-    if series:
-        comparison_figures(series, args.out / "figures", transient=transient)
-    print(f"\ntables: {args.out}/summary.parquet, {args.out}/timeseries_*.parquet")
-    print(f"figures: {args.out}/figures/comparison.png, {args.out}/<controller>/figures/*.png")
-    return 0 if ok else 1
+    if (summary["status"] == Status.OK).all():
+        rmse = summary.set_index("controller.name")["rmse_ex"]
+        print(f"\nadaptive / geometric position RMSE: {rmse['adaptive'] / rmse['geometric']:.3f}")
 
 
 def cli() -> None:

@@ -102,7 +102,9 @@ class GeometricController:
         return self.geometric_parameters()
 
     def geometric_parameters(self) -> GeometricParams:
-        return GeometricParams(*tree.tensors((self.m, self.g)), tree.tensors(self.J), tree.tensors(self.gains))
+        return GeometricParams(
+            tree.tensors(self.m), tree.tensors(self.g), tree.tensors(self.J), tree.tensors(self.gains)
+        )
 
     def structure(self) -> tuple:
         return (self.name,)

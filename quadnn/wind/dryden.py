@@ -17,6 +17,7 @@ step and from ``t = 0``. Axes: ``u`` along the mean wind (e1 if there is none), 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from scipy.linalg import expm, solve_discrete_lyapunov
@@ -146,7 +147,7 @@ class Dryden(WindModel):
             [s @ Lp.T for s, (_, _, _, Lp) in zip(np.split(init, split, axis=1), filt, strict=True)], axis=1
         )
         chunk = 2048
-        buf = {"wind": None, "k": chunk, "state": state}
+        buf: dict[str, Any] = {"wind": None, "k": chunk, "state": state}
 
         def refill() -> None:
             # the filter for the next `chunk` periods at once: one small matmul per period here,

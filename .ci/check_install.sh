@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The package as a user installs it: non-editable, pinned, into a fresh venv, used from a
+# directory outside the checkout (console scripts, package configs, FMU built into the cache).
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+PYTHON="${PYTHON:-$(command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)}"
+WORK="$(mktemp -d)"
+trap 'rm -rf "$WORK"' EXIT
+"$PYTHON" -m venv "$WORK/venv"
+"$WORK/venv/bin/pip" install --quiet -c "$ROOT/constraints.txt" "$ROOT"
+export QUADNN_CACHE="$WORK/cache"
+cd "$WORK"
+BIN="$WORK/venv/bin"
+"$BIN/python" -c 'import quadnn, sys; assert "site-packages" in quadnn.__file__, quadnn.__file__'
+"$BIN/quadnn-fly" experiment=smoke figures=false hydra.run.dir=run | tail -3
+test -f run/summary.parquet
+"$BIN/quadnn-fly" -m experiment=smoke sim.seed=0,1 hydra.sweep.dir=sweep | tail -2
+"$BIN/quadnn-collect" sweep | tail -2
+"$BIN/quadnn-paper" --quiet --out paper sim.duration=2 sim.transient=1 | tail -4
+test -f paper/summary.parquet && test -f paper/figures/comparison.png
+ls "$QUADNN_CACHE"/fmu/*/QuadrotorWind.fmu >/dev/null
+echo "installed package: console scripts OK outside the checkout"

@@ -1,0 +1,50 @@
+"""The shape of the code that keeps it readable: short functions, array positions from one module."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parent.parent / "quadnn"
+SOURCES = sorted(PKG.rglob("*.py"))
+MAX_LINES = 60  # issue 8: "no function in quadnn/ longer than about 60 lines"
+# names under which the plant's state, output and input arrays travel in the package
+PLANT_ARRAYS = {"out", "y", "inputs", "_in_c", "_out_c", "state_out"}
+
+
+def _functions(tree: ast.AST):
+    return [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef)]
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(PKG)))
+def test_no_function_is_longer_than_60_lines(path):
+    long = [(f.name, f.end_lineno - f.lineno + 1) for f in _functions(ast.parse(path.read_text()))]
+    assert [x for x in long if x[1] > MAX_LINES] == []
+
+
+def _numeric_subscripts(source: str) -> list[str]:
+    """Subscripts of a plant array (by its name) with an integer literal in the index."""
+    bad = []
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Subscript):
+            continue
+        target = node.value
+        name = target.id if isinstance(target, ast.Name) else target.attr if isinstance(target, ast.Attribute) else ""
+        if name in PLANT_ARRAYS and any(
+            isinstance(c, ast.Constant) and isinstance(c.value, int) for c in ast.walk(node.slice)
+        ):
+            bad.append(f"line {node.lineno}: {ast.unparse(node)}")
+    return bad
+
+
+@pytest.mark.parametrize("path", [p for p in SOURCES if p.name != "layout.py"], ids=lambda p: p.name)
+def test_plant_arrays_are_indexed_by_name_not_by_number(path):
+    # quadnn/layout.py (generated from fmu/variables.py) is the one place where names become positions
+    assert _numeric_subscripts(path.read_text()) == []
+
+
+def test_the_numeric_slice_check_has_teeth():
+    # it flags what the loop used to do
+    assert len(_numeric_subscripts("def f(plant, y):\n    return plant.out[:, 14], y[:, 1:19]\n")) == 2
