@@ -118,11 +118,13 @@ POSITION_NET = NetworkParams()
 ATTITUDE_NET = NetworkParams(features="euler", gamma_w=0.01, gamma_v=0.0025, kappa=0.1, W_max=5.0)
 
 
-def resolve_network(spec: Any, prefix: str) -> Any:
+def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
     """A network's parameters from its config node (a mapping, or an architecture's dataclass).
 
-    The ``architecture`` key picks the parameter dataclass (:mod:`quadnn.nn.approximator`);
-    an unknown key fails naming the allowed ones. Returns the validated dataclass.
+    The ``architecture`` key (default: the slot's) picks the parameter dataclass
+    (:mod:`quadnn.nn.approximator`); keys not given take the slot's ``default`` when it is of
+    that architecture, else the architecture's own defaults. An unknown key fails naming the
+    allowed ones. Returns the validated dataclass.
     """
     from quadnn.nn.approximator import ARCHITECTURES
 
@@ -131,7 +133,7 @@ def resolve_network(spec: Any, prefix: str) -> Any:
         params = spec
     else:
         d = dict(spec)
-        arch = d.get("architecture", "mlp")
+        arch = d.get("architecture", default.architecture)
         if arch not in ARCHITECTURES:
             raise ConfigError(f"{prefix}.architecture = {arch!r}: allowed {sorted(ARCHITECTURES)}")
         cls = ARCHITECTURES[arch].Params
@@ -139,7 +141,11 @@ def resolve_network(spec: Any, prefix: str) -> Any:
         unknown = sorted(set(d) - set(allowed))
         if unknown:
             raise ConfigError(f"{prefix}.{unknown[0]}: not a key of architecture {arch!r}; allowed {allowed}")
-        params = cls(**d)
+        base = asdict(default) if type(default) is cls else {}
+        try:
+            params = cls(**{**base, **d})
+        except TypeError as exc:
+            raise ConfigError(f"{prefix}: {exc}") from None
     params.validate(prefix)
     return params
 
@@ -148,17 +154,19 @@ def resolve_network(spec: Any, prefix: str) -> Any:
 class NetworksParams:
     """The two networks: ``position`` (i = 1, Delta_bar_1) and ``attitude`` (i = 2, Delta_bar_2).
 
-    In the Hydra schema each is an open mapping (architectures have their own keys); after
-    :meth:`resolve` each is its architecture's parameter dataclass.
+    In the Hydra schema each is an open mapping (architectures have their own keys), empty by
+    default: missing keys take :data:`POSITION_NET` / :data:`ATTITUDE_NET`. After :meth:`resolve`
+    each is its architecture's parameter dataclass.
     """
 
-    position: Any = field(default_factory=lambda: asdict(POSITION_NET))
-    attitude: Any = field(default_factory=lambda: asdict(ATTITUDE_NET))
+    position: Any = field(default_factory=dict)
+    attitude: Any = field(default_factory=dict)
 
     def resolve(self, prefix: str = "network") -> NetworksParams:
         """Both networks as validated parameter dataclasses; raises ConfigError naming the key."""
         return NetworksParams(
-            resolve_network(self.position, f"{prefix}.position"), resolve_network(self.attitude, f"{prefix}.attitude")
+            resolve_network(self.position, f"{prefix}.position", POSITION_NET),
+            resolve_network(self.attitude, f"{prefix}.attitude", ATTITUDE_NET),
         )
 
 

@@ -4,7 +4,7 @@
 controller's law (its approximators included) on the plant outputs, allocates rotor speeds and
 packs what the log and the metrics need into one ``block``:
 
-- ``y (B, 18)``: the plant's states (:data:`quadnn.layout.STATES`);
+- ``y (B, >= 18)``: plant outputs, the states first (:data:`quadnn.layout.STATES`);
 - ``xd (B, 5, 3)``, ``b1d (B, 3, 3)``: the reference jets;
 - ``p``: :class:`PeriodParams`, the controller's ``parameters(dt)`` and the allocation's, by name;
 - ``state``: the controller's per-vehicle state (any pytree), returned advanced by one period;
@@ -64,7 +64,7 @@ class Period(nn.Module):
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,
                 sat[:, None].to(y.dtype), out.Delta1_bar, out.Delta2_bar,
-                *(out.extra[k][:, None] for k in self.extra),
+                *([torch.stack([out.extra[k] for k in self.extra], -1)] if self.extra else []),
                 torch.linalg.vector_norm(out.ex, dim=-1, keepdim=True),
                 torch.linalg.vector_norm(out.eR, dim=-1, keepdim=True),
             ],
@@ -125,14 +125,13 @@ class ControlStep:
 
     def __call__(self, y: Tensor, xd: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor]:
         B = self.B
-        y = y[:, layout.STATE]  # the states: plant outputs may carry diagnostics after them
         xd = xd.expand(B, 5, 3)
         b1d = b1d.expand(B, 3, 3)
         if self.backend == "eager":
             omega, block, self._state = self.module(y, xd, b1d, self.p, self._state)
             return omega, block
-        # the artifact reads dense inputs, flat: y, xd, b1d, the parameters' leaves, the state's
-        omega, block, *self._leaves = self.fn.run(
-            y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves
-        )
+        # the artifact reads dense inputs, flat: the states (plant outputs may carry diagnostics
+        # after them), xd, b1d, the parameters' leaves, the state's
+        y = y[:, layout.STATE].contiguous()
+        omega, block, *self._leaves = self.fn.run(y, xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves)
         return omega, block

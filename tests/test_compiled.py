@@ -18,6 +18,7 @@ from quadnn import aot, layout, tree
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import GustConf, WindConf
 from quadnn.controllers import GeometricController, make_controller
+from quadnn.nn import ARCHITECTURES
 from quadnn.params import ConfigError, ControllerParams, GeometricGains, NetworksParams, SimParams, Vehicle
 from quadnn.period import ControlStep
 from quadnn.simulation import fly
@@ -165,3 +166,21 @@ def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatc
     with pytest.raises(RuntimeError, match=r"compiling the branchy law failed .*sim\.backend=eager"):
         aot.compiled(Branchy(), (torch.ones(3, 2, dtype=torch.float64),), [True], "k", "branchy law")
     assert not list(tmp_path.rglob("*.pt2"))  # nothing half-written is left to be loaded later
+
+
+@pytest.mark.parametrize("arch", [a for a in sorted(ARCHITECTURES) if a != "mlp"])
+def test_every_architecture_runs_the_same_on_both_backends(arch):
+    # the approximator protocol is all the period needs: another architecture's state and gains
+    # pass through both backends untouched by hand (mlp: the tests above)
+    nets = NetworksParams(position={"architecture": arch}, attitude={"architecture": arch, "features": "euler"})
+    seeds, traj = [4, 5], figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    eager, compiled = (_step("adaptive", b, seeds, networks=nets) for b in ("eager", "compiled"))
+    with torch.inference_mode():
+        for k in range(3):
+            xd, b1d = traj(0.1 * k)
+            y = _states(2, k)
+            (w_e, blk_e), (w_c, blk_c) = eager(y, xd, b1d), compiled(y, xd, b1d)
+            torch.testing.assert_close(w_c, w_e, **TOL)
+            torch.testing.assert_close(blk_c, blk_e, **TOL)
+    assert any(c.startswith("norm_W") for c in eager.columns)  # weight norms named by the approximator
+    assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # it adapted

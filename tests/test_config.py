@@ -114,13 +114,28 @@ def test_structured_schema_rejects_unknown_keys_directly():
         qconfig.build(_compose("network.position.hidden=wide"))
 
 
-@pytest.mark.parametrize("group", ["vehicle", "controller", "network", "sim", "plant"])
+@pytest.mark.parametrize("group", ["vehicle", "controller", "sim", "plant"])
 def test_the_default_config_files_agree_with_the_dataclass_defaults(group):
     # the parameter dataclasses are the source of every default; the default option of each
     # group (conf/config.yaml) may restate them for the reader, but must not disagree
     composed = {k: v for k, v in qconfig.flatten(_compose()).items() if k.startswith(group + ".")}
     source = {k: v for k, v in qconfig.flatten(qconfig.Config()).items() if k.startswith(group + ".")}
     assert composed == source
+
+
+def test_the_default_networks_agree_with_the_dataclass_defaults():
+    # conf/network/paper.yaml restates POSITION_NET / ATTITUDE_NET (the schema's nodes are open)
+    from quadnn.params import ATTITUDE_NET, POSITION_NET
+
+    nets = qconfig.build(_compose()).networks
+    assert (nets.position, nets.attitude) == (POSITION_NET, ATTITUDE_NET)
+
+
+def test_another_architecture_takes_only_its_own_keys():
+    run = qconfig.build(_compose("network=linear"))
+    assert run.networks.position.architecture == "linear" and run.networks.attitude.W_max == 5.0
+    with pytest.raises(ConfigError, match=r"network\.position\.hidden: not a key of architecture 'linear'"):
+        qconfig.build(_compose("network=linear", "+network.position.hidden=5"))
 
 
 def test_the_fmu_parameter_defaults_agree_with_the_vehicle_dataclass():

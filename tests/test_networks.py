@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -74,11 +75,13 @@ def test_projection_keeps_the_bound_at_every_step_under_adversarial_errors(name)
     # every registered architecture: huge random errors drive the weights into their bounds,
     # which must hold after every step (weight norms as the architecture reports them)
     gen = torch.Generator().manual_seed(7)
-    params = ARCHITECTURES[name].Params(gamma_w=50.0, gamma_v=50.0, kappa=0.0, W_max=2.0, V_max=3.0)
+    cls = ARCHITECTURES[name].Params
+    wanted = {"gamma_w": 50.0, "gamma_v": 50.0, "kappa": 0.0, "W_max": 2.0, "V_max": 3.0}
+    params = cls(**{k: v for k, v in wanted.items() if k in {f.name for f in dataclasses.fields(cls)}})
     net = make_approximator(params, 6, 3)
     state = net.initial_state([torch.Generator().manual_seed(s) for s in range(32)])
-    bound = {"W": 2.0, "V": 3.0}
-    hit = dict.fromkeys(bound, False)
+    bound = {"W": 2.0, "V": 3.0}  # by the first letter of the weight's name
+    hit = {k[0]: False for k in net.weight_norms(state)}
     for _ in range(2000):
         x = torch.cat([torch.ones(32, 1), 5 * torch.randn(32, 6, generator=gen)], -1).double()
         a = 100 * torch.randn(32, 3, generator=gen, dtype=torch.float64)  # huge, random errors
@@ -126,7 +129,7 @@ def test_an_unknown_network_key_fails_naming_the_allowed_ones():
     # +network.position.hidden2=5 on the paper's mlp: the key is named with the allowed ones
     with pytest.raises(ConfigError, match=r"network\.position\.hidden2: not a key of architecture 'mlp'; allowed \["):
         NetworksParams(position={**NetworksParams().position, "hidden2": 5}).resolve()
-    with pytest.raises(ConfigError, match=r"network\.attitude\.architecture = 'cnn': allowed \['mlp'"):
+    with pytest.raises(ConfigError, match=r"network\.attitude\.architecture = 'cnn': allowed \[.*'mlp'"):
         NetworksParams(attitude={"architecture": "cnn"}).resolve()
 
 

@@ -1,6 +1,7 @@
 """Adaptive neural networks (paper Sec. ANN): activations, input features, approximators (``mlp``, ...)."""
 
 from quadnn.nn import adaptive as adaptive  # registers the architectures
+from quadnn.nn import linear as linear
 from quadnn.nn.approximator import ARCHITECTURES, Approximator, make_approximator
 
 __all__ = ["ARCHITECTURES", "Approximator", "make_approximator"]
