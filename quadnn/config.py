@@ -19,6 +19,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimParams, Vehicle
 from quadnn.plugins import import_plugins
+from quadnn.ranges import check_fields, check_finite_tree, num
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind
 from quadnn.wind.dryden import SEVERITY_W20_KT
@@ -33,29 +34,65 @@ class PlantConf:
     fmu: str | None = None  # path to a QuadrotorWind.fmu; null: built from the package's sources into the cache
     aero: bool = True  # blade-element wind model; false: the plant equals the controller model
 
+    def validate(self, prefix: str = "plant") -> None:
+        """A given FMU must open as an FMI 2.0 Co-Simulation FMU with every variable quadnn reads and sets."""
+        if self.fmu is not None:
+            check_fmu(self.fmu, f"{prefix}.fmu")
+
+
+def check_fmu(path: str, key: str) -> None:
+    """Open ``path`` and check its model description against :mod:`quadnn.layout`; ConfigError naming ``key``."""
+    import zipfile
+
+    from fmpy import read_model_description
+
+    from quadnn import layout
+
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f"{key} = {path!r}: no such file" if not p.exists() else f"{key} = {path!r}: not a file")
+    if not zipfile.is_zipfile(p):
+        raise ConfigError(f"{key} = {path!r}: not an FMU (not a zip archive)")
+    try:
+        md = read_model_description(str(p))
+    except Exception as exc:  # fmpy raises many kinds for a broken archive or XML
+        raise ConfigError(f"{key} = {path!r}: unreadable FMU ({type(exc).__name__}: {exc})") from None
+    if md.coSimulation is None:
+        raise ConfigError(f"{key} = {path!r}: the FMU has no Co-Simulation interface")
+    names = {v.name for v in md.modelVariables}
+    needed = [*layout.OUTPUTS, *layout.INPUTS, *Vehicle().fmu_params(), "dt_internal", "aero", "C_T_prime", "C_TQ"]
+    missing = [n for n in needed if n not in names]
+    if missing:
+        raise ConfigError(f"{key} = {path!r}: the FMU lacks the variables {missing[:8]} (see quadnn.layout)")
+
 
 @dataclass(frozen=True)
 class GustConf:
-    amplitude: list[float] = field(default_factory=lambda: [0.0, 3.0, 0.0])  # m/s, inertial peak
-    start: float = 12.0  # s
-    duration: float = 2.0  # s
+    amplitude: list[float] = num(factory=lambda: [0.0, 3.0, 0.0], gt=-100, lt=100, length=3)  # m/s, peak
+    start: float = num(12.0, ge=0)  # s
+    duration: float = num(2.0, gt=0)  # s
 
 
 @dataclass(frozen=True)
 class WindConf:
     """Mean wind + Dryden turbulence + optional 1-cos gust, sinusoid and recorded profile (summed)."""
 
-    speed: float = 0.0  # m/s, mean wind speed
-    direction: float = 0.0  # deg, from e1 toward e2 (the wind blows toward this heading)
+    speed: float = num(0.0, ge=0, le=100)  # m/s, mean wind speed
+    direction: float = num(0.0, ge=-360, le=360)  # deg, from e1 toward e2 (the wind blows toward this heading)
     turbulence: str = "none"  # none | light | moderate | severe (MIL-F-8785C W20 = 15/30/45 kt)
     turbulence_spec: str = "mil-f-8785c"  # or mil-hdbk-1797
-    altitude: float = 10.0  # m, for the Dryden length scales
+    altitude: float = num(
+        10.0, ge=3.048, lt=304.8, why="m; the low-altitude Dryden forms hold for 10 ft <= h < 1000 ft"
+    )
     gust: GustConf | None = None
     extra: list[Any] = field(default_factory=list)  # more models as {kind: ..., ...}, e.g. csv, sinusoid
 
-    def model(self) -> WindModel:
-        if not (math.isfinite(self.speed) and self.speed >= 0):
-            raise ConfigError(f"wind.speed = {self.speed!r}: must be >= 0 (m/s)")
+    def model(self, dt: float = 0.002, duration: float = 1.0) -> WindModel:
+        """The summed wind model, validated and probed on the run's grid (finite, ``(1, 3)``)."""
+        check_fields(self, "wind")
+        if self.gust is not None:
+            check_fields(self.gust, "wind.gust")
+        check_finite_tree(list(self.extra), "wind.extra")
         if self.turbulence not in TURBULENCE:
             raise ConfigError(f"wind.turbulence = {self.turbulence!r}: allowed {TURBULENCE}")
         d = math.radians(self.direction)
@@ -82,9 +119,32 @@ class WindConf:
         for i, spec in enumerate(self.extra):
             try:
                 parts.append(make_wind(dict(spec)))
-            except (KeyError, TypeError, ValueError, FileNotFoundError) as exc:
+            except Exception as exc:  # a user's model may raise anything: it is this key's error
                 raise ConfigError(f"wind.extra[{i}]: {exc}") from None
-        return parts[0] if len(parts) == 1 else Sum(parts)
+        model = parts[0] if len(parts) == 1 else Sum(parts)
+        _probe_wind(model, dt, duration)
+        return model
+
+
+def _probe_wind(model: WindModel, dt: float, duration: float, n: int = 64) -> None:
+    """Sample the first grid times of the flight (at most 4096 periods: samplers are called on
+    consecutive times); a non-finite or misshapen value is a ConfigError. Recorded profiles are
+    checked whole when they are read (:class:`quadnn.wind.CSVProfile`)."""
+    import numpy as np
+
+    try:
+        sample = model.sampler(dt, [np.random.default_rng(0)])
+        k_max = min(max(int(round(duration / dt)), 1), 4096)  # the first ~8 s at 500 Hz
+        stride = max(k_max // n, 1)
+        for k in range(0, k_max + 1):  # samplers are called on consecutive grid times
+            w = np.asarray(sample(k * dt))
+            if k % stride == 0 or k == k_max:
+                if w.shape != (1, 3) or not np.isfinite(w).all():
+                    raise ValueError(f"wind at t = {k * dt:g} s is {w.tolist()} (need finite, shape (1, 3))")
+    except ConfigError:
+        raise
+    except Exception as exc:
+        raise ConfigError(f"wind: {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -94,16 +154,30 @@ class TrajectoryConf:
     name: str = "figure8"
     params: dict[str, Any] = field(default_factory=dict)
 
-    def build(self):
+    def build(self, duration: float = 1.0) -> Callable:
+        """The trajectory, its reference checked finite at 11 times over ``duration`` s."""
         if self.name not in TRAJECTORIES:
             raise ConfigError(f"trajectory.name = {self.name!r}: allowed {sorted(TRAJECTORIES)}")
+        check_finite_tree(dict(self.params), "trajectory.params")
         try:
-            return make_trajectory(self.name, **dict(self.params))
+            traj = make_trajectory(self.name, **dict(self.params))
         except TypeError as exc:
             import inspect
 
             allowed = list(inspect.signature(TRAJECTORIES[self.name]).parameters)
             raise ConfigError(f"trajectory.params for {self.name!r}: {exc}; allowed {allowed}") from None
+        except Exception as exc:  # e.g. period = 0
+            raise ConfigError(f"trajectory.params for {self.name!r}: {type(exc).__name__}: {exc}") from None
+        for k in range(11):
+            t = duration * k / 10
+            try:
+                xd, b1d = traj(t)
+                finite = bool(xd.isfinite().all() and b1d.isfinite().all())
+            except Exception as exc:
+                raise ConfigError(f"trajectory.params for {self.name!r}: at t = {t:g} s: {exc}") from None
+            if not finite:
+                raise ConfigError(f"trajectory.params for {self.name!r}: non-finite reference at t = {t:g} s")
+        return traj
 
 
 @dataclass(frozen=True)
@@ -187,10 +261,9 @@ def build(cfg: DictConfig | Config) -> Run:
     c.controller.validate()
     networks = c.network.resolve()
     c.sim.validate()
-    if c.plant.fmu is not None and not Path(c.plant.fmu).exists():
-        raise ConfigError(f"plant.fmu = {c.plant.fmu!r}: no such file")
-    trajectory = c.trajectory.build()
-    wind = c.wind.model()
+    c.plant.validate()
+    trajectory = c.trajectory.build(c.sim.duration)
+    wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
     return Run(c, c.vehicle, c.controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params))
 

@@ -42,7 +42,26 @@ class DivergenceMonitor:
             stopped += list(idx)
         return np.asarray(stopped, dtype=int)
 
-    def stop(self, vehicles: Iterable[int], t: float, reason: str) -> None:
-        """Mark ``vehicles`` diverged at ``t`` with ``reason``."""
+    def check_inputs(self, t: float, vw: np.ndarray, xd: np.ndarray, command: np.ndarray) -> np.ndarray:
+        """Stop, as ``failed``, the vehicles whose wind ``(B, 3)``, reference ``(B or 1, 5, 3)`` or
+        command (a control block row, ``(B, n)``) is non-finite while their state is not: an error
+        before the plant, not a divergence. Returns their indices."""
+        if math.isfinite(vw.sum() + xd.sum() + command.sum()):
+            return np.empty(0, dtype=int)
+        B = len(vw)
+        ref_bad = ~np.isfinite(np.broadcast_to(xd, (B, *xd.shape[-2:]))).all((-1, -2))
+        stopped = []
+        for mask, what in (
+            (~np.isfinite(vw).all(-1), "wind"),
+            (ref_bad, "reference"),
+            (~np.isfinite(command).all(-1), "command (f, M or rotor speeds)"),
+        ):
+            idx = np.flatnonzero(self.alive & mask)
+            self.stop(idx, t, f"non-finite {what} at t={t:.3f} s", Status.FAILED)
+            stopped += list(idx)
+        return np.asarray(stopped, dtype=int)
+
+    def stop(self, vehicles: Iterable[int], t: float, reason: str, status: Status = Status.DIVERGED) -> None:
+        """Mark ``vehicles`` stopped at ``t`` with ``status`` (default diverged) and ``reason``."""
         for i in vehicles:
-            self.status[i], self.reason[i], self.t_end[i], self.alive[i] = Status.DIVERGED.value, reason, t, False
+            self.status[i], self.reason[i], self.t_end[i], self.alive[i] = status.value, reason, t, False

@@ -1,7 +1,9 @@
 """Parameter sets: one frozen dataclass each, every field with its unit and source.
 
 These are also the Hydra structured-config schemas (see ``quadnn.config``), so a misspelt key or
-a wrong type fails at composition; ``validate()`` adds the physical checks Hydra cannot express.
+a wrong type fails at composition; ``validate()`` adds the physical checks Hydra cannot express:
+each numeric field declares its allowed range with :func:`~quadnn.ranges.num`, checked by one
+function (NaN and inf are never allowed).
 """
 
 from __future__ import annotations
@@ -10,15 +12,24 @@ import math
 from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from typing import Any
 
+from quadnn.ranges import ConfigError, check_fields, num
 
-class ConfigError(ValueError):
-    """An invalid configuration value; the message names the key and what is allowed."""
+__all__ = [
+    "ConfigError",
+    "Vehicle",
+    "GeometricGains",
+    "NetworkParams",
+    "NetworksParams",
+    "ControllerParams",
+    "SimParams",
+]
 
 
-def _positive(obj, *names: str, prefix: str) -> None:
+def _positive(obj: Any, *names: str, prefix: str) -> None:
+    """``names`` of ``obj`` finite and > 0 (for dataclasses whose fields declare no range)."""
     for n in names:
         v = getattr(obj, n)
-        if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+        if isinstance(v, bool) or not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
             raise ConfigError(f"{prefix}.{n} = {v!r}: must be a finite number > 0")
 
 
@@ -26,31 +37,26 @@ def _positive(obj, *names: str, prefix: str) -> None:
 class Vehicle:
     """Rigid body and rotors (shared/DESIGN.md section 5); these become FMU parameters."""
 
-    m: float = 4.34  # kg [Lee, Leok & McClamroch 2010]
-    J: tuple[float, float, float] = (0.0820, 0.0845, 0.1377)  # kg m^2, diagonal [Lee 2010]
-    d_h: float = 0.315  # m, rotor arm [Lee 2010]
-    d_v: float = -0.007  # m, b3 coordinate of the discs, < 0 above the CoM [Pounds X-4]
-    r_p: float = 0.165  # m, rotor radius [Pounds X-4]
-    chord: float = 0.018  # m [Pounds X-4]
-    N_b: float = 2.0  # blades per rotor [Pounds X-4]
-    C_la: float = 5.5  # 1/rad, lift-curve slope [Pounds X-4]
-    theta_0: float = 0.153  # rad, blade pitch at 75 % radius [Pounds X-4]
-    rho: float = 1.184  # kg/m^3 [Pounds]
-    C_D0: float = 0.008  # blade profile drag [typical]
-    C_alpha: float = 0.002  # rad/(m/s), flapping [order of magnitude]
-    K_beta: float = 0.25  # N m/rad, hub stiffness [order of magnitude]
-    C_d: float = 0.1  # N/(m/s)^2, body drag [order of magnitude]
-    g: float = 9.81  # m/s^2
-    omega_min: float = 0.0  # rad/s, motor limit
-    omega_max: float = 1400.0  # rad/s, motor limit: ~2.5x hover thrust per rotor (hover ~881 rad/s)
+    m: float = num(4.34, gt=0)  # kg [Lee, Leok & McClamroch 2010]
+    J: tuple[float, float, float] = num((0.0820, 0.0845, 0.1377), gt=0, length=3, why="three inertias > 0, kg m^2")
+    d_h: float = num(0.315, gt=0)  # m, rotor arm [Lee 2010]
+    d_v: float = num(-0.007, gt=-1, lt=1)  # m, b3 coordinate of the discs, < 0 above the CoM [Pounds X-4]
+    r_p: float = num(0.165, gt=0)  # m, rotor radius [Pounds X-4]
+    chord: float = num(0.018, gt=0)  # m [Pounds X-4]
+    N_b: float = num(2.0, ge=1, le=12)  # blades per rotor [Pounds X-4]
+    C_la: float = num(5.5, gt=0)  # 1/rad, lift-curve slope [Pounds X-4]
+    theta_0: float = num(0.153, gt=0, lt=math.pi / 2)  # rad, blade pitch at 75 % radius [Pounds X-4]
+    rho: float = num(1.184, gt=0)  # kg/m^3 [Pounds]
+    C_D0: float = num(0.008, ge=0)  # blade profile drag [typical]
+    C_alpha: float = num(0.002, ge=0)  # rad/(m/s), flapping [order of magnitude]
+    K_beta: float = num(0.25, ge=0)  # N m/rad, hub stiffness [order of magnitude]
+    C_d: float = num(0.1, ge=0)  # N/(m/s)^2, body drag [order of magnitude]
+    g: float = num(9.81, gt=0)  # m/s^2
+    omega_min: float = num(0.0, ge=0)  # rad/s, motor limit
+    omega_max: float = num(1400.0, gt=0)  # rad/s, motor limit: ~2.5x hover thrust per rotor (hover ~881 rad/s)
 
     def validate(self, prefix: str = "vehicle") -> None:
-        _positive(self, "m", "d_h", "r_p", "chord", "N_b", "C_la", "theta_0", "rho", "g", "omega_max", prefix=prefix)
-        if len(self.J) != 3 or not all(isinstance(j, int | float) and j > 0 for j in self.J):
-            raise ConfigError(f"{prefix}.J = {self.J!r}: must be three inertias > 0 (kg m^2)")
-        for n in ("C_D0", "C_alpha", "K_beta", "C_d", "omega_min"):
-            if not getattr(self, n) >= 0:
-                raise ConfigError(f"{prefix}.{n} = {getattr(self, n)!r}: must be >= 0")
+        check_fields(self, prefix)
         if not self.omega_min < self.omega_max:
             raise ConfigError(f"{prefix}.omega_min must be < omega_max ({self.omega_min} >= {self.omega_max})")
 
@@ -66,13 +72,13 @@ class Vehicle:
 class GeometricGains:
     """Gains of eqs. A and Mc [Lee, Leok & McClamroch 2010]."""
 
-    kx: float = 16.0  # N/m
-    kv: float = 5.6  # N s/m
-    kR: float = 8.81  # N m/rad
-    kOmega: float = 2.54  # N m s/rad
+    kx: float = num(16.0, gt=0)  # N/m
+    kv: float = num(5.6, gt=0)  # N s/m
+    kR: float = num(8.81, gt=0)  # N m/rad
+    kOmega: float = num(2.54, gt=0)  # N m s/rad
 
     def validate(self, prefix: str = "controller.gains") -> None:
-        _positive(self, "kx", "kv", "kR", "kOmega", prefix=prefix)
+        check_fields(self, prefix)
 
 
 @dataclass(frozen=True)
@@ -86,15 +92,15 @@ class NetworkParams:
 
     architecture: str = "mlp"  # registry name, quadnn.nn.approximator.ARCHITECTURES
     activation: str = "sigmoid"  # registry name, quadnn.nn.activations
-    hidden: int = 10  # N2
+    hidden: int = num(10, ge=1, le=4096, integer=True)  # N2
     features: str = "state"  # registry name, quadnn.nn.features
-    gamma_w: float = 2.0  # adaptation gain of W (eq. Wdot); README, "Choices written down"
-    gamma_v: float = 0.2  # adaptation gain of V (eq. Vdot)
-    kappa: float = 0.01  # sigma-modification
-    W_max: float = 30.0  # ||W|| <= W_max (gradient projection)
-    V_max: float = 30.0  # ||V|| <= V_max
-    c: float = 1.0  # c1 (position, < sqrt(kx/m), eq. c10) or c2 (attitude, eq. c20)
-    init_scale: float = 0.1  # std of the seeded initial V; W starts at zero
+    gamma_w: float = num(2.0, gt=0)  # adaptation gain of W (eq. Wdot); README, "Choices written down"
+    gamma_v: float = num(0.2, gt=0)  # adaptation gain of V (eq. Vdot)
+    kappa: float = num(0.01, ge=0)  # sigma-modification
+    W_max: float = num(30.0, gt=0)  # ||W|| <= W_max (gradient projection)
+    V_max: float = num(30.0, gt=0)  # ||V|| <= V_max
+    c: float = num(1.0, gt=0)  # c1 (position, < sqrt(kx/m), eq. c10) or c2 (attitude, eq. c20)
+    init_scale: float = num(0.1, ge=0, le=10)  # std of the seeded initial V; W starts at zero
 
     def validate(self, prefix: str) -> None:
         from quadnn.nn.activations import ACTIVATIONS
@@ -104,12 +110,7 @@ class NetworkParams:
             raise ConfigError(f"{prefix}.activation = {self.activation!r}: allowed {sorted(ACTIVATIONS)}")
         if self.features not in FEATURES:
             raise ConfigError(f"{prefix}.features = {self.features!r}: allowed {sorted(FEATURES)}")
-        if not (isinstance(self.hidden, int) and self.hidden >= 1):
-            raise ConfigError(f"{prefix}.hidden = {self.hidden!r}: must be an integer >= 1")
-        _positive(self, "gamma_w", "gamma_v", "W_max", "V_max", "c", prefix=prefix)
-        for n in ("kappa", "init_scale"):
-            if not getattr(self, n) >= 0:
-                raise ConfigError(f"{prefix}.{n} = {getattr(self, n)!r}: must be >= 0")
+        check_fields(self, prefix)
 
 
 #: the position network's defaults (i = 1): the paper's inputs [1, x, v]
@@ -186,30 +187,62 @@ class ControllerParams:
 
 
 BACKENDS = ("eager", "compiled")
+MAX_RATE = 1e5  # Hz
+MAX_STEPS = 1e8  # control periods per run (~55 h at 500 Hz)
+MAX_SUBSTEPS = 1e9  # plant integrator sub-steps per run
+LOG_COLUMNS_ESTIMATE = 90  # columns of a time-series row (the recorder knows the exact number)
 
 
 @dataclass(frozen=True)
 class SimParams:
     """Time grid, seed, backend and the divergence limits of one flight (``conf/sim/default.yaml``)."""
 
-    duration: float = 25.0  # s
-    rate: float = 500.0  # Hz, control rate (README, "Choices written down")
-    dt_internal: float = 0.002  # s, largest internal step of the FMU integrator (one CF4 step per period)
-    seed: int = 0  # turbulence and initial weights
-    transient: float = 5.0  # s, excluded from the "after transient" metrics
-    max_position_error: float = 10.0  # m, beyond this a run is marked diverged
-    log_every: int = 1  # keep every n-th step in the time series (0: no time series)
+    duration: float = num(25.0, gt=0, le=1e5)  # s
+    rate: float = num(500.0, gt=0, le=MAX_RATE, why="Hz; the control rate bounds the work of a run")
+    dt_internal: float = num(0.002, ge=1e-6, le=1.0)  # s, largest internal step of the FMU integrator
+    seed: int = num(0, ge=0, lt=2**63, integer=True)  # turbulence and initial weights
+    transient: float = num(5.0, ge=0)  # s, excluded from the "after transient" metrics
+    max_position_error: float = num(10.0, gt=0)  # m, beyond this a run is marked diverged
+    log_every: int = num(1, ge=0, integer=True)  # keep every n-th step in the time series (0: none)
     backend: str = "eager"  # "eager" (reference) or "compiled" (AOTInductor, quadnn.aot)
     start_on_trajectory: bool = True  # v(0) = xd'(0); false: start at rest at xd(0)
-    x0_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, initial position minus xd(0)
+    x0_offset: tuple[float, float, float] = num((0.0, 0.0, 0.0), gt=-1e4, lt=1e4, length=3)  # m, start - xd(0)
+    max_log_gb: float = num(4.0, gt=0)  # GB, the largest time series a run may allocate
 
     def validate(self, prefix: str = "sim") -> None:
-        _positive(self, "duration", "rate", "dt_internal", "max_position_error", prefix=prefix)
-        if not (isinstance(self.log_every, int) and self.log_every >= 0):
-            raise ConfigError(f"{prefix}.log_every = {self.log_every!r}: must be an integer >= 0")
-        if len(self.x0_offset) != 3:
-            raise ConfigError(f"{prefix}.x0_offset = {self.x0_offset!r}: must be three numbers (m)")
+        check_fields(self, prefix)
         if self.backend not in BACKENDS:
             raise ConfigError(f"{prefix}.backend = {self.backend!r}: allowed values are {list(BACKENDS)}")
         if not 0 <= self.transient < self.duration:
             raise ConfigError(f"{prefix}.transient = {self.transient!r}: must be in [0, duration)")
+        if not self.duration - self.transient >= 1.0 / self.rate * (1 - 1e-9):
+            raise ConfigError(
+                f"{prefix}.duration = {self.duration!r}: must leave at least one control period "
+                f"(1/rate = {1.0 / self.rate:g} s) after sim.transient = {self.transient!r}"
+            )
+        steps = self.duration * self.rate
+        if steps > MAX_STEPS:
+            raise ConfigError(
+                f"{prefix}.duration * {prefix}.rate = {steps:.3g} control periods: at most {MAX_STEPS:.0e} "
+                "(lower sim.duration or sim.rate)"
+            )
+        substeps = self.duration / min(self.dt_internal, 1.0 / self.rate)
+        if substeps > MAX_SUBSTEPS:
+            raise ConfigError(
+                f"{prefix}.dt_internal = {self.dt_internal!r}: {substeps:.3g} plant sub-steps, at most "
+                f"{MAX_SUBSTEPS:.0e} per run (raise sim.dt_internal or lower sim.duration)"
+            )
+        log = log_bytes(1, self) / 1e9
+        if log > self.max_log_gb:
+            raise ConfigError(
+                f"{prefix}.log_every = {self.log_every!r}: the time series would need {log:.3g} GB, above "
+                f"{prefix}.max_log_gb = {self.max_log_gb:g} (log less often, or raise the limit)"
+            )
+
+
+def log_bytes(batch: int, sim: SimParams, n_columns: int = LOG_COLUMNS_ESTIMATE) -> float:
+    """Memory of the time series of ``batch`` vehicles (float64), before it is allocated."""
+    if not sim.log_every:
+        return 0.0
+    n_log = int(round(sim.duration * sim.rate)) // sim.log_every + 1
+    return float(n_log) * batch * n_columns * 8

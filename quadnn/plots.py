@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -138,7 +139,10 @@ def rmse_vs_wind(results: pd.DataFrame, out: Path, by: str = "controller.name", 
 
 
 def _save(fig, path: Path) -> Path:
+    """Save through a temporary name and a rename (never half a PNG)."""
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=110)
     plt.close(fig)
+    os.replace(tmp, path)
     return path

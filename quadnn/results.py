@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 import subprocess
 import time
 import traceback
@@ -45,6 +46,37 @@ def git_revision() -> str:
         return "unknown"
 
 
+class CorruptFileError(Exception):
+    """A result file that exists but cannot be read back (truncated, not Parquet, wrong content)."""
+
+    def __init__(self, path: Path, reason: str) -> None:
+        super().__init__(f"corrupt {path}: {reason}")
+        self.path, self.reason = path, reason
+
+
+def write_atomic(df: pd.DataFrame, path: Path) -> Path:
+    """Write ``df`` to ``path`` (Parquet) through a temporary name and a rename: readers see the old
+    file or the new one, never half of one."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        df.to_parquet(tmp, index=False)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def read_summary(path: Path) -> pd.DataFrame:
+    """A job's summary (one row with a status); :class:`CorruptFileError` if it cannot be read as one."""
+    try:
+        df = pd.read_parquet(path)
+    except Exception as exc:
+        raise CorruptFileError(path, f"{type(exc).__name__}: {' '.join(str(exc).split())[:200]}") from None
+    if len(df) != 1 or "status" not in df.columns or df["status"].iloc[0] not in set(Status):
+        raise CorruptFileError(path, "not a one-row summary with a status")
+    return df
+
+
 def summary_row(
     cfg: DictConfig,
     status: Status | str,
@@ -53,14 +85,21 @@ def summary_row(
     wall_time: float,
     overrides: list[str] | None = None,
     choices: dict[str, str] | None = None,
+    identity: dict[str, str] | None = None,
 ) -> pd.DataFrame:
+    """One job's row: status, reason, metrics, timing, identity, and the config flattened to columns."""
+    try:
+        seed = int(cfg.sim.seed)
+    except (TypeError, ValueError):  # an invalid config still gets its row
+        seed = -1
     row: dict[str, Any] = {
         "name": cfg.get("name", "flight"),
         "status": str(status),
         "reason": reason,
-        "seed": int(cfg.sim.seed),
+        "seed": seed,
         "git_rev": git_revision(),
         "wall_time": wall_time,
+        **(identity or {"job_id": "", "code_digest": "", "fmu_sha256": ""}),
     }
     row.update({m: metrics.get(m, float("nan")) for m in METRICS + TIMING})
     row.update({m: v for m, v in metrics.items() if m.startswith("final_norm_")})
@@ -88,6 +127,7 @@ def run_flight(
     choices: dict[str, str] | None = None,
     threads: int = 1,
     run: Run | None = None,
+    identity: dict[str, str] | None = None,
 ) -> pd.DataFrame:
     """Validate, fly, and write ``timeseries.parquet``, ``summary.parquet`` and figures into ``out_dir``.
 
@@ -97,6 +137,8 @@ def run_flight(
     """
     out_dir.mkdir(parents=True, exist_ok=True)
     run = run or build(cfg)  # ConfigError here: nothing has started (``run``: built from ``cfg`` already)
+    for stale in ("summary.parquet", "timeseries.parquet", "error.txt"):  # a rerun replaces every output
+        (out_dir / stale).unlink(missing_ok=True)
     t0 = time.perf_counter()
     try:
         res = fly(run, progress=progress, threads=threads, on_progress=_log_progress if not progress else None)
@@ -105,7 +147,7 @@ def run_flight(
         if res.timeseries is not None:
             ts = res.timeseries
             ts.insert(0, "name", run.cfg.name)
-            ts.to_parquet(out_dir / "timeseries.parquet", index=False)
+            write_atomic(ts, out_dir / "timeseries.parquet")
             if run.cfg.figures and len(ts):
                 flight_figures(ts, out_dir / "figures", title=f"{run.cfg.name} ({run.cfg.controller.name})")
         timing = res.timing.per_step_us()
@@ -117,6 +159,6 @@ def run_flight(
         s, status, reason = {}, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500]
         (out_dir / "error.txt").write_text(traceback.format_exc())
     wall = float(s.get("wall_time", time.perf_counter() - t0))  # the flight's, one-off builds excluded
-    row = summary_row(cfg, status, reason, s, wall, overrides, choices)
-    row.to_parquet(out_dir / "summary.parquet", index=False)
+    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity)
+    write_atomic(row, out_dir / "summary.parquet")  # last: a summary marks a complete job
     return row

@@ -134,8 +134,10 @@ class Flight:
         block = block_t.numpy()
         ex_n, eR_n = block[:, self.col["ex_norm"]], block[:, self.col["eR_norm"]]
         logged = mon.alive.copy()  # the step that trips a limit is still logged
+        xd_np = xd.numpy()
         rec.freeze(mon.check(t, plant.out, ex_n), block)
-        rec.record(k, t, plant.out, xd.numpy(), block, vw, logged)
+        rec.freeze(mon.check_inputs(t, vw, xd_np, block), block)
+        rec.record(k, t, plant.out, xd_np, block, vw, logged)
         c2 = time.perf_counter()
         tm.controller += c1 - c0
         tm.logging += c2 - c1

@@ -63,15 +63,23 @@ def expected_jobs(sweep_dir: Path) -> list[list[str]] | None:
 def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
     """Gather every job's ``summary.parquet`` under ``sweep_dir`` into one table.
 
-    Jobs are kept whatever their status (ok, diverged, failed); jobs of the grid that have no
-    summary are added as ``missing``. Writes ``results.parquet`` (atomically); safe to re-run.
+    Jobs are kept whatever their status (ok, diverged, failed); a summary that cannot be read
+    is a ``corrupt`` row with the reason; jobs of the grid that have no summary are ``missing``.
+    Writes ``results.parquet`` (atomically); safe to re-run.
     """
     sweep_dir = Path(sweep_dir)
     if not sweep_dir.is_dir():
         raise FileNotFoundError(f"{sweep_dir} is not a directory")
+    from quadnn.results import CorruptFileError, read_summary
+
     frames, seen = [], set()
     for path in sorted(sweep_dir.glob("*/summary.parquet"), key=lambda p: _job_key(p.parent.name)):
-        df = pd.read_parquet(path)
+        try:
+            df = read_summary(path)
+        except CorruptFileError as exc:  # kept, marked, and rerun by the same sweep command
+            df = pd.DataFrame(
+                [{"status": "corrupt", "reason": str(exc), "overrides": " ".join(_job_overrides(path.parent))}]
+            )
         df.insert(0, "job", path.parent.name)
         frames.append(df)
         seen.add(" ".join(sorted(_job_overrides(path.parent))))
@@ -108,9 +116,9 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
                 )
     results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
     if write:
-        tmp = sweep_dir / "results.parquet.tmp"
-        results.to_parquet(tmp, index=False)
-        tmp.replace(sweep_dir / "results.parquet")
+        from quadnn.results import write_atomic
+
+        write_atomic(results, sweep_dir / "results.parquet")
     return results
 
 

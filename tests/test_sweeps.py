@@ -105,7 +105,7 @@ def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_pa
     assert (sweep / ok_job / "summary.parquet").exists()
     assert other.stat().st_mtime_ns == mtime  # not rerun
     logs = "".join(p.read_text() for p in sweep.glob("*/fly.log"))
-    assert "summary exists (diverged), skipping" in logs
+    assert "complete summary of the same identity (diverged), skipping" in logs
 
     # collect by hand marks a job of the grid that never ran as missing
     import shutil

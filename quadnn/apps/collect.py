@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from quadnn.results import write_atomic
 from quadnn.sweep import aggregate, collect, table
 
 
@@ -36,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
             agg = aggregate(results, by)
             print()
             print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
-            agg.to_parquet(args.sweep_dir / "aggregate.parquet", index=False)
+            write_atomic(agg, args.sweep_dir / "aggregate.parquet")
             if swept == "wind.speed":
                 from quadnn.plots import rmse_vs_wind
 

@@ -7,8 +7,10 @@
     quadnn-fly -m experiment=smoke hydra/launcher=slurm hydra.launcher.partition=cpu
 
 Each job writes ``timeseries.parquet``, ``summary.parquet`` and ``figures/`` in its Hydra output
-directory. A job whose summary exists (and did not fail) is skipped, so re-running an interrupted
-sweep's command runs only the rest. The sweep is collected into ``results.parquet`` at the end.
+directory, each atomically. A job is skipped only when its directory holds a complete summary
+with the same identity (resolved config, code, FMU: :mod:`quadnn.identity`), so re-running an
+interrupted sweep's command runs only the rest, and a changed config or code reruns what it
+changed. The sweep is collected into ``results.parquet`` at the end.
 """
 
 from __future__ import annotations
@@ -21,14 +23,15 @@ import logging
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import hydra
-import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from quadnn import config as qconfig
+from quadnn import results
 from quadnn.conf import CONF_DIR
 from quadnn.params import ConfigError
 from quadnn.status import Status
@@ -37,49 +40,35 @@ log = logging.getLogger("quadnn")
 
 
 def main(cfg: DictConfig) -> float:
-    """The Hydra task function: one job (in the launcher's worker process for ``-m``)."""
-    import torch
+    """The Hydra task function: one job (in the launcher's worker process for ``-m``).
 
-    from quadnn.results import run_flight
+    Builds and validates the run, then skips it only if the output directory holds a complete
+    summary of the same identity (:mod:`quadnn.identity`); otherwise flies it and replaces the
+    old outputs. Returns the objective (position RMSE; inf unless ``ok``) for sweepers.
+    """
+    import torch
 
     hc = HydraConfig.get()
     multirun = hc.mode == RunMode.MULTIRUN
     torch.set_num_threads(1)  # one thread per job: parallel jobs share the cores
     out = Path(hc.runtime.output_dir)
-    done = out / "summary.parquet"
-    if done.exists():
-        prev = pd.read_parquet(done)
-        if prev["status"].iloc[0] != Status.FAILED:
-            log.info(
-                "job %s: summary exists (%s), skipping",
-                hc.job.num if multirun else out,
-                prev["status"].iloc[0],
-            )
-            return float(prev["rmse_ex"].iloc[0])
-    t0 = time.perf_counter()
-    choices = {k: str(v) for k, v in hc.runtime.choices.items() if not k.startswith("hydra")}
+    job = hc.job.num if multirun else str(out)
+    meta: dict[str, Any] = {"overrides": list(hc.overrides.task),
+            "choices": {k: str(v) for k, v in hc.runtime.choices.items() if not k.startswith("hydra")}}  # fmt: skip
     try:
-        row = run_flight(cfg, out, progress=not multirun, overrides=list(hc.overrides.task), choices=choices)
-    except ConfigError as exc:
-        log.error("invalid configuration: %s", exc)
-        if multirun:  # keep the job in the results with its reason
-            from quadnn.results import summary_row
-
-            summary_row(
-                cfg, Status.FAILED, f"ConfigError: {exc}", {}, 0.0, list(hc.overrides.task), choices
-            ).to_parquet(done, index=False)
-            return float("inf")
-        raise SystemExit(2) from None
+        run, ident = _prepare(cfg)
+    except Exception as exc:  # any error while building a job is that job's failed row
+        return _failed(cfg, out, exc, multirun, meta)
+    prev = _previous(out / "summary.parquet", ident["job_id"])
+    if prev is not None:
+        log.info("job %s: complete summary of the same identity (%s), skipping", job, prev["status"])
+        return float(prev["rmse_ex"]) if prev["status"] == Status.OK else float("inf")
+    t0 = time.perf_counter()
+    row = results.run_flight(cfg, out, progress=not multirun, run=run, identity=ident, **meta)
     r = row.iloc[0]
-    log.info(
-        "job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m",
-        hc.job.num if multirun else "",
-        time.perf_counter() - t0,
-        r["status"],
-        f" ({r['reason']})" if r["reason"] else "",
-        r["rmse_ex"],
-        r["max_ex"],
-    )
+    log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job if multirun else "",
+             time.perf_counter() - t0, r["status"], f" ({r['reason']})" if r["reason"] else "", r["rmse_ex"],
+             r["max_ex"])  # fmt: skip
     if not multirun:
         print(
             row[["name", "status", "rmse_ex", "max_ex", "rmse_eR", "saturation_share", "wall_time"]].to_string(
@@ -87,9 +76,49 @@ def main(cfg: DictConfig) -> float:
             )
         )
         print(f"results in {out}")
-    if not multirun and r["status"] == Status.FAILED:
-        raise SystemExit(1)  # a failed single run exits non-zero (its summary is written)
+        if r["status"] == Status.FAILED:
+            raise SystemExit(1)  # a failed single run exits non-zero (its summary is written)
     return float(r["rmse_ex"]) if r["status"] == Status.OK else float("inf")
+
+
+def _prepare(cfg: DictConfig) -> tuple[qconfig.Run, dict[str, str]]:
+    """The validated run and its identity (the FMU it will fly is built here if needed)."""
+    from omegaconf import OmegaConf
+
+    from quadnn.identity import job_identity
+    from quadnn.plant import default_fmu_path
+
+    run = qconfig.build(cfg)
+    fmu = run.plant.fmu or default_fmu_path()
+    return run, job_identity(OmegaConf.to_container(cfg, resolve=True), fmu)  # type: ignore[arg-type]
+
+
+def _previous(path: Path, job_id: str) -> dict | None:
+    """The summary row at ``path`` if it is complete, readable and of ``job_id``; else None (rerun)."""
+    if not path.exists():
+        return None
+    try:
+        prev = results.read_summary(path)
+    except results.CorruptFileError as exc:
+        log.warning("%s; rerunning the job", exc)
+        return None
+    row = prev.iloc[0].to_dict()
+    if row.get("job_id") != job_id:
+        log.info("%s holds another configuration or code (job_id %s != %s): rerunning", path, row.get("job_id"), job_id)
+        return None
+    return row if row["status"] in (Status.OK, Status.DIVERGED) else None
+
+
+def _failed(cfg: DictConfig, out: Path, exc: Exception, multirun: bool, meta: dict) -> float:
+    """Record a job that could not be built: its failed row (multirun), or exit 2 (single run)."""
+    what = "invalid configuration" if isinstance(exc, ConfigError) else "the run could not be built"
+    log.error("%s: %s", what, exc)
+    out.mkdir(parents=True, exist_ok=True)
+    row = results.summary_row(cfg, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500], {}, 0.0, **meta)
+    results.write_atomic(row, out / "summary.parquet")
+    if not multirun:
+        raise SystemExit(2) from None
+    return float("inf")
 
 
 def _with_sweep_dir(argv: list[str]) -> list[str]:

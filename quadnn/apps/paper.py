@@ -27,7 +27,7 @@ from quadnn import config as qconfig
 from quadnn.conf import CONF_DIR
 from quadnn.params import ConfigError
 from quadnn.plots import comparison_figures
-from quadnn.results import run_flight
+from quadnn.results import run_flight, write_atomic
 from quadnn.status import Status
 
 CONTROLLERS = ("geometric", "adaptive")
@@ -58,9 +58,9 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(row)
         if (out / "timeseries.parquet").exists():
             series[name] = pd.read_parquet(out / "timeseries.parquet")
-            series[name].to_parquet(args.out / f"timeseries_{name}.parquet", index=False)
+            write_atomic(series[name], args.out / f"timeseries_{name}.parquet")
     summary = pd.concat(rows, ignore_index=True)
-    summary.to_parquet(args.out / "summary.parquet", index=False)
+    write_atomic(summary, args.out / "summary.parquet")
     adaptive = runs["adaptive"][1]
     _report(summary, adaptive.cfg.wind.speed, adaptive.sim.transient)
     if series:

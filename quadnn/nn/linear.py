@@ -21,7 +21,7 @@ from torch import Tensor, nn
 
 from quadnn.nn.adaptive import project, retract
 from quadnn.nn.approximator import frobenius, register
-from quadnn.params import ConfigError, _positive
+from quadnn.ranges import ConfigError, check_fields, num
 
 
 @dataclass(frozen=True)
@@ -30,19 +30,17 @@ class LinearParams:
 
     architecture: str = "linear"
     features: str = "state"  # registry name, quadnn.nn.features: the basis phi
-    gamma_w: float = 2.0  # adaptation gain
-    kappa: float = 0.01  # sigma-modification
-    W_max: float = 30.0  # ||W|| <= W_max
-    c: float = 1.0  # c1 or c2 of the error signal a_i (eq. a1a2)
+    gamma_w: float = num(2.0, gt=0)  # adaptation gain
+    kappa: float = num(0.01, ge=0)  # sigma-modification
+    W_max: float = num(30.0, gt=0)  # ||W|| <= W_max
+    c: float = num(1.0, gt=0)  # c1 or c2 of the error signal a_i (eq. a1a2)
 
     def validate(self, prefix: str) -> None:
         from quadnn.nn.features import FEATURES
 
         if self.features not in FEATURES:
             raise ConfigError(f"{prefix}.features = {self.features!r}: allowed {sorted(FEATURES)}")
-        _positive(self, "gamma_w", "W_max", "c", prefix=prefix)
-        if not self.kappa >= 0:
-            raise ConfigError(f"{prefix}.kappa = {self.kappa!r}: must be >= 0")
+        check_fields(self, prefix)
 
 
 class LinearGains(NamedTuple):

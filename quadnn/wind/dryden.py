@@ -31,7 +31,9 @@ SEVERITY_W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
 
 def low_altitude_scales(h_m: float, w20_ms: float, spec: str = "mil-f-8785c"):
     """``(sigma_u, sigma_v, sigma_w)`` m/s and ``(L_u, L_v, L_w)`` m below 1000 ft."""
-    h = min(max(h_m / FT, 10.0), 1000.0)  # ft; the forms hold for 10 ft <= h < 1000 ft
+    if not (math.isfinite(h_m) and h_m > 0):
+        raise ValueError(f"dryden altitude = {h_m!r} m: must be a finite number > 0")
+    h = min(max(h_m / FT, 10.0), 1000.0)  # ft; the forms hold for 10 ft <= h < 1000 ft (configs must be inside)
     k = 0.177 + 0.000823 * h
     L_w, L_u = h, h / k**1.2
     s_w = 0.1 * w20_ms
@@ -103,8 +105,14 @@ class Dryden(WindModel):
             L = ls if L is None else L
         self.sigma = np.broadcast_to(np.asarray(sigma, float), (3,)).copy()
         self.L = np.broadcast_to(np.asarray(L, float), (3,)).copy()
-        if np.any(self.sigma < 0) or np.any(self.L <= 0):
-            raise ValueError(f"dryden sigma = {self.sigma} must be >= 0 and L = {self.L} > 0")
+        if (
+            not (np.isfinite(self.sigma).all() and np.isfinite(self.L).all())
+            or np.any(self.sigma < 0)
+            or np.any(self.L <= 0)
+        ):
+            raise ValueError(f"dryden sigma = {self.sigma} must be finite >= 0 and L = {self.L} finite > 0")
+        if not (np.isfinite(airspeed) and np.isfinite(min_airspeed) and min_airspeed > 0 and airspeed >= 0):
+            raise ValueError(f"dryden airspeed = {airspeed!r}, min_airspeed = {min_airspeed!r}: finite, >= 0 and > 0")
         self.V = max(float(airspeed), float(min_airspeed))
         self.spec = spec
         d = np.asarray(direction, float)

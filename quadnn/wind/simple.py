@@ -11,9 +11,15 @@ from quadnn.wind.base import WindModel, register
 
 def _vec(v) -> np.ndarray:
     a = np.asarray(v, dtype=float)
-    if a.shape != (3,):
-        raise ValueError(f"expected a 3-vector (m/s, inertial), got {v!r}")
+    if a.shape != (3,) or not np.isfinite(a).all():
+        raise ValueError(f"expected a finite 3-vector (m/s, inertial), got {v!r}")
     return a
+
+
+def _finite(name: str, v: float) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
+        raise ValueError(f"{name} = {v!r}: must be a finite number")
+    return float(v)
 
 
 @register("none")
@@ -46,9 +52,9 @@ class Gust(WindModel):
     """
 
     def __init__(self, amplitude=(3.0, 0.0, 0.0), start: float = 10.0, duration: float = 2.0) -> None:
-        if not duration > 0:
+        if not _finite("gust duration", duration) > 0:
             raise ValueError(f"gust duration = {duration!r} s: must be > 0")
-        self.amplitude, self.start, self.duration = _vec(amplitude), float(start), float(duration)
+        self.amplitude, self.start, self.duration = _vec(amplitude), _finite("gust start", start), float(duration)
 
     def __call__(self, t: float) -> np.ndarray:
         s = (t - self.start) / self.duration
@@ -86,20 +92,31 @@ class CSVProfile(WindModel):
     def __init__(self, path: str, time_scale: float = 1.0) -> None:
         import pandas as pd
 
+        if not _finite("time_scale", time_scale) > 0:
+            raise ValueError(f"time_scale = {time_scale!r}: must be > 0")
         self.path = Path(path)
         shipped = Path(__file__).resolve().parents[1] / "data" / self.path.name  # quadnn/data/
         if not self.path.is_absolute() and not self.path.exists() and shipped.exists():
             self.path = shipped
         if not self.path.exists():
             raise FileNotFoundError(f"wind profile {self.path} does not exist")
-        df = pd.read_csv(self.path)
+        try:
+            df = pd.read_csv(self.path)
+        except Exception as exc:
+            raise ValueError(f"{self.path}: not a readable CSV ({exc})") from None
         missing = {"t", "vw_1", "vw_2", "vw_3"} - set(df.columns)
         if missing:
             raise ValueError(f"{self.path}: missing columns {sorted(missing)}; need t, vw_1, vw_2, vw_3")
-        self.t = df["t"].to_numpy(float) * time_scale
-        if np.any(np.diff(self.t) <= 0):
-            raise ValueError(f"{self.path}: column t must be strictly increasing")
-        self.values = df[["vw_1", "vw_2", "vw_3"]].to_numpy(float)
+        try:
+            self.t = df["t"].to_numpy(float) * time_scale
+            self.values = df[["vw_1", "vw_2", "vw_3"]].to_numpy(float)
+        except ValueError as exc:
+            raise ValueError(f"{self.path}: non-numeric values ({exc})") from None
+        bad = ~np.isfinite(np.column_stack([self.t, self.values])).all(1)
+        if bad.any():
+            raise ValueError(f"{self.path}: non-finite value in data row {int(np.flatnonzero(bad)[0]) + 1}")
+        if len(self.t) == 0 or np.any(np.diff(self.t) <= 0):
+            raise ValueError(f"{self.path}: column t must be non-empty and strictly increasing")
 
     def __call__(self, t: float) -> np.ndarray:
         return np.array([np.interp(t, self.t, self.values[:, i]) for i in range(3)])
