@@ -35,8 +35,8 @@ _LOADED: dict[str, FlatRunner] = {}
 
 
 def cache_dir() -> Path:
-    """Where the artifacts go: ``<quadnn cache>/aot`` (:func:`quadnn.cache.cache_root`)."""
-    return cache.cache_root() / "aot"
+    """Where the artifacts go: ``<quadnn cache>/aot``, checked private (:func:`quadnn.cache.private_dir`)."""
+    return cache.private_dir("aot")
 
 
 def _vec_isa() -> str:
@@ -142,10 +142,13 @@ def compiled(
     path = cache_dir() / f"{label.replace(' ', '_')}-{key}.pt2"
     t0 = time.perf_counter()
     with locked(path.parent / f".{path.stem}.lock"):
-        built = not path.exists()
+        built = not cache.verified(path)  # only what a quadnn process built and recorded is loaded
         if built:
+            if path.exists():
+                print(f"quadnn: {path} has no matching build record: not loading it, rebuilding", file=sys.stderr)
             _compile(flat, tuple(leaves), flags, path, label)
-    runner = FlatRunner(_load(path), in_spec, flat.out_spec)
+            cache.record(path)
+        runner = FlatRunner(_load(path), in_spec, flat.out_spec)
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner

@@ -55,18 +55,21 @@ def default_fmu_path() -> Path:
     """``$QUADNN_FMU`` if set, else the FMU built from the package's sources into the cache.
 
     The cached FMU's directory is named by the hash of its sources, so a changed source builds
-    a new one; a file lock serialises the build, so parallel sweep jobs build it once.
+    a new one; a file lock serialises the build, so parallel sweep jobs build it once; the file
+    is loaded only if it matches the hash recorded when it was built (:mod:`quadnn.cache`).
     """
     if os.environ.get("QUADNN_FMU"):
         return Path(os.environ["QUADNN_FMU"])
+    from quadnn import cache
     from quadnn.fmu import build as builder
 
-    target = builder.default_target()
-    if target.exists():
+    target = cache.private_dir("fmu", builder.source_digest()) / builder.FMU_NAME
+    if cache.verified(target):
         return target
     with locked(target.parent / ".build.lock"):
-        if not target.exists():
+        if not cache.verified(target):  # a file without a matching record is rebuilt, never loaded
             builder.build(target)
+            cache.record(target)
     return target
 
 
@@ -106,6 +109,15 @@ class Plant:
         self.params = dict(params or {})
         self.messages: list[str] = []
         self._fmu: Any = None  # fmpy's FMU2Slave while instantiated
+        try:  # on any failure the instance is freed and the unpacked FMU removed, then the error raised
+            self._instantiate(instance_name, template)
+            self._bind()
+            self.reset()
+        except BaseException:
+            self.close()
+            raise
+
+    def _instantiate(self, instance_name: str, template: Plant | None) -> None:
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = self._logger
@@ -128,10 +140,12 @@ class Plant:
                 modelIdentifier=self.model_description.coSimulation.modelIdentifier,
                 instanceName=instance_name,
             )
-        self._fmu = fmu
         self._call(fmu.instantiate, callbacks=self._callbacks)
+        self._fmu = fmu  # only once instantiated: close() frees what exists
 
-        # hot path: raw ctypes functions and preallocated buffers
+    def _bind(self) -> None:
+        """The hot path: raw ctypes functions and preallocated buffers."""
+        fmu = self._fmu
         self._comp = fmu.component
         self._set_real = fmu._functions["fmi2SetReal"]
         self._get_real = fmu._functions["fmi2GetReal"]
@@ -145,7 +159,6 @@ class Plant:
         self._out_ptr = self.out.ctypes.data_as(dbl)
         self.index = {n: i for i, n in enumerate(OUTPUT_NAMES)}
         self.time = 0.0
-        self.reset()
 
     # ------------------------------------------------------------------ lifecycle
     def _log(self, env, instance, status, category, message) -> None:

@@ -133,3 +133,22 @@ def test_the_adaptive_controller_halves_the_position_error_in_the_paper_scenario
         for c in ("geometric", "adaptive")
     }
     assert rmse["adaptive"] <= 0.5 * rmse["geometric"], rmse
+
+
+class _NaNAfter:
+    """A wind model that breaks at ``t0``: what a buggy user model or a recorded gap would do."""
+
+    def __init__(self, t0: float) -> None:
+        self.t0 = t0
+
+    def sampler(self, dt, rngs):
+        return lambda t: np.full((len(rngs), 3), np.nan if t >= self.t0 else 1.0)
+
+
+def test_a_non_finite_wind_is_a_failed_run_not_a_divergence():
+    # the plant never saw the NaN: the run stops before the step and is failed (an input error)
+    res = fly(make_run("geometric", wind=_NaNAfter(0.2), sim=SimParams(duration=1.0, transient=0.1)))
+    s = res.summary.iloc[0]
+    assert s.status == "failed" and "non-finite wind at t=0.200 s" in s.reason
+    assert s.t_end == pytest.approx(0.2)
+    assert np.isfinite(res.timeseries[[f"x_{i}" for i in (1, 2, 3)]].to_numpy()).all()

@@ -179,3 +179,22 @@ def test_optuna_sweeper_tunes_the_adaptation_gains(tmp_path):
     assert len(res) == 2 and (res.status == "ok").all()
     assert res["network.position.gamma_w"].nunique() == 2
     assert (sweep / "optimization_results.yaml").exists()
+
+
+@pytest.mark.slow
+def test_a_job_that_cannot_be_built_is_a_failed_row_and_the_sweep_goes_on(tmp_path):
+    # trajectory.params.period=0 used to raise ZeroDivisionError and end the whole sweep
+    sweep = tmp_path / "sweep"
+    r = _run("-m", "experiment=smoke", "controller=geometric", "trajectory.params.period=10,0",
+             f"hydra.sweep.dir={sweep}", cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 0, r.stderr[-3000:]
+    res = pd.read_parquet(sweep / "results.parquet").set_index("trajectory.params.period")
+    assert res.loc[10, "status"] == "ok" and res.loc[0, "status"] == "failed"
+    assert "ZeroDivisionError" in res.loc[0, "reason"] and "trajectory.params" in res.loc[0, "reason"]
+
+
+def test_a_failed_single_run_exits_non_zero(tmp_path):
+    out = tmp_path / "run"
+    r = _run("experiment=smoke", "plant.fmu=" + str(tmp_path / "missing.fmu"), f"hydra.run.dir={out}", cwd=tmp_path)
+    assert r.returncode == 2 and "plant.fmu" in r.stderr + r.stdout
+    assert pd.read_parquet(out / "summary.parquet").status.iloc[0] == "failed"  # the row is kept

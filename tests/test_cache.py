@@ -1,0 +1,102 @@
+"""The cache runs only what it built; its locks and the plant's resources are handled safely."""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import platform
+
+import pytest
+import torch
+
+from quadnn import aot, cache
+from quadnn.locking import locked
+
+
+class Twice(torch.nn.Module):
+    def forward(self, y):
+        return (2.0 * y,)
+
+
+@pytest.fixture
+def private_cache(tmp_path, monkeypatch):
+    root = tmp_path / "cache"
+    root.mkdir(mode=0o700)
+    monkeypatch.setenv("QUADNN_CACHE", str(root))
+    monkeypatch.setattr(aot, "_LOADED", {})
+    return root
+
+
+@pytest.mark.slow
+def test_a_planted_artifact_under_the_expected_name_is_not_loaded(private_cache):
+    path = aot.cache_dir() / "tiny-k1.pt2"
+    path.write_bytes(b"planted: not built by quadnn")  # no build record
+    runner = aot.compiled(Twice(), (torch.ones(3, 2, dtype=torch.float64),), [True], "k1", "tiny")
+    assert path.read_bytes()[:7] != b"planted" and cache.verified(path)  # rebuilt and recorded
+    (out,) = runner.run(torch.full((4, 2), 3.0, dtype=torch.float64))
+    torch.testing.assert_close(out, torch.full((4, 2), 6.0, dtype=torch.float64))  # and it is the real one
+    # an artifact swapped after it was recorded is not loaded either
+    aot._LOADED.clear()
+    path.write_bytes(path.read_bytes() + b"tampered")
+    assert not cache.verified(path)
+    aot.compiled(Twice(), (torch.ones(3, 2, dtype=torch.float64),), [True], "k1", "tiny")
+    assert cache.verified(path)
+
+
+def test_a_cache_writable_by_others_is_refused(private_cache):
+    os.chmod(private_cache, 0o777)
+    try:
+        with pytest.raises(cache.CacheError, match=r"writable by group or others \(mode 0o777\).*QUADNN_CACHE"):
+            aot.cache_dir()
+    finally:
+        os.chmod(private_cache, 0o700)
+    assert aot.cache_dir().is_dir()  # private again: accepted
+
+
+def test_a_symlinked_lock_file_does_not_truncate_its_target(tmp_path):
+    precious = tmp_path / "precious.txt"
+    precious.write_text("keep me")
+    lock = tmp_path / "x.lock"
+    lock.symlink_to(precious)
+    with pytest.raises(OSError, match="symlink"):
+        with locked(lock):
+            pass
+    assert precious.read_text() == "keep me"
+
+
+def test_a_tampered_fmu_in_the_cache_is_rebuilt_not_loaded(private_cache):
+    from quadnn.plant import default_fmu_path
+
+    fmu = default_fmu_path()  # built into the private cache and recorded
+    assert cache.verified(fmu)
+    fmu.write_bytes(fmu.read_bytes()[:-10] + b"0123456789")
+    assert not cache.verified(fmu)
+    assert default_fmu_path() == fmu and cache.verified(fmu)  # rebuilt before anything loads it
+
+
+@pytest.mark.skipif(platform.machine() != "x86_64" or os.name != "posix", reason="address layout of x86-64 Linux")
+def test_the_fmi_memory_callbacks_return_full_pointers(plant):
+    # calloc through a default (int) restype would cut the address to 32 bits; heap addresses on
+    # x86-64 Linux lie above 4 GiB, so a truncated pointer is detectably wrong (and would crash)
+    cb = plant._callbacks
+    p = cb.allocateMemory(16, 8)
+    assert p is not None and p > 2**32
+    ctypes.memmove(p, b"0123456789abcdef" * 8, 128)  # the whole block is ours to write
+    assert ctypes.string_at(p, 16) == b"0123456789abcdef"
+    cb.freeMemory(p)
+
+
+def test_batch_plant_construction_failure_reports_the_fmu_message_and_cleans_up(fmu_path, monkeypatch):
+    import quadnn.plant as qp
+
+    made = []
+    real = qp.extract
+
+    def recording_extract(path):
+        made.append(real(path))
+        return made[-1]
+
+    monkeypatch.setattr(qp, "extract", recording_extract)
+    with pytest.raises(qp.PlantError, match=r"\bm\b"):
+        qp.BatchPlant(3, fmu_path=fmu_path, params={"m": -1.0})
+    assert made and not any(os.path.exists(d) for d in made)  # the unpacked FMU is gone
