@@ -111,6 +111,7 @@ class FlatRunner:
     def __init__(self, run: Callable[..., list[torch.Tensor]], in_spec: tree.TreeSpec, out_spec: tree.TreeSpec):
         self.run, self.in_spec, self.out_spec = run, in_spec, out_spec
         self.build_seconds = 0.0
+        self.sha256 = ""  # of the loaded artifact, as recorded when it was built
 
     def __call__(self, *args: object) -> object:
         leaves, spec = tree.flatten(args)
@@ -149,6 +150,7 @@ def compiled(
             _compile(flat, tuple(leaves), flags, path, label)
             cache.record(path)
         runner = FlatRunner(_load(path), in_spec, flat.out_spec)
+        runner.sha256 = cache.sha256(path)
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner

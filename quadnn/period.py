@@ -95,6 +95,7 @@ class ControlStep:
         self._leaves, self._spec = tree.flatten(state)  # the compiled backend keeps the state flat
         self._state = state
         self.build_seconds = 0.0  # one-off compile time (0 when loaded from the cache)
+        self.graph_sha256 = ""  # content hash of the compiled artifact (compiled backend)
         if backend == "compiled":
             self._p_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
@@ -113,7 +114,7 @@ class ControlStep:
             key,
             f"{controller.name} control period",
         )
-        self.build_seconds = runner.build_seconds
+        self.build_seconds, self.graph_sha256 = runner.build_seconds, runner.sha256
         return runner
 
     @property

@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: the metrics every summary row has; ``final_norm_<weight><i>`` columns follow from the
 #: controller's approximators (none for the plain geometric controller)
 METRICS = ["rmse_ex", "max_ex", "rmse_eR", "max_eR", "rmse_ex_all", "saturation_share", "t_end", "real_time_factor",
-           "build_time"]  # fmt: skip
+           "build_time", "graph_sha256"]  # fmt: skip
 
 
 def git_revision() -> str:
@@ -101,7 +101,7 @@ def summary_row(
         "wall_time": wall_time,
         **(identity or {"job_id": "", "code_digest": "", "fmu_sha256": ""}),
     }
-    row.update({m: metrics.get(m, float("nan")) for m in METRICS + TIMING})
+    row.update({m: metrics.get(m, "" if m == "graph_sha256" else float("nan")) for m in METRICS + TIMING})
     row.update({m: v for m, v in metrics.items() if m.startswith("final_norm_")})
     row["overrides"] = " ".join(overrides or [])
     row.update({f"choice.{k}": v for k, v in (choices or {}).items()})

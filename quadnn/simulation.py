@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import gc
 import os
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -30,6 +31,7 @@ from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import Run
 from quadnn.controllers import make_controller
 from quadnn.monitor import DivergenceMonitor
+from quadnn.params import ConfigError, log_bytes
 from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
 from quadnn.recorder import Recorder
@@ -82,6 +84,14 @@ def fly(
     if len(seeds) != batch:
         raise ValueError(f"{len(seeds)} seeds for a batch of {batch}")
     offsets = np.broadcast_to(np.asarray(run.sim.x0_offset if x0_offsets is None else x0_offsets, float), (batch, 3))
+    need = log_bytes(batch, run.sim) / 1e9  # refused before anything is allocated
+    if need > run.sim.max_log_gb:
+        raise ConfigError(
+            f"sim.log_every = {run.sim.log_every}: the time series of {batch} vehicles would need {need:.3g} GB, "
+            f"above sim.max_log_gb = {run.sim.max_log_gb:g} (log less often, fly fewer, or raise the limit)"
+        )
+    if need > 0.5:
+        print(f"quadnn: the time series will need {need:.2f} GB", file=sys.stderr)
     if workers > 1 and batch > 1:
         return _fly_in_processes(run, min(workers, batch), seeds, offsets)
     gc_was_on = gc.isenabled()
@@ -192,6 +202,7 @@ class Flight:
             **self.recorder.summary_metrics(mon.t_end, self.run.sim.rate),
             "wall_time": total,
             "build_time": self.timing.build,
+            "graph_sha256": self.control.graph_sha256,
             "real_time_factor": self.run.sim.duration / total if total > 0 else np.inf,
         })  # fmt: skip
 
