@@ -69,6 +69,7 @@ def test_an_edited_config_file_reruns_every_job_it_changes(tmp_path):
     assert "skipping" not in _logs(sweep)
 
 
+@pytest.mark.slow
 def test_a_single_run_into_an_old_directory_gives_the_new_result(tmp_path):
     out = tmp_path / "run"
     _fly(*QUICK, "controller=geometric", f"hydra.run.dir={out}", cwd=tmp_path)

@@ -23,6 +23,7 @@ def _run(*args: str, cwd: Path, timeout: int = 600) -> subprocess.CompletedProce
     )
 
 
+@pytest.mark.slow
 def test_single_run_writes_tables_and_figures(tmp_path):
     out = tmp_path / "run"
     r = _run("experiment=smoke", "figures=true", f"hydra.run.dir={out}", cwd=tmp_path)
@@ -132,6 +133,7 @@ def test_sweeps_started_together_get_their_own_directories(tmp_path):
     assert sweep_dir_for(["sim.seed=1,2", "experiment=smoke"], tmp_path) == a  # same command: resumes
 
 
+@pytest.mark.slow
 def test_default_multirun_directory_is_resumable_and_unique(tmp_path):
     r = _run("-m", "experiment=smoke", "controller=geometric", "sim.seed=0,1", cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-3000:]
@@ -193,6 +195,7 @@ def test_a_job_that_cannot_be_built_is_a_failed_row_and_the_sweep_goes_on(tmp_pa
     assert "ZeroDivisionError" in res.loc[0, "reason"] and "trajectory.params" in res.loc[0, "reason"]
 
 
+@pytest.mark.slow
 def test_a_failed_single_run_exits_non_zero(tmp_path):
     out = tmp_path / "run"
     r = _run("experiment=smoke", "plant.fmu=" + str(tmp_path / "missing.fmu"), f"hydra.run.dir={out}", cwd=tmp_path)
