@@ -70,10 +70,15 @@ class Vehicle:
 
 @dataclass(frozen=True)
 class GeometricGains:
-    """Gains of eqs. A and Mc [Lee, Leok & McClamroch 2010]."""
+    """Gains of eqs. A and Mc [Lee, Leok & McClamroch 2010].
 
-    kx: float = num(16.0, gt=0)  # N/m
-    kv: float = num(5.6, gt=0)  # N s/m
+    The position gains are per kilogram of vehicle mass: Lee 2010 uses ``k_x = 16 m``, ``k_v = 5.6 m``
+    (shared/DESIGN.md section 5; 69.4 N/m and 24.3 N s/m at 4.34 kg), so a heavier vehicle keeps
+    the same closed-loop poles (natural frequency 4 rad/s, damping 0.7).
+    """
+
+    kx_per_kg: float = num(16.0, gt=0)  # (N/m)/kg = 1/s^2: k_x = kx_per_kg m
+    kv_per_kg: float = num(5.6, gt=0)  # (N s/m)/kg = 1/s: k_v = kv_per_kg m
     kR: float = num(8.81, gt=0)  # N m/rad
     kOmega: float = num(2.54, gt=0)  # N m s/rad
 
@@ -94,12 +99,12 @@ class NetworkParams:
     activation: str = "sigmoid"  # registry name, quadnn.nn.activations
     hidden: int = num(10, ge=1, le=4096, integer=True)  # N2
     features: str = "state"  # registry name, quadnn.nn.features
-    gamma_w: float = num(2.0, gt=0)  # adaptation gain of W (eq. Wdot); README, "Choices written down"
+    gamma_w: float = num(8.0, gt=0)  # adaptation gain of W (eq. Wdot); README, "Choices written down"
     gamma_v: float = num(0.2, gt=0)  # adaptation gain of V (eq. Vdot)
-    kappa: float = num(0.01, ge=0)  # sigma-modification
+    kappa: float = num(0.001, ge=0)  # sigma-modification
     W_max: float = num(30.0, gt=0)  # ||W|| <= W_max (gradient projection)
     V_max: float = num(30.0, gt=0)  # ||V|| <= V_max
-    c: float = num(1.0, gt=0)  # c1 (position, < sqrt(kx/m), eq. c10) or c2 (attitude, eq. c20)
+    c: float = num(1.0, gt=0)  # c1 (position, < sqrt(k_x/m) = sqrt(kx_per_kg), eq. c10) or c2 (eq. c20)
     init_scale: float = num(0.1, ge=0, le=10)  # std of the seeded initial V; W starts at zero
 
     def validate(self, prefix: str) -> None:
@@ -176,6 +181,7 @@ class ControllerParams:
     """Controller choice and geometric gains; the adaptive one also uses :class:`NetworksParams`."""
 
     name: str = "adaptive"  # registry name, quadnn.controllers
+    delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (shared/DESIGN.md section 3); false: neglected
     gains: GeometricGains = field(default_factory=GeometricGains)
 
     def validate(self, prefix: str = "controller") -> None:

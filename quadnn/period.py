@@ -32,7 +32,8 @@ V3 = ("1", "2", "3")
 CORE_COLUMNS = (
     [f"ex_{i}" for i in V3] + [f"ev_{i}" for i in V3] + [f"eR_{i}" for i in V3] + [f"eOmega_{i}" for i in V3]
     + ["Psi", "f"] + [f"M_{i}" for i in V3] + [f"omega_{j}" for j in ("1", "2", "3", "4")] + ["saturated"]
-    + [f"Delta1_bar_{i}" for i in V3] + [f"Delta2_bar_{i}" for i in V3]
+    + [f"Delta1_bar_{i}" for i in V3] + [f"Delta2_bar_{i}" for i in V3] + [f"dDelta1_bar_{i}" for i in V3]
+    + [f"Rc_{i}{j}" for i in V3 for j in V3] + [f"Omega_c_{i}" for i in V3] + [f"dOmega_c_{i}" for i in V3]
 )  # fmt: skip
 #: for the online metrics only, not logged
 METRIC_COLUMNS = ["ex_norm", "eR_norm"]
@@ -63,7 +64,8 @@ class Period(nn.Module):
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,
-                sat[:, None].to(y.dtype), out.Delta1_bar, out.Delta2_bar,
+                sat[:, None].to(y.dtype), out.Delta1_bar, out.Delta2_bar, out.dDelta1_bar,
+                out.Rc.flatten(-2), out.Omega_c, out.dOmega_c,
                 *([torch.stack([out.extra[k] for k in self.extra], -1)] if self.extra else []),
                 torch.linalg.vector_norm(out.ex, dim=-1, keepdim=True),
                 torch.linalg.vector_norm(out.eR, dim=-1, keepdim=True),

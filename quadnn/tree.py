@@ -48,7 +48,7 @@ def tensors(obj: Any, dtype: torch.dtype = torch.float64) -> Any:
     """``obj`` with every number a 0-d tensor and every tuple/list of numbers a 1-d tensor.
 
     Dataclasses keep their class (registered as pytree nodes on first use), so a law reads
-    ``p.gains.kx`` whatever gains the controller defines; NamedTuples and dicts recurse.
+    ``p.gains.kR`` whatever gains the controller defines; NamedTuples and dicts recurse.
     Strings are not allowed: they are structure, not parameters (see ``structure()``).
     """
     if isinstance(obj, Tensor):

@@ -78,7 +78,7 @@ CASES = [
     (["vehicle.K_beta=-1"], ["vehicle.K_beta", ">= 0"]),
     (["vehicle.d_v=nan"], ["vehicle.d_v", "finite"]),
     (["vehicle.theta_0=2"], ["vehicle.theta_0", "< 1.5708"]),
-    (["controller.gains.kx=nan"], ["controller.gains.kx", "finite"]),
+    (["controller.gains.kx_per_kg=nan"], ["controller.gains.kx_per_kg", "finite"]),
     (["sim.seed=-1"], ["sim.seed", ">= 0"]),
     (["sim.x0_offset=[0,nan,0]"], ["sim.x0_offset", "finite"]),
     (["sim.rate=0.01", "sim.duration=25"], ["sim.duration", "at least one control period"]),

@@ -124,15 +124,21 @@ def test_saturation_is_logged_when_it_bites():
 
 
 @pytest.mark.slow
-def test_the_adaptive_controller_halves_the_position_error_in_the_paper_scenario():
-    wind = WindConf(speed=8.0, turbulence="light", gust=GustConf()).model()  # conf/wind/paper.yaml
+@pytest.mark.parametrize("speed", [4.0, 12.0])
+def test_the_adaptive_controller_at_most_halves_the_error_for_every_seed(speed):
+    # the paper scenario (figure-eight, light turbulence, cross gust) at a low and a high mean
+    # wind, five turbulence seeds each: the claim holds seed by seed, not only on average
+    # (README, "Wind speed sweep": ratios 0.2-0.3 there; 0.5 leaves room for other machines' BLAS)
+    wind = WindConf(speed=speed, turbulence="light", gust=GustConf()).model()  # conf/wind/paper.yaml
     traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)
-    sim = SimParams(duration=25.0, transient=5.0, log_every=0)
+    sim = SimParams(duration=25.0, transient=5.0, log_every=0, backend="compiled")
+    seeds = [0, 1, 2, 3, 4]
     rmse = {
-        c: fly(make_run(c, trajectory=traj, wind=wind, sim=sim)).summary.rmse_ex.iloc[0]
+        c: fly(make_run(c, trajectory=traj, wind=wind, sim=sim), batch=5, seeds=seeds).summary.rmse_ex.to_numpy()
         for c in ("geometric", "adaptive")
     }
-    assert rmse["adaptive"] <= 0.5 * rmse["geometric"], rmse
+    ratio = rmse["adaptive"] / rmse["geometric"]
+    assert (ratio <= 0.5).all(), ratio
 
 
 class _NaNAfter:

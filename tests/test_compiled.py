@@ -72,7 +72,7 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
 
 def test_gains_are_inputs_of_the_compiled_graph_not_constants():
     # one artifact (same cache key) serves a gain sweep: other gains give the eager result of those gains
-    gains = GeometricGains(kx=9.0, kv=3.0, kR=4.0, kOmega=1.5)
+    gains = GeometricGains(kx_per_kg=9.0, kv_per_kg=3.0, kR=4.0, kOmega=1.5)
     nets = NetworksParams(position=_net(gamma_w=2.0, c=0.5))
     e, c = _step("adaptive", "eager", [0], gains, nets), _step("adaptive", "compiled", [0], gains, nets)
     default = _step("adaptive", "eager", [0])
@@ -91,7 +91,7 @@ def test_cache_key_follows_the_structure_not_the_numbers():
         return aot.cache_key(ctrl.structure())
 
     base = NetworksParams()
-    assert key(base) == key(base, GeometricGains(kx=1.0))
+    assert key(base) == key(base, GeometricGains(kx_per_kg=1.0))
     assert key(base) == key(dataclasses.replace(base, position=_net(gamma_w=1.0)))
     assert key(base) != key(dataclasses.replace(base, position=_net(activation="tanh")))
     assert key(base) != key(dataclasses.replace(base, position=_net(hidden=12)))

@@ -45,3 +45,34 @@ def test_step_not_a_multiple_of_the_internal_step_lands_exactly(plant):
         np.testing.assert_allclose(plant.out[2], 0.5 * 9.81 * t**2, rtol=1e-13)
     status = plant._fmu.getRealStatus(2)  # fmi2LastSuccessfulTime
     assert abs(status - t) < 1e-15
+
+
+def test_cf4_is_fourth_order_on_a_tumbling_vehicle_in_wind(plant):
+    # the full model (aero on): unequal rotor speeds, 6 m/s of side wind, spinning start, so every
+    # force and moment depends on the state. Halving the internal step must divide the error at
+    # t = 0.5 s by 2^4 = 16 (reference: a step 8x smaller; its own error is 4096x below e(h)).
+    def final(dt_internal: float) -> np.ndarray:
+        plant.reset(params={"dt_internal": dt_internal}, v0=[1.0, 0.0, -0.5], Omega0=[1.5, -1.0, 2.0])
+        w = plant.get(["omega_hover"])[0]
+        plant.step([1.02 * w, 0.97 * w, 1.01 * w, 0.99 * w], [0.0, 6.0, 0.0], 0.5)
+        return plant.out[:18].copy()
+
+    h = 0.02
+    ref = final(h / 8)
+    e1, e2 = (np.linalg.norm(final(s) - ref) for s in (h, h / 2))
+    assert e1 > 1e-9  # far above round-off, so the ratio measures the method
+    assert 14.0 <= e1 / e2 <= 18.0, e1 / e2
+
+
+def test_a_stopped_rotor_has_no_hub_moment_and_no_flapping(plant):
+    # rotors stopped in 8 m/s of wind, not rotating: no thrust, torque, flapping or hub-spring
+    # moment, and body drag acts at the centre of mass, so the total moment is exactly zero
+    out = plant.evaluate([0.0] * 4, [8.0, 0.0, 0.0])
+    idx = plant.index
+    assert all(out[idx[f"alpha_{j}"]] == 0.0 for j in (1, 2, 3, 4))
+    assert all(out[idx[f"M_{i}"]] == 0.0 for i in (1, 2, 3))
+    assert out[idx["F_1"]] > 0  # the wind still pushes (body drag): the state is windy
+    # one rotor stopped among spinning ones: only that rotor's flapping is zero
+    w = plant.get(["omega_hover"])[0]
+    out = plant.evaluate([w, 0.0, w, w], [8.0, 0.0, 0.0])
+    assert out[idx["alpha_2"]] == 0.0 and out[idx["alpha_1"]] > 0.0

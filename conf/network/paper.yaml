@@ -5,12 +5,12 @@ position:
   activation: sigmoid
   hidden: 10
   features: state
-  gamma_w: 2.0
+  gamma_w: 8.0
   gamma_v: 0.2
-  kappa: 0.01
+  kappa: 0.001
   W_max: 30.0
   V_max: 30.0
-  c: 1.0           # c1 < sqrt(kx/m) = 1.92 (eq. c10)
+  c: 1.0           # c1 < sqrt(k_x/m) = sqrt(controller.gains.kx_per_kg) = 4 (eq. c10)
   init_scale: 0.1
 attitude:
   activation: sigmoid

@@ -169,7 +169,10 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
             const double V = om * p->rp;
             alpha = p->C_alpha * uh; /* eq. alpha */
             if (V < V_TIP_STOPPED) {
+                /* a stopped rotor: no thrust, no torque, and no flapping (the blades flap because
+                   they turn), so no tilt of the disc and no hub-spring moment */
                 T = Q = CT = lam = 0.0;
+                alpha = 0.0;
             } else {
                 double L, tau, res;
                 const double L0 = guess ? guess[j] : NAN;
@@ -185,11 +188,12 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
             }
             /* eq. d_T, corrected sign: the disc tilts downwind; sin(alpha)/u_h = C_alpha sinc(alpha) */
             const double sinc = (alpha < 1e-4) ? 1.0 - alpha * alpha / 6.0 : sin(alpha) / alpha;
-            dj[0] = p->C_alpha * sinc * u[0];
-            dj[1] = p->C_alpha * sinc * u[1];
+            const double ca = (V < V_TIP_STOPPED) ? 0.0 : p->C_alpha;
+            dj[0] = ca * sinc * u[0];
+            dj[1] = ca * sinc * u[1];
             dj[2] = -cos(alpha);
             /* hub spring (N_b/2) K_beta alpha (d x e3)/|d x e3| = (N_b/2) K_beta C_alpha (u2, -u1, 0) */
-            const double kf = 0.5 * p->Nb * p->K_beta * p->C_alpha;
+            const double kf = (V < V_TIP_STOPPED) ? 0.0 : 0.5 * p->Nb * p->K_beta * p->C_alpha;
             flap[0] = kf * u[1];
             flap[1] = -kf * u[0];
         }

@@ -27,7 +27,9 @@ def _geometric(vehicle: Vehicle, params: ControllerParams, networks: NetworksPar
 
 @register("adaptive")
 def _adaptive(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> AdaptiveController:
-    return AdaptiveController(vehicle.m, vehicle.J, vehicle.g, params.gains, networks.position, networks.attitude)
+    return AdaptiveController(
+        vehicle.m, vehicle.J, vehicle.g, params.gains, networks.position, networks.attitude, params.delta_rate
+    )
 
 
 def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Any:

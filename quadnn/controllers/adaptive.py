@@ -11,7 +11,7 @@ from torch import Tensor
 from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.protocol import ControlOutput
 from quadnn.nn.approximator import Approximator, make_approximator
-from quadnn.nn.features import FEATURES
+from quadnn.nn.features import FEATURE_RATES, FEATURES
 
 NETWORKS = ("1", "2")  # i = 1 position (Delta_bar_1), i = 2 attitude (Delta_bar_2)
 
@@ -46,10 +46,14 @@ class AdaptiveController(GeometricController):
 
     name = "adaptive"
 
-    def __init__(self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any) -> None:
+    def __init__(
+        self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any, delta_rate: bool = True
+    ) -> None:
         super().__init__(m, J, g, gains)
         self.net_params = (position, attitude)
+        self.delta_rate = delta_rate  # d Delta_bar_1/dt in dA, ddA (False: the earlier approximation, for comparison)
         self.features = tuple(FEATURES[p.features] for p in self.net_params)
+        self.feature_rates = tuple(FEATURE_RATES.get(p.features) for p in self.net_params)
         self.nets: tuple[Approximator, ...] = tuple(
             make_approximator(p, n_in, 3) for p, (n_in, _) in zip(self.net_params, self.features, strict=True)
         )
@@ -59,14 +63,12 @@ class AdaptiveController(GeometricController):
         return AdaptiveParams(self.geometric_parameters(), self.nets[0].gains(), self.nets[1].gains(), c1, c2, dt_)
 
     def structure(self) -> tuple:
-        return (self.name,) + tuple(
-            (p.features, net.structure()) for p, net in zip(self.net_params, self.nets, strict=True)
-        )
+        nets = tuple((p.features, net.structure()) for p, net in zip(self.net_params, self.nets, strict=True))
+        return (self.name, self.delta_rate, *nets)
 
     def plugins(self) -> tuple:
-        return super().plugins() + tuple(
-            x for net, (_, fn) in zip(self.nets, self.features, strict=True) for x in (*net.plugins(), fn)
-        )
+        feats = [f for (_, fn), rate in zip(self.features, self.feature_rates, strict=True) for f in (fn, rate) if f]
+        return super().plugins() + tuple(x for net in self.nets for x in net.plugins()) + tuple(feats)
 
     def initial_state(self, seeds: Sequence[int]) -> AdaptiveState:
         """Each approximator's seeded state (one generator per vehicle, shared by both, position
@@ -91,10 +93,16 @@ class AdaptiveController(GeometricController):
         x2 = feat2(x, v, R, Omega, *errs)
         D1, h1 = net1.forward(x1, state.position)  # eq. OENN, Delta_bar_1
         D2, h2 = net2.forward(x2, state.attitude)  # Delta_bar_2
-        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2)
-        a1 = out.ev + p.c1 * out.ex  # eq. a1a2
-        a2 = out.eOmega + p.c2 * out.eR
+        a1 = (v - xd[..., 1, :]) + p.c1 * (x - xd[..., 0, :])  # eq. a1a2: e_v + c1 e_x
         r1 = net1.rates(x1, a1, h1, state.position, p.position)  # eqs. Wdot, Vdot, projected
+        rate1 = self.feature_rates[0]
+
+        def dD1(dv: Tensor) -> Tensor:  # d Delta_bar_1 / dt for dA (shared/DESIGN.md section 3)
+            dx1 = rate1(x, v, R, Omega, dv, xd) if rate1 is not None else torch.zeros_like(x1)
+            return net1.estimate_rate(x1, dx1, h1, state.position, r1)
+
+        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2, dD1 if self.delta_rate else None)
+        a2 = out.eOmega + p.c2 * out.eR
         r2 = net2.rates(x2, a2, h2, state.attitude, p.attitude)
         for i, net, s in zip(NETWORKS, self.nets, (state.position, state.attitude), strict=True):
             out.extra.update({f"norm_{k}{i}": n for k, n in net.weight_norms(s).items()})

@@ -2,15 +2,14 @@
 
 With ``Delta1_bar = Delta2_bar = 0`` this is the plain geometric controller; the adaptive
 controller passes its networks' estimates. ``Omega_c`` and ``dOmega_c`` are analytic: the jets
-of ``A`` (value and two derivatives) come from ``x_d`` up to the 4th derivative and the
-simplified model with ``Delta1_bar`` (eq. E1; its own time derivative is neglected, as the
-paper's bound ||dDelta1_bar|| <= delta_2 allows), then ``b3c``, ``C``, ``b2c``, ``b1c`` follow by
-the product rules of :mod:`quadnn.jet`.
+of ``A`` (value and two derivatives) come from ``x_d`` up to the 4th derivative, the simplified
+model with ``Delta1_bar`` (eq. E1) and the time derivative of ``Delta1_bar`` (shared/DESIGN.md
+section 3), then ``b3c``, ``C``, ``b2c``, ``b1c`` follow by the product rules of :mod:`quadnn.jet`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import torch
@@ -34,15 +33,23 @@ class GeometricParams(NamedTuple):
 def geometric_control(
     x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
     p: GeometricParams, Delta1_bar: Tensor, Delta2_bar: Tensor,
+    dDelta1_bar: Callable[[Tensor], Tensor] | None = None,
 ) -> ControlOutput:  # fmt: skip
     """One evaluation of eqs. f, A, Mc.
 
     x, v, Omega: (*b, 3); R: (*b, 3, 3); xd: (*b, 5, 3) desired position and 4 derivatives;
     b1d: (*b, 3, 3) heading and 2 derivatives; Delta*_bar: (*b, 3). ``p`` holds tensors (inputs
-    of the compiled graph rather than constants baked into it); numbers work too.
+    of the compiled graph rather than constants baked into it); numbers work too. The position
+    gains are per unit mass (``k_x = kx_per_kg m``, Lee 2010's 16 m and 5.6 m), so the
+    closed-loop poles do not move with the mass.
+
+    ``dDelta1_bar(dv) -> (*b, 3)``: the time derivative of ``Delta1_bar`` given the model
+    acceleration ``dv`` (shared/DESIGN.md section 3); it enters ``dA`` and, to first order, ``ddA``
+    (``d^2 Delta1_bar / dt^2`` is neglected: measured in tests/test_estimates.py). None: zero.
     """
     m, g, J = p.m, p.g, p.J
-    kx, kv, kR, kOmega = p.gains.kx, p.gains.kv, p.gains.kR, p.gains.kOmega
+    kx, kv = p.gains.kx_per_kg * m, p.gains.kv_per_kg * m
+    kR, kOmega = p.gains.kR, p.gains.kOmega
     xd0, xd1, xd2, xd3, xd4 = xd.unbind(-2)
     ex = x - xd0  # eq. ex
     ev = v - xd1  # eq. ev
@@ -52,16 +59,33 @@ def geometric_control(
     f = -(A * Re3).sum(-1)  # eq. f
 
     # jets of A from the simplified model m dv = m g e3 - f R e3 - Delta1_bar (eq. E1)
-    dev = -(f.unsqueeze(-1) * Re3 + Delta1_bar) / m - xd2
-    dev[..., 2] += g
-    dA = -kx * ev - kv * dev + m * xd3
+    dv = -(f.unsqueeze(-1) * Re3 + Delta1_bar) / m
+    dv[..., 2] += g
+    dev = dv - xd2
+    dD1 = dDelta1_bar(dv) if dDelta1_bar is not None else torch.zeros_like(dv)
+    dA = dD1 - kx * ev - kv * dev + m * xd3
     W1, W2, _ = Omega.unbind(-1)
     RWe3 = matvec(R, torch.stack([W2, -W1, torch.zeros_like(W1)], -1))  # d(R e3)/dt = R (Omega x e3)
     df = -((dA * Re3).sum(-1) + (A * RWe3).sum(-1))
-    ddev = -(df.unsqueeze(-1) * Re3 + f.unsqueeze(-1) * RWe3) / m - xd3
+    ddev = -(df.unsqueeze(-1) * Re3 + f.unsqueeze(-1) * RWe3 + dD1) / m - xd3
     ddA = -kx * dev - kv * ddev + m * xd4
 
-    b3, _ = jet.normalize(-torch.stack([A, dA, ddA], dim=-2))  # b3c = -A/|A|
+    Rc, Omega_c, dOmega_c = attitude_command(torch.stack([A, dA, ddA], dim=-2), b1d)
+
+    RtRc = matmul(R.transpose(-1, -2), Rc)
+    eR = 0.5 * vee(RtRc.transpose(-1, -2) - RtRc)  # eq. eR: (Rc^T R - R^T Rc)^vee / 2
+    RtRcWc = matvec(RtRc, Omega_c)
+    eOmega = Omega - RtRcWc  # eq. eomega
+    inner = torch.linalg.cross(Omega, RtRcWc, dim=-1) - matvec(RtRc, dOmega_c)
+    M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, J * Omega, dim=-1) - J * inner  # eq. Mc
+    Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
+    return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar, dD1)
+
+
+def attitude_command(A: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+    """``R_c (*b, 3, 3)``, ``Omega_c``, ``dOmega_c (*b, 3)`` from the jets of ``A`` and ``b1d`` (``(*b, 3, 3)``
+    each: value and two derivatives), eqs. Rc, C."""
+    b3, _ = jet.normalize(-A)  # b3c = -A/|A|
     b2, _ = jet.normalize(jet.cross(b3, b1d))  # b2c = (b3c x b1d)/|.|, eq. C
     b1 = jet.cross(b2, b3)  # eq. Rc
     # hat(Omega_c) = Rc^T dRc, so Omega_c = (b3.b2', b1.b3', b2.b1'); differentiate once more
@@ -73,16 +97,7 @@ def geometric_control(
     rhs2 = torch.stack([b22, b32, b12], dim=-2)
     Omega_c = (lhs0 * rhs1).sum(-1)
     dOmega_c = (lhs1 * rhs1 + lhs0 * rhs2).sum(-1)
-    Rc = torch.stack([b10, b20, b30], dim=-1)
-
-    RtRc = matmul(R.transpose(-1, -2), Rc)
-    eR = 0.5 * vee(RtRc.transpose(-1, -2) - RtRc)  # eq. eR: (Rc^T R - R^T Rc)^vee / 2
-    RtRcWc = matvec(RtRc, Omega_c)
-    eOmega = Omega - RtRcWc  # eq. eomega
-    inner = torch.linalg.cross(Omega, RtRcWc, dim=-1) - matvec(RtRc, dOmega_c)
-    M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, J * Omega, dim=-1) - J * inner  # eq. Mc
-    Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
-    return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar)
+    return torch.stack([b10, b20, b30], dim=-1), Omega_c, dOmega_c
 
 
 class GeometricController:

@@ -25,6 +25,7 @@ class ControlOutput:
     dOmega_c: Tensor  # (*b, 3) rad/s^2
     Delta1_bar: Tensor  # (*b, 3) N
     Delta2_bar: Tensor  # (*b, 3) N m
+    dDelta1_bar: Tensor  # (*b, 3) N/s, the rate of Delta1_bar that entered dA (zero without a network)
     #: extra log columns, name -> (*b,) tensor, in the order of ``Controller.log_columns()``
     extra: dict[str, Tensor] = field(default_factory=dict)
 

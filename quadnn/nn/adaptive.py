@@ -144,6 +144,12 @@ class MLP(nn.Module):
         g = gains
         return MLPState(*rates(x_nn, a, cache, state.W, state.V, g.gamma_w, g.gamma_v, g.kappa, g.W_max, g.V_max))
 
+    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: Hidden, state: MLPState, rates: MLPState) -> Tensor:
+        """``d/dt [W^T sigma(V^T x)] = dW^T sigma + W^T sigma' (dV^T x + V^T dx)`` (shared/DESIGN.md section 3)."""
+        sigma = torch.cat([torch.ones_like(cache.s[..., :1]), cache.s], dim=-1)
+        dz = (x_nn.unsqueeze(-1) * rates.V).sum(-2) + (dx_nn.unsqueeze(-1) * state.V).sum(-2)  # (*b, N2)
+        return (sigma.unsqueeze(-1) * rates.W).sum(-2) + ((cache.ds * dz).unsqueeze(-1) * state.W[..., 1:, :]).sum(-2)
+
     def step(self, state: MLPState, rates: MLPState, dt: Tensor, gains: MLPGains) -> MLPState:
         return MLPState(*euler_step(state.W, rates.W, state.V, rates.V, dt, gains.W_max, gains.V_max))
 

@@ -62,6 +62,10 @@ class Approximator(Protocol):
         """Projected adaptive-law rates, a pytree like ``state``."""
         ...
 
+    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: Any, state: Any, rates: Any) -> Tensor:
+        """``d Delta_bar / dt (*b, n_out)`` from the input's rate ``dx_nn`` and the weights' ``rates``."""
+        ...
+
     def step(self, state: Any, rates: Any, dt: Tensor, gains: Any) -> Any:
         """The state one period ``dt`` later, inside its bounds."""
         ...

@@ -15,27 +15,46 @@ from quadnn.so3 import rotmat_to_euler
 
 FeatureFn = Callable[..., Tensor]
 FEATURES = Registry("network feature")  # name -> (n_in, fn)
+#: name -> ``rate(x, v, R, Omega, dv, xd) -> d x_nn / dt``, for the features whose time derivative
+#: is known (position features: it enters ``dDelta1_bar/dt``); others count as constant
+FEATURE_RATES: dict[str, FeatureFn] = {}
 
 
-def register(name: str, n_in: int):
+def register(name: str, n_in: int, rate: FeatureFn | None = None):
+    """Register a feature map ``(x, v, R, Omega, ex, ev, eR, eOmega) -> (*b, n_in + 1)``, and optionally
+    its time derivative ``rate(x, v, R, Omega, dv, xd) -> (*b, n_in + 1)``."""
+
     def deco(fn: FeatureFn) -> FeatureFn:
         FEATURES[name] = (n_in, fn)
+        if rate is not None:
+            FEATURE_RATES[name] = rate
         return fn
 
     return deco
+
+
+def _state_rate(x, v, R, Omega, dv, xd) -> Tensor:
+    """``d/dt [1, x, v] = [0, v, dv]``, ``dv`` the model acceleration."""
+    return torch.cat([torch.zeros_like(x[..., :1]), v, dv], dim=-1)
+
+
+def _errors_rate(x, v, R, Omega, dv, xd) -> Tensor:
+    """``d/dt [1, e_x, e_v] = [0, e_v, dv - a_d]`` with ``a_d`` the desired acceleration (the features
+    read the previous period's errors: the rate of the current ones is the same to first order)."""
+    return torch.cat([torch.zeros_like(x[..., :1]), v - xd[..., 1, :], dv - xd[..., 2, :]], dim=-1)
 
 
 def _one(x: Tensor) -> Tensor:
     return torch.ones_like(x[..., :1])
 
 
-@register("state", 6)
+@register("state", 6, rate=_state_rate)
 def state(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
     """Position network of the paper: ``[1, x, v]``."""
     return torch.cat([_one(x), x, v], dim=-1)
 
 
-@register("errors", 6)
+@register("errors", 6, rate=_errors_rate)
 def errors(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
     """``[1, e_x, e_v]``: trajectory-independent position input."""
     return torch.cat([_one(x), ex, ev], dim=-1)

@@ -83,6 +83,10 @@ class Linear(nn.Module):
         dW = -gains.gamma_w * (x_nn.unsqueeze(-1) * a.unsqueeze(-2) + gains.kappa * state.W)
         return LinearState(project(state.W, dW, gains.W_max))
 
+    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: None, state: LinearState, rates: LinearState) -> Tensor:
+        """``d/dt [W^T x] = dW^T x + W^T dx``."""
+        return (x_nn.unsqueeze(-1) * rates.W).sum(-2) + (dx_nn.unsqueeze(-1) * state.W).sum(-2)
+
     def step(self, state: LinearState, rates: LinearState, dt: Tensor, gains: LinearGains) -> LinearState:
         return LinearState(retract(state.W + dt * rates.W, gains.W_max))
 
