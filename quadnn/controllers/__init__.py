@@ -8,6 +8,7 @@ controller`` registered with ``@register("name")``, plus ``conf/controller/<name
 
 from __future__ import annotations
 
+from dataclasses import is_dataclass
 from typing import Any
 
 from quadnn.controllers.adaptive import AdaptiveController
@@ -34,7 +35,9 @@ def _adaptive(vehicle: Vehicle, params: ControllerParams, networks: NetworksPara
 
 def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Any:
     """Build ``params.name`` for ``vehicle``; ``networks`` (resolved) if it uses them."""
-    nets = (networks or NetworksParams()).resolve()
+    nets = networks or NetworksParams()
+    if not (is_dataclass(nets.position) and is_dataclass(nets.attitude)):  # config nodes: resolve them here
+        nets = nets.resolve()  # (a Run's networks are resolved, and validated, once by quadnn.config.build)
     return CONTROLLERS[params.name](vehicle, params, nets)
 
 
