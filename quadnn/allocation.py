@@ -40,24 +40,75 @@ class AllocationParams(NamedTuple):
     omega_min: Tensor  # rad/s, motor limits
     omega_max: Tensor
     B_inv_T: Tensor  # (4, 4), transpose of the inverse allocation matrix
+    B: Tensor  # (4, 4), the allocation matrix: [f, M] = B T'
 
 
-def allocate(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor]:
-    """Rotor speeds ``omega = sqrt(clip(T', 0) / C'_T)``, saturated: ``(*b,), (*b, 3) -> (*b, 4), (*b,) bool``.
+ALLOCATIONS = ("desaturate", "clip")
 
-    ``T' = B^-1 [f, M]``; ``saturated`` when a speed was clipped or a rotor would need to push.
+
+def allocate(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor]:
+    """Per-rotor clip: ``omega = sqrt(clip(T', 0) / C'_T)`` limited to the motor range.
+
+    ``(*b,), (*b, 3) -> omega (*b, 4), saturated (*b,) bool, yaw given up (*b,) N m``. ``T' = B^-1
+    [f, M]``; ``saturated`` when a speed was clipped or a rotor would need to push. Each rotor is
+    clipped on its own, so a large yaw demand also costs thrust and roll/pitch moment.
     """
     T = matmul(torch.cat([f[..., None], M], dim=-1).unsqueeze(-2), p.B_inv_T).squeeze(-2)
     omega = (T.clamp_min(0.0) / p.C_T_prime).sqrt()
     clipped = omega.clamp(p.omega_min, p.omega_max)
     saturated = ((clipped != omega) | (T < 0)).any(-1)
-    return clipped, saturated
+    return clipped, saturated, M[..., 2] - _yaw_of(p.C_T_prime * clipped * clipped, p)
+
+
+def _yaw_of(T: Tensor, p: AllocationParams) -> Tensor:
+    """The yaw moment ``(B T')_4`` of rotor thrusts ``T (*b, 4)``."""
+    return (T * p.B[3]).sum(-1)
+
+
+def _scale_into(base: Tensor, step: Tensor, T_min: Tensor, T_max: Tensor) -> Tensor:
+    """The largest ``a`` in [0, 1] with ``T_min <= base + a step <= T_max`` for every rotor, ``(*b,)``
+    (``base`` inside the limits; branch-free)."""
+    big = torch.full_like(step, 2.0)
+    up = torch.where(step > 0, (T_max - base) / step.clamp_min(1e-300), big)
+    down = torch.where(step < 0, (T_min - base) / step.clamp_max(-1e-300), big)
+    return torch.minimum(up, down).amin(-1).clamp(0.0, 1.0)
+
+
+def allocate_desaturating(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor]:
+    """Allocation that gives up yaw first, then roll/pitch, and keeps total thrust (as flight stacks do).
+
+    The rotor thrusts are ``T' = T_f + r T_rp + s T_yaw`` (``T_f = B^-1 [f, 0, 0, 0]`` clipped to
+    the motor range, ``T_rp``, ``T_yaw`` the parts of the roll/pitch and yaw moments), with the
+    largest ``r`` and then ``s`` in [0, 1] that keep every rotor inside ``[C'_T omega_min^2,
+    C'_T omega_max^2]``. Same outputs as :func:`allocate`; ``saturated`` when ``r`` or ``s`` < 1 or
+    the thrust itself was limited.
+    """
+    Bt = p.B_inv_T  # rows: the rotor thrusts per unit f, M_1, M_2, M_3
+    T_min, T_max = p.C_T_prime * p.omega_min**2, p.C_T_prime * p.omega_max**2
+    Tf_raw = f[..., None] * Bt[0]
+    Tf = Tf_raw.clamp(T_min, T_max)
+    T_rp = M[..., 0, None] * Bt[1] + M[..., 1, None] * Bt[2]
+    r = _scale_into(Tf, T_rp, T_min, T_max)
+    base = Tf + r[..., None] * T_rp
+    T_yaw = M[..., 2, None] * Bt[3]
+    s = _scale_into(base, T_yaw, T_min, T_max)
+    T_raw = base + s[..., None] * T_yaw
+    T = T_raw.clamp(T_min, T_max)  # round-off only: the scaling kept every rotor inside
+    saturated = (r < 1) | (s < 1) | (Tf != Tf_raw).any(-1) | (T != T_raw).any(-1)
+    return (T / p.C_T_prime).sqrt(), saturated, (1 - s) * M[..., 2]
 
 
 class Allocator:
-    """Rotor speeds for ``f`` (N) and ``M`` (N m) by :func:`allocate`, with the geometry's matrix."""
+    """Rotor speeds for ``f`` (N) and ``M`` (N m) with the geometry's matrix; ``mode`` is ``desaturate``
+    (:func:`allocate_desaturating`, default) or ``clip`` (:func:`allocate`)."""
 
-    def __init__(self, r: Tensor, C_T_prime: float, C_TQ: float, omega_min: float, omega_max: float) -> None:
+    def __init__(
+        self, r: Tensor, C_T_prime: float, C_TQ: float, omega_min: float, omega_max: float, mode: str = "desaturate"
+    ) -> None:
+        if mode not in ALLOCATIONS:
+            raise ValueError(f"allocation mode {mode!r}: allowed {list(ALLOCATIONS)}")
+        self.mode = mode
+        self.fn = allocate_desaturating if mode == "desaturate" else allocate
         self.B = allocation_matrix(r, C_TQ)
         self.B_inv_T = torch.linalg.inv(self.B).T.contiguous()
         self.C_T_prime = C_T_prime
@@ -69,8 +120,8 @@ class Allocator:
         def t(v: float) -> Tensor:
             return torch.tensor(float(v), dtype=torch.float64)
 
-        return AllocationParams(t(self.C_T_prime), t(self.omega_min), t(self.omega_max), self.B_inv_T)
+        return AllocationParams(t(self.C_T_prime), t(self.omega_min), t(self.omega_max), self.B_inv_T, self.B)
 
-    def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor]:
-        """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool``."""
-        return allocate(f, M, self.parameters())
+    def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool, yaw given up (*b,) N m``."""
+        return self.fn(f, M, self.parameters())

@@ -20,7 +20,7 @@ class DivergenceMonitor:
         self.limit = max_position_error
         self.status = np.array([Status.OK.value] * B, dtype=object)
         self.reason = np.array([""] * B, dtype=object)
-        self.t_end = np.full(B, duration)
+        self.t_end = np.full(B, float(duration))  # float even for an integer duration
         self.alive = np.ones(B, dtype=bool)
 
     def check(self, t: float, out: np.ndarray, ex_norm: np.ndarray) -> np.ndarray:

@@ -182,6 +182,7 @@ class ControllerParams:
 
     name: str = "adaptive"  # registry name, quadnn.controllers
     delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (shared/DESIGN.md section 3); false: neglected
+    allocation: str = "desaturate"  # desaturate (give up yaw, then roll/pitch; keep thrust) | clip (per rotor)
     gains: GeometricGains = field(default_factory=GeometricGains)
 
     def validate(self, prefix: str = "controller") -> None:
@@ -189,6 +190,8 @@ class ControllerParams:
 
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
+        if self.allocation not in ("desaturate", "clip"):
+            raise ConfigError(f"{prefix}.allocation = {self.allocation!r}: allowed ['desaturate', 'clip']")
         self.gains.validate(f"{prefix}.gains")
 
 

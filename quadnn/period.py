@@ -23,7 +23,7 @@ import torch
 from torch import Tensor, nn
 
 from quadnn import aot, layout, tree
-from quadnn.allocation import AllocationParams, Allocator, allocate
+from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
 from quadnn.params import BACKENDS
 
 V3 = ("1", "2", "3")
@@ -32,6 +32,7 @@ V3 = ("1", "2", "3")
 CORE_COLUMNS = (
     [f"ex_{i}" for i in V3] + [f"ev_{i}" for i in V3] + [f"eR_{i}" for i in V3] + [f"eOmega_{i}" for i in V3]
     + ["Psi", "f"] + [f"M_{i}" for i in V3] + [f"omega_{j}" for j in ("1", "2", "3", "4")] + ["saturated"]
+    + ["yaw_given_up"]
     + [f"Delta1_bar_{i}" for i in V3] + [f"Delta2_bar_{i}" for i in V3] + [f"dDelta1_bar_{i}" for i in V3]
     + [f"Rc_{i}{j}" for i in V3 for j in V3] + [f"Omega_c_{i}" for i in V3] + [f"dOmega_c_{i}" for i in V3]
 )  # fmt: skip
@@ -52,19 +53,19 @@ class PeriodParams(NamedTuple):
 class Period(nn.Module):
     """The law of ``controller`` followed by the allocation; see the module docstring."""
 
-    def __init__(self, controller: Any) -> None:
+    def __init__(self, controller: Any, allocate_fn: Any = allocate_desaturating) -> None:
         super().__init__()
-        self.controller = controller
+        self.controller, self.allocate = controller, allocate_fn
         self.extra = tuple(controller.log_columns())
 
     def forward(self, y: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any) -> tuple[Tensor, Tensor, Any]:
         x, v, R, Omega = layout.state_parts(y)
         out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
-        omega, sat = allocate(out.f, out.M, p.allocation)
+        omega, sat, yaw_lost = self.allocate(out.f, out.M, p.allocation)
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,
-                sat[:, None].to(y.dtype), out.Delta1_bar, out.Delta2_bar, out.dDelta1_bar,
+                sat[:, None].to(y.dtype), yaw_lost[:, None], out.Delta1_bar, out.Delta2_bar, out.dDelta1_bar,
                 out.Rc.flatten(-2), out.Omega_c, out.dOmega_c,
                 *([torch.stack([out.extra[k] for k in self.extra], -1)] if self.extra else []),
                 torch.linalg.vector_norm(out.ex, dim=-1, keepdim=True),
@@ -91,7 +92,8 @@ class ControlStep:
         self.B = len(seeds)
         self.p = PeriodParams(controller.parameters(dt), allocator.parameters())
         self.columns = block_columns(controller)
-        self.module = Period(controller)
+        self.module = Period(controller, allocator.fn)
+        self.allocation = allocator.mode
         self.backend = backend
         state = controller.initial_state(seeds)
         self._leaves, self._spec = tree.flatten(state)  # the compiled backend keeps the state flat
@@ -108,7 +110,7 @@ class ControlStep:
         y[:, layout.OUT["R"]] = torch.eye(3, dtype=torch.float64).flatten()  # R = I
         state = tree.map_tensors(lambda s: s[:1].expand(B, *s.shape[1:]).contiguous(), self._state)
         example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), torch.eye(3, dtype=torch.float64).expand(B, 3, 3))
-        key = aot.cache_key((controller.structure(), str(self._spec)), controller.plugins())
+        key = aot.cache_key((controller.structure(), self.allocation, str(self._spec)), controller.plugins())
         runner = aot.compiled(
             self.module,
             (*example, self.p, state),

@@ -115,7 +115,9 @@ class Flight:
         self.n_steps = int(round(sim.duration * sim.rate))
         C_T_prime, C_TQ = plant.plants[0].get(["C_T_prime", "C_TQ"])
         v = run.vehicle
-        alloc = Allocator(rotor_positions(v.d_h, v.d_v), C_T_prime, C_TQ, v.omega_min, v.omega_max)
+        alloc = Allocator(
+            rotor_positions(v.d_h, v.d_v), C_T_prime, C_TQ, v.omega_min, v.omega_max, run.controller.allocation
+        )
         self.control = ControlStep(make_controller(v, run.controller, run.networks), alloc, self.dt, seeds, sim.backend)
         xd0, _ = run.trajectory(0.0)
         x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (self.B, 3)) + x0_offsets

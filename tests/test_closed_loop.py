@@ -119,7 +119,19 @@ def test_saturation_is_logged_when_it_bites():
     assert 0.0 < res.summary.saturation_share.iloc[0] < 1.0
     w = ts[["omega_1", "omega_2", "omega_3", "omega_4"]].to_numpy()
     at_limit = np.isclose(w, 920.0, rtol=0, atol=1e-9) | (w == 0.0)
-    np.testing.assert_array_equal(at_limit.any(axis=1), ts.saturated.to_numpy())  # flagged iff a rotor clips
+    sat = ts.saturated.to_numpy()
+    assert not (at_limit.any(axis=1) & ~sat).any()  # a rotor at its limit is always flagged
+    # flagged iff the rotors do not deliver the commanded [f, M] (the allocation gave some up)
+    from quadnn.allocation import allocation_matrix, rotor_positions
+    from quadnn.plant import Plant
+
+    with Plant() as p:
+        C_T, C_TQ = p.get(["C_T_prime", "C_TQ"])
+    B = allocation_matrix(rotor_positions(0.315, -0.007), C_TQ).numpy()
+    delivered = (C_T * w**2) @ B.T
+    commanded = ts[["f", "M_1", "M_2", "M_3"]].to_numpy()
+    short = np.abs(delivered - commanded).max(axis=1) > 1e-9
+    np.testing.assert_array_equal(short, sat)
     assert w.max() <= 920.0
 
 
@@ -158,3 +170,12 @@ def test_a_non_finite_wind_is_a_failed_run_not_a_divergence():
     assert s.status == "failed" and "non-finite wind at t=0.200 s" in s.reason
     assert s.t_end == pytest.approx(0.2)
     assert np.isfinite(res.timeseries[[f"x_{i}" for i in (1, 2, 3)]].to_numpy()).all()
+
+
+def test_an_integer_duration_keeps_fractional_stop_times():
+    # a config may give sim.duration=4 (an int): stop times and shares must not be truncated
+    from quadnn.monitor import DivergenceMonitor
+
+    mon = DivergenceMonitor(2, 1.0, 4)
+    mon.stop([1], 2.594, "test")
+    assert mon.t_end.tolist() == [4.0, 2.594]

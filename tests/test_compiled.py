@@ -79,10 +79,11 @@ def test_gains_are_inputs_of_the_compiled_graph_not_constants():
     xd, b1d = figure8(center=(0, 0, -2), size=2.0, period=10.0)(0.3)
     y = _states(1, 0)
     with torch.inference_mode():
-        (we, be), (wc, bc), (wd, _) = e(y, xd, b1d), c(y, xd, b1d), default(y, xd, b1d)
+        (we, be), (wc, bc), (_, bd) = e(y, xd, b1d), c(y, xd, b1d), default(y, xd, b1d)
     torch.testing.assert_close(wc, we, **TOL)
     torch.testing.assert_close(bc, be, **TOL)
-    assert not torch.allclose(we, wd)  # the gains changed the control, so the check has teeth
+    fM = [e.columns.index(k) for k in ("f", "M_1", "M_2", "M_3")]  # (rotor speeds may both saturate)
+    assert not torch.allclose(be[:, fM], bd[:, fM])  # the gains changed the control, so the check has teeth
 
 
 def test_cache_key_follows_the_structure_not_the_numbers():

@@ -174,3 +174,21 @@ def test_stopped_rotor_and_extreme_inputs_give_finite_outputs(plant):
     plant.reset()
     plant.evaluate([0.0, 880.0, 880.0, 880.0], [5.0, 0.0, 0.0])
     assert plant.out[plant.index["T_1"]] == 0.0 and plant.out[plant.index["Q_1"]] == 0.0
+
+
+def test_a_nearly_stopped_rotor_in_wind_gives_small_continuous_forces(plant):
+    # below a tip speed of 1 m/s (fmu/src/quadrotor.c, V_TIP_LOW) thrust, torque and hub moment
+    # fade to zero with (V / 1 m/s)^2: without it the momentum-theory torque P/omega grew like
+    # 1/omega (1e6 N m at 1e-6 rad/s in 17 m/s of wind) and blew up the attitude
+    idx = plant.index
+    r_p = 0.165
+    prev = None
+    for w in (1e-6, 1e-4, 1e-2, 1.0, 1.0 / r_p * (1 - 1e-9), 1.0 / r_p * (1 + 1e-9), 10.0):
+        o = plant.evaluate([881.0, w, 881.0, 881.0], [12.0, 11.0, -3.0])
+        T, Q = o[idx["T_2"]], o[idx["Q_2"]]
+        assert np.isfinite([T, Q]).all() and abs(Q) < 0.2 and 0 <= T < 1.0, (w, T, Q)
+        if prev is not None and w == 1.0 / r_p * (1 + 1e-9):  # continuous across V = 1 m/s
+            assert abs(T - prev[0]) < 1e-6 and abs(Q - prev[1]) < 1e-6
+        prev = (T, Q)
+    o = plant.evaluate([881.0, 1e-6, 881.0, 881.0], [12.0, 11.0, -3.0])
+    assert abs(o[idx["Q_2"]]) < 1e-6 and o[idx["T_2"]] < 1e-9  # -> 0 with omega

@@ -98,10 +98,10 @@ def test_allocation_matrix_from_geometry_matches_design_rows():
 
 
 def test_allocation_round_trip_and_saturation_flag():
-    a = Allocator(rotor_positions(0.315, -0.007), 1.37e-5, 0.0105, 0.0, 1400.0)
+    a = Allocator(rotor_positions(0.315, -0.007), 1.37e-5, 0.0105, 0.0, 1400.0, mode="clip")
     f = torch.tensor([42.0, 42.0, 200.0], dtype=torch.float64)
     M = torch.tensor([[0.1, -0.2, 0.05], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]], dtype=torch.float64)
-    omega, sat = a(f, M)
+    omega, sat, _ = a(f, M)
     T = 1.37e-5 * omega**2
     torch.testing.assert_close(T[:2] @ a.B.T, torch.cat([f[:2, None], M[:2]], -1), rtol=1e-12, atol=1e-12)
     assert sat.tolist() == [False, False, True]  # 200 N needs 1910 rad/s per rotor > 1400

@@ -8,6 +8,11 @@
 #define INFLOW_MAX_ITER 100
 #define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
 #define V_TIP_STOPPED 1e-9   /* m/s: below this tip speed the rotor is treated as stopped */
+/* m/s (~6 rad/s, 0.7 % of hover): below this tip speed the blade-element/momentum model does not
+   hold (advance ratios of 10 and more: the torque P/omega grows like 1/omega); thrust, torque and
+   the hub-spring moment fade to zero with (V / V_TIP_LOW)^2, so they stay finite and continuous
+   down to a stopped rotor */
+#define V_TIP_LOW 1.0
 
 static void cross(const double a[3], const double b[3], double c[3]) {
     c[0] = a[1] * b[2] - a[2] * b[1];
@@ -167,6 +172,7 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
             for (int i = 0; i < 3; i++) u[i] = ub[i] - wxr[i]; /* eq. vrel, corrected sign */
             const double uh = sqrt(u[0] * u[0] + u[1] * u[1]); /* m/s-sized: no overflow guard needed */
             const double V = om * p->rp;
+            double fade = 1.0; /* low tip speed: see V_TIP_LOW */
             alpha = p->C_alpha * uh; /* eq. alpha */
             if (V < V_TIP_STOPPED) {
                 /* a stopped rotor: no thrust, no torque, and no flapping (the blades flap because
@@ -185,6 +191,11 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
                 /* eq. CQ times V^2: C_T (lambda + mu_z) V^2 + (C_D0 s / 8)(V^2 + 3 u_h^2) */
                 Q = p->rho * p->Ap * p->rp *
                     (tau * (L + u[2]) / V + p->CD0 * p->s / 8.0 * (V * V + 3.0 * uh * uh));
+                if (V < V_TIP_LOW) {
+                    fade = (V / V_TIP_LOW) * (V / V_TIP_LOW);
+                    T *= fade;
+                    Q *= fade;
+                }
             }
             /* eq. d_T, corrected sign: the disc tilts downwind; sin(alpha)/u_h = C_alpha sinc(alpha) */
             const double sinc = (alpha < 1e-4) ? 1.0 - alpha * alpha / 6.0 : sin(alpha) / alpha;
@@ -193,7 +204,7 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
             dj[1] = ca * sinc * u[1];
             dj[2] = -cos(alpha);
             /* hub spring (N_b/2) K_beta alpha (d x e3)/|d x e3| = (N_b/2) K_beta C_alpha (u2, -u1, 0) */
-            const double kf = (V < V_TIP_STOPPED) ? 0.0 : 0.5 * p->Nb * p->K_beta * p->C_alpha;
+            const double kf = (V < V_TIP_STOPPED) ? 0.0 : fade * 0.5 * p->Nb * p->K_beta * p->C_alpha;
             flap[0] = kf * u[1];
             flap[1] = -kf * u[0];
         }
