@@ -156,7 +156,7 @@ def compiled(
     return runner
 
 
-def _compile(module, example, batched, path: Path, label: str) -> None:
+def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str) -> None:
     from torch._inductor import aoti_compile_and_package
 
     print(f"quadnn: compiling the {label} for this machine (once; about a minute) -> {path}", file=sys.stderr)

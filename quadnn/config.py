@@ -200,7 +200,7 @@ def schema() -> DictConfig:
     """The structured schema as a writable DictConfig (frozen dataclasses would be read-only)."""
     node = OmegaConf.structured(Config)
 
-    def unfreeze(n) -> None:
+    def unfreeze(n: Any) -> None:
         OmegaConf.set_readonly(n, False)
         if isinstance(n, DictConfig):
             for k in n.keys():
@@ -274,7 +274,7 @@ def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:
     data = OmegaConf.to_container(node, resolve=True)
     columns: dict[str, Any] = {}
 
-    def walk(d, p):
+    def walk(d: Any, p: str) -> None:
         if isinstance(d, dict):
             for k, v in d.items():
                 walk(v, f"{p}{k}.")

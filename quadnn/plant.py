@@ -98,7 +98,7 @@ class Plant:
         params: Mapping[str, float] | None = None,
         instance_name: str = "quadrotor",
         unzip_dir: str | os.PathLike | None = None,
-        model_description=None,
+        model_description: Any = None,
         template: Plant | None = None,
     ) -> None:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
@@ -161,10 +161,10 @@ class Plant:
         self.time = 0.0
 
     # ------------------------------------------------------------------ lifecycle
-    def _log(self, env, instance, status, category, message) -> None:
+    def _log(self, env: Any, instance: Any, status: int, category: bytes, message: bytes) -> None:
         self.messages.append(message.decode("utf-8", "replace"))
 
-    def _call(self, fn, *args, **kwargs):
+    def _call(self, fn: Any, *args: Any, **kwargs: Any) -> Any:
         n = len(self.messages)
         try:
             return fn(*args, **kwargs)
@@ -177,7 +177,7 @@ class Plant:
             log = "; ".join(self.messages[-3:]) or "no message from the FMU"
             raise PlantError(f"{what} returned status {status}: {log}")
 
-    def _vr_array(self, names: Sequence[str]):
+    def _vr_array(self, names: Sequence[str]) -> Any:
         try:
             refs = [self.variables[n].valueReference for n in names]
         except KeyError as exc:
@@ -232,7 +232,7 @@ class Plant:
     def __enter__(self) -> Plant:
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
     def __del__(self) -> None:
@@ -398,7 +398,7 @@ class BatchPlant:
     ) -> np.ndarray:
         """Reset every instance; initial conditions may be ``(3,)`` or per vehicle ``(n, 3)``."""
 
-        def pick(a, i, shape):
+        def pick(a: Any, i: int, shape: tuple[int, ...]) -> Any:
             if a is None:
                 return None
             a = np.asarray(a, float)
@@ -411,7 +411,7 @@ class BatchPlant:
         self._gather_outputs()
         return self.out
 
-    def _run_chunk(self, chunk, h: float) -> int:
+    def _run_chunk(self, chunk: tuple, h: float) -> int:
         comps, k, inp, out, status = chunk
         vr = self._vr_step
         return self._fn(comps, k, inp, self.time, h, vr, len(vr), out, self.out.shape[1], status)
@@ -458,7 +458,7 @@ class BatchPlant:
     def __enter__(self) -> BatchPlant:
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
 

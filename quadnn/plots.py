@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -138,7 +139,7 @@ def rmse_vs_wind(results: pd.DataFrame, out: Path, by: str = "controller.name", 
     return _save(fig, out / "rmse_vs_wind.png")
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig: Any, path: Path) -> Path:
     """Save through a temporary name and a rename (never half a PNG)."""
     fig.tight_layout()
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 
 class Registry(dict):
     """A ``dict`` filled by the :meth:`register` decorator; a missing name fails listing the known ones."""
@@ -10,14 +13,14 @@ class Registry(dict):
         super().__init__()
         self.what = what
 
-    def register(self, name: str):
+    def register(self, name: str) -> Callable[[Any], Any]:
         """``@TABLE.register("name")`` stores the decorated class or function under ``name``."""
 
-        def deco(obj):
+        def deco(obj: Any) -> Any:
             self[name] = obj
             return obj
 
         return deco
 
-    def __missing__(self, name):
+    def __missing__(self, name: str) -> Any:
         raise KeyError(f"unknown {self.what} {name!r}; known: {sorted(self)}")

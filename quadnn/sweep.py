@@ -171,7 +171,7 @@ def aggregate(results: pd.DataFrame, by: list[str]) -> pd.DataFrame:
 class CollectCallback(Callback):
     """Hydra callback: collect the sweep when a multirun ends (also after some jobs failed)."""
 
-    def on_multirun_end(self, config, **kwargs: Any) -> None:
+    def on_multirun_end(self, config: Any, **kwargs: Any) -> None:
         sweep_dir = Path(str(config.hydra.sweep.dir))
         try:
             results = collect(sweep_dir)

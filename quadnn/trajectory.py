@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import torch
@@ -17,8 +18,10 @@ from torch import Tensor
 
 from quadnn.registry import Registry
 
+Vec = Sequence[float] | Tensor  # a 3-vector, or a batch of them
 
-def _t(x, dtype=torch.float64) -> Tensor:
+
+def _t(x: Vec | float, dtype: torch.dtype = torch.float64) -> Tensor:
     return torch.as_tensor(x, dtype=dtype)
 
 
@@ -55,11 +58,11 @@ class Sinusoid:
 
     def __init__(
         self,
-        center=(0.0, 0.0, 0.0),
-        amplitude=(0.0, 0.0, 0.0),
-        omega=(0.0, 0.0, 0.0),
-        phase=(0.0, 0.0, 0.0),
-        velocity=(0.0, 0.0, 0.0),
+        center: Vec = (0.0, 0.0, 0.0),
+        amplitude: Vec = (0.0, 0.0, 0.0),
+        omega: Vec = (0.0, 0.0, 0.0),
+        phase: Vec = (0.0, 0.0, 0.0),
+        velocity: Vec = (0.0, 0.0, 0.0),
         heading: Heading | None = None,
     ) -> None:
         self.center, self.amplitude = _t(center), _t(amplitude)
@@ -94,7 +97,11 @@ class Step:
     """Set-point step from ``start`` to ``end`` at ``t_step``; all derivatives zero."""
 
     def __init__(
-        self, start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, heading: Heading | None = None
+        self,
+        start: Vec = (0.0, 0.0, 0.0),
+        end: Vec = (1.0, 0.0, 0.0),
+        t_step: float = 1.0,
+        heading: Heading | None = None,
     ) -> None:
         self.start, self.end, self.t_step = _t(start), _t(end), t_step
         self.heading = heading or Heading()
@@ -110,16 +117,16 @@ def hover(position: Sequence[float] = (0.0, 0.0, 0.0), yaw: float = 0.0) -> Sinu
     return Sinusoid(center=position, heading=Heading(yaw))
 
 
-def circle(center=(0.0, 0.0, 0.0), radius: float = 1.0, period: float = 10.0, yaw: float = 0.0) -> Sinusoid:
+def circle(center: Vec = (0.0, 0.0, 0.0), radius: float = 1.0, period: float = 10.0, yaw: float = 0.0) -> Sinusoid:
     w = 2 * math.pi / period
     return Sinusoid(center, (radius, radius, 0.0), (w, w, 0.0), (math.pi / 2, 0.0, 0.0), heading=Heading(yaw))
 
 
 def lissajous(
-    center=(0.0, 0.0, 0.0),
-    amplitude=(1.0, 1.0, 0.0),
-    frequency=(0.1, 0.2, 0.0),
-    phase=(0.0, 0.0, 0.0),
+    center: Vec = (0.0, 0.0, 0.0),
+    amplitude: Vec = (1.0, 1.0, 0.0),
+    frequency: Vec = (0.1, 0.2, 0.0),
+    phase: Vec = (0.0, 0.0, 0.0),
     yaw: float = 0.0,
 ) -> Sinusoid:
     """Frequencies in Hz."""
@@ -127,14 +134,14 @@ def lissajous(
     return Sinusoid(center, amplitude, w, phase, heading=Heading(yaw))
 
 
-def figure8(center=(0.0, 0.0, 0.0), size: float = 2.0, period: float = 10.0, yaw: float = 0.0) -> Sinusoid:
+def figure8(center: Vec = (0.0, 0.0, 0.0), size: float = 2.0, period: float = 10.0, yaw: float = 0.0) -> Sinusoid:
     """Lissajous 1:2 figure-eight: ``x = size sin(w t)``, ``y = (size/2) sin(2 w t)``."""
     w = 2 * math.pi / period
     return Sinusoid(center, (size, size / 2, 0.0), (w, 2 * w, 0.0), heading=Heading(yaw))
 
 
 def helix(
-    center=(0.0, 0.0, 0.0),
+    center: Vec = (0.0, 0.0, 0.0),
     radius: float = 1.0,
     period: float = 10.0,
     climb_rate: float = 0.2,
@@ -152,7 +159,7 @@ def helix(
     )
 
 
-def step(start=(0.0, 0.0, 0.0), end=(1.0, 0.0, 0.0), t_step: float = 1.0, yaw: float = 0.0) -> Step:
+def step(start: Vec = (0.0, 0.0, 0.0), end: Vec = (1.0, 0.0, 0.0), t_step: float = 1.0, yaw: float = 0.0) -> Step:
     return Step(start, end, t_step, Heading(yaw))
 
 
@@ -169,6 +176,6 @@ TRAJECTORIES.update(
 )
 
 
-def make_trajectory(name: str, **kwargs) -> Sinusoid | Step:
+def make_trajectory(name: str, **kwargs: Any) -> Sinusoid | Step:
     """Build a trajectory by registry name; an unknown name lists the known ones."""
     return TRAJECTORIES[name](**kwargs)

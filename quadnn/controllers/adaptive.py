@@ -85,7 +85,10 @@ class AdaptiveController(GeometricController):
             for k in net.weight_norms(net.initial_state(gens))
         )
 
-    def law(self, x, v, R, Omega, xd, b1d, state: AdaptiveState, p: AdaptiveParams) -> tuple[ControlOutput, Any]:
+    def law(
+        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: AdaptiveState,
+        p: AdaptiveParams,
+    ) -> tuple[ControlOutput, Any]:  # fmt: skip
         errs = state.errors.unflatten(-1, (4, 3)).unbind(-2)
         (_, feat1), (_, feat2) = self.features
         net1, net2 = self.nets

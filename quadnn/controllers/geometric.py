@@ -133,6 +133,8 @@ class GeometricController:
     def log_columns(self) -> tuple[str, ...]:
         return ()
 
-    def law(self, x, v, R, Omega, xd, b1d, state: Any, p: Any) -> tuple[ControlOutput, Any]:
+    def law(
+        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: Any, p: Any
+    ) -> tuple[ControlOutput, Any]:
         z = torch.zeros_like(x)
         return geometric_control(x, v, R, Omega, xd, b1d, p, z, z), ()

@@ -24,14 +24,14 @@ class Activation:
 
 @register("sigmoid")
 class Sigmoid(Activation):
-    def __call__(self, z):
+    def __call__(self, z: Tensor) -> tuple[Tensor, Tensor]:
         s = torch.sigmoid(z)
         return s, s * (1 - s)
 
 
 @register("tanh")
 class Tanh(Activation):
-    def __call__(self, z):
+    def __call__(self, z: Tensor) -> tuple[Tensor, Tensor]:
         s = torch.tanh(z)
         return s, 1 - s * s
 
@@ -40,14 +40,14 @@ class Tanh(Activation):
 class Gaussian(Activation):
     """Gaussian radial basis ``exp(-z^2 / 2)`` of the pre-activation ``z = V^T x_nn``."""
 
-    def __call__(self, z):
+    def __call__(self, z: Tensor) -> tuple[Tensor, Tensor]:
         s = torch.exp(-0.5 * z * z)
         return s, -z * s
 
 
 @register("softsign")
 class Softsign(Activation):
-    def __call__(self, z):
+    def __call__(self, z: Tensor) -> tuple[Tensor, Tensor]:
         d = 1 / (1 + z.abs())
         return z * d, d * d
 
@@ -56,7 +56,7 @@ class Softsign(Activation):
 class SiLU(Activation):
     """``z sigmoid(z)``: unbounded, so outside the paper's proof; offered for comparison."""
 
-    def __call__(self, z):
+    def __call__(self, z: Tensor) -> tuple[Tensor, Tensor]:
         sg = torch.sigmoid(z)
         return z * sg, sg * (1 + z * (1 - sg))
 

@@ -20,7 +20,7 @@ FEATURES = Registry("network feature")  # name -> (n_in, fn)
 FEATURE_RATES: dict[str, FeatureFn] = {}
 
 
-def register(name: str, n_in: int, rate: FeatureFn | None = None):
+def register(name: str, n_in: int, rate: FeatureFn | None = None) -> Callable[[FeatureFn], FeatureFn]:
     """Register a feature map ``(x, v, R, Omega, ex, ev, eR, eOmega) -> (*b, n_in + 1)``, and optionally
     its time derivative ``rate(x, v, R, Omega, dv, xd) -> (*b, n_in + 1)``."""
 
@@ -33,12 +33,12 @@ def register(name: str, n_in: int, rate: FeatureFn | None = None):
     return deco
 
 
-def _state_rate(x, v, R, Omega, dv, xd) -> Tensor:
+def _state_rate(x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, dv: Tensor, xd: Tensor) -> Tensor:
     """``d/dt [1, x, v] = [0, v, dv]``, ``dv`` the model acceleration."""
     return torch.cat([torch.zeros_like(x[..., :1]), v, dv], dim=-1)
 
 
-def _errors_rate(x, v, R, Omega, dv, xd) -> Tensor:
+def _errors_rate(x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, dv: Tensor, xd: Tensor) -> Tensor:
     """``d/dt [1, e_x, e_v] = [0, e_v, dv - a_d]`` with ``a_d`` the desired acceleration (the features
     read the previous period's errors: the rate of the current ones is the same to first order)."""
     return torch.cat([torch.zeros_like(x[..., :1]), v - xd[..., 1, :], dv - xd[..., 2, :]], dim=-1)
@@ -49,30 +49,36 @@ def _one(x: Tensor) -> Tensor:
 
 
 @register("state", 6, rate=_state_rate)
-def state(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+def state(x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, ex: Tensor, ev: Tensor, eR: Tensor, eOmega: Tensor) -> Tensor:
     """Position network of the paper: ``[1, x, v]``."""
     return torch.cat([_one(x), x, v], dim=-1)
 
 
 @register("errors", 6, rate=_errors_rate)
-def errors(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+def errors(
+    x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, ex: Tensor, ev: Tensor, eR: Tensor, eOmega: Tensor
+) -> Tensor:
     """``[1, e_x, e_v]``: trajectory-independent position input."""
     return torch.cat([_one(x), ex, ev], dim=-1)
 
 
 @register("euler", 6)
-def euler(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+def euler(x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, ex: Tensor, ev: Tensor, eR: Tensor, eOmega: Tensor) -> Tensor:
     """Attitude network of the paper: ``[1, E(R), Omega]``, singular at pitch +-90 deg."""
     return torch.cat([_one(x), rotmat_to_euler(R), Omega], dim=-1)
 
 
 @register("rotmat", 12)
-def rotmat(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+def rotmat(
+    x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, ex: Tensor, ev: Tensor, eR: Tensor, eOmega: Tensor
+) -> Tensor:
     """``[1, vec(R), Omega]``: no Euler-angle singularity."""
     return torch.cat([_one(x), R.flatten(-2), Omega], dim=-1)
 
 
 @register("attitude_errors", 6)
-def attitude_errors(x, v, R, Omega, ex, ev, eR, eOmega) -> Tensor:
+def attitude_errors(
+    x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, ex: Tensor, ev: Tensor, eR: Tensor, eOmega: Tensor
+) -> Tensor:
     """``[1, e_R, e_Omega]``."""
     return torch.cat([_one(x), eR, eOmega], dim=-1)

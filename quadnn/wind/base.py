@@ -33,7 +33,7 @@ class Sum(WindModel):
     def __init__(self, parts: Sequence[WindModel]) -> None:
         self.parts = list(parts)
 
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         children = [r.spawn(len(self.parts)) for r in rngs]  # (vehicle, part)
         samplers = [p.sampler(dt, [c[j] for c in children]) for j, p in enumerate(self.parts)]
 

@@ -17,19 +17,22 @@ step and from ``t = 0``. Axes: ``u`` along the mean wind (e1 if there is none), 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from scipy.linalg import expm, solve_discrete_lyapunov
 
-from quadnn.wind.base import WindModel, register
+from quadnn.wind.base import WindModel, WindSampler, register
 
 FT = 0.3048  # m
 KT = 0.514444  # m/s
 SEVERITY_W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
 
 
-def low_altitude_scales(h_m: float, w20_ms: float, spec: str = "mil-f-8785c"):
+def low_altitude_scales(
+    h_m: float, w20_ms: float, spec: str = "mil-f-8785c"
+) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
     """``(sigma_u, sigma_v, sigma_w)`` m/s and ``(L_u, L_v, L_w)`` m below 1000 ft."""
     if not (math.isfinite(h_m) and h_m > 0):
         raise ValueError(f"dryden altitude = {h_m!r} m: must be a finite number > 0")
@@ -43,7 +46,7 @@ def low_altitude_scales(h_m: float, w20_ms: float, spec: str = "mil-f-8785c"):
     return (s_u, s_u, s_w), (L_u * FT, L_u * FT, L_w * FT)
 
 
-def state_space(sigma: float, L: float, V: float, axis: str, spec: str):
+def state_space(sigma: float, L: float, V: float, axis: str, spec: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Continuous ``(A, B, C)`` of the Dryden filter, driven by white noise of intensity ``pi``."""
     T = L / V
     if axis == "u":
@@ -60,7 +63,7 @@ def state_space(sigma: float, L: float, V: float, axis: str, spec: str):
     return A, B, C
 
 
-def discretize(A: np.ndarray, B: np.ndarray, dt: float, q: float = math.pi):
+def discretize(A: np.ndarray, B: np.ndarray, dt: float, q: float = math.pi) -> tuple[np.ndarray, np.ndarray]:
     """Exact ``(Ad, Qd)`` for ``dx = A x dt + B dW`` with noise intensity ``q`` (Van Loan 1978)."""
     n = A.shape[0]
     M = np.zeros((2 * n, 2 * n))
@@ -88,10 +91,10 @@ class Dryden(WindModel):
         altitude: float = 10.0,
         airspeed: float = 5.0,
         min_airspeed: float = 1.0,
-        sigma=None,
-        L=None,
+        sigma: float | Sequence[float] | None = None,
+        L: float | Sequence[float] | None = None,
         spec: str = "mil-f-8785c",
-        direction=(1.0, 0.0, 0.0),
+        direction: Sequence[float] = (1.0, 0.0, 0.0),
     ) -> None:
         if spec not in ("mil-f-8785c", "mil-hdbk-1797"):
             raise ValueError(f"dryden spec = {spec!r}: allowed ['mil-f-8785c', 'mil-hdbk-1797']")
@@ -124,7 +127,7 @@ class Dryden(WindModel):
         up = np.array([0.0, 0.0, -1.0])
         return np.column_stack([self.u_dir, np.cross(up, self.u_dir), up])
 
-    def filters(self, dt: float):
+    def filters(self, dt: float) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
         out = []
         for i, axis in enumerate("uvw"):
             A, B, C = state_space(self.sigma[i], self.L[i], self.V, axis, self.spec)
@@ -133,7 +136,7 @@ class Dryden(WindModel):
             out.append((Ad, np.linalg.cholesky(Qd + 1e-300 * np.eye(len(Qd))), C, np.linalg.cholesky(P)))
         return out
 
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         filt = self.filters(dt)
         batch = len(rngs)
         sizes = [len(Ad) for Ad, _, _, _ in filt]

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from quadnn.wind.base import WindModel, register
+from quadnn.wind.base import WindModel, WindSampler, register
 
 
-def _vec(v) -> np.ndarray:
+def _vec(v: Sequence[float] | np.ndarray) -> np.ndarray:
     a = np.asarray(v, dtype=float)
     if a.shape != (3,) or not np.isfinite(a).all():
         raise ValueError(f"expected a finite 3-vector (m/s, inertial), got {v!r}")
@@ -24,7 +25,7 @@ def _finite(name: str, v: float) -> float:
 
 @register("none")
 class NoWind(WindModel):
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         zero = np.zeros((batch, 3))
         return lambda t: zero
@@ -34,10 +35,10 @@ class NoWind(WindModel):
 class Constant(WindModel):
     """Mean wind ``velocity`` (m/s, inertial)."""
 
-    def __init__(self, velocity=(0.0, 0.0, 0.0)) -> None:
+    def __init__(self, velocity: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
         self.velocity = _vec(velocity)
 
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         w = np.broadcast_to(self.velocity, (batch, 3)).copy()
         return lambda t: w
@@ -51,7 +52,9 @@ class Gust(WindModel):
     as a full pulse).
     """
 
-    def __init__(self, amplitude=(3.0, 0.0, 0.0), start: float = 10.0, duration: float = 2.0) -> None:
+    def __init__(
+        self, amplitude: Sequence[float] = (3.0, 0.0, 0.0), start: float = 10.0, duration: float = 2.0
+    ) -> None:
         if not _finite("gust duration", duration) > 0:
             raise ValueError(f"gust duration = {duration!r} s: must be > 0")
         self.amplitude, self.start, self.duration = _vec(amplitude), _finite("gust start", start), float(duration)
@@ -62,7 +65,7 @@ class Gust(WindModel):
             return np.zeros(3)
         return 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s))
 
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         return lambda t: np.broadcast_to(self(t), (batch, 3))
 
@@ -71,10 +74,15 @@ class Gust(WindModel):
 class Sinusoid(WindModel):
     """``amplitude sin(2 pi frequency t + phase)`` per axis (m/s, Hz, rad)."""
 
-    def __init__(self, amplitude=(1.0, 0.0, 0.0), frequency=(0.2, 0.0, 0.0), phase=(0.0, 0.0, 0.0)) -> None:
+    def __init__(
+        self,
+        amplitude: Sequence[float] = (1.0, 0.0, 0.0),
+        frequency: Sequence[float] = (0.2, 0.0, 0.0),
+        phase: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> None:
         self.amplitude, self.frequency, self.phase = _vec(amplitude), _vec(frequency), _vec(phase)
 
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         return lambda t: np.broadcast_to(
             self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase), (batch, 3)
@@ -121,6 +129,6 @@ class CSVProfile(WindModel):
     def __call__(self, t: float) -> np.ndarray:
         return np.array([np.interp(t, self.t, self.values[:, i]) for i in range(3)])
 
-    def sampler(self, dt, rngs):
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         return lambda t: np.broadcast_to(self(t), (batch, 3))
