@@ -45,10 +45,14 @@ def source_digest() -> str:
 
 
 def cache_dir() -> Path:
-    """``$QUADNN_CACHE`` or the user cache directory (same rule as :mod:`quadnn.cache`)."""
-    import platformdirs
+    """:func:`quadnn.cache.cache_root` (this script also runs from a checkout without quadnn installed)."""
+    try:
+        from quadnn.cache import cache_root
+    except ImportError:
+        import platformdirs
 
-    return Path(os.environ.get("QUADNN_CACHE") or platformdirs.user_cache_dir("quadnn"))
+        return Path(os.environ.get("QUADNN_CACHE") or platformdirs.user_cache_dir("quadnn"))
+    return cache_root()
 
 
 def default_target() -> Path:

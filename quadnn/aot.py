@@ -51,6 +51,7 @@ GRAPH_SOURCES = (
     "aot.py",
     "tree.py",
     "layout.py",
+    "_layout_names.py",
     "period.py",
     "allocation.py",
     "so3.py",
@@ -105,19 +106,13 @@ class _Flat(torch.nn.Module):
 
 
 class FlatRunner:
-    """A loaded artifact: :meth:`run` on flat tensors returns the flat outputs; :meth:`__call__`
-    takes and returns the pytrees of the traced module."""
+    """A loaded artifact: :meth:`run` on the flat leaves of the traced arguments (``in_spec``) returns
+    the flat outputs (``out_spec`` rebuilds them)."""
 
     def __init__(self, run: Callable[..., list[torch.Tensor]], in_spec: tree.TreeSpec, out_spec: tree.TreeSpec):
         self.run, self.in_spec, self.out_spec = run, in_spec, out_spec
         self.build_seconds = 0.0
         self.sha256 = ""  # of the loaded artifact, as recorded when it was built
-
-    def __call__(self, *args: object) -> object:
-        leaves, spec = tree.flatten(args)
-        if spec != self.in_spec:
-            raise ValueError(f"inputs of another structure than the traced ones: {spec} != {self.in_spec}")
-        return tree.unflatten(self.run(*leaves), self.out_spec)
 
 
 def compiled(

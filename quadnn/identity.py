@@ -39,15 +39,13 @@ _FILE_DIGESTS: dict[tuple[str, int, int], str] = {}
 
 
 def file_digest(path: str | os.PathLike) -> str:
-    """SHA-256 of a file's contents (cached per path, size and mtime)."""
+    """:func:`quadnn.cache.sha256` of a file, memoised per path, size and mtime."""
+    from quadnn.cache import sha256
+
     st = os.stat(path)
     key = (str(Path(path).resolve()), st.st_size, st.st_mtime_ns)
     if key not in _FILE_DIGESTS:
-        h = hashlib.sha256()
-        with open(path, "rb") as f:
-            for block in iter(lambda: f.read(1 << 20), b""):
-                h.update(block)
-        _FILE_DIGESTS[key] = h.hexdigest()
+        _FILE_DIGESTS[key] = sha256(Path(path))
     return _FILE_DIGESTS[key]
 
 

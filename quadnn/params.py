@@ -25,14 +25,6 @@ __all__ = [
 ]
 
 
-def _positive(obj: Any, *names: str, prefix: str) -> None:
-    """``names`` of ``obj`` finite and > 0 (for dataclasses whose fields declare no range)."""
-    for n in names:
-        v = getattr(obj, n)
-        if isinstance(v, bool) or not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
-            raise ConfigError(f"{prefix}.{n} = {v!r}: must be a finite number > 0")
-
-
 @dataclass(frozen=True)
 class Vehicle:
     """Rigid body and rotors (shared/DESIGN.md section 5); these become FMU parameters."""
@@ -241,12 +233,18 @@ class SimParams:
                 f"{prefix}.dt_internal = {self.dt_internal!r}: {substeps:.3g} plant sub-steps, at most "
                 f"{MAX_SUBSTEPS:.0e} per run (raise sim.dt_internal or lower sim.duration)"
             )
-        log = log_bytes(1, self) / 1e9
-        if log > self.max_log_gb:
-            raise ConfigError(
-                f"{prefix}.log_every = {self.log_every!r}: the time series would need {log:.3g} GB, above "
-                f"{prefix}.max_log_gb = {self.max_log_gb:g} (log less often, or raise the limit)"
-            )
+        check_log_memory(self, 1, prefix)
+
+
+def check_log_memory(sim: SimParams, batch: int, prefix: str = "sim") -> float:
+    """The time series' memory for ``batch`` vehicles in GB; ConfigError above ``sim.max_log_gb``."""
+    need = log_bytes(batch, sim) / 1e9
+    if need > sim.max_log_gb:
+        raise ConfigError(
+            f"{prefix}.log_every = {sim.log_every!r}: the time series of {batch} vehicle(s) would need {need:.3g} GB, "
+            f"above {prefix}.max_log_gb = {sim.max_log_gb:g} (log less often, fly fewer, or raise the limit)"
+        )
+    return need
 
 
 def log_bytes(batch: int, sim: SimParams, n_columns: int = LOG_COLUMNS_ESTIMATE) -> float:

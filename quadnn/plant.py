@@ -63,7 +63,8 @@ def default_fmu_path() -> Path:
     from quadnn import cache
     from quadnn.fmu import build as builder
 
-    target = cache.private_dir("fmu", builder.source_digest()) / builder.FMU_NAME
+    target = builder.default_target()
+    cache.private_dir(*target.parent.relative_to(cache.cache_root()).parts)  # refused unless private
     if cache.verified(target):
         return target
     with locked(target.parent / ".build.lock"):

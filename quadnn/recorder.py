@@ -56,12 +56,10 @@ class Recorder:
         self._row = np.zeros((B, len(self.columns)))
         self.metrics = OnlineMetrics(B, k_transient)
         self.last_k = 0
-
-    @staticmethod
-    def bytes_needed(B: int, n_steps: int, n_columns: int, log_every: int) -> int:
-        """Memory of the time-series array in bytes (float64)."""
-        n_log = (n_steps + log_every - 1) // log_every + 1 if log_every else 0
-        return n_log * B * n_columns * 8
+        s = self.seg  # resolved once: record() runs every period
+        self._t, self._state, self._ref, self._block = s["t"], s["state"], s["reference"], s["block"]
+        self._vw, self._d1, self._d2 = s["vw"], s["Delta1"], s["Delta2"]
+        self._out_d1, self._out_d2 = layout.OUT["Delta1"], layout.OUT["Delta2"]
 
     def record(self, k: int, t: float, out: np.ndarray, xd: np.ndarray, block: np.ndarray, vw: np.ndarray,
                logged: np.ndarray) -> None:  # fmt: skip
@@ -71,14 +69,13 @@ class Recorder:
             return
         last = self.log[k // self.log_every]
         dst = last if logged.all() else self._row
-        seg = self.seg
-        dst[:, seg["t"]] = t
-        dst[:, seg["state"]] = out[:, layout.STATE]
-        dst[:, seg["reference"]] = xd[..., :2, :].reshape(*xd.shape[:-2], 6)
-        dst[:, seg["block"]] = block[:, : self.n_block]
-        dst[:, seg["vw"]] = vw
-        dst[:, seg["Delta1"]] = layout.group(out, "Delta1")
-        dst[:, seg["Delta2"]] = layout.group(out, "Delta2")
+        dst[:, self._t] = t
+        dst[:, self._state] = out[:, layout.STATE]
+        dst[:, self._ref] = xd[..., :2, :].reshape(*xd.shape[:-2], 6)
+        dst[:, self._block] = block[:, : self.n_block]
+        dst[:, self._vw] = vw
+        dst[:, self._d1] = out[:, self._out_d1]
+        dst[:, self._d2] = out[:, self._out_d2]
         if dst is self._row:
             last[logged] = self._row[logged]
 

@@ -31,7 +31,7 @@ from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import Run
 from quadnn.controllers import make_controller
 from quadnn.monitor import DivergenceMonitor
-from quadnn.params import ConfigError, log_bytes
+from quadnn.params import check_log_memory
 from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
 from quadnn.recorder import Recorder
@@ -84,12 +84,7 @@ def fly(
     if len(seeds) != batch:
         raise ValueError(f"{len(seeds)} seeds for a batch of {batch}")
     offsets = np.broadcast_to(np.asarray(run.sim.x0_offset if x0_offsets is None else x0_offsets, float), (batch, 3))
-    need = log_bytes(batch, run.sim) / 1e9  # refused before anything is allocated
-    if need > run.sim.max_log_gb:
-        raise ConfigError(
-            f"sim.log_every = {run.sim.log_every}: the time series of {batch} vehicles would need {need:.3g} GB, "
-            f"above sim.max_log_gb = {run.sim.max_log_gb:g} (log less often, fly fewer, or raise the limit)"
-        )
+    need = check_log_memory(run.sim, batch)  # refused before anything is allocated
     if need > 0.5:
         print(f"quadnn: the time series will need {need:.2f} GB", file=sys.stderr)
     if workers > 1 and batch > 1:
@@ -131,6 +126,7 @@ class Flight:
         )
         self.monitor = DivergenceMonitor(self.B, sim.max_position_error, sim.duration)
         self.col = self.recorder.col
+        self.active_stale = False  # the plant steps exactly the vehicles still flying
         self.timing = Timing(build=self.control.build_seconds)
         self.setup_seconds = time.perf_counter() - t0 - self.control.build_seconds
 
@@ -147,8 +143,11 @@ class Flight:
         ex_n, eR_n = block[:, self.col["ex_norm"]], block[:, self.col["eR_norm"]]
         logged = mon.alive.copy()  # the step that trips a limit is still logged
         xd_np = xd.numpy()
-        rec.freeze(mon.check(t, plant.out, ex_n), block)
-        rec.freeze(mon.check_inputs(t, vw, xd_np, block), block)
+        stopped = (mon.check(t, plant.out, ex_n), mon.check_inputs(t, vw, xd_np, block))
+        for idx in stopped:
+            if len(idx):
+                rec.freeze(idx, block)
+                self.active_stale = True
         rec.record(k, t, plant.out, xd_np, block, vw, logged)
         c2 = time.perf_counter()
         tm.controller += c1 - c0
@@ -157,14 +156,16 @@ class Flight:
             rec.freeze(np.flatnonzero(mon.alive), block)
             return False
         rec.metrics.add(ex_n, eR_n, block[:, self.col["saturated"]], mon.alive)
-        if len(plant.active) != mon.alive.sum():
+        if self.active_stale:  # only after a vehicle stopped
             plant.set_active(mon.alive)
+            self.active_stale = False
         c3 = time.perf_counter()
         try:
             plant.step(omega.numpy(), vw, self.dt)
         except PlantError as exc:
             mon.stop(exc.vehicles, t + self.dt, f"plant: {exc}"[:300])
             rec.freeze(exc.vehicles, block)
+            self.active_stale = True
         tm.plant += time.perf_counter() - c3
         tm.steps += 1
         return True
