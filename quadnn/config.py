@@ -237,7 +237,7 @@ class Run:
 
     cfg: Config
     vehicle: Vehicle
-    controller: ControllerParams
+    controller: ControllerParams  # resolved: options as the controller's Options dataclass
     networks: NetworksParams  # resolved: each network its architecture's parameter dataclass
     sim: SimParams
     trajectory: Callable
@@ -258,14 +258,14 @@ def build(cfg: DictConfig | Config) -> Run:
     import_plugins(list((cfg.get("plugins") if isinstance(cfg, DictConfig) else cfg.plugins) or []))
     c: Config = OmegaConf.to_object(cfg) if isinstance(cfg, DictConfig) else cfg  # type: ignore[assignment]
     c.vehicle.validate()
-    c.controller.validate()
-    networks = c.network.resolve()
     c.sim.validate()
+    controller = c.controller.resolve(c.sim)
+    networks = c.network.resolve()
     c.plant.validate()
     trajectory = c.trajectory.build(c.sim.duration)
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
-    return Run(c, c.vehicle, c.controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params))
+    return Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params))
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:

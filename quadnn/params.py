@@ -9,7 +9,7 @@ function (NaN and inf are never allowed).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field, fields, is_dataclass
+from dataclasses import asdict, dataclass, field, is_dataclass, replace
 from typing import Any
 
 from quadnn.ranges import ConfigError, check_fields, num
@@ -125,27 +125,16 @@ def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
     allowed ones. Returns the validated dataclass.
     """
     from quadnn.nn.approximator import ARCHITECTURES
+    from quadnn.ranges import from_mapping
 
-    params: Any
     if is_dataclass(spec) and not isinstance(spec, type):
-        params = spec
-    else:
-        d = dict(spec)
-        arch = d.get("architecture", default.architecture)
-        if arch not in ARCHITECTURES:
-            raise ConfigError(f"{prefix}.architecture = {arch!r}: allowed {sorted(ARCHITECTURES)}")
-        cls = ARCHITECTURES[arch].Params
-        allowed = [f.name for f in fields(cls)]
-        unknown = sorted(set(d) - set(allowed))
-        if unknown:
-            raise ConfigError(f"{prefix}.{unknown[0]}: not a key of architecture {arch!r}; allowed {allowed}")
-        base = asdict(default) if type(default) is cls else {}
-        try:
-            params = cls(**{**base, **d})
-        except TypeError as exc:
-            raise ConfigError(f"{prefix}: {exc}") from None
-    params.validate(prefix)
-    return params
+        spec.validate(prefix)  # type: ignore[attr-defined]
+        return spec
+    arch = dict(spec).get("architecture", default.architecture)
+    if arch not in ARCHITECTURES:
+        raise ConfigError(f"{prefix}.architecture = {arch!r}: allowed {sorted(ARCHITECTURES)}")
+    cls = ARCHITECTURES[arch].Params
+    return from_mapping(cls, spec, prefix, default if type(default) is cls else None, f"architecture {arch!r}")
 
 
 @dataclass(frozen=True)
@@ -170,12 +159,18 @@ class NetworksParams:
 
 @dataclass(frozen=True)
 class ControllerParams:
-    """Controller choice and geometric gains; the adaptive one also uses :class:`NetworksParams`."""
+    """Controller choice, the geometric gains every controller here shares, and the controller's own keys.
+
+    ``options`` is an open mapping in the Hydra schema (each controller has its own keys, like the
+    networks): :meth:`resolve` checks it against the registered controller's ``Options``
+    dataclass (:mod:`quadnn.controllers`) and returns it as that dataclass.
+    """
 
     name: str = "adaptive"  # registry name, quadnn.controllers
     delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (shared/DESIGN.md section 3); false: neglected
     allocation: str = "desaturate"  # desaturate (give up yaw, then roll/pitch; keep thrust) | clip (per rotor)
     gains: GeometricGains = field(default_factory=GeometricGains)
+    options: Any = field(default_factory=dict)  # the controller's own keys (conf/controller/<name>.yaml)
 
     def validate(self, prefix: str = "controller") -> None:
         from quadnn.controllers import CONTROLLERS
@@ -185,6 +180,21 @@ class ControllerParams:
         if self.allocation not in ("desaturate", "clip"):
             raise ConfigError(f"{prefix}.allocation = {self.allocation!r}: allowed ['desaturate', 'clip']")
         self.gains.validate(f"{prefix}.gains")
+
+    def resolve(self, sim: SimParams | None = None, prefix: str = "controller") -> ControllerParams:
+        """Validated, with ``options`` as the controller's ``Options`` dataclass (checked against
+        ``sim``'s control period where the controller needs it); ConfigError naming the key."""
+        from quadnn.controllers import CONTROLLERS
+        from quadnn.ranges import from_mapping
+
+        self.validate(prefix)
+        cls = CONTROLLERS[self.name].Options
+        opts = self.options
+        if not isinstance(opts, cls):
+            opts = from_mapping(cls, opts or {}, f"{prefix}.options", None, f"controller {self.name!r}")
+        if sim is not None and hasattr(opts, "check_rate"):
+            opts.check_rate(sim.rate, f"{prefix}.options")
+        return replace(self, options=opts)
 
 
 BACKENDS = ("eager", "compiled")

@@ -24,6 +24,7 @@ class Range:
     le: float | None = None
     integer: bool = False
     length: int | None = None  # a tuple of this many numbers, each in the range
+    min_length: int | None = None  # a list of at least this many numbers, each in the range
     why: str = ""  # what the bound protects (shown in the message)
 
     def text(self) -> str:
@@ -34,6 +35,8 @@ class Range:
         s = f"{what} {bounds}".strip()
         if self.length:
             s = f"{self.length} values, each {s}"
+        elif self.min_length:
+            s = f"a list of at least {self.min_length} values, each {s}"
         return f"must be {s}" + (f" ({self.why})" if self.why else "")
 
     def ok(self, v: Any) -> bool:
@@ -60,8 +63,10 @@ def num(default: Any = None, *, factory: Any = None, **bounds: Any) -> Any:
 
 def check_value(value: Any, rng: Range, key: str) -> None:
     """Raise ConfigError naming ``key`` unless ``value`` is in ``rng``."""
-    values = value if rng.length else [value]
+    values = value if (rng.length or rng.min_length) else [value]
     if rng.length and (not isinstance(value, list | tuple) or len(value) != rng.length):
+        raise ConfigError(f"{key} = {value!r}: {rng.text()}")
+    if rng.min_length and (not isinstance(value, list | tuple) or len(value) < rng.min_length):
         raise ConfigError(f"{key} = {value!r}: {rng.text()}")
     if not all(rng.ok(v) for v in values):
         raise ConfigError(f"{key} = {value!r}: {rng.text()}")
@@ -88,3 +93,28 @@ def check_finite_tree(value: Any, key: str) -> None:
     elif isinstance(value, list | tuple):
         for i, v in enumerate(value):
             check_finite_tree(v, f"{key}[{i}]")
+
+
+def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str = "") -> Any:
+    """Dataclass ``cls`` from an open config node ``spec`` (a mapping), over ``base`` (an instance of
+    ``cls`` whose values fill the keys not given; None: ``cls``'s defaults), then validated.
+
+    An unknown key fails naming the allowed ones (``what`` says whose keys they are); lists
+    become tuples where the default is a tuple.
+    """
+    from dataclasses import asdict
+
+    d = dict(spec)
+    allowed = [f.name for f in fields(cls)]
+    unknown = sorted(set(d) - set(allowed))
+    if unknown:
+        raise ConfigError(f"{prefix}.{unknown[0]}: not a key of {what or cls.__name__}; allowed {allowed}")
+    defaults = asdict(base) if base is not None else {}
+    tuples = {f.name for f in fields(cls) if isinstance(f.default, tuple)}
+    d = {k: tuple(v) if k in tuples and isinstance(v, list | tuple) else v for k, v in d.items()}
+    try:
+        obj = cls(**{**defaults, **d})
+    except TypeError as exc:
+        raise ConfigError(f"{prefix}: {exc}") from None
+    obj.validate(prefix)
+    return obj

@@ -2,23 +2,47 @@
 
 To add one: a class implementing :class:`~quadnn.controllers.protocol.Controller` (subclass
 :class:`GeometricController` for its helpers) and a builder ``(vehicle, controller, networks) ->
-controller`` registered with ``@register("name")``, plus ``conf/controller/<name>.yaml`` with
-``name: <name>``. Both backends of :mod:`quadnn.period` then run it.
+controller`` registered with ``@register("name", options=OptionsDataclass)``, plus
+``conf/controller/<name>.yaml`` with ``name: <name>`` (and its ``options:``). The options
+dataclass holds the controller's own config keys (``controller.options.*``), each with its range
+(:func:`quadnn.ranges.num`) and a ``validate(prefix)``; the builder reads them, resolved, as
+``params.options``. Both backends of :mod:`quadnn.period` then run it.
 """
 
 from __future__ import annotations
 
-from dataclasses import is_dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, is_dataclass
 from typing import Any
 
 from quadnn.controllers.adaptive import AdaptiveController
 from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
+from quadnn.controllers.integral import IntegralController, IntegralOptions
+from quadnn.controllers.l1 import L1Controller, L1Options
 from quadnn.controllers.protocol import Controller, ControlOutput
 from quadnn.params import ControllerParams, NetworksParams, Vehicle
 from quadnn.registry import Registry
 
 CONTROLLERS = Registry("controller")  # name -> builder(vehicle, controller params, resolved networks)
-register = CONTROLLERS.register
+
+
+@dataclass(frozen=True)
+class NoOptions:
+    """The options of a controller without keys of its own (``controller.options`` must be empty)."""
+
+    def validate(self, prefix: str) -> None:
+        pass
+
+
+def register(name: str, options: type = NoOptions) -> Callable[[Any], Any]:
+    """``@register("name", options=Dataclass)`` on a builder ``(vehicle, params, networks) -> controller``."""
+
+    def deco(builder: Any) -> Any:
+        builder.Options = options
+        CONTROLLERS[name] = builder
+        return builder
+
+    return deco
 
 
 @register("geometric")
@@ -33,8 +57,20 @@ def _adaptive(vehicle: Vehicle, params: ControllerParams, networks: NetworksPara
     )
 
 
+@register("geometric_integral", options=IntegralOptions)
+def _integral(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> IntegralController:
+    return IntegralController(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options)
+
+
+@register("l1", options=L1Options)
+def _l1(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> L1Controller:
+    return L1Controller(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options)
+
+
 def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Any:
     """Build ``params.name`` for ``vehicle``; ``networks`` (resolved) if it uses them."""
+    if not isinstance(params.options, CONTROLLERS[params.name].Options):
+        params = params.resolve()  # (a Run's controller is resolved once by quadnn.config.build)
     nets = networks or NetworksParams()
     if not (is_dataclass(nets.position) and is_dataclass(nets.attitude)):  # config nodes: resolve them here
         nets = nets.resolve()  # (a Run's networks are resolved, and validated, once by quadnn.config.build)
@@ -48,6 +84,9 @@ __all__ = [
     "GeometricController",
     "GeometricParams",
     "AdaptiveController",
+    "IntegralController",
+    "L1Controller",
+    "NoOptions",
     "geometric_control",
     "make_controller",
     "register",

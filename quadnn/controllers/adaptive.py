@@ -10,7 +10,7 @@ from torch import Tensor
 
 from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.protocol import ControlOutput
-from quadnn.nn.approximator import Approximator, make_approximator
+from quadnn.nn.approximator import Approximator, make_approximator, norm_column
 from quadnn.nn.features import FEATURE_RATES, FEATURES
 
 NETWORKS = ("1", "2")  # i = 1 position (Delta_bar_1), i = 2 attitude (Delta_bar_2)
@@ -80,7 +80,7 @@ class AdaptiveController(GeometricController):
     def log_columns(self) -> tuple[str, ...]:
         gens = [torch.Generator().manual_seed(0)]
         return tuple(
-            f"norm_{k}{i}"
+            norm_column(k, i)
             for i, net in zip(NETWORKS, self.nets, strict=True)
             for k in net.weight_norms(net.initial_state(gens))
         )
@@ -108,7 +108,7 @@ class AdaptiveController(GeometricController):
         a2 = out.eOmega + p.c2 * out.eR
         r2 = net2.rates(x2, a2, h2, state.attitude, p.attitude)
         for i, net, s in zip(NETWORKS, self.nets, (state.position, state.attitude), strict=True):
-            out.extra.update({f"norm_{k}{i}": n for k, n in net.weight_norms(s).items()})
+            out.extra.update({norm_column(k, i): n for k, n in net.weight_norms(s).items()})
         nxt = AdaptiveState(
             net1.step(state.position, r1, p.dt, p.position),
             net2.step(state.attitude, r2, p.dt, p.attitude),

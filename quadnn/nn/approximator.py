@@ -83,3 +83,9 @@ def make_approximator(params: Any, n_in: int, n_out: int) -> Approximator:
 def frobenius(Z: Tensor) -> Tensor:
     """Frobenius norm over the last two axes, ``(*b, r, c) -> (*b,)``."""
     return (Z * Z).sum((-1, -2)).sqrt()
+
+
+def norm_column(weight: str, network: str) -> str:
+    """The log column of a weight's norm: ``norm_W1`` (weight ``W`` of network 1), or with a
+    separator after a layer number, ``norm_V2_1`` (layer ``V2`` of network 1)."""
+    return f"norm_{weight}_{network}" if weight[-1:].isdigit() else f"norm_{weight}{network}"

@@ -1,0 +1,26 @@
+# Both disturbances by deep networks, every layer adapted (quadnn/nn/deep.py; Patil et al. 2022):
+# two hidden layers of 8 sigmoid units; gains as the paper network's (README, "Baselines").
+position:
+  architecture: deep
+  activation: sigmoid
+  hidden: [8, 8]
+  features: state
+  gamma_w: 8.0
+  gamma_v: 0.2
+  kappa: 0.001
+  W_max: 30.0
+  V_max: 30.0
+  c: 1.0
+  init_scale: 0.1
+attitude:
+  architecture: deep
+  activation: sigmoid
+  hidden: [8, 8]
+  features: euler
+  gamma_w: 0.01
+  gamma_v: 0.0025
+  kappa: 0.1
+  W_max: 5.0
+  V_max: 30.0
+  c: 1.0
+  init_scale: 0.1
