@@ -19,11 +19,12 @@ def make_run(
     gains: GeometricGains | None = None,
     network: NetworksParams | None = None,
     aero: bool = True,
+    options: dict | None = None,
 ) -> Run:
     """``build`` of a Config with these parts; ``trajectory`` and ``wind`` objects replace the built ones."""
     cfg = Config(
         vehicle=vehicle or Vehicle(),
-        controller=ControllerParams(name=controller, gains=gains or GeometricGains()),
+        controller=ControllerParams(name=controller, gains=gains or GeometricGains(), options=options or {}),
         network=network or NetworksParams(),
         sim=sim or SimParams(),
         plant=PlantConf(aero=aero),

@@ -50,7 +50,7 @@ def _net(**kw) -> dict:
     return {**NetworksParams().position, **kw}
 
 
-@pytest.mark.parametrize("name", ["geometric", "adaptive"])
+@pytest.mark.parametrize("name", ["geometric", "adaptive", "geometric_integral", "l1"])
 @pytest.mark.parametrize("B", [1, 5])
 def test_compiled_period_equals_eager_over_several_steps(name, B):
     seeds = range(3, 3 + B)
@@ -68,6 +68,8 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
     assert blk_e.shape == (B, len(eager.columns))
     if name == "adaptive":
         assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
+    if name != "geometric":  # the controller's state moved, so carrying it is checked
+        assert float(blk_e[:, eager.columns.index("Delta1_bar_1")].abs().max()) > 0
 
 
 def test_gains_are_inputs_of_the_compiled_graph_not_constants():

@@ -131,6 +131,15 @@ def test_the_default_networks_agree_with_the_dataclass_defaults():
     assert (nets.position, nets.attitude) == (POSITION_NET, ATTITUDE_NET)
 
 
+@pytest.mark.parametrize("name", ["geometric_integral", "l1"])
+def test_controller_option_files_restate_the_options_dataclass(name):
+    # conf/controller/<name>.yaml restates its Options defaults for the reader (the node is open)
+    from quadnn.controllers import CONTROLLERS
+
+    run = qconfig.build(_compose(f"controller={name}"))
+    assert run.controller.options == CONTROLLERS[name].Options()
+
+
 def test_another_architecture_takes_only_its_own_keys():
     run = qconfig.build(_compose("network=linear"))
     assert run.networks.position.architecture == "linear" and run.networks.attitude.W_max == 5.0

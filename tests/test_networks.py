@@ -8,6 +8,7 @@ import math
 import pytest
 import torch
 
+from quadnn import tree
 from quadnn.nn import ARCHITECTURES, make_approximator
 from quadnn.nn.activations import ACTIVATIONS, make_activation
 from quadnn.nn.adaptive import MLP, MLPState, project
@@ -90,7 +91,7 @@ def test_projection_keeps_the_bound_at_every_step_under_adversarial_errors(name)
             assert torch.all(n <= bound[k[0]] * (1 + 1e-12)), k
             hit[k[0]] |= bool((n > bound[k[0]] * (1 - 1e-6)).any())
     assert all(hit.values())  # the bounds were reached, so the projection was exercised
-    assert all(not t.requires_grad and t.grad_fn is None for t in state)  # no autograd graph
+    assert all(not t.requires_grad and t.grad_fn is None for t in tree.flatten(state)[0])  # no autograd graph
 
 
 def test_projection_removes_only_the_outward_normal_component():
