@@ -12,6 +12,7 @@ defaults:
   - trajectory: figure8
   - sim: default
   - _self_
+  - variant: null      # conf/variant/: a controller with its networks by one name (experiment=compare)
   - experiment: null   # presets in conf/experiment/, applied last
   - override hydra/launcher: local   # conf/hydra/launcher/: local (joblib), slurm (submitit)
 

@@ -122,21 +122,30 @@ def comparison_figures(runs: dict[str, pd.DataFrame], out: Path, transient: floa
     return [_save(fig, out / "comparison.png")]
 
 
-def rmse_vs_wind(results: pd.DataFrame, out: Path, by: str = "controller.name", x: str = "wind.speed") -> Path:
-    """Position RMSE after the transient against mean wind speed, one line per ``by``, spread over seeds."""
+def rmse_vs_wind(
+    results: pd.DataFrame, out: Path, by: str = "controller.name", x: str = "wind.speed", panel: str | None = None,
+    name: str = "rmse_vs_wind.png",
+) -> Path:  # fmt: skip
+    """Position RMSE after the transient against mean wind speed, one line per ``by``, band = min..max
+    over seeds; one panel per value of ``panel`` (e.g. the trajectory) if given."""
     out.mkdir(parents=True, exist_ok=True)
     ok = results[results["status"] == "ok"]
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for key, grp in ok.groupby(by):
-        stats = grp.groupby(x)["rmse_ex"].agg(["mean", "min", "max"]).sort_index()
-        ax.plot(stats.index, stats["mean"], marker="o", label=str(key))
-        ax.fill_between(stats.index, stats["min"], stats["max"], alpha=0.25)
-    ax.set_xlabel(x + " [m/s]")
-    ax.set_ylabel("position RMSE after transient [m]")
-    ax.set_title("mean over seeds, band = min..max")
-    ax.legend(title=by)
-    ax.grid(alpha=0.3)
-    return _save(fig, out / "rmse_vs_wind.png")
+    panels = sorted(ok[panel].unique()) if panel else [None]
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.5), squeeze=False, sharey=True)
+    for ax, pv in zip(axes[0], panels, strict=True):
+        sub = ok if pv is None else ok[ok[panel] == pv]
+        for key, grp in sub.groupby(by, sort=False):
+            stats = grp.groupby(x)["rmse_ex"].agg(["mean", "min", "max"]).sort_index()
+            ax.plot(stats.index, stats["mean"], marker="o", label=str(key))
+            ax.fill_between(stats.index, stats["min"], stats["max"], alpha=0.2)
+        ax.set_xlabel(x + " [m/s]")
+        ax.set_title(("" if pv is None else f"{pv}: ") + "mean over seeds, band = min..max")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("position RMSE after transient [m]")
+    if panel and len(ok):
+        axes[0][0].set_yscale("log")  # controllers an order of magnitude apart
+    axes[0][-1].legend(title=by, fontsize=8)
+    return _save(fig, out / name)
 
 
 def _save(fig: Any, path: Path) -> Path:

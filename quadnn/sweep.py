@@ -54,7 +54,8 @@ def expected_jobs(sweep_dir: Path) -> list[list[str]] | None:
 
     overrides = list(hydra_cfg.get("overrides", {}).get("task", []))
     params = hydra_cfg.get("sweeper", {}).get("params") or {}
-    overrides += [f"{k}={v}" for k, v in params.items()]
+    given = {o.split("=", 1)[0].lstrip("+~") for o in overrides}  # the command line wins over the preset's grid
+    overrides += [f"{k}={v}" for k, v in params.items() if k not in given]
     parsed = OverridesParser.create().parse_overrides(overrides)
     batches = BasicSweeper.split_arguments(parsed, None)
     return [list(job) for batch in batches for job in batch]
@@ -115,11 +116,22 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
                     )
                 )
     results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
+    results = uniform_columns(results)
     if write:
         from quadnn.results import write_atomic
 
         write_atomic(results, sweep_dir / "results.parquet")
     return results
+
+
+def uniform_columns(df: pd.DataFrame) -> pd.DataFrame:
+    """A column whose jobs disagree on the type (e.g. ``network.position.hidden``: 10 for ``mlp``,
+    ``"[8, 8]"`` for ``deep``) becomes text in every row, so that Parquet can store it."""
+    for c in [c for c in df.columns if df[c].dtype.kind == "O"]:
+        kinds = {type(v) for v in df[c] if v is not None and not (isinstance(v, float) and v != v)}
+        if len(kinds) > 1:
+            df[c] = [None if v is None or (isinstance(v, float) and v != v) else str(v) for v in df[c]]
+    return df
 
 
 def _job_key(name: str) -> tuple[int, str]:
@@ -134,8 +146,10 @@ def _job_overrides(job_dir: Path) -> list[str]:
 TABLE_COLUMNS = [
     "job",
     "status",
+    "choice.variant",
     "choice.controller",
     "controller.name",
+    "trajectory.name",
     "wind.speed",
     "sim.seed",
     "network.position.activation",
@@ -183,3 +197,23 @@ class CollectCallback(Callback):
 def summarise_to_log(results: pd.DataFrame, sweep_dir: Path) -> None:
     counts = results["status"].value_counts().to_dict() if len(results) else {}
     log.info("collected %d jobs into %s: %s", len(results), sweep_dir / "results.parquet", counts)
+
+
+def markdown_by_wind(results: pd.DataFrame, row: str, panel: str | None = None) -> str:
+    """A Markdown table: one row per ``row`` value (per ``panel`` value if given), one column per
+    wind speed, each cell ``mean (min-max)`` of the position RMSE after the transient over the
+    seeds that flew, with ``, k div`` when k seeds diverged (or ``all div``)."""
+    speeds = sorted(results["wind.speed"].dropna().unique())
+    head = ([panel] if panel else []) + [row] + [f"{v:g} m/s" for v in speeds]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    keys = [panel, row] if panel else [row]
+    for key, grp in results.groupby(keys, sort=False):
+        cells = []
+        for v in speeds:
+            g = grp[grp["wind.speed"] == v]
+            ok, bad = g[g["status"] == "ok"]["rmse_ex"], int((g["status"] != "ok").sum())
+            cell = f"{ok.mean():.3f} ({ok.min():.3f}-{ok.max():.3f})" if len(ok) else "all div"
+            cells.append(cell + (f", {bad} div" if bad and len(ok) else ""))
+        label = list(key) if isinstance(key, tuple) else [key]
+        lines.append("| " + " | ".join([str(k) for k in label] + cells) + " |")
+    return "\n".join(lines)

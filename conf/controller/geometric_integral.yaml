@@ -3,7 +3,7 @@
 # IntegralOptions (a test keeps them equal); override e.g. controller.options.ki_x_per_kg=2
 name: geometric_integral
 options:
-  ki_x_per_kg: 4.0       # 1/s^3: k_Ix = ki_x_per_kg m
+  ki_x_per_kg: 8.0       # 1/s^3: k_Ix = ki_x_per_kg m
   c1: 2.0                # 1/s
   ki_R: 1.0              # N m/(rad s)
   c2: 1.0                # 1/s

@@ -12,6 +12,8 @@ import argparse
 import sys
 from pathlib import Path
 
+import pandas as pd
+
 from quadnn.results import write_atomic
 from quadnn.sweep import aggregate, collect, table
 
@@ -19,6 +21,7 @@ from quadnn.sweep import aggregate, collect, table
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir", type=Path)
+    ap.add_argument("--markdown", action="store_true", help="also print the summary as a Markdown table")
     args = ap.parse_args(argv)
     try:
         results = collect(args.sweep_dir)
@@ -28,6 +31,10 @@ def main(argv: list[str] | None = None) -> int:
     print(table(results))
     print()
     print(results["status"].value_counts().to_string())
+    if "choice.variant" in results and results["choice.variant"].nunique() > 1:  # experiment=compare
+        _compare(results, args.sweep_dir, args.markdown)
+        print(f"results: {args.sweep_dir / 'results.parquet'}")
+        return 0
     # the swept dimension decides the summary: wind speed per controller, or activation x width
     for swept, by in (
         ("wind.speed", ["controller.name", "wind.speed"]),
@@ -45,6 +52,23 @@ def main(argv: list[str] | None = None) -> int:
             break
     print(f"results: {args.sweep_dir / 'results.parquet'}")
     return 0
+
+
+def _compare(results: pd.DataFrame, out: Path, markdown: bool) -> None:
+    """experiment=compare: variant x trajectory x wind, mean and spread over seeds, and the figure."""
+    from quadnn.plots import rmse_vs_wind
+    from quadnn.sweep import markdown_by_wind
+
+    by = ["trajectory.name", "choice.variant", "wind.speed"]
+    agg = aggregate(results, by)
+    print()
+    print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    write_atomic(agg, out / "aggregate.parquet")
+    if markdown:
+        print()
+        print(markdown_by_wind(results, "choice.variant", panel="trajectory.name"))
+    fig = rmse_vs_wind(results, out, by="choice.variant", panel="trajectory.name", name="compare.png")
+    print(f"figure: {fig}")
 
 
 def cli() -> None:

@@ -39,7 +39,7 @@ from quadnn.ranges import check_fields, num
 class IntegralOptions:
     """``controller.options`` of ``geometric_integral``; defaults chosen in the README ("Baselines")."""
 
-    ki_x_per_kg: float = num(4.0, ge=0)  # 1/s^3: k_Ix = ki_x_per_kg m, N/(m s)
+    ki_x_per_kg: float = num(8.0, ge=0)  # 1/s^3: k_Ix = ki_x_per_kg m, N/(m s)
     c1: float = num(2.0, gt=0)  # 1/s, e_Ix = int (e_v + c1 e_x)
     ki_R: float = num(1.0, ge=0)  # N m/(rad s)
     c2: float = num(1.0, gt=0)  # 1/s, e_IR = int (e_Omega + c2 e_R)
