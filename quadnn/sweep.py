@@ -207,7 +207,10 @@ def markdown_by_wind(results: pd.DataFrame, row: str, panel: str | None = None) 
     head = ([panel] if panel else []) + [row] + [f"{v:g} m/s" for v in speeds]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     keys = [panel, row] if panel else [row]
-    for key, grp in results.groupby(keys, sort=False):
+    groups = dict(list(results.groupby(keys, sort=False)))
+    order = sorted(groups, key=lambda k: list(results[panel].unique()).index(k[0])) if panel else list(groups)
+    for key in order:  # panel by panel, rows in the order the sweep ran them
+        grp = groups[key]
         cells = []
         for v in speeds:
             g = grp[grp["wind.speed"] == v]

@@ -81,3 +81,68 @@ def test_a_plugin_file_path_is_imported_once(tmp_path):
     import_plugins([str(f)])
     import_plugins([str(f)])
     assert builtins.quadnn_plugin_loads == 1
+
+
+# A user's controller with an option of its own: one module (registered with its options
+# dataclass) and the config keys controller.name / controller.options.
+CONTROLLER_PLUGIN = '''
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import torch
+from quadnn.controllers import GeometricController, register
+from quadnn.ranges import check_fields, num
+
+
+@dataclass(frozen=True)
+class ThrustBias:
+    bias: float = num(0.0, ge=-5, le=5)  # N added to the total thrust
+
+    def validate(self, prefix):
+        check_fields(self, prefix)
+
+
+class Params(NamedTuple):
+    geometric: Any
+    bias: torch.Tensor
+
+
+class Biased(GeometricController):
+    name = "biased"
+
+    def __init__(self, m, J, g, gains, options):
+        super().__init__(m, J, g, gains)
+        self.options = options
+
+    def parameters(self, dt):
+        return Params(self.geometric_parameters(), torch.tensor(self.options.bias, dtype=torch.float64))
+
+    def law(self, x, v, R, Omega, xd, b1d, state, p):
+        out, nxt = super().law(x, v, R, Omega, xd, b1d, state, p.geometric)
+        out.f = out.f + p.bias
+        return out, nxt
+
+
+@register("biased", options=ThrustBias)
+def build(vehicle, params, networks):
+    return Biased(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options)
+'''
+
+
+def test_a_controller_with_its_own_option_registered_outside_quadnn(tmp_path):
+    from quadnn.config import Config, build
+    from quadnn.params import ControllerParams, SimParams
+    from quadnn.simulation import fly
+
+    f = tmp_path / "biased_controller.py"
+    f.write_text(textwrap.dedent(CONTROLLER_PLUGIN))
+    sim = SimParams(duration=0.02, transient=0.0)
+
+    def first_thrust(options: dict) -> float:
+        cfg = Config(plugins=[str(f)], controller=ControllerParams(name="biased", options=options), sim=sim)
+        return float(fly(build(cfg)).timeseries["f"].iloc[0])
+
+    # the option reaches the law: the first period's thrust moves by exactly the bias (1 ulp of 42 N)
+    assert first_thrust({"bias": 1.5}) - first_thrust({}) == pytest.approx(1.5, abs=1e-12)
+    with pytest.raises(ConfigError, match=r"controller\.options\.bias = 9: must be a finite number >= -5 and <= 5"):
+        build(Config(plugins=[str(f)], controller=ControllerParams(name="biased", options={"bias": 9}), sim=sim))
