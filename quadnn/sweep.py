@@ -86,35 +86,13 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
         seen.add(" ".join(sorted(_job_overrides(path.parent))))
     for job_dir in sorted(sweep_dir.iterdir(), key=lambda p: _job_key(p.name)):
         if job_dir.is_dir() and (job_dir / ".hydra").is_dir() and not (job_dir / "summary.parquet").exists():
-            frames.append(
-                pd.DataFrame(
-                    [
-                        {
-                            "job": job_dir.name,
-                            "status": "missing",
-                            "reason": "started but wrote no summary (killed or crashed)",
-                            "overrides": " ".join(_job_overrides(job_dir)),
-                        }
-                    ]
-                )
-            )
+            frames.append(_missing(job_dir.name, "started but wrote no summary (killed or crashed)",
+                                   _job_overrides(job_dir)))  # fmt: skip
             seen.add(" ".join(sorted(_job_overrides(job_dir))))
     grid = expected_jobs(sweep_dir)
-    if grid is not None:
-        for job in grid:
-            if " ".join(sorted(job)) not in seen:
-                frames.append(
-                    pd.DataFrame(
-                        [
-                            {
-                                "job": "",
-                                "status": "missing",
-                                "reason": "never started",
-                                "overrides": " ".join(job),
-                            }
-                        ]
-                    )
-                )
+    for job in grid or []:
+        if " ".join(sorted(job)) not in seen:
+            frames.append(_missing("", "never started", job))
     results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
     results = uniform_columns(results)
     if write:
@@ -122,6 +100,11 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
 
         write_atomic(results, sweep_dir / "results.parquet")
     return results
+
+
+def _missing(job: str, reason: str, overrides: list[str]) -> pd.DataFrame:
+    """The row of a job of the grid without a summary."""
+    return pd.DataFrame([{"job": job, "status": "missing", "reason": reason, "overrides": " ".join(overrides)}])
 
 
 def uniform_columns(df: pd.DataFrame) -> pd.DataFrame:

@@ -13,7 +13,7 @@ from quadnn import config as qconfig
 from quadnn.params import ConfigError
 
 CONF = Path(__file__).resolve().parent.parent / "conf"  # the checkout's; installed: quadnn.conf.CONF_DIR
-GROUPS = ["vehicle", "plant", "controller", "network", "wind", "trajectory", "sim"]
+GROUPS = ["vehicle", "plant", "controller", "network", "wind", "trajectory", "sim", "variant"]
 qconfig.register()
 
 
@@ -55,6 +55,23 @@ def test_paper_wind_and_activations_sweep_the_documented_grids():
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         a = compose("config", overrides=["experiment=activations", "network.position.activation=tanh"])
     assert a.network.attitude.activation == "tanh"  # both networks follow the swept value
+
+
+def test_every_variant_is_the_controller_and_networks_it_names():
+    # conf/variant/<name>.yaml: the compare grid's rows, each exactly one controller (+ networks)
+    want = {"geometric": ("geometric", "mlp"), "geometric_integral": ("geometric_integral", "mlp"),
+            "l1": ("l1", "mlp"), "adaptive_mlp": ("adaptive", "mlp"), "adaptive_deep": ("adaptive", "deep"),
+            "adaptive_rbf": ("adaptive", "rbf"), "adaptive_linear": ("adaptive", "linear")}  # fmt: skip
+    assert set(_options("variant")) == set(want)
+    for v, (ctrl, arch) in want.items():
+        run = qconfig.build(_compose(f"variant={v}"))
+        got = (run.controller.name, run.networks.position.architecture, run.networks.attitude.architecture)
+        assert got == (ctrl, arch, arch), v
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        h = compose("config", overrides=["experiment=compare"], return_hydra_config=True).hydra
+    params = dict(h.sweeper.params)
+    assert set(params["variant"].split(",")) == set(want) and params["trajectory"] == "figure8,helix"
+    assert params["wind.speed"] == "0,4,8,12" and params["sim.seed"] == "range(0,5)"
 
 
 @pytest.mark.parametrize(

@@ -85,7 +85,7 @@ def test_a_plugin_file_path_is_imported_once(tmp_path):
 
 # A user's controller with an option of its own: one module (registered with its options
 # dataclass) and the config keys controller.name / controller.options.
-CONTROLLER_PLUGIN = '''
+CONTROLLER_PLUGIN = """
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -126,7 +126,7 @@ class Biased(GeometricController):
 @register("biased", options=ThrustBias)
 def build(vehicle, params, networks):
     return Biased(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options)
-'''
+"""
 
 
 def test_a_controller_with_its_own_option_registered_outside_quadnn(tmp_path):
