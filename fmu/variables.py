@@ -10,14 +10,15 @@ Every parameter carries a unit and its source (shared/DESIGN.md section 5).
 from __future__ import annotations
 
 import json
+import math
 import sys
-from dataclasses import dataclass
+import uuid
+from dataclasses import dataclass, replace
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 HERE = Path(__file__).resolve().parent
 MODEL_IDENTIFIER = "QuadrotorWind"
-GUID = "{8c4e2a61-7d0b-4f55-9a3e-2b1f0c9d6e71}"
 SOURCE_FILES = ("fmi2.c", "quadrotor.c")
 
 
@@ -30,8 +31,11 @@ class Var:
     unit: str
     description: str
     start: float | None = None
-    positive: bool = False  # a parameter that must be > 0
+    positive: bool = False  # a parameter that must be > 0 (min is inclusive; 0 itself is rejected by the FMU)
     derivative_of: str | None = None
+    min: float | None = None  # inclusive bounds, in the XML and checked by fmi2SetReal
+    max: float | None = None
+    nominal: float | None = None  # scale for solvers (FMI nominal)
 
 
 def _vec(prefix: str, kind: str, unit: str, what: str, n: int = 3, start=None) -> list[Var]:
@@ -48,19 +52,37 @@ PARAMETERS: list[Var] = [
     Var("J_22", "param", "kg.m2", "inertia about b2 [Lee 2010]", 0.0845, True),
     Var("J_33", "param", "kg.m2", "inertia about b3 [Lee 2010]", 0.1377, True),
     Var("d_h", "param", "m", "horizontal rotor offset from the centre of mass [Lee 2010]", 0.315, True),
-    Var("d_v", "param", "m", "b3 coordinate of the rotor discs, < 0 above the CoM [Pounds X-4]", -0.007),
+    Var(
+        "d_v",
+        "param",
+        "m",
+        "b3 coordinate of the rotor discs, < 0 above the CoM [Pounds X-4]",
+        -0.007,
+        min=-1.0,
+        max=1.0,
+    ),
     Var("r_p", "param", "m", "rotor radius [Pounds X-4]", 0.165, True),
     Var("chord", "param", "m", "blade chord c [Pounds X-4]", 0.018, True),
-    Var("N_b", "param", "1", "number of blades per rotor [Pounds X-4]", 2.0, True),
+    Var("N_b", "param", "1", "number of blades per rotor [Pounds X-4]", 2.0, True, min=1.0, max=12.0),
     Var("C_la", "param", "1/rad", "blade lift-curve slope C_l_alpha [Pounds X-4]", 5.5, True),
-    Var("theta_0", "param", "rad", "blade pitch at 75 % radius [Pounds X-4]", 0.153, True),
+    Var("theta_0", "param", "rad", "blade pitch at 75 % radius [Pounds X-4]", 0.153, True, max=math.pi / 2),
     Var("rho", "param", "kg/m3", "air density [Pounds]", 1.184, True),
-    Var("C_D0", "param", "1", "blade profile drag coefficient [typical]", 0.008),
-    Var("C_alpha", "param", "rad.s/m", "flapping-angle coefficient [order of magnitude]", 0.002),
-    Var("K_beta", "param", "N.m/rad", "hub stiffness of the blade [order of magnitude]", 0.25),
-    Var("C_d", "param", "kg/m", "body drag coefficient, N/(m/s)^2 [order of magnitude]", 0.1),
+    Var("C_D0", "param", "1", "blade profile drag coefficient (>= 0) [typical]", 0.008, min=0.0),
+    Var("C_alpha", "param", "rad.s/m", "flapping-angle coefficient (>= 0) [order of magnitude]", 0.002, min=0.0),
+    Var("K_beta", "param", "N.m/rad", "hub stiffness of the blade (>= 0) [order of magnitude]", 0.25, min=0.0),
+    Var("C_d", "param", "kg/m", "body drag coefficient, N/(m/s)^2 (>= 0) [order of magnitude]", 0.1, min=0.0),
     Var("g", "param", "m/s2", "gravitational acceleration", 9.81, True),
-    Var("dt_internal", "param", "s", "largest internal step of the Co-Simulation integrator", 1e-3, True),
+    Var("dt_internal", "param", "s", "largest internal step of the Co-Simulation integrator", 1e-3, True, max=1.0),
+    Var(
+        "max_substeps",
+        "param",
+        "1",
+        "most internal steps one fmi2DoStep may take (bounded work per call; beyond it the call fails naming the step)",
+        1e6,
+        True,
+        min=1.0,
+        max=1e12,
+    ),
     *_vec("x0", "param", "m", "initial position (inertial)", start=[0.0] * 3),
     *_vec("v0", "param", "m/s", "initial velocity (inertial)", start=[0.0] * 3),
     *[
@@ -70,9 +92,40 @@ PARAMETERS: list[Var] = [
     *_vec("Omega0", "param", "rad/s", "initial body angular velocity", start=[0.0] * 3),
 ]
 
+
+def hover_speed(params: list[Var]) -> float:
+    """Rotor speed for hover in still air with the parameters' start values, rad/s: the closed form
+    of quadrotor.c (qw_derive), in the same order of operations (tests compare it with the FMU's
+    ``omega_hover``)."""
+    p = {v.name: v.start for v in params}
+    s = p["N_b"] * p["chord"] / (math.pi * p["r_p"])
+    c = 0.5 * s * p["C_la"]
+    lam = (-0.5 * c + math.sqrt(0.25 * c * c + 8.0 * c * p["theta_0"] / 3.0)) / 4.0
+    ct_prime = 2.0 * lam * lam * p["rho"] * (math.pi * p["r_p"] * p["r_p"]) * p["r_p"] * p["r_p"]
+    return math.sqrt(p["m"] * p["g"] / (4.0 * ct_prime))
+
+
+OMEGA_MAX = 1e4  # rad/s, the input bound: ~11x hover, beyond any motor (tip speed 1650 m/s)
+VW_MAX = 200.0  # m/s, the wind input bound
+_HOVER = hover_speed(PARAMETERS)
 INPUTS: list[Var] = [
-    *[Var(f"omega_{j}", "input", "rad/s", f"speed of rotor {j} (>= 0)", 0.0) for j in (1, 2, 3, 4)],
-    *_vec("vw", "input", "m/s", "wind velocity (inertial)", start=[0.0] * 3),
+    *[
+        Var(
+            f"omega_{j}",
+            "input",
+            "rad/s",
+            f"speed of rotor {j} (>= 0; starts at hover for the default vehicle)",
+            _HOVER,
+            min=0.0,
+            max=OMEGA_MAX,
+            nominal=1000.0,
+        )
+        for j in (1, 2, 3, 4)
+    ],
+    *[
+        replace(v, min=-VW_MAX, max=VW_MAX)
+        for v in _vec("vw", "input", "m/s", "wind velocity (inertial)", start=[0.0] * 3)
+    ],
 ]
 
 STATES: list[Var] = [
@@ -108,9 +161,16 @@ OUTPUTS: list[Var] = [
 ]
 
 CALCULATED: list[Var] = [
-    Var("C_T_prime", "calculated", "N.s2", "controller thrust constant C'_T from the hover closed form"),
+    Var("C_T_prime", "calculated", "N.s2/rad2", "controller thrust constant C'_T from the hover closed form"),
     Var("C_TQ", "calculated", "m", "controller torque-to-thrust ratio from the hover closed form"),
-    Var("omega_hover", "calculated", "rad/s", "rotor speed for hover in still air, m g = 4 C'_T w^2"),
+    Var(
+        "omega_hover",
+        "calculated",
+        "rad/s",
+        "rotor speed for hover in still air, m g = 4 C'_T w^2; computed "
+        "from the parameters on every parameter change (readable from instantiation on, for the defaults "
+        "the inputs' start value)",
+    ),
 ]
 
 REALS: list[Var] = PARAMETERS + INPUTS + STATES + DERIVATIVES + OUTPUTS + CALCULATED
@@ -120,6 +180,10 @@ INTEGERS: list[Var] = [
 BOOLEANS: list[Var] = [
     Var("aero", "param", "", "blade-element wind model on; off: the plant equals the controller model", 1.0),
 ]
+
+#: the model's GUID follows the variable table (names, kinds, units, starts, bounds): an FMU built
+#: from another table has another GUID, so importers never pair a binary with a foreign description
+GUID = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "quadnn/" + repr(REALS + INTEGERS + BOOLEANS))) + "}"
 
 # unit -> exponents of (kg, m, s, rad)
 UNITS = {
@@ -139,7 +203,7 @@ UNITS = {
     "N": (1, 1, -2, 0),
     "N.m": (1, 2, -2, 0),
     "N.m/rad": (1, 2, -2, -1),
-    "N.s2": (1, 1, 0, 0),
+    "N.s2/rad2": (1, 1, 0, -2),
     "kg/m": (1, -1, 0, 0),
     "kg/m3": (1, -3, 0, 0),
 }
@@ -163,11 +227,12 @@ def model_description() -> str:
         '  generationTool="quadnn fmu/variables.py"',
         '  variableNamingConvention="flat"',
         '  numberOfEventIndicators="0">',
-        f'  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" canNotUseMemoryManagementFunctions="true">',
+        f'  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" canNotUseMemoryManagementFunctions="true"'
+        ' canGetAndSetFMUstate="true" canSerializeFMUstate="true">',
         f"    <SourceFiles>{src}\n    </SourceFiles>",
         "  </ModelExchange>",
         f'  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true"'
-        ' canNotUseMemoryManagementFunctions="true">',
+        ' canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true">',
         f"    <SourceFiles>{src}\n    </SourceFiles>",
         "  </CoSimulation>",
         "  <UnitDefinitions>",
@@ -182,7 +247,9 @@ def model_description() -> str:
         '    <Category name="logStatusWarning" description="warnings"/>',
         '    <Category name="logCalls" description="every FMI call"/>',
         "  </LogCategories>",
-        '  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002"/>',
+        # hovers with the start values (inputs at omega_hover); the tolerance keeps Model Exchange's R on
+        # SO(3) to ~1e-10 with a variable-step solver (quadrotor.c, QW_SO3_GAIN; README, "The FMU")
+        '  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002" tolerance="1e-10"/>',
         "  <ModelVariables>",
     ]
     index = {}
@@ -208,6 +275,10 @@ def model_description() -> str:
                 extra += f' derivative="{index[v.derivative_of]}"'
             if v.start is not None:
                 extra += f' start="{v.start!r}"'
+            lo = v.min if v.min is not None else (0.0 if v.positive else None)
+            for key, val in (("min", lo), ("max", v.max), ("nominal", v.nominal)):
+                if val is not None:
+                    extra += f' {key}="{val!r}"'
             inner = f"<Real{extra}/>"
         elif typ == "Boolean":
             inner = f'<Boolean start="{"true" if v.start else "false"}"/>'
@@ -226,14 +297,74 @@ def model_description() -> str:
         emit(v, i, "Boolean")
     out += ["  </ModelVariables>", "  <ModelStructure>", "    <Outputs>"]
     outputs = [v for v in STATES + OUTPUTS + INTEGERS]
-    out += [f'      <Unknown index="{index[v.name]}"/>' for v in outputs]
+
+    def unknown(v: Var, deps: list[str]) -> str:
+        ids = " ".join(str(i) for i in sorted(index[d] for d in deps))
+        return f'      <Unknown index="{index[v.name]}" dependencies="{ids}"/>'
+
+    out += [unknown(v, run_dependencies(v)) for v in outputs]
     out += ["    </Outputs>", "    <Derivatives>"]
-    out += [f'      <Unknown index="{index[v.name]}"/>' for v in DERIVATIVES]
+    out += [unknown(v, run_dependencies(v)) for v in DERIVATIVES]
     out += ["    </Derivatives>", "    <InitialUnknowns>"]
-    initial = sorted(index[v.name] for v in outputs + DERIVATIVES + CALCULATED)
-    out += [f'      <Unknown index="{i}"/>' for i in initial]
+    initial = sorted(outputs + DERIVATIVES + CALCULATED, key=lambda v: index[v.name])
+    out += [unknown(v, initial_dependencies(v)) for v in initial]
     out += ["    </InitialUnknowns>", "  </ModelStructure>", "</fmiModelDescription>", ""]
     return "\n".join(out)
+
+
+_V = [f"v_{i}" for i in (1, 2, 3)]
+_OMEGA = [f"Omega_{i}" for i in (1, 2, 3)]
+_VW = [v.name for v in INPUTS if v.name.startswith("vw")]
+_ROTORS = [v.name for v in INPUTS if v.name.startswith("omega")]
+#: what the rotor aerodynamics and the force and moment read: the airspeed (v - vw, in the body
+#: frame through R), the body rate, and the rotor speeds; never the position (no ground effect)
+_AERO = _V + _R_NAMES + _OMEGA + _VW
+
+
+def run_dependencies(v: Var) -> list[str]:
+    """The knowns (inputs, states) an output or a derivative depends on directly (FMI 2.0 2.2.8).
+
+    A state is an output that depends only on itself: no input reaches it without integration,
+    so coupling a vehicle's ``v`` to another's (or its own) ``vw`` makes no algebraic loop.
+    """
+    if v.kind == "state":
+        return [v.name]
+    if v.name == "inflow_failures":  # a counter updated by the integration, not by the current inputs
+        return []
+    if v.kind == "derivative":
+        s = v.derivative_of or ""
+        if s.startswith("x_"):
+            return ["v_" + s[2:]]  # eq. EC1
+        if s.startswith("R_"):
+            return _R_NAMES + _OMEGA  # eq. EC3 and its SO(3)-stabilising term (all of R)
+        return _AERO + _ROTORS  # eqs. EC2, EC4
+    for j in "1234":  # one rotor's own outputs read its own speed only
+        if v.name in (f"T_{j}", f"Q_{j}", f"C_T_{j}", f"lambda_{j}", f"alpha_{j}"):
+            return _AERO + [f"omega_{j}"]
+    return _AERO + _ROTORS  # F, M, Delta1, Delta2, inflow_residual
+
+
+_PHYSICS = [v.name for v in PARAMETERS if not v.name.startswith(("x0", "v0", "R0", "Omega0", "dt_internal",
+                                                                    "max_substeps"))]  # fmt: skip
+_INITIAL_STATE = {"x": "x0", "v": "v0", "R": "R0", "Omega": "Omega0"}
+
+
+def initial_dependencies(v: Var) -> list[str]:
+    """The knowns at initialisation (inputs, parameters with ``initial="exact"``) an initial unknown
+    depends on: a state on its start parameter; the rest on what it depends on while running,
+    states replaced by their start parameters, plus the vehicle's parameters if it reads the model."""
+    if v.kind == "calculated":
+        return _PHYSICS
+    state_names = {s.name for s in STATES}
+    deps = []
+    for d in run_dependencies(v):
+        if d in state_names:
+            base, _, i = d.partition("_")
+            deps.append(f"{_INITIAL_STATE[base]}_{i}")
+        else:
+            deps.append(d)
+    kinematic = v.kind == "state" or (v.derivative_of or "").startswith(("x_", "R_"))
+    return sorted(set(deps + ([] if kinematic or v.name == "inflow_failures" else _PHYSICS + ["aero"])))
 
 
 def c_header() -> str:
@@ -243,6 +374,8 @@ def c_header() -> str:
         "/* Generated by fmu/variables.py -- do not edit. */",
         "#ifndef QW_VARIABLES_H",
         "#define QW_VARIABLES_H",
+        "",
+        "#include <math.h>",
         "",
         "enum {",
     ]
@@ -260,6 +393,10 @@ def c_header() -> str:
     lines += [f'    "{v.name}",' for v in REALS]
     lines += ["};", "static const unsigned char qw_real_kind[QW_N_REAL] = {"]
     lines += [f"    {kinds[v.kind]}, /* {v.name} */" for v in REALS]
+    lines += ["};", "static const double qw_real_min[QW_N_REAL] = {"]
+    lines += [f"    {v.min if v.min is not None else '-HUGE_VAL'}, /* {v.name} */" for v in REALS]
+    lines += ["};", "static const double qw_real_max[QW_N_REAL] = {"]
+    lines += [f"    {v.max if v.max is not None else 'HUGE_VAL'}, /* {v.name} */" for v in REALS]
     lines += ["};", "static const unsigned char qw_real_positive[QW_N_REAL] = {"]
     lines += ["    " + ", ".join("1" if v.positive else "0" for v in REALS)]
     lines += ["};", "static const char *const qw_integer_name[QW_N_INTEGER] = {"]

@@ -109,6 +109,7 @@ class Plant:
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.params = dict(params or {})
         self.messages: list[str] = []
+        self._reported = 0  # messages[:_reported] were in an earlier error already
         self._fmu: Any = None  # fmpy's FMU2Slave while instantiated
         try:  # on any failure the instance is freed and the unpacked FMU removed, then the error raised
             self._instantiate(instance_name, template)
@@ -174,8 +175,9 @@ class Plant:
             raise PlantError(f"{getattr(fn, '__name__', fn)} failed: {log}") from exc
 
     def _check(self, status: int, what: str) -> None:
-        if status > 1:  # fmi2Discard, fmi2Error, fmi2Fatal
-            log = "; ".join(self.messages[-3:]) or "no message from the FMU"
+        if status > 1:  # fmi2Discard, fmi2Error, fmi2Fatal: the FMU's messages since the last error
+            new, self._reported = self.messages[self._reported :], len(self.messages)
+            log = "; ".join(new[-3:]) or "no message from the FMU"
             raise PlantError(f"{what} returned status {status}: {log}")
 
     def _vr_array(self, names: Sequence[str]) -> Any:

@@ -42,10 +42,10 @@ def test_nan_input_is_rejected_and_the_state_is_kept(plant):
         plant.step([880.0, np.nan, 880.0, 880.0], [0, 0, 0], 0.01)
     with pytest.raises(PlantError, match="vw_3 = inf is not finite"):
         plant.step([880.0] * 4, [0, 0, np.inf], 0.01)
-    with pytest.raises(PlantError, match="omega_1 = -5 rad/s must be >= 0"):
+    with pytest.raises(PlantError, match=r"^fmi2SetReal returned status 3: fmi2SetReal: omega_1 = -5 is outside \[0, 10000\]$"):
         plant.step([-5.0, 880.0, 880.0, 880.0], [0, 0, 0], 0.01)
     np.testing.assert_array_equal(plant.state()["x"], before[:3])
-    plant.time -= 0.03  # the failed calls did not advance the FMU
+    assert plant.time == pytest.approx(0.01, abs=1e-15)  # the failed calls advanced neither the FMU nor its clock
     assert np.isfinite(plant.step([880.0] * 4, [0, 0, 0], 0.01)).all()
 
 

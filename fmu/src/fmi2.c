@@ -159,6 +159,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean on, size_t n,
     c->log_calls = 0;
     if (on) {
         c->log_calls = (n == 0);
+        if (n && !categories) return ERR(c, "fmi2SetDebugLogging: NULL categories");
         for (size_t i = 0; i < n; i++)
             if (categories[i] && strcmp(categories[i], "logCalls") == 0) c->log_calls = 1;
     }
@@ -269,6 +270,8 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     for (size_t i = 0; i < n; i++) {
         if (vr[i] >= QW_N_REAL) return ERR(c, "fmi2GetReal: unknown value reference %u", vr[i]);
         value[i] = c->r[vr[i]];
+        if (!isfinite(value[i]))
+            return ERR(c, "fmi2GetReal: %s is not finite (%g) at t=%g", qw_real_name[vr[i]], value[i], c->time);
     }
     return fmi2OK;
 }
@@ -325,8 +328,9 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         if (!isfinite(value[i])) return ERR(c, "fmi2SetReal: %s = %g is not finite", name, value[i]);
         if (qw_real_positive[vr[i]] && !(value[i] > 0.0))
             return ERR(c, "fmi2SetReal: %s = %g must be > 0", name, value[i]);
-        if (vr[i] >= VR_omega_1 && vr[i] <= VR_omega_4 && value[i] < 0.0)
-            return ERR(c, "fmi2SetReal: %s = %g rad/s must be >= 0", name, value[i]);
+        if (value[i] < qw_real_min[vr[i]] || value[i] > qw_real_max[vr[i]])
+            return ERR(c, "fmi2SetReal: %s = %g is outside [%g, %g]", name, value[i], qw_real_min[vr[i]],
+                       qw_real_max[vr[i]]);
     }
     for (size_t i = 0; i < n; i++) c->r[vr[i]] = value[i];
     c->dirty = 1;
@@ -361,30 +365,104 @@ fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size
     return n ? ERR(c, "fmi2SetString: the model has no string variables") : fmi2OK;
 }
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)s;
-    return ERR((Instance *)c, "fmi2GetFMUstate: not supported");
+/* ---------------------------------------------------------------- FMU states
+ * A snapshot holds everything a step reads or writes: the variable values (parameters, inputs,
+ * states, outputs), the Booleans, the inflow-failure counter, the time and the mode; the derived
+ * parameters are recomputed from them on restore (deterministically), so a restored instance
+ * continues bit for bit. Serialised, it is this struct's bytes after a magic number and the
+ * GUID: valid for the same binary (platform) and model only, which deserialising checks. */
+
+#define QW_STATE_MAGIC 0x51575331u /* "QWS1" */
+
+typedef struct {
+    unsigned magic;
+    char guid[64];
+    State state;
+    double r[QW_N_REAL];
+    int boolean[QW_N_BOOLEAN];
+    int inflow_failures;
+    double time;
+} Snapshot;
+
+static void snapshot_take(const Instance *c, Snapshot *s) {
+    memset(s, 0, sizeof *s);
+    s->magic = QW_STATE_MAGIC;
+    strncpy(s->guid, QW_GUID, sizeof s->guid - 1);
+    s->state = c->state;
+    memcpy(s->r, c->r, sizeof s->r);
+    memcpy(s->boolean, c->boolean, sizeof s->boolean);
+    s->inflow_failures = c->inflow_failures;
+    s->time = c->time;
 }
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
-    (void)s;
-    return ERR((Instance *)c, "fmi2SetFMUstate: not supported");
+
+fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2GetFMUstate", ~0)) return fmi2Error;
+    if (!state) return ERR(c, "fmi2GetFMUstate: NULL FMUstate pointer");
+    Snapshot *s = (Snapshot *)*state;
+    if (!s) s = malloc(sizeof *s); /* FMI 2.0: a non-NULL *FMUstate is overwritten in place */
+    if (!s) return ERR(c, "fmi2GetFMUstate: out of memory");
+    snapshot_take(c, s);
+    *state = s;
+    return fmi2OK;
 }
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)s;
-    return ERR((Instance *)c, "fmi2FreeFMUstate: not supported");
+
+fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state) {
+    Instance *c = (Instance *)comp;
+    if (!allowed(c, "fmi2SetFMUstate", ~0)) return fmi2Error;
+    const Snapshot *s = (const Snapshot *)state;
+    if (!s || s->magic != QW_STATE_MAGIC) return ERR(c, "fmi2SetFMUstate: not an FMU state of this model");
+    memcpy(c->r, s->r, sizeof c->r);
+    memcpy(c->boolean, s->boolean, sizeof c->boolean);
+    c->inflow_failures = s->inflow_failures;
+    c->time = s->time;
+    c->state = s->state;
+    load_params(c);
+    c->dirty = 1;
+    return fmi2OK;
 }
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
-    (void)s; (void)n;
-    return ERR((Instance *)c, "fmi2SerializedFMUstateSize: not supported");
+
+fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state) {
+    Instance *c = (Instance *)comp;
+    if (!c) return fmi2Error;
+    if (!state) return ERR(c, "fmi2FreeFMUstate: NULL FMUstate pointer");
+    free(*state);
+    *state = NULL;
+    return fmi2OK;
 }
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
-    (void)s; (void)b; (void)n;
-    return ERR((Instance *)c, "fmi2SerializeFMUstate: not supported");
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, size_t *n) {
+    Instance *c = (Instance *)comp;
+    if (!c) return fmi2Error;
+    if (!state || !n) return ERR(c, "fmi2SerializedFMUstateSize: NULL pointer");
+    *n = sizeof(Snapshot);
+    return fmi2OK;
 }
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n,
-                                   fmi2FMUstate *s) {
-    (void)s; (void)b; (void)n;
-    return ERR((Instance *)c, "fmi2DeSerializeFMUstate: not supported");
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byte b[], size_t n) {
+    Instance *c = (Instance *)comp;
+    if (!c) return fmi2Error;
+    if (!state || !b) return ERR(c, "fmi2SerializeFMUstate: NULL pointer");
+    if (n != sizeof(Snapshot)) return ERR(c, "fmi2SerializeFMUstate: size %zu, expected %zu", n, sizeof(Snapshot));
+    memcpy(b, state, sizeof(Snapshot));
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte b[], size_t n, fmi2FMUstate *state) {
+    Instance *c = (Instance *)comp;
+    if (!c) return fmi2Error;
+    if (!b || !state) return ERR(c, "fmi2DeSerializeFMUstate: NULL pointer");
+    Snapshot tmp;
+    if (n != sizeof tmp) return ERR(c, "fmi2DeSerializeFMUstate: %zu bytes, expected %zu", n, sizeof tmp);
+    memcpy(&tmp, b, sizeof tmp);
+    if (tmp.magic != QW_STATE_MAGIC || strncmp(tmp.guid, QW_GUID, sizeof tmp.guid) != 0)
+        return ERR(c, "fmi2DeSerializeFMUstate: not a serialised state of this model (magic or GUID)");
+    Snapshot *s = (Snapshot *)*state;
+    if (!s) s = malloc(sizeof *s);
+    if (!s) return ERR(c, "fmi2DeSerializeFMUstate: out of memory");
+    *s = tmp;
+    *state = s;
+    return fmi2OK;
 }
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                         const fmi2ValueReference z[], size_t nz,
@@ -406,6 +484,7 @@ fmi2Status fmi2EnterEventMode(fmi2Component comp) {
 fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2NewDiscreteStates", ST_EVENT)) return fmi2Error;
+    if (!info) return ERR(c, "fmi2NewDiscreteStates: NULL eventInfo");
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
@@ -427,6 +506,7 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUS
     (void)noSetFMUStatePriorToCurrentPoint;
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2CompletedIntegratorStep", ST_CONT)) return fmi2Error;
+    if (!enterEventMode || !terminateSimulation) return ERR(c, "fmi2CompletedIntegratorStep: NULL pointer");
     *enterEventMode = fmi2False;
     *terminateSimulation = fmi2False;
     return fmi2OK;
@@ -435,6 +515,7 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUS
 fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real time) {
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2SetTime", ST_EVENT | ST_CONT)) return fmi2Error;
+    if (!isfinite(time)) return ERR(c, "fmi2SetTime: time %g is not finite", time);
     c->time = time;
     return fmi2OK;
 }
@@ -443,6 +524,7 @@ fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2SetContinuousStates", ST_CONT)) return fmi2Error;
     if (nx != QW_NX) return ERR(c, "fmi2SetContinuousStates: nx = %zu, expected %d", nx, QW_NX);
+    if (!x) return ERR(c, "fmi2SetContinuousStates: NULL array");
     for (size_t i = 0; i < nx; i++)
         if (!isfinite(x[i]))
             return ERR(c, "fmi2SetContinuousStates: %s is not finite", qw_real_name[VR_x_1 + i]);
@@ -455,8 +537,12 @@ fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real dx[], size_t nx) {
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2GetDerivatives", ST_INIT | ST_RUNNING | ST_TERMINATED)) return fmi2Error;
     if (nx != QW_NX) return ERR(c, "fmi2GetDerivatives: nx = %zu, expected %d", nx, QW_NX);
+    if (!dx) return ERR(c, "fmi2GetDerivatives: NULL array");
     update_outputs(c);
     memcpy(dx, c->r + VR_der_x_1, nx * sizeof(double));
+    for (size_t i = 0; i < nx; i++)
+        if (!isfinite(dx[i]))
+            return ERR(c, "fmi2GetDerivatives: %s is not finite at t=%g", qw_real_name[VR_der_x_1 + i], c->time);
     return fmi2OK;
 }
 
@@ -471,6 +557,7 @@ fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) 
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2GetContinuousStates", ST_INIT | ST_RUNNING | ST_TERMINATED)) return fmi2Error;
     if (nx != QW_NX) return ERR(c, "fmi2GetContinuousStates: nx = %zu, expected %d", nx, QW_NX);
+    if (!x) return ERR(c, "fmi2GetContinuousStates: NULL array");
     memcpy(x, c->r + VR_x_1, nx * sizeof(double));
     return fmi2OK;
 }
@@ -478,6 +565,8 @@ fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx) {
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2GetNominalsOfContinuousStates", ~0)) return fmi2Error;
+    if (nx != QW_NX) return ERR(c, "fmi2GetNominalsOfContinuousStates: nx = %zu, expected %d", nx, QW_NX);
+    if (!x) return ERR(c, "fmi2GetNominalsOfContinuousStates: NULL array");
     for (size_t i = 0; i < nx; i++) x[i] = 1.0;
     return fmi2OK;
 }
@@ -501,11 +590,19 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean no
     Instance *c = (Instance *)comp;
     if (!allowed(c, "fmi2DoStep", ST_STEP) || c->type != fmi2CoSimulation) return fmi2Error;
     if (!(h > 0.0) || !isfinite(h)) return ERR(c, "fmi2DoStep: communication step %g must be > 0", h);
-    /* sub-steps of equal length no larger than dt_internal, so the step ends exactly at t + h */
+    if (!(fabs(t - c->time) <= 1e-9 * fmax(1.0, fabs(c->time))))
+        return ERR(c, "fmi2DoStep: communication point %.17g is not the FMU's time %.17g", t, c->time);
+    /* sub-steps of equal length no larger than dt_internal, so the step ends exactly at t + h;
+     * counted in double (no overflow) and bounded by max_substeps */
     const double dt = c->r[VR_dt_internal];
-    long n = (long)ceil(h / dt * (1.0 - 1e-12));
-    if (n < 1) n = 1;
-    const double sub = h / (double)n;
+    double nd = ceil(h / dt * (1.0 - 1e-12));
+    if (nd < 1.0) nd = 1.0;
+    if (!(nd <= c->r[VR_max_substeps]))
+        return ERR(c, "fmi2DoStep: a step of %g s needs %.3g internal steps of dt_internal = %g s, more than "
+                   "max_substeps = %.3g (shorten the step, or raise dt_internal or max_substeps)", h, nd, dt,
+                   c->r[VR_max_substeps]);
+    const long n = (long)nd;
+    const double sub = h / nd;
     double *st = c->r + VR_x_1;
     for (long k = 0; k < n; k++) qw_step(&c->p, st, c->r + VR_omega_1, sub);
     c->time = t + h;
@@ -526,11 +623,14 @@ fmi2Status fmi2CancelStep(fmi2Component c) {
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) {
     (void)s; (void)v;
+    if (!c) return fmi2Error;
     return ERR((Instance *)c, "fmi2GetStatus: not supported (doStep is synchronous)");
 }
 fmi2Status fmi2GetRealStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Real *v) {
     Instance *c = (Instance *)comp;
-    if (c && s == fmi2LastSuccessfulTime) {
+    if (!c) return fmi2Error;
+    if (!v) return ERR(c, "fmi2GetRealStatus: NULL value pointer");
+    if (s == fmi2LastSuccessfulTime) {
         *v = c->time;
         return fmi2OK;
     }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #define INFLOW_MAX_ITER 100
+#define QW_SO3_GAIN 1e4     /* 1/s, rate of the SO(3)-stabilising term of dR (Model Exchange) */
 #define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
 #define V_TIP_STOPPED 1e-9   /* m/s: below this tip speed the rotor is treated as stopped */
 /* m/s (~6 rad/s, 0.7 % of hover): below this tip speed the blade-element/momentum model does not
@@ -229,11 +230,22 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
     cross(W, JW, WxJW);
     dst[0] = v[0]; dst[1] = v[1]; dst[2] = v[2];                          /* eq. EC1 */
     for (int i = 0; i < 3; i++) dst[3 + i] = F[i] / p->m;                /* eq. EC2 */
-    for (int i = 0; i < 3; i++) {                                         /* eq. EC3: R hat(W) */
+    /* eq. EC3, dR = R hat(W), plus a term that vanishes on SO(3) and pulls a drifting R back:
+     * - (k/2) R (R^T R - I). Model Exchange integrates R as 9 free states; with this term the
+     * orthonormality error E = R^T R - I obeys dE/dt = -k E + O(E^2) + [E, hat(W)], so a solver's
+     * local errors decay at rate k instead of accumulating (tests/test_fmu_integrator.py). The
+     * Co-Simulation integrator (CF4 on SO(3)) does not use dR and is unaffected. */
+    double E[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            E[3 * i + j] = R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j);
+    for (int i = 0; i < 3; i++) {
         const double *Ri = R + 3 * i;
         dst[6 + 3 * i + 0] = Ri[1] * W[2] - Ri[2] * W[1];
         dst[6 + 3 * i + 1] = Ri[2] * W[0] - Ri[0] * W[2];
         dst[6 + 3 * i + 2] = Ri[0] * W[1] - Ri[1] * W[0];
+        for (int j = 0; j < 3; j++)
+            dst[6 + 3 * i + j] -= 0.5 * QW_SO3_GAIN * (Ri[0] * E[j] + Ri[1] * E[3 + j] + Ri[2] * E[6 + j]);
     }
     for (int i = 0; i < 3; i++) dst[15 + i] = (Mb[i] - WxJW[i]) / p->J[i]; /* eq. EC4 */
 

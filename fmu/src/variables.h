@@ -2,6 +2,8 @@
 #ifndef QW_VARIABLES_H
 #define QW_VARIABLES_H
 
+#include <math.h>
+
 enum {
     VR_m = 0,
     VR_J_11 = 1,
@@ -21,104 +23,105 @@ enum {
     VR_C_d = 15,
     VR_g = 16,
     VR_dt_internal = 17,
-    VR_x0_1 = 18,
-    VR_x0_2 = 19,
-    VR_x0_3 = 20,
-    VR_v0_1 = 21,
-    VR_v0_2 = 22,
-    VR_v0_3 = 23,
-    VR_R0_11 = 24,
-    VR_R0_12 = 25,
-    VR_R0_13 = 26,
-    VR_R0_21 = 27,
-    VR_R0_22 = 28,
-    VR_R0_23 = 29,
-    VR_R0_31 = 30,
-    VR_R0_32 = 31,
-    VR_R0_33 = 32,
-    VR_Omega0_1 = 33,
-    VR_Omega0_2 = 34,
-    VR_Omega0_3 = 35,
-    VR_omega_1 = 36,
-    VR_omega_2 = 37,
-    VR_omega_3 = 38,
-    VR_omega_4 = 39,
-    VR_vw_1 = 40,
-    VR_vw_2 = 41,
-    VR_vw_3 = 42,
-    VR_x_1 = 43,
-    VR_x_2 = 44,
-    VR_x_3 = 45,
-    VR_v_1 = 46,
-    VR_v_2 = 47,
-    VR_v_3 = 48,
-    VR_R_11 = 49,
-    VR_R_12 = 50,
-    VR_R_13 = 51,
-    VR_R_21 = 52,
-    VR_R_22 = 53,
-    VR_R_23 = 54,
-    VR_R_31 = 55,
-    VR_R_32 = 56,
-    VR_R_33 = 57,
-    VR_Omega_1 = 58,
-    VR_Omega_2 = 59,
-    VR_Omega_3 = 60,
-    VR_der_x_1 = 61,
-    VR_der_x_2 = 62,
-    VR_der_x_3 = 63,
-    VR_der_v_1 = 64,
-    VR_der_v_2 = 65,
-    VR_der_v_3 = 66,
-    VR_der_R_11 = 67,
-    VR_der_R_12 = 68,
-    VR_der_R_13 = 69,
-    VR_der_R_21 = 70,
-    VR_der_R_22 = 71,
-    VR_der_R_23 = 72,
-    VR_der_R_31 = 73,
-    VR_der_R_32 = 74,
-    VR_der_R_33 = 75,
-    VR_der_Omega_1 = 76,
-    VR_der_Omega_2 = 77,
-    VR_der_Omega_3 = 78,
-    VR_T_1 = 79,
-    VR_T_2 = 80,
-    VR_T_3 = 81,
-    VR_T_4 = 82,
-    VR_Q_1 = 83,
-    VR_Q_2 = 84,
-    VR_Q_3 = 85,
-    VR_Q_4 = 86,
-    VR_C_T_1 = 87,
-    VR_C_T_2 = 88,
-    VR_C_T_3 = 89,
-    VR_C_T_4 = 90,
-    VR_lambda_1 = 91,
-    VR_lambda_2 = 92,
-    VR_lambda_3 = 93,
-    VR_lambda_4 = 94,
-    VR_alpha_1 = 95,
-    VR_alpha_2 = 96,
-    VR_alpha_3 = 97,
-    VR_alpha_4 = 98,
-    VR_F_1 = 99,
-    VR_F_2 = 100,
-    VR_F_3 = 101,
-    VR_M_1 = 102,
-    VR_M_2 = 103,
-    VR_M_3 = 104,
-    VR_Delta1_1 = 105,
-    VR_Delta1_2 = 106,
-    VR_Delta1_3 = 107,
-    VR_Delta2_1 = 108,
-    VR_Delta2_2 = 109,
-    VR_Delta2_3 = 110,
-    VR_inflow_residual = 111,
-    VR_C_T_prime = 112,
-    VR_C_TQ = 113,
-    VR_omega_hover = 114,
-    QW_N_REAL = 115
+    VR_max_substeps = 18,
+    VR_x0_1 = 19,
+    VR_x0_2 = 20,
+    VR_x0_3 = 21,
+    VR_v0_1 = 22,
+    VR_v0_2 = 23,
+    VR_v0_3 = 24,
+    VR_R0_11 = 25,
+    VR_R0_12 = 26,
+    VR_R0_13 = 27,
+    VR_R0_21 = 28,
+    VR_R0_22 = 29,
+    VR_R0_23 = 30,
+    VR_R0_31 = 31,
+    VR_R0_32 = 32,
+    VR_R0_33 = 33,
+    VR_Omega0_1 = 34,
+    VR_Omega0_2 = 35,
+    VR_Omega0_3 = 36,
+    VR_omega_1 = 37,
+    VR_omega_2 = 38,
+    VR_omega_3 = 39,
+    VR_omega_4 = 40,
+    VR_vw_1 = 41,
+    VR_vw_2 = 42,
+    VR_vw_3 = 43,
+    VR_x_1 = 44,
+    VR_x_2 = 45,
+    VR_x_3 = 46,
+    VR_v_1 = 47,
+    VR_v_2 = 48,
+    VR_v_3 = 49,
+    VR_R_11 = 50,
+    VR_R_12 = 51,
+    VR_R_13 = 52,
+    VR_R_21 = 53,
+    VR_R_22 = 54,
+    VR_R_23 = 55,
+    VR_R_31 = 56,
+    VR_R_32 = 57,
+    VR_R_33 = 58,
+    VR_Omega_1 = 59,
+    VR_Omega_2 = 60,
+    VR_Omega_3 = 61,
+    VR_der_x_1 = 62,
+    VR_der_x_2 = 63,
+    VR_der_x_3 = 64,
+    VR_der_v_1 = 65,
+    VR_der_v_2 = 66,
+    VR_der_v_3 = 67,
+    VR_der_R_11 = 68,
+    VR_der_R_12 = 69,
+    VR_der_R_13 = 70,
+    VR_der_R_21 = 71,
+    VR_der_R_22 = 72,
+    VR_der_R_23 = 73,
+    VR_der_R_31 = 74,
+    VR_der_R_32 = 75,
+    VR_der_R_33 = 76,
+    VR_der_Omega_1 = 77,
+    VR_der_Omega_2 = 78,
+    VR_der_Omega_3 = 79,
+    VR_T_1 = 80,
+    VR_T_2 = 81,
+    VR_T_3 = 82,
+    VR_T_4 = 83,
+    VR_Q_1 = 84,
+    VR_Q_2 = 85,
+    VR_Q_3 = 86,
+    VR_Q_4 = 87,
+    VR_C_T_1 = 88,
+    VR_C_T_2 = 89,
+    VR_C_T_3 = 90,
+    VR_C_T_4 = 91,
+    VR_lambda_1 = 92,
+    VR_lambda_2 = 93,
+    VR_lambda_3 = 94,
+    VR_lambda_4 = 95,
+    VR_alpha_1 = 96,
+    VR_alpha_2 = 97,
+    VR_alpha_3 = 98,
+    VR_alpha_4 = 99,
+    VR_F_1 = 100,
+    VR_F_2 = 101,
+    VR_F_3 = 102,
+    VR_M_1 = 103,
+    VR_M_2 = 104,
+    VR_M_3 = 105,
+    VR_Delta1_1 = 106,
+    VR_Delta1_2 = 107,
+    VR_Delta1_3 = 108,
+    VR_Delta2_1 = 109,
+    VR_Delta2_2 = 110,
+    VR_Delta2_3 = 111,
+    VR_inflow_residual = 112,
+    VR_C_T_prime = 113,
+    VR_C_TQ = 114,
+    VR_omega_hover = 115,
+    QW_N_REAL = 116
 };
 
 #define VRI_inflow_failures 0
@@ -126,7 +129,7 @@ enum {
 #define VRB_aero 0
 #define QW_N_BOOLEAN 1
 
-#define QW_GUID "{8c4e2a61-7d0b-4f55-9a3e-2b1f0c9d6e71}"
+#define QW_GUID "{01744d57-84df-5751-bd45-ae605249870b}"
 enum { QW_PARAM = 0, QW_INPUT, QW_STATE, QW_DERIVATIVE, QW_OUTPUT, QW_CALCULATED };
 static const double qw_real_start[QW_N_REAL] = {
     4.34, /* m */
@@ -147,6 +150,7 @@ static const double qw_real_start[QW_N_REAL] = {
     0.1, /* C_d */
     9.81, /* g */
     0.001, /* dt_internal */
+    1000000.0, /* max_substeps */
     0.0, /* x0_1 */
     0.0, /* x0_2 */
     0.0, /* x0_3 */
@@ -165,10 +169,10 @@ static const double qw_real_start[QW_N_REAL] = {
     0.0, /* Omega0_1 */
     0.0, /* Omega0_2 */
     0.0, /* Omega0_3 */
-    0.0, /* omega_1 */
-    0.0, /* omega_2 */
-    0.0, /* omega_3 */
-    0.0, /* omega_4 */
+    880.7605152935089, /* omega_1 */
+    880.7605152935089, /* omega_2 */
+    880.7605152935089, /* omega_3 */
+    880.7605152935089, /* omega_4 */
     0.0, /* vw_1 */
     0.0, /* vw_2 */
     0.0, /* vw_3 */
@@ -264,6 +268,7 @@ static const char *const qw_real_name[QW_N_REAL] = {
     "C_d",
     "g",
     "dt_internal",
+    "max_substeps",
     "x0_1",
     "x0_2",
     "x0_3",
@@ -381,6 +386,7 @@ static const unsigned char qw_real_kind[QW_N_REAL] = {
     0, /* C_d */
     0, /* g */
     0, /* dt_internal */
+    0, /* max_substeps */
     0, /* x0_1 */
     0, /* x0_2 */
     0, /* x0_3 */
@@ -479,8 +485,244 @@ static const unsigned char qw_real_kind[QW_N_REAL] = {
     5, /* C_TQ */
     5, /* omega_hover */
 };
+static const double qw_real_min[QW_N_REAL] = {
+    -HUGE_VAL, /* m */
+    -HUGE_VAL, /* J_11 */
+    -HUGE_VAL, /* J_22 */
+    -HUGE_VAL, /* J_33 */
+    -HUGE_VAL, /* d_h */
+    -1.0, /* d_v */
+    -HUGE_VAL, /* r_p */
+    -HUGE_VAL, /* chord */
+    1.0, /* N_b */
+    -HUGE_VAL, /* C_la */
+    -HUGE_VAL, /* theta_0 */
+    -HUGE_VAL, /* rho */
+    0.0, /* C_D0 */
+    0.0, /* C_alpha */
+    0.0, /* K_beta */
+    0.0, /* C_d */
+    -HUGE_VAL, /* g */
+    -HUGE_VAL, /* dt_internal */
+    1.0, /* max_substeps */
+    -HUGE_VAL, /* x0_1 */
+    -HUGE_VAL, /* x0_2 */
+    -HUGE_VAL, /* x0_3 */
+    -HUGE_VAL, /* v0_1 */
+    -HUGE_VAL, /* v0_2 */
+    -HUGE_VAL, /* v0_3 */
+    -HUGE_VAL, /* R0_11 */
+    -HUGE_VAL, /* R0_12 */
+    -HUGE_VAL, /* R0_13 */
+    -HUGE_VAL, /* R0_21 */
+    -HUGE_VAL, /* R0_22 */
+    -HUGE_VAL, /* R0_23 */
+    -HUGE_VAL, /* R0_31 */
+    -HUGE_VAL, /* R0_32 */
+    -HUGE_VAL, /* R0_33 */
+    -HUGE_VAL, /* Omega0_1 */
+    -HUGE_VAL, /* Omega0_2 */
+    -HUGE_VAL, /* Omega0_3 */
+    0.0, /* omega_1 */
+    0.0, /* omega_2 */
+    0.0, /* omega_3 */
+    0.0, /* omega_4 */
+    -200.0, /* vw_1 */
+    -200.0, /* vw_2 */
+    -200.0, /* vw_3 */
+    -HUGE_VAL, /* x_1 */
+    -HUGE_VAL, /* x_2 */
+    -HUGE_VAL, /* x_3 */
+    -HUGE_VAL, /* v_1 */
+    -HUGE_VAL, /* v_2 */
+    -HUGE_VAL, /* v_3 */
+    -HUGE_VAL, /* R_11 */
+    -HUGE_VAL, /* R_12 */
+    -HUGE_VAL, /* R_13 */
+    -HUGE_VAL, /* R_21 */
+    -HUGE_VAL, /* R_22 */
+    -HUGE_VAL, /* R_23 */
+    -HUGE_VAL, /* R_31 */
+    -HUGE_VAL, /* R_32 */
+    -HUGE_VAL, /* R_33 */
+    -HUGE_VAL, /* Omega_1 */
+    -HUGE_VAL, /* Omega_2 */
+    -HUGE_VAL, /* Omega_3 */
+    -HUGE_VAL, /* der(x_1) */
+    -HUGE_VAL, /* der(x_2) */
+    -HUGE_VAL, /* der(x_3) */
+    -HUGE_VAL, /* der(v_1) */
+    -HUGE_VAL, /* der(v_2) */
+    -HUGE_VAL, /* der(v_3) */
+    -HUGE_VAL, /* der(R_11) */
+    -HUGE_VAL, /* der(R_12) */
+    -HUGE_VAL, /* der(R_13) */
+    -HUGE_VAL, /* der(R_21) */
+    -HUGE_VAL, /* der(R_22) */
+    -HUGE_VAL, /* der(R_23) */
+    -HUGE_VAL, /* der(R_31) */
+    -HUGE_VAL, /* der(R_32) */
+    -HUGE_VAL, /* der(R_33) */
+    -HUGE_VAL, /* der(Omega_1) */
+    -HUGE_VAL, /* der(Omega_2) */
+    -HUGE_VAL, /* der(Omega_3) */
+    -HUGE_VAL, /* T_1 */
+    -HUGE_VAL, /* T_2 */
+    -HUGE_VAL, /* T_3 */
+    -HUGE_VAL, /* T_4 */
+    -HUGE_VAL, /* Q_1 */
+    -HUGE_VAL, /* Q_2 */
+    -HUGE_VAL, /* Q_3 */
+    -HUGE_VAL, /* Q_4 */
+    -HUGE_VAL, /* C_T_1 */
+    -HUGE_VAL, /* C_T_2 */
+    -HUGE_VAL, /* C_T_3 */
+    -HUGE_VAL, /* C_T_4 */
+    -HUGE_VAL, /* lambda_1 */
+    -HUGE_VAL, /* lambda_2 */
+    -HUGE_VAL, /* lambda_3 */
+    -HUGE_VAL, /* lambda_4 */
+    -HUGE_VAL, /* alpha_1 */
+    -HUGE_VAL, /* alpha_2 */
+    -HUGE_VAL, /* alpha_3 */
+    -HUGE_VAL, /* alpha_4 */
+    -HUGE_VAL, /* F_1 */
+    -HUGE_VAL, /* F_2 */
+    -HUGE_VAL, /* F_3 */
+    -HUGE_VAL, /* M_1 */
+    -HUGE_VAL, /* M_2 */
+    -HUGE_VAL, /* M_3 */
+    -HUGE_VAL, /* Delta1_1 */
+    -HUGE_VAL, /* Delta1_2 */
+    -HUGE_VAL, /* Delta1_3 */
+    -HUGE_VAL, /* Delta2_1 */
+    -HUGE_VAL, /* Delta2_2 */
+    -HUGE_VAL, /* Delta2_3 */
+    -HUGE_VAL, /* inflow_residual */
+    -HUGE_VAL, /* C_T_prime */
+    -HUGE_VAL, /* C_TQ */
+    -HUGE_VAL, /* omega_hover */
+};
+static const double qw_real_max[QW_N_REAL] = {
+    HUGE_VAL, /* m */
+    HUGE_VAL, /* J_11 */
+    HUGE_VAL, /* J_22 */
+    HUGE_VAL, /* J_33 */
+    HUGE_VAL, /* d_h */
+    1.0, /* d_v */
+    HUGE_VAL, /* r_p */
+    HUGE_VAL, /* chord */
+    12.0, /* N_b */
+    HUGE_VAL, /* C_la */
+    1.5707963267948966, /* theta_0 */
+    HUGE_VAL, /* rho */
+    HUGE_VAL, /* C_D0 */
+    HUGE_VAL, /* C_alpha */
+    HUGE_VAL, /* K_beta */
+    HUGE_VAL, /* C_d */
+    HUGE_VAL, /* g */
+    1.0, /* dt_internal */
+    1000000000000.0, /* max_substeps */
+    HUGE_VAL, /* x0_1 */
+    HUGE_VAL, /* x0_2 */
+    HUGE_VAL, /* x0_3 */
+    HUGE_VAL, /* v0_1 */
+    HUGE_VAL, /* v0_2 */
+    HUGE_VAL, /* v0_3 */
+    HUGE_VAL, /* R0_11 */
+    HUGE_VAL, /* R0_12 */
+    HUGE_VAL, /* R0_13 */
+    HUGE_VAL, /* R0_21 */
+    HUGE_VAL, /* R0_22 */
+    HUGE_VAL, /* R0_23 */
+    HUGE_VAL, /* R0_31 */
+    HUGE_VAL, /* R0_32 */
+    HUGE_VAL, /* R0_33 */
+    HUGE_VAL, /* Omega0_1 */
+    HUGE_VAL, /* Omega0_2 */
+    HUGE_VAL, /* Omega0_3 */
+    10000.0, /* omega_1 */
+    10000.0, /* omega_2 */
+    10000.0, /* omega_3 */
+    10000.0, /* omega_4 */
+    200.0, /* vw_1 */
+    200.0, /* vw_2 */
+    200.0, /* vw_3 */
+    HUGE_VAL, /* x_1 */
+    HUGE_VAL, /* x_2 */
+    HUGE_VAL, /* x_3 */
+    HUGE_VAL, /* v_1 */
+    HUGE_VAL, /* v_2 */
+    HUGE_VAL, /* v_3 */
+    HUGE_VAL, /* R_11 */
+    HUGE_VAL, /* R_12 */
+    HUGE_VAL, /* R_13 */
+    HUGE_VAL, /* R_21 */
+    HUGE_VAL, /* R_22 */
+    HUGE_VAL, /* R_23 */
+    HUGE_VAL, /* R_31 */
+    HUGE_VAL, /* R_32 */
+    HUGE_VAL, /* R_33 */
+    HUGE_VAL, /* Omega_1 */
+    HUGE_VAL, /* Omega_2 */
+    HUGE_VAL, /* Omega_3 */
+    HUGE_VAL, /* der(x_1) */
+    HUGE_VAL, /* der(x_2) */
+    HUGE_VAL, /* der(x_3) */
+    HUGE_VAL, /* der(v_1) */
+    HUGE_VAL, /* der(v_2) */
+    HUGE_VAL, /* der(v_3) */
+    HUGE_VAL, /* der(R_11) */
+    HUGE_VAL, /* der(R_12) */
+    HUGE_VAL, /* der(R_13) */
+    HUGE_VAL, /* der(R_21) */
+    HUGE_VAL, /* der(R_22) */
+    HUGE_VAL, /* der(R_23) */
+    HUGE_VAL, /* der(R_31) */
+    HUGE_VAL, /* der(R_32) */
+    HUGE_VAL, /* der(R_33) */
+    HUGE_VAL, /* der(Omega_1) */
+    HUGE_VAL, /* der(Omega_2) */
+    HUGE_VAL, /* der(Omega_3) */
+    HUGE_VAL, /* T_1 */
+    HUGE_VAL, /* T_2 */
+    HUGE_VAL, /* T_3 */
+    HUGE_VAL, /* T_4 */
+    HUGE_VAL, /* Q_1 */
+    HUGE_VAL, /* Q_2 */
+    HUGE_VAL, /* Q_3 */
+    HUGE_VAL, /* Q_4 */
+    HUGE_VAL, /* C_T_1 */
+    HUGE_VAL, /* C_T_2 */
+    HUGE_VAL, /* C_T_3 */
+    HUGE_VAL, /* C_T_4 */
+    HUGE_VAL, /* lambda_1 */
+    HUGE_VAL, /* lambda_2 */
+    HUGE_VAL, /* lambda_3 */
+    HUGE_VAL, /* lambda_4 */
+    HUGE_VAL, /* alpha_1 */
+    HUGE_VAL, /* alpha_2 */
+    HUGE_VAL, /* alpha_3 */
+    HUGE_VAL, /* alpha_4 */
+    HUGE_VAL, /* F_1 */
+    HUGE_VAL, /* F_2 */
+    HUGE_VAL, /* F_3 */
+    HUGE_VAL, /* M_1 */
+    HUGE_VAL, /* M_2 */
+    HUGE_VAL, /* M_3 */
+    HUGE_VAL, /* Delta1_1 */
+    HUGE_VAL, /* Delta1_2 */
+    HUGE_VAL, /* Delta1_3 */
+    HUGE_VAL, /* Delta2_1 */
+    HUGE_VAL, /* Delta2_2 */
+    HUGE_VAL, /* Delta2_3 */
+    HUGE_VAL, /* inflow_residual */
+    HUGE_VAL, /* C_T_prime */
+    HUGE_VAL, /* C_TQ */
+    HUGE_VAL, /* omega_hover */
+};
 static const unsigned char qw_real_positive[QW_N_REAL] = {
-    1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+    1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
 };
 static const char *const qw_integer_name[QW_N_INTEGER] = {
     "inflow_failures",
