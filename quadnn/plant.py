@@ -15,6 +15,7 @@ import copy
 import ctypes
 import os
 import shutil
+import struct
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -277,6 +278,33 @@ class Plant:
         x, v, R, Omega = layout.state_parts(self.out)
         return {"x": x.copy(), "v": v.copy(), "R": R.copy(), "Omega": Omega.copy()}
 
+    # ------------------------------------------------------------------ checkpoints
+    def snapshot(self) -> bytes:
+        """Everything the instance holds (the FMU's serialised FMI state: parameters, inputs, states,
+        time, mode) as bytes: a checkpoint to :meth:`restore` here later, or into another instance
+        of the same FMU binary to fork the flight (:meth:`BatchPlant.fork`)."""
+        fmu = self._fmu
+        st = self._call(fmu.getFMUState)
+        try:
+            blob = bytes(self._call(fmu.serializeFMUState, st))
+        finally:
+            self._call(fmu.freeFMUState, st)
+        return struct.pack("<d", self.time) + blob
+
+    def restore(self, snapshot: bytes) -> np.ndarray:
+        """Continue from a :meth:`snapshot` (of this or another instance): bit for bit as the
+        instance it was taken from would have. Returns ``out``."""
+        (t,) = struct.unpack_from("<d", snapshot)
+        fmu = self._fmu
+        st = self._call(fmu.deserializeFMUState, snapshot[8:])
+        try:
+            self._call(fmu.setFMUState, st)
+        finally:
+            self._call(fmu.freeFMUState, st)
+        self.time = t
+        self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
+        return self.out
+
 
 class BatchPlant:
     """``n`` Co-Simulation instances of the FMU, stepped together.
@@ -410,6 +438,16 @@ class BatchPlant:
         for i, p in enumerate(self.plants):
             p.reset(params, pick(x0, i, (3,)), pick(v0, i, (3,)), pick(R0, i, (3, 3)), pick(Omega0, i, (3,)))
         self.time = 0.0
+        self.set_active(np.ones(self.n, dtype=bool))
+        self._gather_outputs()
+        return self.out
+
+    def fork(self, snapshot: bytes) -> np.ndarray:
+        """Every instance continues from one :meth:`Plant.snapshot` (e.g. a vehicle trimmed once in
+        steady wind, then flown by many Monte-Carlo seeds). Returns ``out``."""
+        for p in self.plants:
+            p.restore(snapshot)
+        self.time = self.plants[0].time
         self.set_active(np.ones(self.n, dtype=bool))
         self._gather_outputs()
         return self.out

@@ -42,7 +42,8 @@ def test_nan_input_is_rejected_and_the_state_is_kept(plant):
         plant.step([880.0, np.nan, 880.0, 880.0], [0, 0, 0], 0.01)
     with pytest.raises(PlantError, match="vw_3 = inf is not finite"):
         plant.step([880.0] * 4, [0, 0, np.inf], 0.01)
-    with pytest.raises(PlantError, match=r"^fmi2SetReal returned status 3: fmi2SetReal: omega_1 = -5 is outside \[0, 10000\]$"):
+    only_this = r"^fmi2SetReal returned status 3: fmi2SetReal: omega_1 = -5 is outside \[0, 10000\]$"
+    with pytest.raises(PlantError, match=only_this):  # the earlier calls' messages are not repeated
         plant.step([-5.0, 880.0, 880.0, 880.0], [0, 0, 0], 0.01)
     np.testing.assert_array_equal(plant.state()["x"], before[:3])
     assert plant.time == pytest.approx(0.01, abs=1e-15)  # the failed calls advanced neither the FMU nor its clock
