@@ -18,6 +18,7 @@ import sys
 import tempfile
 import zipfile
 from pathlib import Path
+from typing import Any
 from xml.sax.saxutils import quoteattr
 
 from quadnn import layout
@@ -40,8 +41,8 @@ def vehicle_presets() -> dict[str, dict[str, float]]:
 
     out = {}
     for path in sorted(Path(CONF_DIR, "vehicle").glob("*.yaml")):
-        node = OmegaConf.to_container(OmegaConf.load(path))
-        given = {k: tuple(v) if isinstance(v, list) else v for k, v in dict(node or {}).items()}  # type: ignore[arg-type]
+        node: Any = OmegaConf.to_container(OmegaConf.load(path)) or {}
+        given: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in dict(node).items()}
         vehicle = Vehicle(**given)
         vehicle.validate(f"conf/vehicle/{path.name}")
         out[path.stem] = vehicle.fmu_params()
