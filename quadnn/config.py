@@ -269,7 +269,10 @@ def build(cfg: DictConfig | Config) -> Run:
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:
-    """The resolved config as flat ``a.b.c`` columns (lists as strings) for the summary row."""
+    """The resolved config as flat ``a.b.c`` columns for the summary row; a list stays a list
+    (a Parquet list column), its mappings as JSON text (e.g. ``wind.extra``)."""
+    import json
+
     node = OmegaConf.structured(cfg) if not isinstance(cfg, DictConfig) else cfg
     data = OmegaConf.to_container(node, resolve=True)
     columns: dict[str, Any] = {}
@@ -279,7 +282,7 @@ def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:
             for k, v in d.items():
                 walk(v, f"{p}{k}.")
         elif isinstance(d, list):
-            columns[p[:-1]] = str(d)
+            columns[p[:-1]] = [json.dumps(x, sort_keys=True) if isinstance(x, dict | list) else x for x in d]
         else:
             columns[p[:-1]] = d
 

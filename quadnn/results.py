@@ -10,9 +10,11 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 from omegaconf import DictConfig
 
+from quadnn import columns
 from quadnn.config import Run, build, flatten
 from quadnn.params import ConfigError
 from quadnn.plots import flight_figures
@@ -56,14 +58,33 @@ class CorruptFileError(Exception):
 
 def write_atomic(df: pd.DataFrame, path: Path) -> Path:
     """Write ``df`` to ``path`` (Parquet) through a temporary name and a rename: readers see the old
-    file or the new one, never half of one."""
+    file or the new one, never half of one. Each field carries its unit and description as Parquet
+    field metadata (:mod:`quadnn.columns`; read back with :func:`units`)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        df.to_parquet(tmp, index=False)
+        table = pa.Table.from_pandas(df, preserve_index=False)
+        fields = []
+        for f in table.schema:
+            meta = {k: v for k, v in (("unit", columns.unit(f.name)), ("description", columns.description(f.name)))
+                    if v}  # fmt: skip
+            fields.append(f.with_metadata(meta) if meta else f)
+        pq.write_table(table.cast(pa.schema(fields, metadata=table.schema.metadata)), tmp)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
     return path
+
+
+def units(path: str | Path) -> dict[str, str]:
+    """Column -> unit of a table quadnn wrote (from its Parquet field metadata); columns without
+    a unit (ids, names, statuses) are absent."""
+    import pyarrow.parquet as pq
+
+    schema = pq.read_schema(path)
+    return {f.name: f.metadata[b"unit"].decode() for f in schema if f.metadata and b"unit" in f.metadata}
 
 
 def read_summary(path: Path) -> pd.DataFrame:
@@ -86,13 +107,18 @@ def summary_row(
     overrides: list[str] | None = None,
     choices: dict[str, str] | None = None,
     identity: dict[str, str] | None = None,
+    ids: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
-    """One job's row: status, reason, metrics, timing, identity, and the config flattened to columns."""
+    """One job's row: sweep and job ids, status, reason, metrics, timing, identity, and the config
+    flattened to columns (lists as lists; a config value that is null, e.g. ``plant.fmu`` when the
+    package's FMU is flown, is left out rather than stored as an all-null column)."""
     try:
         seed = int(cfg.sim.seed)
     except (TypeError, ValueError):  # an invalid config still gets its row
         seed = -1
     row: dict[str, Any] = {
+        "sweep": str((ids or {}).get("sweep", "")),
+        "job": int((ids or {}).get("job", 0)),
         "name": cfg.get("name", "flight"),
         "status": str(status),
         "reason": reason,
@@ -103,10 +129,10 @@ def summary_row(
     }
     row.update({m: metrics.get(m, "" if m == "graph_sha256" else float("nan")) for m in METRICS + TIMING})
     row.update({m: v for m, v in metrics.items() if m.startswith("final_norm_")})
-    row["overrides"] = " ".join(overrides or [])
+    row["overrides"] = list(overrides or [])
     row.update({f"choice.{k}": v for k, v in (choices or {}).items()})
     try:
-        row.update(flatten(cfg))
+        row.update({k: v for k, v in flatten(cfg).items() if v is not None})
     except Exception:  # an invalid config still gets its row
         pass
     return pd.DataFrame([row])
@@ -128,6 +154,7 @@ def run_flight(
     threads: int = 1,
     run: Run | None = None,
     identity: dict[str, str] | None = None,
+    ids: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
     """Validate, fly, and write ``timeseries.parquet``, ``summary.parquet`` and figures into ``out_dir``.
 
@@ -147,6 +174,8 @@ def run_flight(
         if res.timeseries is not None:
             ts = res.timeseries
             ts.insert(0, "name", run.cfg.name)
+            ts.insert(0, "job", np.int64((ids or {}).get("job", 0)))  # every row says where it is from
+            ts.insert(0, "sweep", str((ids or {}).get("sweep", "")))
             write_atomic(ts, out_dir / "timeseries.parquet")
             if run.cfg.figures and len(ts):
                 flight_figures(ts, out_dir / "figures", title=f"{run.cfg.name} ({run.cfg.controller.name})")
@@ -159,6 +188,6 @@ def run_flight(
         s, status, reason = {}, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500]
         (out_dir / "error.txt").write_text(traceback.format_exc())
     wall = float(s.get("wall_time", time.perf_counter() - t0))  # the flight's, one-off builds excluded
-    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity)
+    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity, ids)
     write_atomic(row, out_dir / "summary.parquet")  # last: a summary marks a complete job
     return row

@@ -8,6 +8,7 @@ import logging
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import yaml
 from hydra.experimental.callback import Callback
@@ -78,10 +79,8 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
         try:
             df = read_summary(path)
         except CorruptFileError as exc:  # kept, marked, and rerun by the same sweep command
-            df = pd.DataFrame(
-                [{"status": "corrupt", "reason": str(exc), "overrides": " ".join(_job_overrides(path.parent))}]
-            )
-        df.insert(0, "job", path.parent.name)
+            df = pd.DataFrame([{"status": "corrupt", "reason": str(exc), "overrides": _job_overrides(path.parent)}])
+        df["job"] = _job_number(path.parent.name)  # the directory's number (older summaries had none)
         frames.append(df)
         seen.add(" ".join(sorted(_job_overrides(path.parent))))
     for job_dir in sorted(sweep_dir.iterdir(), key=lambda p: _job_key(p.name)):
@@ -94,7 +93,7 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
         if " ".join(sorted(job)) not in seen:
             frames.append(_missing("", "never started", job))
     results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
-    results = uniform_columns(results)
+    results = _analyst_columns(uniform_columns(results), sweep_dir)
     if write:
         from quadnn.results import write_atomic
 
@@ -104,17 +103,58 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
 
 def _missing(job: str, reason: str, overrides: list[str]) -> pd.DataFrame:
     """The row of a job of the grid without a summary."""
-    return pd.DataFrame([{"job": job, "status": "missing", "reason": reason, "overrides": " ".join(overrides)}])
+    row = {"job": _job_number(job), "status": "missing", "reason": reason, "overrides": list(overrides)}
+    return pd.DataFrame([row])
+
+
+def _job_number(name: str) -> int:
+    """A job directory's number; -1 for a job of the grid that has none (never started)."""
+    return int(name) if name.isdigit() else -1
+
+
+def swept_keys(sweep_dir: Path) -> list[str]:
+    """The config keys a sweep varies: its preset's grid and the command line's lists and ranges."""
+    path = sweep_dir / "multirun.yaml"
+    if not path.exists():
+        return []
+    hydra_cfg = (yaml.safe_load(path.read_text()) or {}).get("hydra", {})
+    keys = list((hydra_cfg.get("sweeper", {}).get("params") or {}).keys())
+    for o in hydra_cfg.get("overrides", {}).get("task", []):
+        key, _, value = str(o).partition("=")
+        if "," in value or value.startswith(("range(", "choice(", "interval(")):
+            keys.append(key.lstrip("+~"))
+    return sorted(set(keys))
+
+
+def _analyst_columns(results: pd.DataFrame, sweep_dir: Path) -> pd.DataFrame:
+    """Sweep id and swept keys on every row, job numbers as integers, no all-null columns."""
+    results["sweep"] = sweep_dir.name
+    results["swept_keys"] = [swept_keys(sweep_dir)] * len(results)
+    results["job"] = results["job"].astype("int64")
+    first = ["sweep", "job"]
+    results = results[first + [c for c in results.columns if c not in first]]
+    return results.dropna(axis=1, how="all")
 
 
 def uniform_columns(df: pd.DataFrame) -> pd.DataFrame:
     """A column whose jobs disagree on the type (e.g. ``network.position.hidden``: 10 for ``mlp``,
     ``"[8, 8]"`` for ``deep``) becomes text in every row, so that Parquet can store it."""
     for c in [c for c in df.columns if df[c].dtype.kind == "O"]:
-        kinds = {type(v) for v in df[c] if v is not None and not (isinstance(v, float) and v != v)}
+        kinds = {_kind(v) for v in df[c] if v is not None and not (isinstance(v, float) and v != v)}
         if len(kinds) > 1:
             df[c] = [None if v is None or (isinstance(v, float) and v != v) else str(v) for v in df[c]]
     return df
+
+
+def _kind(v: Any) -> str:
+    """What Parquet must store: numbers together, then text, lists, the rest by type."""
+    if isinstance(v, bool):
+        return "bool"
+    if isinstance(v, int | float | np.integer | np.floating):
+        return "number"
+    if isinstance(v, list | tuple | np.ndarray):
+        return "list"
+    return type(v).__name__
 
 
 def _job_key(name: str) -> tuple[int, str]:

@@ -185,4 +185,6 @@ def test_config_validation_imports_no_simulation_module():
 def test_flatten_gives_one_column_per_leaf():
     flat = qconfig.flatten(_compose())
     assert flat["vehicle.m"] == 4.34 and flat["network.position.activation"] == "sigmoid"
-    assert flat["vehicle.J"] == "[0.082, 0.0845, 0.1377]" and flat["sim.rate"] == 500.0
+    assert flat["vehicle.J"] == [0.082, 0.0845, 0.1377] and flat["sim.rate"] == 500.0  # lists stay lists
+    extra = qconfig.flatten(_compose("+wind.extra=[{kind: sinusoid, amplitude: [1, 0, 0], period: 2.0}]"))
+    assert extra["wind.extra"] == ['{"amplitude": [1, 0, 0], "kind": "sinusoid", "period": 2.0}']  # JSON items

@@ -102,7 +102,7 @@ def test_a_truncated_summary_is_reported_marked_corrupt_and_rerun(tmp_path):
     assert c.returncode == 0, c.stderr
     res = pd.read_parquet(sweep / "results.parquet")
     corrupt = res[res.status == "corrupt"]
-    assert list(corrupt.job) == ["1"] and "summary.parquet" in corrupt.reason.iloc[0]
+    assert list(corrupt.job) == [1] and "summary.parquet" in corrupt.reason.iloc[0]
     _fly(*args, cwd=tmp_path)  # the same command reruns the corrupt job only
     assert "corrupt" in _logs(sweep) and "rerunning the job" in _logs(sweep)
     res = pd.read_parquet(sweep / "results.parquet")

@@ -46,7 +46,7 @@ def test_single_run_writes_tables_and_figures(tmp_path):
         "reason",
     ):
         assert col in s.columns, col
-    assert s["choice.controller"].iloc[0] == "adaptive" and "experiment=smoke" in s.overrides.iloc[0]
+    assert s["choice.controller"].iloc[0] == "adaptive" and "experiment=smoke" in list(s.overrides.iloc[0])
     assert {p.name for p in (out / "figures").glob("*.png")} >= {
         "position.png",
         "errors.png",
@@ -87,7 +87,11 @@ def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_pa
     res = pd.read_parquet(sweep / "results.parquet")  # written by the end-of-multirun callback
     assert len(res) == 4
     status = dict(
-        zip(res.overrides.str.contains("broken") + 2 * res.overrides.str.contains("=500"), res.status, strict=True)
+        zip(
+            res.overrides.map(" ".join).str.contains("broken") + 2 * res.overrides.map(" ".join).str.contains("=500"),
+            res.status,
+            strict=True,
+        )  # fmt: skip
     )
     assert status[0] == "ok" and status[2] == "diverged"
     assert status[1] == "failed" and status[3] == "failed"
@@ -97,9 +101,9 @@ def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_pa
     assert "position error > 1.0 m" in diverged
 
     # resume: remove one finished job's summary; the same command reruns only that job
-    ok_job = res[res.status == "ok"].job.iloc[0]
+    ok_job = str(res[res.status == "ok"].job.iloc[0])
     (sweep / ok_job / "summary.parquet").unlink()
-    other = sweep / res[res.status == "diverged"].job.iloc[0] / "summary.parquet"
+    other = sweep / str(res[res.status == "diverged"].job.iloc[0]) / "summary.parquet"
     mtime = other.stat().st_mtime_ns
     r2 = _run(*args, cwd=tmp_path)
     assert r2.returncode == 0, r2.stderr[-3000:]

@@ -53,8 +53,9 @@ def main(cfg: DictConfig) -> float:
     torch.set_num_threads(1)  # one thread per job: parallel jobs share the cores
     out = Path(hc.runtime.output_dir)
     job = hc.job.num if multirun else str(out)
-    meta: dict[str, Any] = {"overrides": list(hc.overrides.task),
-            "choices": {k: str(v) for k, v in hc.runtime.choices.items() if not k.startswith("hydra")}}  # fmt: skip
+    ids = {"sweep": Path(str(hc.sweep.dir)).name, "job": int(hc.job.num)} if multirun else {"sweep": out.name, "job": 0}
+    choices = {k: str(v) for k, v in hc.runtime.choices.items() if not k.startswith("hydra")}
+    meta: dict[str, Any] = {"overrides": list(hc.overrides.task), "choices": choices, "ids": ids}
     try:
         run, ident = _prepare(cfg)
     except Exception as exc:  # any error while building a job is that job's failed row

@@ -50,11 +50,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"invalid configuration: {exc}", file=sys.stderr)
         return 2
     rows, series = [], {}
-    for name, (cfg, run) in runs.items():
+    for job, (name, (cfg, run)) in enumerate(runs.items()):
         print(f"flying {name} ({run.sim.duration:g} s at {run.sim.rate:g} Hz) ...", flush=True)
         out = args.out / name
         row = run_flight(cfg, out, progress=not args.quiet, overrides=list(args.overrides),
-                         choices={"controller": name}, run=run)  # fmt: skip
+                         choices={"controller": name}, run=run, ids={"sweep": args.out.name, "job": job})  # fmt: skip
         rows.append(row)
         if (out / "timeseries.parquet").exists():
             series[name] = pd.read_parquet(out / "timeseries.parquet")

@@ -1,0 +1,66 @@
+"""What each column of quadnn's tables means: its unit and, where the name does not say it, what it covers.
+
+:func:`unit` and :func:`description` answer by column name for the time series (plant variables,
+the control period's columns, the reference), the summary rows (metrics, timing, identity) and
+the flattened config (``vehicle.m``, ``sim.rate``, ...). :func:`quadnn.results.write_atomic`
+stores both as Parquet field metadata (``unit``, ``description``), so any Parquet reader sees them;
+:func:`quadnn.results.units` reads them back. Units are FMI unit names ("1": dimensionless).
+"""
+
+from __future__ import annotations
+
+from quadnn._layout_names import UNITS as PLANT_UNITS
+
+#: column-name prefix -> unit, longest prefix first (period columns, reference, weights)
+_PREFIX = [
+    ("dDelta1_bar_", "N/s"), ("Delta1_bar_", "N"), ("Delta2_bar_", "N.m"), ("dOmega_c_", "rad/s2"),
+    ("Omega_c_", "rad/s"), ("eOmega_", "rad/s"), ("Rc_", "1"), ("ex_", "m"), ("ev_", "m/s"), ("eR_", "1"),
+    ("xd_", "m"), ("vd_", "m/s"), ("norm_", "1"), ("final_norm_", "1"), ("us_per_step_", "us"),
+]  # fmt: skip
+_EXACT = {
+    "t": "s", "Psi": "1", "f": "N", "saturated": "1", "yaw_given_up": "N.m",
+    "rmse_ex": "m", "max_ex": "m", "rmse_eR": "1", "max_eR": "1", "rmse_ex_all": "m", "saturation_share": "1",
+    "t_end": "s", "real_time_factor": "1", "build_time": "s", "wall_time": "s",
+    "sim.duration": "s", "sim.rate": "Hz", "sim.dt_internal": "s", "sim.transient": "s",
+    "sim.max_position_error": "m", "sim.x0_offset": "m", "sim.max_log_gb": "GB",
+    "wind.speed": "m/s", "wind.direction": "deg", "wind.altitude": "m", "wind.gust.amplitude": "m/s",
+    "wind.gust.start": "s", "wind.gust.duration": "s",
+    "controller.gains.kx_per_kg": "1/s2", "controller.gains.kv_per_kg": "1/s", "controller.gains.kR": "N.m/rad",
+    "controller.gains.kOmega": "N.m.s/rad", "vehicle.J": "kg.m2", "vehicle.omega_min": "rad/s",
+    "vehicle.omega_max": "rad/s",
+}  # fmt: skip
+_DESCRIPTIONS = {
+    "rmse_ex": "RMS of the position error |x - x_d| over t >= sim.transient (the transient excluded)",
+    "max_ex": "largest position error |x - x_d| over t >= sim.transient",
+    "rmse_eR": "RMS of the attitude error |e_R| over t >= sim.transient",
+    "max_eR": "largest attitude error |e_R| over t >= sim.transient",
+    "rmse_ex_all": "RMS of the position error over the whole flight, transient included",
+    "saturation_share": "fraction of the control periods flown (whole flight) with a rotor at its speed limit",
+    "t_end": "time the vehicle stopped (sim.duration unless it diverged or failed)",
+    "real_time_factor": "simulated time / wall time of the flight loop (one-off builds excluded)",
+    "build_time": "one-off compile time of the control period (0 when loaded from the cache)",
+    "wall_time": "wall time of the flight, one-off builds excluded",
+    "sweep": "the sweep's id: its directory name (a single run: its output directory's name)",
+    "job": "the job's number in its sweep (Hydra's job.num; -1: a grid job that never started)",
+    "swept_keys": "the config keys the sweep varies",
+    "vehicle": "index of the vehicle in its batch",
+}
+
+
+def unit(column: str) -> str | None:
+    """The unit of a table column by its name, or None when it has none (ids, names, flags)."""
+    if column in _EXACT:
+        return _EXACT[column]
+    if column.startswith("vehicle."):
+        return PLANT_UNITS.get(column[len("vehicle.") :])
+    if column in PLANT_UNITS and PLANT_UNITS[column]:
+        return PLANT_UNITS[column]
+    for prefix, u in _PREFIX:
+        if column.startswith(prefix):
+            return u
+    return None
+
+
+def description(column: str) -> str | None:
+    """What a column covers where its name does not say it (e.g. metrics after the transient)."""
+    return _DESCRIPTIONS.get(column)
