@@ -2,12 +2,13 @@
 #   make paper   set up .venv (pinned by constraints.txt) and run the paper's wind-rejection scenario
 #   make test    set up .venv and run the generated-file check, ruff, mypy and the whole test suite
 #   make test-fast   the inner loop (< 60 s once set up): ruff, mypy, the suite without the slow tests
+#   make test-ray    the Ray launcher's test, in .venv-ray (the [ray] extra, pinned by constraints-ray.txt)
 PYTHON ?= $(shell command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
 EXTRAS ?= test,optuna
 
-.PHONY: paper test test-fast setup fmu bench sweep clean
+.PHONY: paper test test-fast test-ray setup fmu bench sweep clean
 
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
@@ -35,6 +36,16 @@ test-fast: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/mypy
 	$(PY) -m pytest -q -m "not slow" -x
+
+# the [ray] extra needs cloudpickle < 3 (hydra-ray-launcher 1.2.2), so it has its own pins and venv
+.venv-ray/.installed: pyproject.toml constraints-ray.txt
+	test -x .venv-ray/bin/python || $(PYTHON) -m venv .venv-ray
+	.venv-ray/bin/python -m pip install --quiet --upgrade pip
+	.venv-ray/bin/python -m pip install --quiet -c constraints-ray.txt -e '.[ray,test]'
+	touch $@
+
+test-ray: .venv-ray/.installed
+	.venv-ray/bin/python -m pytest -q -m ray
 
 bench: setup
 	$(PY) benchmarks/plant_step.py
