@@ -21,6 +21,7 @@ setup: $(VENV)/.installed-$(EXTRAS)
 
 fmu: setup
 	$(PY) fmu/build.py --out build/QuadrotorWind.fmu
+	$(PY) fmu/build.py --fmi3 --out build/QuadrotorWind3.fmu
 
 paper: setup
 	$(PY) experiments/paper.py

@@ -430,10 +430,193 @@ def py_names() -> str:
     )
 
 
+# ---------------------------------------------------------------- FMI 3.0 (QuadrotorWind3.fmu)
+#: scalar families that become one FMI 3.0 array variable (the rest stay scalars)
+ARRAY_BASES = {"x", "v", "R", "Omega", "omega", "vw", "x0", "v0", "R0", "Omega0", "J", "T", "Q", "C_T", "lambda",
+               "alpha", "F", "M", "Delta1", "Delta2"}  # fmt: skip
+MODEL_IDENTIFIER_3 = MODEL_IDENTIFIER + "3"
+
+
+@dataclass(frozen=True)
+class Var3:
+    """One FMI 3.0 variable: a scalar of the 2.0 table, or an array of a family of them."""
+
+    name: str
+    type: str  # Float64 | Int32 | Boolean
+    members: tuple[Var, ...]
+    dims: tuple[int, ...]  # () for a scalar
+
+
+def _base(name: str) -> str:
+    if name.startswith("der(") and name.endswith(")"):
+        inner = _base(name[4:-1])
+        return f"der({inner})" if inner != name[4:-1] else name
+    head, sep, tail = name.rpartition("_")
+    return head if sep and tail.isdigit() and head in ARRAY_BASES else name
+
+
+def variables3() -> list[Var3]:
+    """The FMI 3.0 variables in value-reference order: Float64 (with ``time`` last), Int32, Boolean."""
+    out: list[Var3] = []
+    for typ, table in (("Float64", REALS), ("Int32", INTEGERS), ("Boolean", BOOLEANS)):
+        groups: dict[str, list[Var]] = {}
+        for v in table:
+            groups.setdefault(_base(v.name), []).append(v)
+        for name, members in groups.items():
+            square = name in ("R", "R0", "der(R)")
+            dims = (3, 3) if square else ((len(members),) if len(members) > 1 or name != members[0].name else ())
+            out.append(Var3(name, typ, tuple(members), dims))
+        if typ == "Float64":
+            out.append(Var3("time", "Float64", (), ()))
+    return out
+
+
+def _vr3() -> dict[str, int]:
+    return {v.name: i for i, v in enumerate(variables3())}
+
+
+def _group_of() -> dict[str, str]:
+    return {m.name: v.name for v in variables3() for m in v.members}
+
+
+def _deps3(deps: list[str]) -> str:
+    group, vr = _group_of(), _vr3()
+    return " ".join(str(i) for i in sorted({vr[group[d]] for d in deps}))
+
+
+def model_description_3() -> str:
+    """The modelDescription.xml of the FMI 3.0 FMU (Model Exchange and Co-Simulation, arrays)."""
+    vr = _vr3()
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<fmiModelDescription fmiVersion="3.0" modelName="{MODEL_IDENTIFIER}" instantiationToken="{GUID}"',
+        '  description="Quadrotor on SE(3) with a blade-element wind model (Bisheban and Lee), FMI 3.0"',
+        '  generationTool="quadnn fmu/variables.py" variableNamingConvention="flat">',
+        f'  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER_3}" canGetAndSetFMUState="true"'
+        ' canSerializeFMUState="true"/>',
+        f'  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER_3}" canHandleVariableCommunicationStepSize="true"'
+        ' canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false"/>',
+        "  <UnitDefinitions>",
+    ]
+    for name, (kg, m, s, rad) in UNITS.items():
+        attrs = "".join(f' {k}="{e}"' for k, e in (("kg", kg), ("m", m), ("s", s), ("rad", rad)) if e)
+        out.append(f'    <Unit name="{name}"><BaseUnit{attrs}/></Unit>')
+    out += [
+        "  </UnitDefinitions>",
+        "  <LogCategories>",
+        '    <Category name="logStatusError" description="errors"/>',
+        '    <Category name="logStatusWarning" description="warnings"/>',
+        '    <Category name="logCalls" description="every FMI call"/>',
+        "  </LogCategories>",
+        '  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002" tolerance="1e-10"/>',
+        "  <ModelVariables>",
+    ]
+    out += [_variable3(v, vr) for v in variables3()]
+    out += ["  </ModelVariables>", "  <ModelStructure>"]
+    v3 = {v.name: v for v in variables3()}
+    outputs = [v for v in variables3() if v.members and v.members[0].kind in ("state", "output")]
+    out += [f'    <Output valueReference="{vr[v.name]}" dependencies="{_deps3(_union(v, run_dependencies))}"/>'
+            for v in outputs]  # fmt: skip
+    ders = [v for v in variables3() if v.members and v.members[0].kind == "derivative"]
+    out += [f'    <ContinuousStateDerivative valueReference="{vr[v.name]}" '
+            f'dependencies="{_deps3(_union(v, run_dependencies))}"/>' for v in ders]  # fmt: skip
+    initial = [v for v in outputs + ders if v.members[0].kind != "state"] + [
+        v3[n] for n in ("C_T_prime", "C_TQ", "omega_hover")]  # fmt: skip
+    initial += [v for v in outputs if v.members[0].kind == "state"]
+    out += [f'    <InitialUnknown valueReference="{vr[v.name]}" '
+            f'dependencies="{_deps3(_union(v, initial_dependencies))}"/>'
+            for v in sorted(initial, key=lambda v: vr[v.name])]  # fmt: skip
+    out += ["  </ModelStructure>", "</fmiModelDescription>", ""]
+    return "\n".join(out)
+
+
+def _union(v: Var3, deps: object) -> list[str]:
+    return sorted({d for m in v.members for d in deps(m)})  # type: ignore[operator]
+
+
+def _variable3(v: Var3, vr: dict[str, int]) -> str:
+    if v.name == "time":
+        return (
+            f'    <Float64 name="time" valueReference="{vr["time"]}" causality="independent" variability="continuous"'
+            ' description="simulation time" unit="s"/>'
+        )
+    m = v.members[0]
+    kind_attrs = {
+        "param": 'causality="parameter" variability="fixed"',
+        "input": 'causality="input" variability="continuous"',
+        "calculated": 'causality="calculatedParameter" variability="fixed" initial="calculated"',
+        "derivative": 'causality="local" variability="continuous" initial="calculated"',
+        "state": 'causality="output" variability="continuous" initial="calculated"',
+        "output": 'causality="output" variability="continuous" initial="calculated"',
+    }[m.kind]
+    if v.type == "Int32":
+        kind_attrs = 'causality="output" variability="discrete" initial="calculated"'
+    attrs = [f'name={quoteattr(v.name)}', f'valueReference="{vr[v.name]}"', kind_attrs,
+             f"description={quoteattr(_description3(v))}"]  # fmt: skip
+    if v.type == "Float64":
+        if m.unit:
+            attrs.append(f'unit="{m.unit}"')
+        if m.derivative_of:
+            attrs.append(f'derivative="{vr[_group_of()[m.derivative_of]]}"')
+        lo = m.min if m.min is not None else (0.0 if m.positive else None)
+        for key, val in (("min", lo), ("max", m.max), ("nominal", m.nominal)):
+            if val is not None:
+                attrs.append(f'{key}="{val!r}"')
+        if m.start is not None:
+            attrs.append('start="' + " ".join(repr(float(x.start)) for x in v.members) + '"')  # type: ignore[arg-type]
+    elif v.type == "Boolean":
+        attrs.append(f'start="{"true" if m.start else "false"}"')
+    dims = "".join(f'<Dimension start="{d}"/>' for d in v.dims)
+    return f"    <{v.type} {' '.join(attrs)}" + (f">{dims}</{v.type}>" if dims else "/>")
+
+
+def _description3(v: Var3) -> str:
+    """A scalar's description, or an array's (its first member's, about all of them)."""
+    d = v.members[0].description
+    if not v.dims:
+        return d
+    for a, b in (
+        (", component 1", ""),
+        (", entry 11", ""),
+        ("rotor 1", "rotors 1..4"),
+        ("about b1", "about b1, b2, b3"),
+    ):
+        d = d.replace(a, b)
+    return d
+
+
+def c_header_3() -> str:
+    """``variables3.h``: each FMI 3.0 value reference's type, first 2.0 value reference and count."""
+    types = {"Float64": "QW3_FLOAT64", "Int32": "QW3_INT32", "Boolean": "QW3_BOOLEAN"}
+    idx2 = {**{v.name: i for i, v in enumerate(REALS)}, **{v.name: i for i, v in enumerate(INTEGERS)},
+            **{v.name: i for i, v in enumerate(BOOLEANS)}}  # fmt: skip
+    vs = variables3()
+    for v in vs:  # an array's members are consecutive in the 2.0 table
+        assert (
+            [idx2[m.name] for m in v.members]
+            == list(range(idx2[v.members[0].name], idx2[v.members[0].name] + len(v.members)))
+            if v.members
+            else True
+        )
+    lines = ["/* Generated by fmu/variables.py -- do not edit. */", "#ifndef QW_VARIABLES3_H",
+             "#define QW_VARIABLES3_H", "", "enum { QW3_FLOAT64 = 0, QW3_INT32, QW3_BOOLEAN, QW3_TIME };",
+             f"#define QW3_N_VARIABLES {len(vs)}", "#define QW3_NX 18", f"#define QW3_VR_TIME {_vr3()['time']}", "",
+             "static const unsigned char qw3_type[QW3_N_VARIABLES] = {"]  # fmt: skip
+    lines += [f"    {types[v.type] if v.members else 'QW3_TIME'}, /* {v.name} */" for v in vs]
+    lines += ["};", "static const unsigned qw3_first[QW3_N_VARIABLES] = {"]
+    lines += [f"    {idx2[v.members[0].name] if v.members else 0}, /* {v.name} */" for v in vs]
+    lines += ["};", "static const unsigned qw3_count[QW3_N_VARIABLES] = {"]
+    lines += [f"    {len(v.members)}, /* {v.name} */" for v in vs]
+    lines += ["};", "", "#endif", ""]
+    return "\n".join(lines)
+
+
 NAMES_PY = HERE.parent / "quadnn" / "_layout_names.py"
 GENERATED = {
     HERE / "modelDescription.xml": model_description,
     HERE / "src" / "variables.h": c_header,
+    HERE / "modelDescription3.xml": model_description_3,
+    HERE / "src" / "variables3.h": c_header_3,
     NAMES_PY: py_names,
 }
 

@@ -31,11 +31,14 @@ TURBULENCE = ["none", *SEVERITY_W20_KT]
 class PlantConf:
     """The FMU: its path (default: built from ``fmu/``) and model switches."""
 
-    fmu: str | None = None  # path to a QuadrotorWind.fmu; null: built from the package's sources into the cache
+    fmu: str | None = None  # path to a QuadrotorWind FMU (FMI 2.0 or 3.0); null: the package's, built into the cache
     aero: bool = True  # blade-element wind model; false: the plant equals the controller model
+    fmi: int = 2  # the package's FMU to fly when fmu is null: 2 (QuadrotorWind.fmu) or 3 (QuadrotorWind3.fmu)
 
     def validate(self, prefix: str = "plant") -> None:
-        """A given FMU must open as an FMI 2.0 Co-Simulation FMU with every variable quadnn reads and sets."""
+        """A given FMU must open as a Co-Simulation FMU with every variable quadnn reads and sets."""
+        if self.fmi not in (2, 3):
+            raise ConfigError(f"{prefix}.fmi = {self.fmi!r}: allowed [2, 3]")
         if self.fmu is not None:
             check_fmu(self.fmu, f"{prefix}.fmu")
 
@@ -61,6 +64,15 @@ def check_fmu(path: str, key: str) -> None:
         raise ConfigError(f"{key} = {path!r}: the FMU has no Co-Simulation interface")
     names = {v.name for v in md.modelVariables}
     needed = [*layout.OUTPUTS, *layout.INPUTS, *Vehicle().fmu_params(), "dt_internal", "aero", "C_T_prime", "C_TQ"]
+    if str(md.fmiVersion).startswith("3"):  # arrays: x, v, R, omega, ... hold the scalars quadnn names
+        from quadnn.plant import _suffixes
+
+        for v in md.modelVariables:
+            if v.dimensions:
+                n = 1
+                for d in v.dimensions:
+                    n *= int(d.start)
+                names |= {f"{v.name}_{k}" for k in _suffixes(v.name, n)}
     missing = [n for n in needed if n not in names]
     if missing:
         raise ConfigError(f"{key} = {path!r}: the FMU lacks the variables {missing[:8]} (see quadnn.layout)")
@@ -225,6 +237,13 @@ class PlantSpec:
 
     fmu: str | None
     params: dict[str, Any]  # FMU parameter values by name (the vehicle's, dt_internal, aero)
+    fmi: int = 2  # which of the package's FMUs ``fmu=None`` means (2.0 or 3.0)
+
+    def path(self) -> Any:
+        """The FMU file to fly: the given one, or the package's (built on demand)."""
+        from quadnn.plant import default_fmu_path
+
+        return self.fmu or default_fmu_path(self.fmi)
 
 
 @dataclass(frozen=True)
@@ -265,7 +284,7 @@ def build(cfg: DictConfig | Config) -> Run:
     trajectory = c.trajectory.build(c.sim.duration)
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
-    return Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params))
+    return Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi))
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:

@@ -52,25 +52,26 @@ class PlantError(RuntimeError):
         self.vehicles = list(vehicles)
 
 
-def default_fmu_path() -> Path:
-    """``$QUADNN_FMU`` if set, else the FMU built from the package's sources into the cache.
+def default_fmu_path(fmi: int = 2) -> Path:
+    """``$QUADNN_FMU`` if set (FMI 2.0 only), else the FMU built from the package's sources into the
+    cache: ``QuadrotorWind.fmu`` (``fmi=2``) or ``QuadrotorWind3.fmu`` (``fmi=3``, the FMI 3.0 one).
 
     The cached FMU's directory is named by the hash of its sources, so a changed source builds
     a new one; a file lock serialises the build, so parallel sweep jobs build it once; the file
     is loaded only if it matches the hash recorded when it was built (:mod:`quadnn.cache`).
     """
-    if os.environ.get("QUADNN_FMU"):
+    if os.environ.get("QUADNN_FMU") and fmi == 2:
         return Path(os.environ["QUADNN_FMU"])
     from quadnn import cache
     from quadnn.fmu import build as builder
 
-    target = builder.default_target()
+    target = builder.default_target() if fmi == 2 else builder.default_target().with_name(builder.FMU_NAME_3)
     cache.private_dir(*target.parent.relative_to(cache.cache_root()).parts)  # refused unless private
     if cache.verified(target):
         return target
     with locked(target.parent / ".build.lock"):
         if not cache.verified(target):  # a file without a matching record is rebuilt, never loaded
-            builder.build(target)
+            (builder.build if fmi == 2 else builder.build_3)(target)
             cache.record(target)
     return target
 
@@ -306,6 +307,165 @@ class Plant:
         return self.out
 
 
+class Plant3(Plant):
+    """The same plant through the FMI 3.0 API (``QuadrotorWind3.fmu``): quadnn's scalar layout
+    (:mod:`quadnn.layout`) read and written as the FMU's arrays (``x``, ``v``, ``R``, ``Omega``,
+    ``omega``, ``vw``, ...), one ``fmi3GetFloat64``/``fmi3SetFloat64`` call per step each way."""
+
+    def _instantiate(self, instance_name: str, template: Plant | None) -> None:
+        from fmpy.fmi3 import FMU3Slave
+
+        md = self.model_description
+        fmu = FMU3Slave(guid=md.guid, unzipDirectory=self.unzip_dir, modelIdentifier=md.coSimulation.modelIdentifier,
+                        instanceName=instance_name)  # fmt: skip
+        self._call(fmu.instantiate, logMessage=self._log3)
+        self._fmu = fmu
+        # the arrays' members under their FMI 2.0 (quadnn.layout) names: R -> R_11 .. R_33
+        self._members: dict[str, list[str]] = {}
+        for v in md.modelVariables:
+            n = int(np.prod([int(d.start) for d in v.dimensions])) if v.dimensions else 1
+            self._members[v.name] = [f"{v.name}_{k}" for k in _suffixes(v.name, n)] if v.dimensions else [v.name]
+        self._owner = {m: (name, k) for name, ms in self._members.items() for k, m in enumerate(ms)}
+
+    def _log3(self, env: Any, status: int, category: bytes, message: bytes) -> None:
+        self._log(env, None, status, category, message)
+
+    def _arrays(self, names: Sequence[str]) -> tuple[Any, int]:
+        """The FMI 3.0 value references whose arrays hold ``names`` in this order, and their count."""
+        groups = list(dict.fromkeys(self._owner[n][0] for n in names))
+        if [m for g in groups for m in self._members[g]] != list(names):
+            raise PlantError(f"the FMI 3.0 arrays do not hold {list(names)[:3]}... in quadnn's order")
+        refs = [self.variables[g].valueReference for g in groups]
+        return (ctypes.c_uint * len(refs))(*refs), len(names)
+
+    def _bind(self) -> None:
+        fmu = self._fmu
+        self._comp = fmu.component
+        dll = fmu.dll
+        dbl = ctypes.POINTER(ctypes.c_double)
+        for name in ("fmi3SetFloat64", "fmi3GetFloat64"):
+            getattr(dll, name).argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t, dbl,
+                                           ctypes.c_size_t]  # fmt: skip
+        self._set3, self._get3 = dll.fmi3SetFloat64, dll.fmi3GetFloat64
+        self._vr_in, self._n_in = self._arrays(INPUT_NAMES)
+        self._vr_out, self._n_out = self._arrays(OUTPUT_NAMES)
+        self.inputs = np.zeros(len(INPUT_NAMES))
+        self.out = np.zeros(len(OUTPUT_NAMES))
+        self._in_ptr = self.inputs.ctypes.data_as(dbl)
+        self._out_ptr = self.out.ctypes.data_as(dbl)
+        self.index = {n: i for i, n in enumerate(OUTPUT_NAMES)}
+        self.time = 0.0
+
+    def _read(self) -> np.ndarray:
+        self._check(self._get3(self._comp, self._vr_out, len(self._vr_out), self._out_ptr, self._n_out),
+                    "fmi3GetFloat64")  # fmt: skip
+        return self.out
+
+    def reset(
+        self,
+        params: Mapping[str, float] | None = None,
+        x0: Sequence[float] | None = None,
+        v0: Sequence[float] | None = None,
+        R0: np.ndarray | None = None,
+        Omega0: Sequence[float] | None = None,
+        t0: float = 0.0,
+    ) -> np.ndarray:
+        fmu = self._fmu
+        self._call(fmu.reset)
+        values: dict[str, Any] = {**self.params, **(params or {})}
+        for name, vec in (("x0", x0), ("v0", v0), ("Omega0", Omega0)):
+            if vec is not None:
+                values.update({f"{name}_{i + 1}": float(vec[i]) for i in range(3)})
+        if R0 is not None:
+            R = np.asarray(R0, dtype=float).reshape(3, 3)
+            values.update({f"R0_{i + 1}{j + 1}": R[i, j] for i in range(3) for j in range(3)})
+        aero = values.pop("aero", None)
+        arrays: dict[str, list[float]] = {}
+        for name, val in values.items():  # scalar names (m, J_11, R0_12) -> the FMU's variables
+            group, k = self._owner[name]
+            arr = arrays.setdefault(group, self.start_values(group))
+            arr[k] = float(val)
+        for group, vals in arrays.items():
+            self._call(fmu.setFloat64, [self.variables[group].valueReference], vals)
+        if aero is not None:
+            self._call(fmu.setBoolean, [self.variables["aero"].valueReference], [bool(aero)])
+        self._call(fmu.enterInitializationMode, startTime=t0)
+        self._call(fmu.exitInitializationMode)
+        self.time = t0
+        return self._read()
+
+    def start_values(self, name: str) -> list[float]:
+        """A variable's start values (one per member)."""
+        return [float(x) for x in str(self.variables[name].start).split()]
+
+    def close(self) -> None:
+        if self._fmu is not None:
+            try:
+                self._fmu.terminate()
+            except Exception:
+                pass
+            self._fmu.freeInstance()
+            self._fmu = None
+        if self._owns_unzip and self.unzip_dir:
+            shutil.rmtree(self.unzip_dir, ignore_errors=True)
+            self.unzip_dir = ""
+
+    def step(self, omega: Sequence[float], vw: Sequence[float], h: float) -> np.ndarray:
+        layout.set_inputs(self.inputs, omega, vw)
+        self._check(self._set3(self._comp, self._vr_in, len(self._vr_in), self._in_ptr, self._n_in), "fmi3SetFloat64")
+        try:
+            self._fmu.doStep(self.time, h)
+        except Exception as exc:
+            raise PlantError(f"fmi3DoStep failed: {'; '.join(self.messages[-3:]) or exc}") from exc
+        self.time += h
+        return self._read()
+
+    def evaluate(self, omega: Sequence[float], vw: Sequence[float]) -> np.ndarray:
+        layout.set_inputs(self.inputs, omega, vw)
+        self._check(self._set3(self._comp, self._vr_in, len(self._vr_in), self._in_ptr, self._n_in), "fmi3SetFloat64")
+        return self._read()
+
+    def get(self, names: Sequence[str]) -> np.ndarray:
+        refs, n = self._arrays(names)
+        vals = (ctypes.c_double * n)()
+        self._check(self._get3(self._comp, refs, len(refs), vals, n), "fmi3GetFloat64")
+        return np.array(vals[:])
+
+    def snapshot(self) -> bytes:
+        fmu = self._fmu
+        st = self._call(fmu.getFMUState)
+        try:
+            blob = bytes(self._call(fmu.serializeFMUState, st))
+        finally:
+            self._call(fmu.freeFMUState, st)
+        return struct.pack("<d", self.time) + blob
+
+    def restore(self, snapshot: bytes) -> np.ndarray:
+        (t,) = struct.unpack_from("<d", snapshot)
+        fmu = self._fmu
+        st = self._call(fmu.deserializeFMUState, snapshot[8:])
+        try:
+            self._call(fmu.setFMUState, st)
+        finally:
+            self._call(fmu.freeFMUState, st)
+        self.time = t
+        return self._read()
+
+
+def _suffixes(name: str, n: int) -> list[str]:
+    """The FMI 2.0 suffixes of an array's members: ``11 12 .. 33`` for R, R0, ``11 22 33`` for J, else ``1..n``."""
+    if name in ("R", "R0", "der(R)"):
+        return [f"{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+    if name == "J":
+        return ["11", "22", "33"]
+    return [str(k) for k in range(1, n + 1)]
+
+
+def plant_class(model_description: Any) -> type[Plant]:
+    """:class:`Plant` for an FMI 2.0 FMU, :class:`Plant3` for FMI 3.0."""
+    return Plant3 if str(model_description.fmiVersion).startswith("3") else Plant
+
+
 class BatchPlant:
     """``n`` Co-Simulation instances of the FMU, stepped together.
 
@@ -329,10 +489,11 @@ class BatchPlant:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
         md = read_model_description(str(path))  # parsed once for all instances
         self._unzip = extract(str(path))
+        cls = plant_class(md)
         try:
             for i in range(n):
                 self.plants.append(
-                    Plant(
+                    cls(
                         path,
                         params,
                         instance_name=f"vehicle{i}",
@@ -347,7 +508,8 @@ class BatchPlant:
         first = self.plants[0]
         self.index = first.index
         self._vr_out = first._vr_out
-        self._fn: Any = getattr(first._fmu.dll, "qw_batch_step", None)
+        # the extension steps FMI 2.0 instances; an FMI 3.0 FMU is stepped instance by instance
+        self._fn: Any = getattr(first._fmu.dll, "qw_batch_step", None) if cls is Plant else None
         if self._fn is not None:
             vp, sz, dp = ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)
             self._fn.argtypes = [
@@ -368,7 +530,8 @@ class BatchPlant:
         self.inputs = np.zeros((n, len(INPUT_NAMES)))
         self.threads = max(1, int(threads))
         self.time = 0.0
-        self._vr_state = first._vr_array(STATE_NAMES)  # OUTPUT_NAMES starts with the states
+        # OUTPUT_NAMES starts with the states (the batch extension can read only those)
+        self._vr_state = first._vr_array(STATE_NAMES) if cls is Plant else first._vr_out
         self.diagnostics = True
         self.set_active(np.ones(n, dtype=bool))
         self._gather_outputs()
@@ -467,10 +630,13 @@ class BatchPlant:
         else:
             layout.set_inputs(self._in_c, omega[self.active], vw[self.active])
         if self._fn is None:  # an FMU without the extension: one FMI call per instance
+            worst, self._status[:] = 0, 0
             for j, i in enumerate(self.active):
                 u = self._in_c[j]
-                self._out_c[j] = self.plants[i].step(u[layout.IN["omega"]], u[layout.IN["vw"]], h)
-            worst = 0
+                try:
+                    self._out_c[j] = self.plants[i].step(u[layout.IN["omega"]], u[layout.IN["vw"]], h)
+                except PlantError:
+                    worst, self._status[j] = 3, 3
         elif len(self._chunks) == 1:
             worst = self._run_chunk(self._chunks[0], h)
         else:

@@ -92,7 +92,7 @@ def fly(
     gc_was_on = gc.isenabled()
     gc.disable()  # the loop makes no reference cycles: collections would only cost time (~3 %)
     try:
-        with BatchPlant(batch, fmu_path=run.plant.fmu, params=run.plant.params, threads=threads) as plant:
+        with BatchPlant(batch, fmu_path=run.plant.path(), params=run.plant.params, threads=threads) as plant:
             return Flight(run, plant, seeds, offsets).fly(progress, on_progress)
     finally:
         if gc_was_on:

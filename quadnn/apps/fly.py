@@ -87,10 +87,9 @@ def _prepare(cfg: DictConfig) -> tuple[qconfig.Run, dict[str, str]]:
     from omegaconf import OmegaConf
 
     from quadnn.identity import job_identity
-    from quadnn.plant import default_fmu_path
 
     run = qconfig.build(cfg)
-    fmu = run.plant.fmu or default_fmu_path()
+    fmu = run.plant.path()
     return run, job_identity(OmegaConf.to_container(cfg, resolve=True), fmu)  # type: ignore[arg-type]
 
 
