@@ -17,9 +17,11 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from quadnn import stability
 from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimParams, Vehicle
 from quadnn.plugins import import_plugins
 from quadnn.ranges import check_fields, check_finite_tree, num
+from quadnn.stability import Assumptions
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind
 from quadnn.wind.dryden import SEVERITY_W20_KT
@@ -206,6 +208,7 @@ class Config:
     name: str = "flight"  # label of the run in tables and figures
     figures: bool = True  # write the per-run figures
     plugins: list[str] = field(default_factory=list)  # modules (or .py files) imported first: user registrations
+    stability: Assumptions = field(default_factory=Assumptions)  # Prop. 2's given constants (quadnn.stability)
 
 
 def schema() -> DictConfig:
@@ -284,7 +287,11 @@ def build(cfg: DictConfig | Config) -> Run:
     trajectory = c.trajectory.build(c.sim.duration)
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
-    return Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi))
+    run = Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi))
+    c.stability.validate()
+    if stability.applies(run) is None:  # the paper's conditions on c1, c2 (eqs. c10, c20), before anything flies
+        stability.check(run, c.stability)
+    return run
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:

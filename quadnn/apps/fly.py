@@ -60,6 +60,9 @@ def main(cfg: DictConfig) -> float:
         run, ident = _prepare(cfg)
     except Exception as exc:  # any error while building a job is that job's failed row
         return _failed(cfg, out, exc, multirun, meta)
+    from quadnn import stability
+
+    log.info("%s", stability.summary(run))
     prev = _previous(out / "summary.parquet", ident["job_id"])
     if prev is not None:
         log.info("job %s: complete summary of the same identity (%s), skipping", job, prev["status"])
