@@ -112,12 +112,7 @@ def build(target: Path | None = None) -> Path:
         for s in SOURCES:
             shutil.copy2(s, stage / "sources" / s.name)
         shutil.copy2(HERE / "modelDescription.xml", stage / "modelDescription.xml")
-        partial = target.with_name(f".{target.name}.{os.getpid()}.part")
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
-            for path in sorted(stage.rglob("*")):
-                if path.is_file():
-                    zf.write(path, path.relative_to(stage).as_posix())
-        partial.replace(target)  # atomic: a concurrent reader never sees half an archive
+        _pack(stage, target)
     return target
 
 

@@ -213,6 +213,22 @@ def _c_ident(name: str) -> str:
     return name.replace("der(", "der_").replace(")", "")
 
 
+def _units_and_log_categories() -> list[str]:
+    """The unit definitions' body and the log categories (the same in FMI 2.0 and 3.0)."""
+    out = []
+    for name, (kg, m, s, rad) in UNITS.items():
+        attrs = "".join(f' {k}="{e}"' for k, e in (("kg", kg), ("m", m), ("s", s), ("rad", rad)) if e)
+        out.append(f'    <Unit name="{name}"><BaseUnit{attrs}/></Unit>')
+    return out + [
+        "  </UnitDefinitions>",
+        "  <LogCategories>",
+        '    <Category name="logStatusError" description="errors"/>',
+        '    <Category name="logStatusWarning" description="warnings"/>',
+        '    <Category name="logCalls" description="every FMI call"/>',
+        "  </LogCategories>",
+    ]
+
+
 def model_description() -> str:
     """The modelDescription.xml text (FMI 2.0, Model Exchange and Co-Simulation)."""
     vr = {v.name: i for i, v in enumerate(REALS)}
@@ -237,16 +253,8 @@ def model_description() -> str:
         "  </CoSimulation>",
         "  <UnitDefinitions>",
     ]
-    for name, (kg, m, s, rad) in UNITS.items():
-        attrs = "".join(f' {k}="{e}"' for k, e in (("kg", kg), ("m", m), ("s", s), ("rad", rad)) if e)
-        out.append(f'    <Unit name="{name}"><BaseUnit{attrs}/></Unit>')
+    out += _units_and_log_categories()
     out += [
-        "  </UnitDefinitions>",
-        "  <LogCategories>",
-        '    <Category name="logStatusError" description="errors"/>',
-        '    <Category name="logStatusWarning" description="warnings"/>',
-        '    <Category name="logCalls" description="every FMI call"/>',
-        "  </LogCategories>",
         # hovers with the start values (inputs at omega_hover); the tolerance keeps Model Exchange's R on
         # SO(3) to ~1e-10 with a variable-step solver (quadrotor.c, QW_SO3_GAIN; README, "The FMU")
         '  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002" tolerance="1e-10"/>',
@@ -498,16 +506,8 @@ def model_description_3() -> str:
         ' canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false"/>',
         "  <UnitDefinitions>",
     ]
-    for name, (kg, m, s, rad) in UNITS.items():
-        attrs = "".join(f' {k}="{e}"' for k, e in (("kg", kg), ("m", m), ("s", s), ("rad", rad)) if e)
-        out.append(f'    <Unit name="{name}"><BaseUnit{attrs}/></Unit>')
+    out += _units_and_log_categories()
     out += [
-        "  </UnitDefinitions>",
-        "  <LogCategories>",
-        '    <Category name="logStatusError" description="errors"/>',
-        '    <Category name="logStatusWarning" description="warnings"/>',
-        '    <Category name="logCalls" description="every FMI call"/>',
-        "  </LogCategories>",
         '  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002" tolerance="1e-10"/>',
         "  <ModelVariables>",
     ]

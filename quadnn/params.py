@@ -12,7 +12,7 @@ import math
 from dataclasses import asdict, dataclass, field, is_dataclass, replace
 from typing import Any
 
-from quadnn.ranges import ConfigError, check_fields, num
+from quadnn.ranges import ConfigError, check_fields, check_names, num
 
 __all__ = [
     "ConfigError",
@@ -100,14 +100,7 @@ class NetworkParams:
     init_scale: float = num(0.1, ge=0, le=10)  # std of the seeded initial V; W starts at zero
 
     def validate(self, prefix: str) -> None:
-        from quadnn.nn.activations import ACTIVATIONS
-        from quadnn.nn.features import FEATURES
-
-        if self.activation not in ACTIVATIONS:
-            raise ConfigError(f"{prefix}.activation = {self.activation!r}: allowed {sorted(ACTIVATIONS)}")
-        if self.features not in FEATURES:
-            raise ConfigError(f"{prefix}.features = {self.features!r}: allowed {sorted(FEATURES)}")
-        check_fields(self, prefix)
+        check_names(self, prefix)
 
 
 #: the position network's defaults (i = 1): the paper's inputs [1, x, v]

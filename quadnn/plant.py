@@ -218,6 +218,10 @@ class Plant:
         self._call(fmu.enterInitializationMode)
         self._call(fmu.exitInitializationMode)
         self.time = t0
+        return self._read()
+
+    def _read(self) -> np.ndarray:
+        """All outputs into ``out`` (the FMU's values now)."""
         self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
         return self.out
 
@@ -303,8 +307,7 @@ class Plant:
         finally:
             self._call(fmu.freeFMUState, st)
         self.time = t
-        self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
-        return self.out
+        return self._read()
 
 
 class Plant3(Plant):
@@ -398,18 +401,6 @@ class Plant3(Plant):
         """A variable's start values (one per member)."""
         return [float(x) for x in str(self.variables[name].start).split()]
 
-    def close(self) -> None:
-        if self._fmu is not None:
-            try:
-                self._fmu.terminate()
-            except Exception:
-                pass
-            self._fmu.freeInstance()
-            self._fmu = None
-        if self._owns_unzip and self.unzip_dir:
-            shutil.rmtree(self.unzip_dir, ignore_errors=True)
-            self.unzip_dir = ""
-
     def step(self, omega: Sequence[float], vw: Sequence[float], h: float) -> np.ndarray:
         layout.set_inputs(self.inputs, omega, vw)
         self._check(self._set3(self._comp, self._vr_in, len(self._vr_in), self._in_ptr, self._n_in), "fmi3SetFloat64")
@@ -430,26 +421,6 @@ class Plant3(Plant):
         vals = (ctypes.c_double * n)()
         self._check(self._get3(self._comp, refs, len(refs), vals, n), "fmi3GetFloat64")
         return np.array(vals[:])
-
-    def snapshot(self) -> bytes:
-        fmu = self._fmu
-        st = self._call(fmu.getFMUState)
-        try:
-            blob = bytes(self._call(fmu.serializeFMUState, st))
-        finally:
-            self._call(fmu.freeFMUState, st)
-        return struct.pack("<d", self.time) + blob
-
-    def restore(self, snapshot: bytes) -> np.ndarray:
-        (t,) = struct.unpack_from("<d", snapshot)
-        fmu = self._fmu
-        st = self._call(fmu.deserializeFMUState, snapshot[8:])
-        try:
-            self._call(fmu.setFMUState, st)
-        finally:
-            self._call(fmu.freeFMUState, st)
-        self.time = t
-        return self._read()
 
 
 def _suffixes(name: str, n: int) -> list[str]:

@@ -118,3 +118,16 @@ def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str 
         raise ConfigError(f"{prefix}: {exc}") from None
     obj.validate(prefix)
     return obj
+
+
+def check_names(obj: Any, prefix: str) -> None:
+    """The registry names a network's parameters carry (``activation``, ``features``, where present)
+    are registered, then every field is in range; ConfigError naming the key and the allowed names."""
+    from quadnn.nn.activations import ACTIVATIONS
+    from quadnn.nn.features import FEATURES
+
+    for key, table in (("activation", ACTIVATIONS), ("features", FEATURES)):
+        value = getattr(obj, key, None)
+        if value is not None and value not in table:
+            raise ConfigError(f"{prefix}.{key} = {value!r}: allowed {sorted(table)}")
+    check_fields(obj, prefix)

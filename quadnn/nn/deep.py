@@ -28,7 +28,7 @@ from torch import Tensor, nn
 from quadnn.nn.activations import make_activation
 from quadnn.nn.adaptive import MLPGains, project, retract
 from quadnn.nn.approximator import frobenius, register
-from quadnn.ranges import ConfigError, check_fields, num
+from quadnn.ranges import check_names, num
 
 
 @dataclass(frozen=True)
@@ -48,14 +48,7 @@ class DeepParams:
     init_scale: float = num(0.1, ge=0, le=10)  # std of the seeded initial V_j; W starts at zero
 
     def validate(self, prefix: str) -> None:
-        from quadnn.nn.activations import ACTIVATIONS
-        from quadnn.nn.features import FEATURES
-
-        if self.activation not in ACTIVATIONS:
-            raise ConfigError(f"{prefix}.activation = {self.activation!r}: allowed {sorted(ACTIVATIONS)}")
-        if self.features not in FEATURES:
-            raise ConfigError(f"{prefix}.features = {self.features!r}: allowed {sorted(FEATURES)}")
-        check_fields(self, prefix)
+        check_names(self, prefix)
 
 
 class DeepState(NamedTuple):

@@ -21,7 +21,7 @@ from torch import Tensor, nn
 
 from quadnn.nn.adaptive import project, retract
 from quadnn.nn.approximator import frobenius, register
-from quadnn.ranges import ConfigError, check_fields, num
+from quadnn.ranges import check_names, num
 
 
 @dataclass(frozen=True)
@@ -36,11 +36,7 @@ class LinearParams:
     c: float = num(1.0, gt=0)  # c1 or c2 of the error signal a_i (eq. a1a2)
 
     def validate(self, prefix: str) -> None:
-        from quadnn.nn.features import FEATURES
-
-        if self.features not in FEATURES:
-            raise ConfigError(f"{prefix}.features = {self.features!r}: allowed {sorted(FEATURES)}")
-        check_fields(self, prefix)
+        check_names(self, prefix)
 
 
 class LinearGains(NamedTuple):
