@@ -1,6 +1,6 @@
 """Closed-loop speed on the paper scenario: per-step cost split, real-time factor, batch throughput.
 
-    python benchmarks/closed_loop.py [--duration 20] [--batches 1,100,1000] [--workers 2]
+    python benchmarks/closed_loop.py [--duration 20] [--batches 1,100,1000,10000] [--workers 2]
 
 Prints two tables: (1) one vehicle at 500 Hz on one core, wall time per control step split into
 controller + networks (+ allocation), plant (FMU step) and logging, and the real-time factor of
@@ -17,6 +17,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads spin and steal the core
 
 import argparse
+import resource
 import time
 from dataclasses import replace
 
@@ -42,7 +43,8 @@ def run_of(controller: str, sim: SimParams):
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=20.0, help="s of flight per run")
-    ap.add_argument("--batches", default="1,100,1000")
+    ap.add_argument("--batches", default="1,100,1000,10000")
+    ap.add_argument("--skip-single", action="store_true", help="only table (2)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes for the batches")
     ap.add_argument("--backends", default="eager,compiled", help="for table (1)")
     args = ap.parse_args()
@@ -61,7 +63,7 @@ def main() -> None:
         f"{'controller':>10} {'backend':>9} {'ctrl+nets us':>13} {'plant us':>9} {'logging us':>11} "
         f"{'total us':>9} {'real-time factor':>17}"
     )
-    for backend in args.backends.split(","):
+    for backend in [] if args.skip_single else args.backends.split(","):
         for name in ("geometric", "adaptive"):
             r = fly(run_of(name, replace(sim, backend=backend)))
             t = r.timing.per_step_us()
@@ -72,7 +74,7 @@ def main() -> None:
     print(f"\n(2) batches, adaptive controller, compiled, no time series, up to {args.workers} process(es)")
     print(
         f"{'vehicles':>8} {'workers':>7} {'wall s':>8} {'vehicle-steps/s':>16} {'us/vehicle-step':>16} "
-        f"{'ctrl us/step':>13} {'plant us/step':>14}"
+        f"{'ctrl us/step':>13} {'plant us/step':>14} {'loop us/step':>13} {'peak RSS MB':>12}"
     )
     for n in (int(b) for b in args.batches.split(",")):
         workers = 1 if n < 100 else args.workers  # process start-up (~3 s) only pays off for big batches
@@ -81,9 +83,13 @@ def main() -> None:
         wall = time.perf_counter() - t0
         steps = r.timing.steps * n
         t = r.timing.per_step_us()
+        loop = t["total"] - t["controller"] - t["plant"]
+        rss = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+                  resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024  # fmt: skip
         print(
             f"{n:>8d} {workers:>7d} {wall:>8.1f} {steps / wall:>16.0f} {wall / steps * 1e6:>16.2f} "
-            f"{t['controller']:>13.0f} {t['plant']:>14.0f}"
+            f"{t['controller']:>13.0f} {t['plant']:>14.0f} {loop:>13.0f} {rss:>12.0f}",
+            flush=True,
         )
 
 
