@@ -1,6 +1,6 @@
 """quadnn and RotorPy's batched simulator side by side, in one sitting, on this machine.
 
-    pip install -c constraints.txt 'rotorpy[batched]==3.0.0'     # optional; without it this script skips
+    pip install -c constraints.txt -e '.[rotorpy]'     # optional (rotorpy[batched] 3.0.0); without it this skips
     python benchmarks/rotorpy_side_by_side.py [--batches 1,100,1000] [--duration 20]
 
 RotorPy (``rotorpy.simulate.simulate_batch``): its batched multirotor (Hummingbird parameters,
@@ -97,7 +97,7 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=20.0)
     args = ap.parse_args()
     if importlib.util.find_spec("rotorpy") is None:
-        print("RotorPy is not installed (pip install -c constraints.txt 'rotorpy[batched]==3.0.0'): skipped")
+        print("RotorPy is not installed (pip install -c constraints.txt -e '.[rotorpy]'): skipped")
         return 0
     print(f"{'vehicles':>8} {'quadnn veh-s/s':>15} {'RotorPy veh-s/s':>16} {'quadnn / RotorPy':>17}")
     for n in (int(b) for b in args.batches.split(",")):
