@@ -67,14 +67,9 @@ def check_fmu(path: str, key: str) -> None:
     names = {v.name for v in md.modelVariables}
     needed = [*layout.OUTPUTS, *layout.INPUTS, *Vehicle().fmu_params(), "dt_internal", "aero", "C_T_prime", "C_TQ"]
     if str(md.fmiVersion).startswith("3"):  # arrays: x, v, R, omega, ... hold the scalars quadnn names
-        from quadnn.plant import _suffixes
+        from quadnn._layout_names import ARRAYS_3
 
-        for v in md.modelVariables:
-            if v.dimensions:
-                n = 1
-                for d in v.dimensions:
-                    n *= int(d.start)
-                names |= {f"{v.name}_{k}" for k in _suffixes(v.name, n)}
+        names |= {m for n in list(names) for m in ARRAYS_3.get(n, ())}
     missing = [n for n in needed if n not in names]
     if missing:
         raise ConfigError(f"{key} = {path!r}: the FMU lacks the variables {missing[:8]} (see quadnn.layout)")

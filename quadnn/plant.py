@@ -32,6 +32,7 @@ from fmpy.fmi2 import (
 )
 
 from quadnn import layout
+from quadnn._layout_names import ARRAYS_3
 from quadnn.locking import locked
 
 #: Outputs read every step, in this order (``Plant.out``), and the inputs (quadnn.layout).
@@ -209,16 +210,23 @@ class Plant:
         if R0 is not None:
             R0 = np.asarray(R0, dtype=float).reshape(3, 3)
             values.update({f"R0_{i + 1}{j + 1}": R0[i, j] for i in range(3) for j in range(3)})
-        booleans = {k: bool(values.pop(k)) for k in list(values) if k == "aero"}
-        if values:
-            self._call(fmu.setReal, list(self._vr_array(list(values))), list(map(float, values.values())))
-        if booleans:
-            self._call(fmu.setBoolean, [self.variables["aero"].valueReference], [booleans["aero"]])
-        self._call(fmu.setupExperiment, startTime=t0)
-        self._call(fmu.enterInitializationMode)
-        self._call(fmu.exitInitializationMode)
+        aero = values.pop("aero", None)
+        self._set_parameters(values)
+        if aero is not None:
+            self._call(fmu.setBoolean, [self.variables["aero"].valueReference], [bool(aero)])
+        self._initialise(t0)
         self.time = t0
         return self._read()
+
+    def _set_parameters(self, values: Mapping[str, float]) -> None:
+        """Real parameters by their (FMI 2.0) names."""
+        if values:
+            self._call(self._fmu.setReal, list(self._vr_array(list(values))), list(map(float, values.values())))
+
+    def _initialise(self, t0: float) -> None:
+        self._call(self._fmu.setupExperiment, startTime=t0)
+        self._call(self._fmu.enterInitializationMode)
+        self._call(self._fmu.exitInitializationMode)
 
     def _read(self) -> np.ndarray:
         """All outputs into ``out`` (the FMU's values now)."""
@@ -323,11 +331,8 @@ class Plant3(Plant):
                         instanceName=instance_name)  # fmt: skip
         self._call(fmu.instantiate, logMessage=self._log3)
         self._fmu = fmu
-        # the arrays' members under their FMI 2.0 (quadnn.layout) names: R -> R_11 .. R_33
-        self._members: dict[str, list[str]] = {}
-        for v in md.modelVariables:
-            n = int(np.prod([int(d.start) for d in v.dimensions])) if v.dimensions else 1
-            self._members[v.name] = [f"{v.name}_{k}" for k in _suffixes(v.name, n)] if v.dimensions else [v.name]
+        # the arrays' members under their FMI 2.0 (quadnn.layout) names: R -> R_11 .. R_33 (generated)
+        self._members = {v.name: list(ARRAYS_3.get(v.name, (v.name,))) for v in md.modelVariables}
         self._owner = {m: (name, k) for name, ms in self._members.items() for k, m in enumerate(ms)}
 
     def _log3(self, env: Any, status: int, category: bytes, message: bytes) -> None:
@@ -364,38 +369,18 @@ class Plant3(Plant):
                     "fmi3GetFloat64")  # fmt: skip
         return self.out
 
-    def reset(
-        self,
-        params: Mapping[str, float] | None = None,
-        x0: Sequence[float] | None = None,
-        v0: Sequence[float] | None = None,
-        R0: np.ndarray | None = None,
-        Omega0: Sequence[float] | None = None,
-        t0: float = 0.0,
-    ) -> np.ndarray:
-        fmu = self._fmu
-        self._call(fmu.reset)
-        values: dict[str, Any] = {**self.params, **(params or {})}
-        for name, vec in (("x0", x0), ("v0", v0), ("Omega0", Omega0)):
-            if vec is not None:
-                values.update({f"{name}_{i + 1}": float(vec[i]) for i in range(3)})
-        if R0 is not None:
-            R = np.asarray(R0, dtype=float).reshape(3, 3)
-            values.update({f"R0_{i + 1}{j + 1}": R[i, j] for i in range(3) for j in range(3)})
-        aero = values.pop("aero", None)
+    def _set_parameters(self, values: Mapping[str, float]) -> None:
+        """Scalar names (m, J_11, R0_12) into the FMU's variables, arrays filled from their start values."""
         arrays: dict[str, list[float]] = {}
-        for name, val in values.items():  # scalar names (m, J_11, R0_12) -> the FMU's variables
+        for name, val in values.items():
             group, k = self._owner[name]
-            arr = arrays.setdefault(group, self.start_values(group))
-            arr[k] = float(val)
+            arrays.setdefault(group, self.start_values(group))[k] = float(val)
         for group, vals in arrays.items():
-            self._call(fmu.setFloat64, [self.variables[group].valueReference], vals)
-        if aero is not None:
-            self._call(fmu.setBoolean, [self.variables["aero"].valueReference], [bool(aero)])
-        self._call(fmu.enterInitializationMode, startTime=t0)
-        self._call(fmu.exitInitializationMode)
-        self.time = t0
-        return self._read()
+            self._call(self._fmu.setFloat64, [self.variables[group].valueReference], vals)
+
+    def _initialise(self, t0: float) -> None:
+        self._call(self._fmu.enterInitializationMode, startTime=t0)
+        self._call(self._fmu.exitInitializationMode)
 
     def start_values(self, name: str) -> list[float]:
         """A variable's start values (one per member)."""
@@ -421,15 +406,6 @@ class Plant3(Plant):
         vals = (ctypes.c_double * n)()
         self._check(self._get3(self._comp, refs, len(refs), vals, n), "fmi3GetFloat64")
         return np.array(vals[:])
-
-
-def _suffixes(name: str, n: int) -> list[str]:
-    """The FMI 2.0 suffixes of an array's members: ``11 12 .. 33`` for R, R0, ``11 22 33`` for J, else ``1..n``."""
-    if name in ("R", "R0", "der(R)"):
-        return [f"{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
-    if name == "J":
-        return ["11", "22", "33"]
-    return [str(k) for k in range(1, n + 1)]
 
 
 def plant_class(model_description: Any) -> type[Plant]:
