@@ -13,10 +13,9 @@ from __future__ import annotations
 import argparse
 
 import torch
+from scan import header, row
 
-from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
-from quadnn.params import ControllerParams, SimParams
-from quadnn.simulation import fly
+from quadnn.params import ControllerParams
 
 
 def main() -> None:
@@ -27,20 +26,11 @@ def main() -> None:
     ap.add_argument("--also", action="append", default=[], help="another option set to the same value")
     args = ap.parse_args()
     torch.set_num_threads(1)
-    sim = SimParams(duration=25, transient=5, log_every=0, backend="compiled")
-    traj = TrajectoryConf("figure8", {"center": [0, 0, -2], "size": 2.0, "period": 10.0})
     keys = [args.option, *args.also]
-    print(f"| {', '.join(keys)} | 4 m/s | 8 m/s | 12 m/s |\n|---|---|---|---|")
+    print(header(", ".join(keys)))
     for value in map(float, args.values.split(",")):
-        row = []
-        for speed in (4.0, 8.0, 12.0):
-            cfg = Config(
-                controller=ControllerParams(name=args.controller, options={k: value for k in keys}),
-                wind=WindConf(speed=speed, turbulence="light", gust=GustConf()), trajectory=traj, sim=sim,
-            )  # fmt: skip
-            s = fly(build(cfg), batch=3, seeds=[0, 1, 2]).summary
-            row.append(f"{s.rmse_ex.mean():.3f}" if (s.status == "ok").all() else "div")
-        print(f"| {value:g} | " + " | ".join(row) + " |", flush=True)
+        ctrl = ControllerParams(name=args.controller, options={k: value for k in keys})
+        print(row(f"{value:g}", controller=ctrl), flush=True)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,32 @@
+"""One row of the README's scan tables (gain_scan.py, option_scan.py).
+
+The paper scenario (figure-eight, light turbulence, cross gust, 25 s), compiled backend, three
+turbulence seeds flown as one batch per cell: the mean position RMSE after 5 s at 4, 8 and 12 m/s,
+or ``div`` when a seed diverged.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
+from quadnn.params import SimParams
+from quadnn.simulation import fly
+
+SPEEDS = (4.0, 8.0, 12.0)
+
+
+def header(label: str) -> str:
+    return f"| {label} | " + " | ".join(f"{v:g} m/s" for v in SPEEDS) + " |\n|" + "---|" * (len(SPEEDS) + 1)
+
+
+def row(label: str, **parts: Any) -> str:
+    """The Markdown row for the config parts ``parts`` (e.g. ``controller=...``, ``network=...``)."""
+    sim = SimParams(duration=25, transient=5, log_every=0, backend="compiled")
+    traj = TrajectoryConf("figure8", {"center": [0, 0, -2], "size": 2.0, "period": 10.0})
+    cells = []
+    for speed in SPEEDS:
+        cfg = Config(wind=WindConf(speed=speed, turbulence="light", gust=GustConf()), trajectory=traj, sim=sim, **parts)
+        s = fly(build(cfg), batch=3, seeds=[0, 1, 2]).summary
+        cells.append(f"{s.rmse_ex.mean():.3f}" if (s.status == "ok").all() else "div")
+    return f"| {label} | " + " | ".join(cells) + " |"
