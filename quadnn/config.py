@@ -9,6 +9,7 @@ what Hydra cannot (physical ranges, registry names, trajectory and wind argument
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -260,6 +261,7 @@ class Run:
     trajectory: Callable
     wind: WindModel
     plant: PlantSpec
+    stability: tuple = ()  # quadnn.stability rows for the built parts, computed once by build() (empty: not covered)
 
     @property
     def name(self) -> str:
@@ -285,7 +287,7 @@ def build(cfg: DictConfig | Config) -> Run:
     run = Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi))
     c.stability.validate()
     if stability.applies(run) is None:  # the paper's conditions on c1, c2 (eqs. c10, c20), before anything flies
-        stability.check(run, c.stability)
+        run = dataclasses.replace(run, stability=tuple(stability.check(run, c.stability)))
     return run
 
 

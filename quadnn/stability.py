@@ -137,9 +137,10 @@ def check(run: Any, a: Assumptions | None = None) -> list[Row]:
     """The rows for an adaptive run; ConfigError if eq. c10 or c20 fails and ``a.override`` is false."""
     a = a or Assumptions()
     rows = conditions(run, a)
-    for r in rows[:2]:
-        if r.ok is False and not a.override:
-            key = "network.position.c" if r.name.startswith("c1") else "network.attitude.c"
+    keys = {"c1 (eq. c10)": "network.position.c", "c2 (eq. c20)": "network.attitude.c"}
+    for r in rows:
+        if r.name in keys and r.ok is False and not a.override:
+            key = keys[r.name]
             raise ConfigError(
                 f"{key} = {r.value:g}: violates {r.name[4:-1]} of the paper's stability proposition ({r.bound}); "
                 "set stability.override=true to fly it anyway"
@@ -164,12 +165,12 @@ def summary(run: Any) -> str:
     why = applies(run)
     if why:
         return f"stability (Prop. 2): not covered ({why})"
-    rows = conditions(run, run.cfg.stability)
+    rows = list(run.stability) or conditions(run, run.cfg.stability)  # build() computed them once
     if certified(rows):
         bound = rows[-1].value
         return f"stability (Prop. 2): certified, ultimate bound {bound:.3g} (python -m quadnn.stability)"
     failed = ", ".join(r.name.split(" (")[0] for r in rows if r.ok is False)
-    return f"stability (Prop. 2): c1, c2 within eqs. c10, c20; not certified: {failed} fail (quadnn.stability)"
+    return f"stability (Prop. 2): not certified: {failed} fail (python -m quadnn.stability)"
 
 
 def table(rows: list[Row]) -> str:
@@ -195,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     if why:
         print(f"not covered: {why}")
         return 0
-    rows = conditions(run, run.cfg.stability)
+    rows = list(run.stability)
     print(table(rows))
     print(f"\ncertified by Prop. 2: {'yes' if certified(rows) else 'no'}")
     return 0
