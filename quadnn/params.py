@@ -106,7 +106,7 @@ class NetworkParams:
 #: the position network's defaults (i = 1): the paper's inputs [1, x, v]
 POSITION_NET = NetworkParams()
 #: the attitude network's defaults (i = 2): [1, E(R), Omega]; gains from the scan in the README
-ATTITUDE_NET = NetworkParams(features="euler", gamma_w=0.01, gamma_v=0.0025, kappa=0.1, W_max=5.0)
+ATTITUDE_NET = NetworkParams(features="euler", gamma_w=1.0, gamma_v=0.25, kappa=0.01, W_max=5.0)
 
 
 def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
@@ -161,6 +161,7 @@ class ControllerParams:
 
     name: str = "adaptive"  # registry name, quadnn.controllers
     delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (shared/DESIGN.md section 3); false: neglected
+    acceleration: str = "measured"  # dv in dA, ddA: measured over the last period | model (eq. E1 with Delta1_bar)
     allocation: str = "desaturate"  # desaturate (give up yaw, then roll/pitch; keep thrust) | clip (per rotor)
     gains: GeometricGains = field(default_factory=GeometricGains)
     options: Any = field(default_factory=dict)  # the controller's own keys (conf/controller/<name>.yaml)
@@ -170,6 +171,8 @@ class ControllerParams:
 
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
+        if self.acceleration not in ("measured", "model"):
+            raise ConfigError(f"{prefix}.acceleration = {self.acceleration!r}: allowed ['measured', 'model']")
         if self.allocation not in ("desaturate", "clip"):
             raise ConfigError(f"{prefix}.allocation = {self.allocation!r}: allowed ['desaturate', 'clip']")
         self.gains.validate(f"{prefix}.gains")

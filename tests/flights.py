@@ -20,11 +20,14 @@ def make_run(
     network: NetworksParams | None = None,
     aero: bool = True,
     options: dict | None = None,
+    acceleration: str = "measured",
 ) -> Run:
     """``build`` of a Config with these parts; ``trajectory`` and ``wind`` objects replace the built ones."""
     cfg = Config(
         vehicle=vehicle or Vehicle(),
-        controller=ControllerParams(name=controller, gains=gains or GeometricGains(), options=options or {}),
+        controller=ControllerParams(
+            name=controller, gains=gains or GeometricGains(), options=options or {}, acceleration=acceleration
+        ),
         network=network or NetworksParams(),
         sim=sim or SimParams(),
         plant=PlantConf(aero=aero),

@@ -1,13 +1,14 @@
-"""The position network's estimate converges to the plant's true disturbance Delta_1 (issue 11).
+"""The closed loop as the controller describes it: ``Omega_c`` is the rate of ``R_c``, and both
+networks' estimates converge to the plant's true disturbances (issue 11).
 
-The true disturbance is the FMU's output ``Delta1 = U'_e - U_e`` (shared/DESIGN.md section 6).
-The attitude network's estimate does not yet converge to Delta_2 (README, "Choices written
-down"); only what holds is asserted here.
+The true disturbances are the FMU's outputs ``Delta1 = U'_e - U_e``, ``Delta2 = M'_e - M_e``
+(shared/DESIGN.md section 6). Every flight here is against the FMU plant, compiled backend.
 """
 
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from flights import make_run
@@ -19,29 +20,119 @@ from quadnn.trajectory import figure8, hover
 AX = ("1", "2", "3")
 
 
-@pytest.mark.slow
-def test_delta1_bar_converges_to_delta1_in_steady_wind():
-    # hover in a constant 8 m/s wind for 40 s: over the last 10 s the mean estimate is within 5 %
-    # of the mean true disturbance on every axis where |Delta_1| > 0.5 N (measured: 0.2 % and 1.2 %)
-    sim = SimParams(duration=40.0, transient=5.0, backend="compiled")
-    ts = fly(make_run("adaptive", trajectory=hover((0, 0, -2)), wind=WindConf(speed=8.0).model(), sim=sim)).timeseries
-    last = ts[ts.t >= 30.0]
-    true = last[[f"Delta1_{i}" for i in AX]].mean().to_numpy()
-    est = last[[f"Delta1_bar_{i}" for i in AX]].mean().to_numpy()
-    big = np.abs(true) > 0.5
-    assert big.sum() == 2  # drag along the wind (e1) and the thrust change (e3): the test has content
-    np.testing.assert_allclose(est[big], true[big], rtol=0.05)
+def _hover(duration: float, acceleration: str = "measured") -> pd.DataFrame:
+    """Hover at 2 m in a constant 8 m/s wind (the issue's case), from rest."""
+    sim = SimParams(duration=duration, transient=5.0, backend="compiled")
+    wind = WindConf(speed=8.0).model()
+    return fly(make_run(trajectory=hover((0, 0, -2)), wind=wind, sim=sim, acceleration=acceleration)).timeseries
 
 
-@pytest.mark.slow
-def test_delta1_bar_tracks_delta1_on_the_paper_scenario():
-    # figure-eight, 8 m/s, light turbulence, gust: the estimate's error is well below the
-    # disturbance itself (RMS over the flight after the 5 s transient)
+@pytest.fixture(scope="module")
+def hover_40s() -> pd.DataFrame:
+    return _hover(40.0)
+
+
+@pytest.fixture(scope="module")
+def paper_flight() -> pd.DataFrame:
+    """The paper scenario: figure-eight, 8 m/s, light turbulence, 3 m/s gust at 12 s."""
     wind = WindConf(speed=8.0, turbulence="light", gust=GustConf()).model()
     sim = SimParams(duration=25.0, transient=5.0, backend="compiled")
-    ts = fly(make_run("adaptive", trajectory=figure8(center=(0, 0, -2), size=2.0, period=10.0), wind=wind, sim=sim))
-    ts = ts.timeseries[ts.timeseries.t >= 5.0]
-    true = ts[[f"Delta1_{i}" for i in AX]].to_numpy()
-    err = ts[[f"Delta1_bar_{i}" for i in AX]].to_numpy() - true
-    ratio = np.sqrt((err**2).sum(1).mean() / (true**2).sum(1).mean())
-    assert ratio < 0.6, ratio
+    eight = figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    return fly(make_run("adaptive", trajectory=eight, wind=wind, sim=sim)).timeseries
+
+
+def _cols(ts: pd.DataFrame, name: str) -> np.ndarray:
+    return ts[[f"{name}_{i}" for i in AX]].to_numpy()
+
+
+def rate_of_Rc(ts: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """``t`` and the body rate of the logged ``R_c`` by central differences,
+    ``vee(R_c^T dR_c/dt)``, at the interior rows (truncation O(dt^2 |d^3 R_c|), dt = 2 ms)."""
+    t = ts.t.to_numpy()
+    Rc = ts[[f"Rc_{i}{j}" for i in AX for j in AX]].to_numpy().reshape(-1, 3, 3)
+    dRc = (Rc[2:] - Rc[:-2]) / (t[2:] - t[:-2])[:, None, None]
+    S = np.einsum("nji,njk->nik", Rc[1:-1], dRc)
+    return t[1:-1], 0.5 * np.stack([S[:, 2, 1] - S[:, 1, 2], S[:, 0, 2] - S[:, 2, 0], S[:, 1, 0] - S[:, 0, 1]], 1)
+
+
+def relative_rms(est: np.ndarray, true: np.ndarray) -> float:
+    """``RMS(est - true) / RMS(true)`` over rows, the 2-norm over the axes."""
+    return float(np.sqrt(((est - true) ** 2).sum(1).mean() / (true**2).sum(1).mean()))
+
+
+def omega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
+    """Relative RMS of the analytic ``Omega_c`` against the rate of the logged ``R_c``, after ``after`` s."""
+    t, fd = rate_of_Rc(ts)
+    keep = t >= after
+    return relative_rms(_cols(ts, "Omega_c")[1:-1][keep], fd[keep])
+
+
+@pytest.mark.slow
+def test_omega_c_is_the_rate_of_R_c_at_hover_in_wind(hover_40s):
+    # measured acceleration in dA, ddA (quadnn/controllers/acceleration.py): relative RMS 0.0016
+    # (issue 11's bound 5 %); the rate is not trivial (RMS 0.04 rad/s, 0.9 rad/s at t = 0.1 s)
+    assert omega_c_error(hover_40s) < 0.05
+    _, fd = rate_of_Rc(hover_40s)
+    assert np.sqrt((fd**2).sum(1).mean()) > 0.01
+
+
+@pytest.mark.slow
+def test_omega_c_from_the_model_acceleration_is_not_the_rate_of_R_c():
+    # the paper's dv (eq. E1 with Delta1_bar) is off by (Delta1_bar - Delta1)/m in wind: the
+    # analytic Omega_c misses the rate of R_c by a relative RMS of 0.82 over 40 s (0.8 over 10 s)
+    assert omega_c_error(_hover(10.0, acceleration="model")) > 0.5
+
+
+@pytest.mark.slow
+def test_omega_c_is_the_rate_of_R_c_on_the_paper_scenario(paper_flight):
+    # turbulence changes the disturbance within a period; the measured one lags by dt/2
+    # (measured: 0.023)
+    assert omega_c_error(paper_flight) < 0.05
+
+
+def domega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
+    """Relative RMS of the analytic ``dOmega_c`` against central differences of the logged ``Omega_c``."""
+    t, W = ts.t.to_numpy(), _cols(ts, "Omega_c")
+    fd = (W[2:] - W[:-2]) / (t[2:] - t[:-2])[:, None]
+    keep = t[1:-1] >= after
+    return relative_rms(_cols(ts, "dOmega_c")[1:-1][keep], fd[keep])
+
+
+@pytest.mark.slow
+def test_domega_c_is_the_rate_of_omega_c(hover_40s):
+    # ddA with the measured disturbance's rate and d^2 Delta1_bar/dt^2 by difference quotients
+    # (quadnn/controllers/acceleration.py): measured 0.0003 at hover, 0.0013 on a figure-eight
+    # in constant 8 m/s wind. (Dryden turbulence is driven by white noise, so the disturbance's
+    # rate is rough at the period scale and no one-step feedforward predicts it: ~1.0 on the
+    # paper scenario, where Omega_c itself still agrees within 2.3 %; README.)
+    assert domega_c_error(hover_40s) < 0.01
+    sim = SimParams(duration=10.0, transient=5.0, backend="compiled")
+    eight = figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    ts = fly(make_run(trajectory=eight, wind=WindConf(speed=8.0).model(), sim=sim)).timeseries
+    assert domega_c_error(ts) < 0.01
+    assert omega_c_error(ts) < 0.01
+
+
+@pytest.mark.slow
+def test_both_estimates_converge_to_the_true_disturbances_at_hover(hover_40s):
+    # last 10 s of 40 s: Delta1_bar within 5 % where |Delta1| > 0.5 N (measured 0.7 %, 1.9 %);
+    # Delta2_bar with Delta2's sign and within 25 % where |Delta2| > 0.005 N m (measured -2.5 %)
+    last = hover_40s[hover_40s.t >= 30.0]
+    true1, est1 = _cols(last, "Delta1").mean(0), _cols(last, "Delta1_bar").mean(0)
+    big1 = np.abs(true1) > 0.5
+    assert big1.sum() == 2  # drag along the wind (e1) and the thrust change (e3): the test has content
+    np.testing.assert_allclose(est1[big1], true1[big1], rtol=0.05)
+    true2, est2 = _cols(last, "Delta2").mean(0), _cols(last, "Delta2_bar").mean(0)
+    big2 = np.abs(true2) > 0.005
+    assert big2.sum() == 1  # the pitch moment of the rotors' flapping in the wind (+0.020 N m)
+    assert np.all(np.sign(est2[big2]) == np.sign(true2[big2]))
+    np.testing.assert_allclose(est2[big2], true2[big2], rtol=0.25)
+
+
+@pytest.mark.slow
+def test_both_estimates_track_the_disturbances_on_the_paper_scenario(paper_flight):
+    # RMS(Delta_bar - Delta) below RMS(Delta) after the 5 s transient, for both networks
+    # (measured: 0.41 position, 0.64 attitude)
+    ts = paper_flight[paper_flight.t >= 5.0]
+    assert relative_rms(_cols(ts, "Delta1_bar"), _cols(ts, "Delta1")) < 0.6
+    assert relative_rms(_cols(ts, "Delta2_bar"), _cols(ts, "Delta2")) < 1.0

@@ -20,7 +20,7 @@ Z3 = torch.zeros(3, dtype=torch.float64)
 E3 = torch.tensor([0.0, 0.0, 1.0], dtype=torch.float64)
 
 
-P = GeometricController(VEH.m, VEH.J, VEH.g, G).geometric_parameters()  # the law's parameters, by name
+P = GeometricController(VEH.m, VEH.J, VEH.g, G).geometric_parameters(0.002)  # the law's parameters, by name
 
 
 def _ctrl(x, v, R, W, xd, b1d, D1=Z3, D2=Z3):

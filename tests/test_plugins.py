@@ -115,7 +115,7 @@ class Biased(GeometricController):
         self.options = options
 
     def parameters(self, dt):
-        return Params(self.geometric_parameters(), torch.tensor(self.options.bias, dtype=torch.float64))
+        return Params(self.geometric_parameters(dt), torch.tensor(self.options.bias, dtype=torch.float64))
 
     def law(self, x, v, R, Omega, xd, b1d, state, p):
         out, nxt = super().law(x, v, R, Omega, xd, b1d, state, p.geometric)

@@ -34,7 +34,8 @@ def test_the_default_networks_are_not_certified_and_small_bounds_are():
     assert not stability.certified(stability.conditions(run))
     # the conditions can hold: found by a random search over gains (hover at 2 m, tight network
     # bounds, a strong leak), with position gains ~40x and kR ~60x Lee's, and then the guaranteed
-    # ultimate bound is ~360 (in the units of the joint error norm): sufficient, far from sharp
+    # ultimate bound is ~55 (in the units of the joint error norm; it holds 1/gamma terms, so it moved
+    # from ~360 when the attitude gamma_w went from 0.01 to 1): sufficient, far from sharp
     nets = NetworksParams(
         position={"W_max": 0.2, "V_max": 0.2, "kappa": 20.0, "c": 0.75},
         attitude={"W_max": 0.05, "V_max": 0.05, "kappa": 20.0, "c": 2.85},
@@ -43,7 +44,7 @@ def test_the_default_networks_are_not_certified_and_small_bounds_are():
     run_ok = make_run("adaptive", network=nets, gains=gains, trajectory=hover((0, 0, -2)))
     rows = stability.conditions(run_ok, stability.Assumptions(psi1=0.01, ex_max=0.05))
     assert stability.certified(rows), stability.table(rows)
-    assert rows[-1].name.startswith("ultimate bound") and 100 < rows[-1].value < 1000
+    assert rows[-1].name.startswith("ultimate bound") and 20 < rows[-1].value < 200
 
 
 def test_a_config_violating_eq_c10_is_refused_before_it_flies_unless_overridden():

@@ -17,9 +17,9 @@ attitude:
   activation: sigmoid
   hidden: [8, 8]
   features: euler
-  gamma_w: 0.01
-  gamma_v: 0.0025
-  kappa: 0.1
+  gamma_w: 1.0
+  gamma_v: 0.25
+  kappa: 0.01
   W_max: 5.0
   V_max: 30.0
   c: 1.0

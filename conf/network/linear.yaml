@@ -10,7 +10,7 @@ position:
 attitude:
   architecture: linear
   features: euler
-  gamma_w: 0.01
-  kappa: 0.1
+  gamma_w: 1.0
+  kappa: 0.01
   W_max: 5.0
   c: 1.0

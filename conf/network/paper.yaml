@@ -16,9 +16,9 @@ attitude:
   activation: sigmoid
   hidden: 10
   features: euler
-  gamma_w: 0.01
-  gamma_v: 0.0025
-  kappa: 0.1
+  gamma_w: 1.0
+  gamma_v: 0.25
+  kappa: 0.01
   W_max: 5.0
   V_max: 30.0
   c: 1.0           # c2 < sqrt(kR lambda_m(J)) / lambda_M(J) = 6.2 (eq. c20)

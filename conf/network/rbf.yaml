@@ -17,7 +17,7 @@ attitude:
   centres: 64
   spread: 0.5
   width: 0.3
-  gamma_w: 0.01
-  kappa: 0.1
+  gamma_w: 1.0
+  kappa: 0.01
   W_max: 5.0
   c: 1.0

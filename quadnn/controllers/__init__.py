@@ -47,24 +47,25 @@ def register(name: str, options: type = NoOptions) -> Callable[[Any], Any]:
 
 @register("geometric")
 def _geometric(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> GeometricController:
-    return GeometricController(vehicle.m, vehicle.J, vehicle.g, params.gains)
+    return GeometricController(vehicle.m, vehicle.J, vehicle.g, params.gains, params.acceleration)
 
 
 @register("adaptive")
 def _adaptive(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> AdaptiveController:
     return AdaptiveController(
-        vehicle.m, vehicle.J, vehicle.g, params.gains, networks.position, networks.attitude, params.delta_rate
-    )
+        vehicle.m, vehicle.J, vehicle.g, params.gains, networks.position, networks.attitude, params.delta_rate,
+        params.acceleration,
+    )  # fmt: skip
 
 
 @register("geometric_integral", options=IntegralOptions)
 def _integral(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> IntegralController:
-    return IntegralController(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options)
+    return IntegralController(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options, params.acceleration)
 
 
 @register("l1", options=L1Options)
 def _l1(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> L1Controller:
-    return L1Controller(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options)
+    return L1Controller(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options, params.acceleration)
 
 
 def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Any:

@@ -33,6 +33,7 @@ class AdaptiveState(NamedTuple):
     position: Any
     attitude: Any
     errors: Tensor  # (B, 12) e_x, e_v, e_R, e_Omega of the previous period (the error features read it)
+    accel: Any  # the measured acceleration's state (GeometricController.acceleration_state)
 
 
 class AdaptiveController(GeometricController):
@@ -47,9 +48,10 @@ class AdaptiveController(GeometricController):
     name = "adaptive"
 
     def __init__(
-        self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any, delta_rate: bool = True
-    ) -> None:
-        super().__init__(m, J, g, gains)
+        self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any, delta_rate: bool = True,
+        acceleration: str = "measured",
+    ) -> None:  # fmt: skip
+        super().__init__(m, J, g, gains, acceleration)
         self.net_params = (position, attitude)
         self.delta_rate = delta_rate  # d Delta_bar_1/dt in dA, ddA (False: the earlier approximation, for comparison)
         self.features = tuple(FEATURES[p.features] for p in self.net_params)
@@ -60,11 +62,11 @@ class AdaptiveController(GeometricController):
 
     def parameters(self, dt: float) -> AdaptiveParams:
         c1, c2, dt_ = (torch.tensor(float(v), dtype=torch.float64) for v in (*(p.c for p in self.net_params), dt))
-        return AdaptiveParams(self.geometric_parameters(), self.nets[0].gains(), self.nets[1].gains(), c1, c2, dt_)
+        return AdaptiveParams(self.geometric_parameters(dt), self.nets[0].gains(), self.nets[1].gains(), c1, c2, dt_)
 
     def structure(self) -> tuple:
         nets = tuple((p.features, net.structure()) for p, net in zip(self.net_params, self.nets, strict=True))
-        return (self.name, self.delta_rate, *nets)
+        return (self.name, self.acceleration, self.delta_rate, *nets)
 
     def plugins(self) -> tuple:
         feats = [f for (_, fn), rate in zip(self.features, self.feature_rates, strict=True) for f in (fn, rate) if f]
@@ -75,7 +77,8 @@ class AdaptiveController(GeometricController):
         first); zero errors."""
         gens = [torch.Generator().manual_seed(int(s)) for s in seeds]
         pos, att = (net.initial_state(gens) for net in self.nets)
-        return AdaptiveState(pos, att, torch.zeros(len(seeds), 12, dtype=torch.float64))
+        errors = torch.zeros(len(seeds), 12, dtype=torch.float64)
+        return AdaptiveState(pos, att, errors, self.acceleration_state(len(seeds)))
 
     def log_columns(self) -> tuple[str, ...]:
         gens = [torch.Generator().manual_seed(0)]
@@ -104,7 +107,8 @@ class AdaptiveController(GeometricController):
             dx1 = rate1(x, v, R, Omega, dv, xd) if rate1 is not None else torch.zeros_like(x1)
             return net1.estimate_rate(x1, dx1, h1, state.position, r1)
 
-        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2, dD1 if self.delta_rate else None)
+        meas = self.measured(state.accel, v, R, p.geometric, D1)
+        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2, dD1 if self.delta_rate else None, meas)
         a2 = out.eOmega + p.c2 * out.eR
         r2 = net2.rates(x2, a2, h2, state.attitude, p.attitude)
         for i, net, s in zip(NETWORKS, self.nets, (state.position, state.attitude), strict=True):
@@ -113,5 +117,6 @@ class AdaptiveController(GeometricController):
             net1.step(state.position, r1, p.dt, p.position),
             net2.step(state.attitude, r2, p.dt, p.attitude),
             torch.cat([out.ex, out.ev, out.eR, out.eOmega], -1),
+            self.measure(state.accel, v, out, R, meas),
         )
         return out, nxt

@@ -3,8 +3,10 @@
 With ``Delta1_bar = Delta2_bar = 0`` this is the plain geometric controller; the adaptive
 controller passes its networks' estimates. ``Omega_c`` and ``dOmega_c`` are analytic: the jets
 of ``A`` (value and two derivatives) come from ``x_d`` up to the 4th derivative, the simplified
-model with ``Delta1_bar`` (eq. E1) and the time derivative of ``Delta1_bar`` (shared/DESIGN.md
-section 3), then ``b3c``, ``C``, ``b2c``, ``b1c`` follow by the product rules of :mod:`quadnn.jet`.
+model with ``Delta1_bar`` (eq. E1), or the acceleration measured over the last period
+(:mod:`quadnn.controllers.acceleration`, the default), and the time derivative of ``Delta1_bar``
+(shared/DESIGN.md section 3); then ``b3c``, ``C``, ``b2c``, ``b1c`` follow by the product rules
+of :mod:`quadnn.jet`.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import torch
 from torch import Tensor
 
 from quadnn import jet, tree
+from quadnn.controllers import acceleration as accel
 from quadnn.controllers.protocol import ControlOutput
 from quadnn.params import GeometricGains
 from quadnn.so3 import matmul, matvec, vee
@@ -28,12 +31,14 @@ class GeometricParams(NamedTuple):
     g: Tensor  # m/s^2
     J: Tensor  # (3,) kg m^2, principal moments (the body axes are principal, shared/DESIGN.md section 1)
     gains: Any  # the gains dataclass with tensor fields (GeometricGains: kx, kv, kR, kOmega)
+    dt: Tensor  # s, the control period (the measured acceleration's difference quotient)
 
 
 def geometric_control(
     x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor,
     p: GeometricParams, Delta1_bar: Tensor, Delta2_bar: Tensor,
     dDelta1_bar: Callable[[Tensor], Tensor] | None = None,
+    measured: accel.Measured | None = None,
 ) -> ControlOutput:  # fmt: skip
     """One evaluation of eqs. f, A, Mc.
 
@@ -44,8 +49,11 @@ def geometric_control(
     closed-loop poles do not move with the mass.
 
     ``dDelta1_bar(dv) -> (*b, 3)``: the time derivative of ``Delta1_bar`` given the model
-    acceleration ``dv`` (shared/DESIGN.md section 3); it enters ``dA`` and, to first order, ``ddA``
-    (``d^2 Delta1_bar / dt^2`` is neglected: measured in tests/test_estimates.py). None: zero.
+    acceleration ``dv`` (shared/DESIGN.md section 3); it enters ``dA`` and ``ddA``. None: zero.
+    ``measured``: the disturbance force in that acceleration and its rate, measured over the
+    last periods (:mod:`quadnn.controllers.acceleration`; ``ddA`` then also holds
+    ``d^2 Delta1_bar/dt^2`` by a difference quotient). None: the model's, ``Delta1_bar``, with
+    its rate, and ``d^2 Delta1_bar/dt^2`` neglected. Both measured in tests/test_estimates.py.
     """
     m, g, J = p.m, p.g, p.J
     kx, kv = p.gains.kx_per_kg * m, p.gains.kv_per_kg * m
@@ -58,17 +66,23 @@ def geometric_control(
     Re3 = R[..., 2]  # third column of R: R e3
     f = -(A * Re3).sum(-1)  # eq. f
 
-    # jets of A from the simplified model m dv = m g e3 - f R e3 - Delta1_bar (eq. E1)
-    dv = -(f.unsqueeze(-1) * Re3 + Delta1_bar) / m
+    # jets of A from m dv = m g e3 - f R e3 - Delta1 with Delta1 measured or the model's Delta1_bar (eq. E1)
+    D = Delta1_bar if measured is None else measured.D
+    dv = -(f.unsqueeze(-1) * Re3 + D) / m
     dv[..., 2] += g
     dev = dv - xd2
     dD1 = dDelta1_bar(dv) if dDelta1_bar is not None else torch.zeros_like(dv)
+    if measured is None:  # the model's: Delta1_bar's rate is the disturbance's; its 2nd derivative neglected
+        dD, ddD1 = dD1, torch.zeros_like(dD1)
+    else:  # measured: the disturbance's rate, and d^2 Delta1_bar/dt^2 by the difference of its rates
+        dD, ready = measured.dD, measured.ready
+        ddD1 = torch.where(ready, (dD1 - measured.dD1_prev) / measured.dt, torch.zeros_like(dD1))
     dA = dD1 - kx * ev - kv * dev + m * xd3
     W1, W2, _ = Omega.unbind(-1)
     RWe3 = matvec(R, torch.stack([W2, -W1, torch.zeros_like(W1)], -1))  # d(R e3)/dt = R (Omega x e3)
     df = -((dA * Re3).sum(-1) + (A * RWe3).sum(-1))
-    ddev = -(df.unsqueeze(-1) * Re3 + f.unsqueeze(-1) * RWe3 + dD1) / m - xd3
-    ddA = -kx * dev - kv * ddev + m * xd4
+    ddev = -(df.unsqueeze(-1) * Re3 + f.unsqueeze(-1) * RWe3 + dD) / m - xd3  # the jerk, with D's rate
+    ddA = ddD1 - kx * dev - kv * ddev + m * xd4
 
     Rc, Omega_c, dOmega_c = attitude_command(torch.stack([A, dA, ddA], dim=-2), b1d)
 
@@ -105,30 +119,53 @@ class GeometricController:
 
     ``gains`` is any dataclass with at least ``kx, kv, kR, kOmega``; every field becomes a
     tensor of :class:`GeometricParams` ``.gains``, so a subclass adds a gain by adding a field.
+    ``acceleration``: ``"measured"`` or ``"model"``, the ``dv`` in ``Omega_c``
+    (:mod:`quadnn.controllers.acceleration`); the state is that module's ``Previous`` or ``()``.
+    Subclasses keep it as a field of their state and use :meth:`measured` and :meth:`measure`.
     """
 
     name = "geometric"
 
-    def __init__(self, m: float, J: Sequence[float], g: float, gains: Any = None) -> None:
+    def __init__(
+        self, m: float, J: Sequence[float], g: float, gains: Any = None, acceleration: str = "measured"
+    ) -> None:
         self.m, self.J, self.g = float(m), tuple(float(j) for j in J), float(g)
         self.gains = gains if gains is not None else GeometricGains()
+        if acceleration not in accel.ACCELERATIONS:
+            raise ValueError(f"acceleration = {acceleration!r}: allowed {list(accel.ACCELERATIONS)}")
+        self.acceleration = acceleration
 
     def parameters(self, dt: float) -> Any:
-        return self.geometric_parameters()
+        return self.geometric_parameters(dt)
 
-    def geometric_parameters(self) -> GeometricParams:
+    def geometric_parameters(self, dt: float) -> GeometricParams:
         return GeometricParams(
-            tree.tensors(self.m), tree.tensors(self.g), tree.tensors(self.J), tree.tensors(self.gains)
-        )
+            tree.tensors(self.m), tree.tensors(self.g), tree.tensors(self.J), tree.tensors(self.gains),
+            tree.tensors(float(dt)),
+        )  # fmt: skip
 
     def structure(self) -> tuple:
-        return (self.name,)
+        return (self.name, self.acceleration)
 
     def plugins(self) -> tuple:
-        return (type(self),)
+        return (type(self), accel.measured_disturbance, accel.advance)
 
     def initial_state(self, seeds: Sequence[int]) -> Any:
-        return ()
+        return self.acceleration_state(len(seeds))
+
+    def acceleration_state(self, batch: int) -> Any:
+        """The measured acceleration's state for ``batch`` vehicles (``()`` for the model's)."""
+        return accel.initial(batch) if self.acceleration == "measured" else ()
+
+    def measured(self, prev: Any, v: Tensor, R: Tensor, p: GeometricParams, model: Tensor) -> accel.Measured | None:
+        """``measured`` for :func:`geometric_control`, or None (the model's acceleration)."""
+        if self.acceleration != "measured":
+            return None
+        return accel.measured_disturbance(prev, v, R, p.m, p.g, p.dt, model)
+
+    def measure(self, prev: Any, v: Tensor, out: ControlOutput, R: Tensor, measured: Any) -> Any:
+        """The acceleration state for the next period (``measured``: what :meth:`measured` gave)."""
+        return accel.advance(prev, v, out.f, R, measured.D, out.dDelta1_bar) if measured is not None else ()
 
     def log_columns(self) -> tuple[str, ...]:
         return ()
@@ -137,4 +174,6 @@ class GeometricController:
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: Any, p: Any
     ) -> tuple[ControlOutput, Any]:
         z = torch.zeros_like(x)
-        return geometric_control(x, v, R, Omega, xd, b1d, p, z, z), ()
+        meas = self.measured(state, v, R, p, z)
+        out = geometric_control(x, v, R, Omega, xd, b1d, p, z, z, None, meas)
+        return out, self.measure(state, v, out, R, meas)

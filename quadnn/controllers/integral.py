@@ -59,6 +59,7 @@ class IntegralParams(NamedTuple):
 class IntegralState(NamedTuple):
     eIx: Tensor  # (B, 3) m: int (e_v + c1 e_x) dt
     eIR: Tensor  # (B, 3) rad: int (e_Omega + c2 e_R) dt
+    accel: Any  # the measured acceleration's state (GeometricController.acceleration_state)
 
 
 def clamped_step(e: Tensor, rate: Tensor, dt: Tensor, limit: Tensor) -> tuple[Tensor, Tensor]:
@@ -74,16 +75,19 @@ class IntegralController(GeometricController):
 
     name = "geometric_integral"
 
-    def __init__(self, m: float, J: Sequence[float], g: float, gains: Any, options: IntegralOptions) -> None:
-        super().__init__(m, J, g, gains)
+    def __init__(
+        self, m: float, J: Sequence[float], g: float, gains: Any, options: IntegralOptions,
+        acceleration: str = "measured",
+    ) -> None:  # fmt: skip
+        super().__init__(m, J, g, gains, acceleration)
         self.options = options
 
     def parameters(self, dt: float) -> IntegralParams:
-        return IntegralParams(self.geometric_parameters(), tree.tensors(self.options), tree.tensors(float(dt)))
+        return IntegralParams(self.geometric_parameters(dt), tree.tensors(self.options), tree.tensors(float(dt)))
 
     def initial_state(self, seeds: Sequence[int]) -> IntegralState:
         z = torch.zeros(len(seeds), 3, dtype=torch.float64)
-        return IntegralState(z, z.clone())
+        return IntegralState(z, z.clone(), self.acceleration_state(len(seeds)))
 
     def law(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: IntegralState,
@@ -99,6 +103,7 @@ class IntegralController(GeometricController):
         D1 = -kIx * state.eIx
         dD1 = -kIx * dIx  # the rate of the integral term: it enters dA like dDelta1_bar/dt
         D2 = -o.ki_R * state.eIR
-        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2, lambda dv: dD1)
+        meas = self.measured(state.accel, v, R, p.geometric, D1)
+        out = geometric_control(x, v, R, Omega, xd, b1d, p.geometric, D1, D2, lambda dv: dD1, meas)
         eIR, _ = clamped_step(state.eIR, out.eOmega + o.c2 * out.eR, p.dt, lim_R)
-        return out, IntegralState(eIx, eIR)
+        return out, IntegralState(eIx, eIR, self.measure(state.accel, v, out, R, meas))

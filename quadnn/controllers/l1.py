@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import torch
 from torch import Tensor
@@ -89,6 +89,7 @@ class L1State(NamedTuple):
     y_f: Tensor  # (B, 3) N, filtered: Delta1_bar
     y_M: Tensor  # (B, 3) N m, filtered: Delta2_bar
     k: Tensor  # (B,) periods flown
+    accel: Any  # the measured acceleration's state (GeometricController.acceleration_state)
 
 
 def _gain(a: float, Ts: float) -> float:
@@ -101,12 +102,14 @@ class L1Controller(GeometricController):
 
     name = "l1"
 
-    def __init__(self, m: float, J: Sequence[float], g: float, gains: object, options: L1Options) -> None:
-        super().__init__(m, J, g, gains)
+    def __init__(
+        self, m: float, J: Sequence[float], g: float, gains: object, options: L1Options, acceleration: str = "measured"
+    ) -> None:
+        super().__init__(m, J, g, gains, acceleration)
         self.options = options
 
     def structure(self) -> tuple:
-        return (self.name, self.options.compensate)
+        return (self.name, self.acceleration, self.options.compensate)
 
     def parameters(self, dt: float) -> L1Params:
         o = self.options
@@ -114,14 +117,15 @@ class L1Controller(GeometricController):
         Ts = hold * dt
         t = lambda v: torch.tensor(float(v), dtype=torch.float64)  # noqa: E731
         return L1Params(
-            self.geometric_parameters(), t(_gain(o.a_v, Ts)), t(_gain(o.a_Omega, Ts)), t(o.a_v), t(o.a_Omega),
+            self.geometric_parameters(dt), t(_gain(o.a_v, Ts)), t(_gain(o.a_Omega, Ts)), t(o.a_v), t(o.a_Omega),
             t(o.bandwidth_force), t(o.bandwidth_moment), t(-math.expm1(-o.bandwidth_force * dt)),
             t(-math.expm1(-o.bandwidth_moment * dt)), t(hold), t(dt),
         )  # fmt: skip
 
     def initial_state(self, seeds: Sequence[int]) -> L1State:
         z = lambda: torch.zeros(len(seeds), 3, dtype=torch.float64)  # noqa: E731
-        return L1State(z(), z(), z(), z(), z(), z(), torch.zeros(len(seeds), dtype=torch.float64))
+        k = torch.zeros(len(seeds), dtype=torch.float64)
+        return L1State(z(), z(), z(), z(), z(), z(), k, self.acceleration_state(len(seeds)))
 
     def law(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: L1State, p: L1Params
@@ -141,10 +145,12 @@ class L1Controller(GeometricController):
             # (its rate neglects the turning of b3)
             b3 = R[..., 2]
             D1, dD1 = (D1 * b3).sum(-1, keepdim=True) * b3, (dD1 * b3).sum(-1, keepdim=True) * b3
-        out = geometric_control(x, v, R, Omega, xd, b1d, gp, D1, y_M, lambda dv: dD1)
+        meas = self.measured(s.accel, v, R, gp, D1)
+        out = geometric_control(x, v, R, Omega, xd, b1d, gp, D1, y_M, lambda dv: dD1, meas)
         dv_hat = -(out.f.unsqueeze(-1) * R[..., 2] + sigma_f) / gp.m - p.a_v * vt
         dv_hat[..., 2] += gp.g
         JW = gp.J * Omega
         dW_hat = (out.M - torch.linalg.cross(Omega, JW, dim=-1) - sigma_M) / gp.J - p.a_Omega * Wt
-        nxt = L1State(v_hat + p.dt * dv_hat, Om_hat + p.dt * dW_hat, sigma_f, sigma_M, y_f, y_M, s.k + 1)
+        nxt_accel = self.measure(s.accel, v, out, R, meas)
+        nxt = L1State(v_hat + p.dt * dv_hat, Om_hat + p.dt * dW_hat, sigma_f, sigma_M, y_f, y_M, s.k + 1, nxt_accel)
         return out, nxt

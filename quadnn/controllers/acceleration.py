@@ -1,0 +1,75 @@
+"""The acceleration in ``dA``, ``ddA``: the controller's model, or the one measured over the last period.
+
+``Omega_c`` is by definition the rate of ``R_c`` (``hat(Omega_c) = R_c^T dR_c/dt``), and ``R_c``
+follows ``A``, whose derivative holds the vehicle's acceleration ``dv``. Lee 2010 (and the
+paper) take ``dv`` from the controller's simplified model ``m dv = m g e3 - f R e3 - Delta1_bar``
+(eq. E1). Against the plant, that is off by ``(Delta1_bar - Delta_1)/m`` (1.5 m/s^2 at 8 m/s
+before any estimate), ``Omega_c`` is then not the rate of ``R_c``, and the attitude network learns
+the difference instead of ``Delta_2`` (issue 11: relative RMS 0.82 at hover in 8 m/s wind).
+
+``acceleration = "measured"`` (the default, ``controller.acceleration``) replaces the model's
+disturbance in ``dv`` by the one the last period shows, what an accelerometer gives::
+
+    Delta1_m = m g e3 - f_prev (R_prev e3 + R e3)/2 - m (v - v_prev)/dt
+
+(the thrust the controller commanded over the period, its direction averaged over the period;
+a rotor that saturates shows up in ``Delta1_m`` as the force it did not deliver). It is the
+disturbance at the middle of the period, so ``dv`` lags by ``dt/2``. ``A`` itself keeps the
+estimate ``Delta1_bar``: only the derivatives, which must describe the actual closed loop, use
+the measurement. In the first period there is none and the model is used. Measured against
+finite differences of the logged ``R_c`` in tests/test_estimates.py.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import torch
+from torch import Tensor
+
+ACCELERATIONS = ("measured", "model")
+
+
+class Measured(NamedTuple):
+    """What :func:`~quadnn.controllers.geometric.geometric_control` reads for ``dA``, ``ddA``."""
+
+    D: Tensor  # (B, 3) N, Delta1_m: the disturbance in dv
+    dD: Tensor  # (B, 3) N/s, its rate (the jerk in ddA)
+    dD1_prev: Tensor  # (B, 3) N/s, the rate of Delta1_bar one period ago ...
+    dt: Tensor  # s ...
+    ready: Tensor  # (B, 1) bool ... so that ddA holds d^2 Delta1_bar/dt^2 by their difference quotient
+
+
+class Previous(NamedTuple):
+    """What the last period leaves for the measurement, per vehicle."""
+
+    v: Tensor  # (B, 3) m/s
+    f: Tensor  # (B, 1) N, the thrust commanded
+    Re3: Tensor  # (B, 3), R e3
+    D: Tensor  # (B, 3) N, the disturbance measured then
+    dD1: Tensor  # (B, 3) N/s, the rate of Delta1_bar then
+    valid: Tensor  # (B, 1): periods flown so far, counted to 2
+
+
+def initial(batch: int) -> Previous:
+    z = torch.zeros(batch, 3, dtype=torch.float64)
+    z1 = torch.zeros(batch, 1, dtype=torch.float64)
+    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z1.clone())
+
+
+def measured_disturbance(
+    prev: Previous, v: Tensor, R: Tensor, m: Tensor, g: Tensor, dt: Tensor, model: Tensor
+) -> Measured:
+    """``Delta1_m (B, 3)`` N from the last period (formula above; ``model`` where there was none)
+    and its rate, N/s, the difference quotient of the last two (zero until there are two)."""
+    D = -0.5 * prev.f * (prev.Re3 + R[..., 2]) - m * (v - prev.v) / dt
+    D = torch.cat([D[..., :2], D[..., 2:] + m * g], -1)
+    D = torch.where(prev.valid > 0, D, model)
+    dD = torch.where(prev.valid > 1, (D - prev.D) / dt, torch.zeros_like(D))
+    return Measured(D, dD, prev.dD1, dt, prev.valid > 1)
+
+
+def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, D: Tensor, dD1: Tensor) -> Previous:
+    """The state the next period measures against: this period's ``v``, ``f``, ``R e3`` and
+    measured ``D`` (copies: the inputs may be views of a buffer the plant overwrites)."""
+    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), D, dD1, (prev.valid + 1).clamp_max(2.0))
