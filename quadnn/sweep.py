@@ -222,10 +222,10 @@ def summarise_to_log(results: pd.DataFrame, sweep_dir: Path) -> None:
     log.info("collected %d jobs into %s: %s", len(results), sweep_dir / "results.parquet", counts)
 
 
-def markdown_by_wind(results: pd.DataFrame, row: str, panel: str | None = None) -> str:
+def markdown_by_wind(results: pd.DataFrame, row: str, panel: str | None = None, metric: str = "rmse_ex") -> str:
     """A Markdown table: one row per ``row`` value (per ``panel`` value if given), one column per
-    wind speed, each cell ``mean (min-max)`` of the position RMSE after the transient over the
-    seeds that flew, with ``, k div`` when k seeds diverged (or ``all div``)."""
+    wind speed, each cell ``mean (min-max)`` of ``metric`` (default the position RMSE after the
+    transient) over the seeds that flew, with ``, k div`` when k seeds diverged (or ``all div``)."""
     speeds = sorted(results["wind.speed"].dropna().unique())
     head = ([panel] if panel else []) + [row] + [f"{v:g} m/s" for v in speeds]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -237,7 +237,7 @@ def markdown_by_wind(results: pd.DataFrame, row: str, panel: str | None = None) 
         cells = []
         for v in speeds:
             g = grp[grp["wind.speed"] == v]
-            ok, bad = g[g["status"] == "ok"]["rmse_ex"], int((g["status"] != "ok").sum())
+            ok, bad = g[g["status"] == "ok"][metric], int((g["status"] != "ok").sum())
             cell = f"{ok.mean():.3f} ({ok.min():.3f}-{ok.max():.3f})" if len(ok) else "all div"
             cells.append(cell + (f", {bad} div" if bad and len(ok) else ""))
         label = list(key) if isinstance(key, tuple) else [key]

@@ -63,7 +63,10 @@ def test_l1_adaptation_gain_is_phi_inverse_times_the_transition():
 @pytest.mark.slow
 def test_integral_terms_remove_the_offset_and_equal_the_disturbance(geometric):
     pid = _hover("geometric_integral")
-    assert abs(geometric["ex"][0]) > 0.1  # the plain controller leaves a position offset downwind
+    # the plain controller leaves the position offset downwind that balances the disturbance,
+    # e_x = -Delta_1 / k_x (eqs. A, E1 at rest; k_x = 16 m = 69.4 N/m): measured 0.0957 m against 0.0945
+    m = 4.34
+    np.testing.assert_allclose(geometric["ex"][[0, 2]], -geometric["Delta1"][[0, 2]] / (16.0 * m), rtol=0.03)
     assert np.abs(pid["ex"]).max() < 1e-3  # the integrator removes it (measured 9e-5 m)
     big = np.abs(pid["Delta1"]) > 0.5
     assert big.sum() == 2

@@ -55,19 +55,24 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _compare(results: pd.DataFrame, out: Path, markdown: bool) -> None:
-    """experiment=compare: variant x trajectory x wind, mean and spread over seeds, and the figure."""
+    """experiment=compare (variant x trajectory x wind) or ablation (variant x vehicle x wind): mean
+    and spread over seeds, Markdown tables of the position and attitude errors, and the figure."""
     from quadnn.plots import rmse_vs_wind
     from quadnn.sweep import markdown_by_wind
 
-    by = ["trajectory.name", "choice.variant", "wind.speed"]
+    varying = [c for c in ("trajectory.name", "choice.vehicle") if c in results and results[c].nunique() > 1]
+    panel = varying[0] if varying else "trajectory.name"
+    by = [panel, "choice.variant", "wind.speed"]
     agg = aggregate(results, by)
     print()
     print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     write_atomic(agg, out / "aggregate.parquet")
     if markdown:
-        print()
-        print(markdown_by_wind(results, "choice.variant", panel="trajectory.name"))
-    fig = rmse_vs_wind(results, out, by="choice.variant", panel="trajectory.name", name="compare.png")
+        for metric in ("rmse_ex", "rmse_eR"):
+            print(f"\n{metric}, mean (min-max) over seeds:")
+            print(markdown_by_wind(results, "choice.variant", panel=panel, metric=metric))
+    name = "compare.png" if panel == "trajectory.name" else "ablation.png"
+    fig = rmse_vs_wind(results, out, by="choice.variant", panel=panel, name=name)
     print(f"figure: {fig}")
 
 
