@@ -35,7 +35,21 @@ def _moved(net, seed=0):
     return state
 
 
-@pytest.mark.parametrize("name", sorted(ARCHITECTURES))
+ADAPTED = [a for a in sorted(ARCHITECTURES) if a != "none"]  # "none" adapts nothing (tested below)
+
+
+def test_architecture_none_estimates_zero_and_holds_nothing():
+    net = make_approximator(ARCHITECTURES["none"].Params(), N_IN, N_OUT)
+    x = torch.randn(B, N_IN + 1, dtype=torch.float64)
+    out, cache = net.forward(x, net.initial_state([torch.Generator()] * B))
+    assert out.shape == (B, N_OUT) and not out.any()
+    assert net.initial_state([torch.Generator()]) == () and net.weight_norms(()) == {}
+    assert not net.estimate_rate(x, x, cache, (), net.rates(x, x[:, :N_OUT], cache, (), net.gains())).any()
+    with pytest.raises(ConfigError, match="gamma_w"):  # the adaptive keys are not its keys
+        resolve_network({"architecture": "none", "gamma_w": 1.0}, "network.attitude")
+
+
+@pytest.mark.parametrize("name", ADAPTED)
 def test_estimate_rate_is_the_time_derivative_of_the_estimate(name):
     net = make_approximator(ARCHITECTURES[name].Params(), N_IN, N_OUT)
     state = _moved(net)

@@ -62,16 +62,22 @@ def test_every_variant_is_the_controller_and_networks_it_names():
     want = {"geometric": ("geometric", "mlp"), "geometric_integral": ("geometric_integral", "mlp"),
             "l1": ("l1", "mlp"), "adaptive_mlp": ("adaptive", "mlp"), "adaptive_deep": ("adaptive", "deep"),
             "adaptive_rbf": ("adaptive", "rbf"), "adaptive_linear": ("adaptive", "linear")}  # fmt: skip
-    assert set(_options("variant")) == set(want)
-    for v, (ctrl, arch) in want.items():
+    ablation = {"adaptive_position_only": ("adaptive", "mlp", "none")}  # experiment=ablation's extra row
+    assert set(_options("variant")) == set(want) | set(ablation)
+    for v, (ctrl, *arch) in {**{k: (c, a, a) for k, (c, a) in want.items()}, **ablation}.items():
         run = qconfig.build(_compose(f"variant={v}"))
         got = (run.controller.name, run.networks.position.architecture, run.networks.attitude.architecture)
-        assert got == (ctrl, arch, arch), v
+        assert got == (ctrl, *arch), v
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         h = compose("config", overrides=["experiment=compare"], return_hydra_config=True).hydra
     params = dict(h.sweeper.params)
     assert set(params["variant"].split(",")) == set(want) and params["trajectory"] == "figure8,helix"
     assert params["wind.speed"] == "0,4,8,12" and params["sim.seed"] == "range(0,5)"
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        h = compose("config", overrides=["experiment=ablation"], return_hydra_config=True).hydra
+    params = dict(h.sweeper.params)
+    assert params["variant"] == "geometric,adaptive_position_only,adaptive_mlp"
+    assert params["vehicle"] == "paper,stiff_rotor"
 
 
 @pytest.mark.parametrize(
