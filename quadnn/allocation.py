@@ -46,18 +46,22 @@ class AllocationParams(NamedTuple):
 ALLOCATIONS = ("desaturate", "clip")
 
 
-def allocate(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor]:
+def allocate(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor, Tensor]:
     """Per-rotor clip: ``omega = sqrt(clip(T', 0) / C'_T)`` limited to the motor range.
 
-    ``(*b,), (*b, 3) -> omega (*b, 4), saturated (*b,) bool, yaw given up (*b,) N m``. ``T' = B^-1
-    [f, M]``; ``saturated`` when a speed was clipped or a rotor would need to push. Each rotor is
-    clipped on its own, so a large yaw demand also costs thrust and roll/pitch moment.
+    ``(*b,), (*b, 3) -> omega (*b, 4), saturated (*b,) bool, yaw given up (*b,) N m, authority (*b,)``.
+    ``T' = B^-1 [f, M]``; ``saturated`` when a speed was clipped or a rotor would need to push.
+    Each rotor is clipped on its own, so a large yaw demand also costs thrust and roll/pitch
+    moment. ``authority`` in [0, 1], continuous: 1 minus the largest rotor's thrust shortfall
+    relative to the largest thrust (the share of the command delivered; 1 when nothing clips).
     """
     T = matmul(torch.cat([f[..., None], M], dim=-1).unsqueeze(-2), p.B_inv_T).squeeze(-2)
     omega = (T.clamp_min(0.0) / p.C_T_prime).sqrt()
     clipped = omega.clamp(p.omega_min, p.omega_max)
     saturated = ((clipped != omega) | (T < 0)).any(-1)
-    return clipped, saturated, M[..., 2] - _yaw_of(p.C_T_prime * clipped * clipped, p)
+    T_del = p.C_T_prime * clipped * clipped
+    authority = (1 - (T_del - T).abs().amax(-1) / (p.C_T_prime * p.omega_max**2)).clamp(0.0, 1.0)
+    return clipped, saturated, M[..., 2] - _yaw_of(T_del, p), authority
 
 
 def _yaw_of(T: Tensor, p: AllocationParams) -> Tensor:
@@ -74,14 +78,15 @@ def _scale_into(base: Tensor, step: Tensor, T_min: Tensor, T_max: Tensor) -> Ten
     return torch.minimum(up, down).amin(-1).clamp(0.0, 1.0)
 
 
-def allocate_desaturating(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor]:
+def allocate_desaturating(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor, Tensor]:
     """Allocation that gives up yaw first, then roll/pitch, and keeps total thrust (as flight stacks do).
 
     The rotor thrusts are ``T' = T_f + r T_rp + s T_yaw`` (``T_f = B^-1 [f, 0, 0, 0]`` clipped to
     the motor range, ``T_rp``, ``T_yaw`` the parts of the roll/pitch and yaw moments), with the
     largest ``r`` and then ``s`` in [0, 1] that keep every rotor inside ``[C'_T omega_min^2,
     C'_T omega_max^2]``. Same outputs as :func:`allocate`; ``saturated`` when ``r`` or ``s`` < 1 or
-    the thrust itself was limited.
+    the thrust itself was limited; ``authority = r f_delivered / f`` (thrust and roll/pitch, the
+    axes the networks' errors live on; the yaw given up is its own output), continuous in ``f, M``.
     """
     Bt = p.B_inv_T  # rows: the rotor thrusts per unit f, M_1, M_2, M_3
     T_min, T_max = p.C_T_prime * p.omega_min**2, p.C_T_prime * p.omega_max**2
@@ -95,7 +100,8 @@ def allocate_desaturating(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Te
     T_raw = base + s[..., None] * T_yaw
     T = T_raw.clamp(T_min, T_max)  # round-off only: the scaling kept every rotor inside
     saturated = (r < 1) | (s < 1) | (Tf != Tf_raw).any(-1) | (T != T_raw).any(-1)
-    return (T / p.C_T_prime).sqrt(), saturated, (1 - s) * M[..., 2]
+    authority = r * Tf.sum(-1) / Tf_raw.sum(-1).clamp_min(1e-300)
+    return (T / p.C_T_prime).sqrt(), saturated, (1 - s) * M[..., 2], authority.clamp(0.0, 1.0)
 
 
 class Allocator:
@@ -122,6 +128,7 @@ class Allocator:
 
         return AllocationParams(t(self.C_T_prime), t(self.omega_min), t(self.omega_max), self.B_inv_T, self.B)
 
-    def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor, Tensor]:
-        """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool, yaw given up (*b,) N m``."""
+    def __call__(self, f: Tensor, M: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
+        """``(*b,), (*b, 3) -> omega (*b, 4) rad/s, saturated (*b,) bool, yaw given up (*b,) N m,
+        authority (*b,)`` in [0, 1]."""
         return self.fn(f, M, self.parameters())

@@ -61,7 +61,9 @@ class Period(nn.Module):
     def forward(self, y: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any) -> tuple[Tensor, Tensor, Any]:
         x, v, R, Omega = layout.state_parts(y)
         out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
-        omega, sat, yaw_lost = self.allocate(out.f, out.M, p.allocation)
+        omega, sat, yaw_lost, authority = self.allocate(out.f, out.M, p.allocation)
+        if hasattr(self.controller, "on_allocation"):  # (optional in the protocol)
+            nxt = self.controller.on_allocation(state, nxt, authority)
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,

@@ -25,7 +25,7 @@ def test_inside_the_limits_both_modes_invert_the_allocation_matrix_exactly():
     M = torch.tensor([[0.3, -0.2, 0.05], [0.0, 0.1, -0.08]], dtype=torch.float64)
     for mode in ("desaturate", "clip"):
         a = _alloc(mode)
-        omega, sat, lost = a(f, M)
+        omega, sat, lost, authority = a(f, M)
         achieved = (CT * omega**2) @ a.B.T  # [f, M] = B T'
         torch.testing.assert_close(achieved, torch.cat([f[:, None], M], -1), rtol=1e-12, atol=1e-12)
         assert not sat.any() and torch.all(lost.abs() < 1e-12)  # round-off of the achieved yaw (clip)
@@ -39,7 +39,7 @@ def test_a_large_yaw_demand_costs_yaw_only():
     f = torch.tensor([4 * CT * 881.0**2], dtype=torch.float64)
     M = torch.tensor([[0.2, -0.1, 3.0]], dtype=torch.float64)
     d, c = _alloc("desaturate", w_max), _alloc("clip", w_max)
-    (wd, sd, lost_d), (wc, sc, _) = d(f, M), c(f, M)
+    (wd, sd, lost_d, _), (wc, sc, _, _) = d(f, M), c(f, M)
     got_d, got_c = (CT * wd**2) @ d.B.T, (CT * wc**2) @ c.B.T
     torch.testing.assert_close(got_d[0, :3], torch.cat([f, M[0, :2]]), rtol=1e-12, atol=1e-12)
     assert wd.max() <= w_max * (1 + 1e-12) and wd.min() >= 0

@@ -100,16 +100,17 @@ def domega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
 
 @pytest.mark.slow
 def test_domega_c_is_the_rate_of_omega_c(hover_40s):
-    # ddA with the measured disturbance's rate and d^2 Delta1_bar/dt^2 by difference quotients
-    # (quadnn/controllers/acceleration.py): measured 0.0003 at hover, 0.0013 on a figure-eight
-    # in constant 8 m/s wind. (Dryden turbulence is driven by white noise, so the disturbance's
+    # ddA with the measured disturbance's rate (low-passed, 20 ms) and d^2 Delta1_bar/dt^2 by
+    # difference quotients (quadnn/controllers/acceleration.py): relative RMS measured 0.037 at
+    # hover, 0.028 on a figure-eight in constant 8 m/s wind (0.0003 without the filter, which the
+    # loop under saturation needs; see RATE_FILTER). (Dryden turbulence is driven by white noise, so the disturbance's
     # rate is rough at the period scale and no one-step feedforward predicts it: ~1.0 on the
     # paper scenario, where Omega_c itself still agrees within 2.3 %; README.)
-    assert domega_c_error(hover_40s) < 0.01
+    assert domega_c_error(hover_40s) < 0.06
     sim = SimParams(duration=10.0, transient=5.0, backend="compiled")
     eight = figure8(center=(0, 0, -2), size=2.0, period=10.0)
     ts = fly(make_run(trajectory=eight, wind=WindConf(speed=8.0).model(), sim=sim)).timeseries
-    assert domega_c_error(ts) < 0.01
+    assert domega_c_error(ts) < 0.06
     assert omega_c_error(ts) < 0.01
 
 

@@ -101,8 +101,15 @@ def test_allocation_round_trip_and_saturation_flag():
     a = Allocator(rotor_positions(0.315, -0.007), 1.37e-5, 0.0105, 0.0, 1400.0, mode="clip")
     f = torch.tensor([42.0, 42.0, 200.0], dtype=torch.float64)
     M = torch.tensor([[0.1, -0.2, 0.05], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]], dtype=torch.float64)
-    omega, sat, _ = a(f, M)
+    omega, sat, _, authority = a(f, M)
     T = 1.37e-5 * omega**2
     torch.testing.assert_close(T[:2] @ a.B.T, torch.cat([f[:2, None], M[:2]], -1), rtol=1e-12, atol=1e-12)
     assert sat.tolist() == [False, False, True]  # 200 N needs 1910 rad/s per rotor > 1400
     assert torch.all(omega[2] == 1400.0)
+    # authority: 1 minus the largest rotor shortfall over the largest thrust, 1 - (50 - T_max)/T_max
+    T_max = 1.37e-5 * 1400.0**2
+    torch.testing.assert_close(authority, torch.tensor([1.0, 1.0, 1 - (50.0 - T_max) / T_max], dtype=torch.float64))
+    # continuous across the limit (it drives the adaptation's anti-windup): 4 T_max (1 +- 1e-9)
+    _, sat2, _, auth2 = a(torch.tensor([4 * T_max * (1 - 1e-9), 4 * T_max * (1 + 1e-9)], dtype=torch.float64),
+                          torch.zeros(2, 3, dtype=torch.float64))  # fmt: skip
+    assert sat2.tolist() == [False, True] and float((auth2 - 1).abs().max()) < 1e-8

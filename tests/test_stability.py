@@ -27,10 +27,11 @@ def test_the_bounds_on_c1_and_c2_are_the_papers_closed_forms():
 
 
 def test_the_default_networks_are_not_certified_and_small_bounds_are():
-    # with W_max = V_max = 30 the term C2_1 Z_M1 = 0.25 * 60 * sqrt(1800) = 636 dwarfs k_x (1 - beta)
+    # with V_max = 30, W_max = 12.8 the term C2_1 Z_M1 = 0.25 (V_M + W_M) sqrt(V_M^2 + W_M^2) = 349
+    # dwarfs k_x (1 - beta)
     run = make_run("adaptive")
     rows = _rows(run)
-    assert rows["C3_1 = C2_1 Z_M1"].value == pytest.approx(0.25 * 60 * math.sqrt(1800))
+    assert rows["C3_1 = C2_1 Z_M1"].value == pytest.approx(0.25 * 42.8 * math.sqrt(30**2 + 12.8**2))
     assert not stability.certified(stability.conditions(run))
     # the conditions can hold: found by a random search over gains (hover at 2 m, tight network
     # bounds, a strong leak), with position gains ~40x and kR ~60x Lee's, and then the guaranteed

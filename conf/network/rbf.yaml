@@ -7,7 +7,7 @@ position:
   centres: 64
   spread: 3.0
   width: 1.5
-  gamma_w: 8.0
+  gamma_w: 4.0
   kappa: 0.001
   W_max: 30.0
   c: 1.0

@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, is_dataclass
 from typing import Any
 
-from quadnn.controllers.adaptive import AdaptiveController
+from quadnn.controllers.adaptive import AdaptiveController, AdaptiveOptions
 from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.integral import IntegralController, IntegralOptions
 from quadnn.controllers.l1 import L1Controller, L1Options
@@ -50,11 +50,11 @@ def _geometric(vehicle: Vehicle, params: ControllerParams, networks: NetworksPar
     return GeometricController(vehicle.m, vehicle.J, vehicle.g, params.gains, params.acceleration)
 
 
-@register("adaptive")
+@register("adaptive", options=AdaptiveOptions)
 def _adaptive(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) -> AdaptiveController:
     return AdaptiveController(
         vehicle.m, vehicle.J, vehicle.g, params.gains, networks.position, networks.attitude, params.delta_rate,
-        params.acceleration,
+        params.acceleration, params.options,
     )  # fmt: skip
 
 

@@ -16,8 +16,10 @@ disturbance in ``dv`` by the one the last period shows, what an accelerometer gi
 a rotor that saturates shows up in ``Delta1_m`` as the force it did not deliver). It is the
 disturbance at the middle of the period, so ``dv`` lags by ``dt/2``. ``A`` itself keeps the
 estimate ``Delta1_bar``: only the derivatives, which must describe the actual closed loop, use
-the measurement. In the first period there is none and the model is used. Measured against
-finite differences of the logged ``R_c`` in tests/test_estimates.py.
+the measurement. In the first period there is none and the model is used. ``ddA`` takes the
+rate of ``Delta1_m`` (difference quotient, low-passed: :data:`RATE_FILTER`) and
+``d^2 Delta1_bar/dt^2`` (difference of the estimate's rates). Measured against finite
+differences of the logged ``R_c`` and ``Omega_c`` in tests/test_estimates.py.
 """
 
 from __future__ import annotations
@@ -28,6 +30,14 @@ import torch
 from torch import Tensor
 
 ACCELERATIONS = ("measured", "model")
+#: s, time constant of the first-order low-pass on the measured disturbance's rate (the jerk in
+#: ddA). Unfiltered, that rate is a second difference of v at the control period, and under
+#: rotor saturation (where it also holds the thrust the rotors did not deliver) it closes a loop
+#: with a gain of order 1/dt: the rotors saturate twice as often and round-off grows to 1e-4 m
+#: between a batch and a single run (tests/test_closed_loop.py). 20 ms keeps dOmega_c within
+#: 4 % of the rate of Omega_c in steady wind (tests/test_estimates.py; 0.03 % unfiltered,
+#: 8 % at 50 ms).
+RATE_FILTER = 0.02
 
 
 class Measured(NamedTuple):
@@ -47,6 +57,7 @@ class Previous(NamedTuple):
     f: Tensor  # (B, 1) N, the thrust commanded
     Re3: Tensor  # (B, 3), R e3
     D: Tensor  # (B, 3) N, the disturbance measured then
+    dD: Tensor  # (B, 3) N/s, its rate, low-passed (RATE_FILTER)
     dD1: Tensor  # (B, 3) N/s, the rate of Delta1_bar then
     valid: Tensor  # (B, 1): periods flown so far, counted to 2
 
@@ -54,22 +65,25 @@ class Previous(NamedTuple):
 def initial(batch: int) -> Previous:
     z = torch.zeros(batch, 3, dtype=torch.float64)
     z1 = torch.zeros(batch, 1, dtype=torch.float64)
-    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z1.clone())
+    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z.clone(), z1.clone())
 
 
 def measured_disturbance(
     prev: Previous, v: Tensor, R: Tensor, m: Tensor, g: Tensor, dt: Tensor, model: Tensor
 ) -> Measured:
     """``Delta1_m (B, 3)`` N from the last period (formula above; ``model`` where there was none)
-    and its rate, N/s, the difference quotient of the last two (zero until there are two)."""
+    and its rate, N/s: the difference quotient of the last two, low-passed (zero until there are two)."""
     D = -0.5 * prev.f * (prev.Re3 + R[..., 2]) - m * (v - prev.v) / dt
     D = torch.cat([D[..., :2], D[..., 2:] + m * g], -1)
     D = torch.where(prev.valid > 0, D, model)
-    dD = torch.where(prev.valid > 1, (D - prev.D) / dt, torch.zeros_like(D))
+    alpha = -torch.expm1(-dt / RATE_FILTER)
+    dD = torch.where(prev.valid > 1, prev.dD + alpha * ((D - prev.D) / dt - prev.dD), torch.zeros_like(D))
     return Measured(D, dD, prev.dD1, dt, prev.valid > 1)
 
 
-def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, D: Tensor, dD1: Tensor) -> Previous:
-    """The state the next period measures against: this period's ``v``, ``f``, ``R e3`` and
-    measured ``D`` (copies: the inputs may be views of a buffer the plant overwrites)."""
-    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), D, dD1, (prev.valid + 1).clamp_max(2.0))
+def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1: Tensor) -> Previous:
+    """The state the next period measures against: this period's ``v``, ``f``, ``R e3``, the
+    measurement ``meas`` and ``Delta1_bar``'s rate (copies: the inputs may be views of a buffer
+    the plant overwrites)."""
+    valid = (prev.valid + 1).clamp_max(2.0)
+    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, valid)

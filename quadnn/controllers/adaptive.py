@@ -3,17 +3,42 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import torch
 from torch import Tensor
 
+from quadnn import tree
 from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.protocol import ControlOutput
 from quadnn.nn.approximator import Approximator, make_approximator, norm_column
 from quadnn.nn.features import FEATURE_RATES, FEATURES
+from quadnn.ranges import ConfigError
 
 NETWORKS = ("1", "2")  # i = 1 position (Delta_bar_1), i = 2 attitude (Delta_bar_2)
+
+
+@dataclass(frozen=True)
+class AdaptiveOptions:
+    """``controller.options`` of ``adaptive``.
+
+    ``freeze_when_saturated``: the adaptation's anti-windup. While the allocation has to limit
+    the rotor speeds, what the vehicle does is not what the law commanded, so the tracking error
+    no longer measures the estimate's error: the gradient laws would integrate the actuators'
+    shortfall into the weights, which then demand still more than the rotors give (the runaway
+    of issue 11: ``||W1||`` at its bound in 3 s, the thrust demand at 4x hover). Each period's
+    weight step is scaled by the allocation's ``authority`` (1 unsaturated, towards 0 as less of
+    the command is delivered; :mod:`quadnn.allocation`): frozen when nothing gets through. Scaled
+    rather than switched, so the law stays continuous in the state (a switch on the saturation
+    flag turns round-off into different flights: 4e-5 m between a batch and a single run).
+    """
+
+    freeze_when_saturated: bool = True
+
+    def validate(self, prefix: str) -> None:
+        if not isinstance(self.freeze_when_saturated, bool):
+            raise ConfigError(f"{prefix}.freeze_when_saturated = {self.freeze_when_saturated!r}: allowed [true, false]")
 
 
 class AdaptiveParams(NamedTuple):
@@ -49,9 +74,10 @@ class AdaptiveController(GeometricController):
 
     def __init__(
         self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any, delta_rate: bool = True,
-        acceleration: str = "measured",
+        acceleration: str = "measured", options: AdaptiveOptions | None = None,
     ) -> None:  # fmt: skip
         super().__init__(m, J, g, gains, acceleration)
+        self.options = options or AdaptiveOptions()
         self.net_params = (position, attitude)
         self.delta_rate = delta_rate  # d Delta_bar_1/dt in dA, ddA (False: the earlier approximation, for comparison)
         self.features = tuple(FEATURES[p.features] for p in self.net_params)
@@ -66,7 +92,7 @@ class AdaptiveController(GeometricController):
 
     def structure(self) -> tuple:
         nets = tuple((p.features, net.structure()) for p, net in zip(self.net_params, self.nets, strict=True))
-        return (self.name, self.acceleration, self.delta_rate, *nets)
+        return (self.name, self.acceleration, self.delta_rate, self.options.freeze_when_saturated, *nets)
 
     def plugins(self) -> tuple:
         feats = [f for (_, fn), rate in zip(self.features, self.feature_rates, strict=True) for f in (fn, rate) if f]
@@ -120,3 +146,14 @@ class AdaptiveController(GeometricController):
             self.measure(state.accel, v, out, R, meas),
         )
         return out, nxt
+
+    def on_allocation(self, state: AdaptiveState, nxt: AdaptiveState, authority: Tensor) -> AdaptiveState:
+        """Anti-windup (:class:`AdaptiveOptions`): each network's step scaled by ``authority (B,)``."""
+        if not self.options.freeze_when_saturated:
+            return nxt
+
+        def keep(old: Tensor, new: Tensor) -> Tensor:
+            return old + authority.reshape(-1, *([1] * (new.dim() - 1))) * (new - old)
+
+        pos, att = (tree.map2(keep, o, n) for o, n in ((state.position, nxt.position), (state.attitude, nxt.attitude)))
+        return nxt._replace(position=pos, attitude=att)

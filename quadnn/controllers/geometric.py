@@ -165,10 +165,16 @@ class GeometricController:
 
     def measure(self, prev: Any, v: Tensor, out: ControlOutput, R: Tensor, measured: Any) -> Any:
         """The acceleration state for the next period (``measured``: what :meth:`measured` gave)."""
-        return accel.advance(prev, v, out.f, R, measured.D, out.dDelta1_bar) if measured is not None else ()
+        return accel.advance(prev, v, out.f, R, measured, out.dDelta1_bar) if measured is not None else ()
 
     def log_columns(self) -> tuple[str, ...]:
         return ()
+
+    def on_allocation(self, state: Any, nxt: Any, authority: Tensor) -> Any:
+        """The next state once the allocation is known (``authority (B,)`` in [0, 1]: the share of the
+        command the rotors deliver, :mod:`quadnn.allocation`); a controller with anti-windup
+        overrides it (:class:`~quadnn.controllers.adaptive.AdaptiveOptions`)."""
+        return nxt
 
     def law(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: Any, p: Any
