@@ -79,28 +79,38 @@ def _scale_into(base: Tensor, step: Tensor, T_min: Tensor, T_max: Tensor) -> Ten
 
 
 def allocate_desaturating(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor, Tensor]:
-    """Allocation that gives up yaw first, then roll/pitch, and keeps total thrust (as flight stacks do).
+    """Allocation that gives up yaw first, then thrust, then roll/pitch (as flight stacks do).
 
-    The rotor thrusts are ``T' = T_f + r T_rp + s T_yaw`` (``T_f = B^-1 [f, 0, 0, 0]`` clipped to
-    the motor range, ``T_rp``, ``T_yaw`` the parts of the roll/pitch and yaw moments), with the
-    largest ``r`` and then ``s`` in [0, 1] that keep every rotor inside ``[C'_T omega_min^2,
-    C'_T omega_max^2]``. Same outputs as :func:`allocate`; ``saturated`` when ``r`` or ``s`` < 1 or
-    the thrust itself was limited; ``authority = r f_delivered / f`` (thrust and roll/pitch, the
-    axes the networks' errors live on; the yaw given up is its own output), continuous in ``f, M``.
+    The rotor thrusts are ``T' = T_f + r T_rp + delta 1 + s T_yaw`` (``T_f = B^-1 [f, 0, 0, 0]``,
+    ``T_rp``, ``T_yaw`` the parts of the roll/pitch and yaw moments; ``1`` the same change of every
+    rotor, i.e. of the collective thrust, which moves no moment for this geometry): the roll/pitch
+    moment is kept whole when it fits in the motor range, ``r < 1`` only when it alone does not;
+    the collective then moves by the least ``delta`` that brings every rotor inside
+    ``[C'_T omega_min^2, C'_T omega_max^2]`` (thrust is given up before attitude: with thrust
+    first, a saturated vehicle loses its attitude and flips); then the largest ``s`` in [0, 1]
+    that keeps the rotors inside. ``saturated`` when ``r`` or ``s`` < 1 or the thrust moved;
+    ``authority = r f_delivered / f`` (thrust and roll/pitch, the axes the networks' errors live
+    on; the yaw given up is its own output), continuous in ``f, M``.
     """
     Bt = p.B_inv_T  # rows: the rotor thrusts per unit f, M_1, M_2, M_3
     T_min, T_max = p.C_T_prime * p.omega_min**2, p.C_T_prime * p.omega_max**2
     Tf_raw = f[..., None] * Bt[0]
-    Tf = Tf_raw.clamp(T_min, T_max)
     T_rp = M[..., 0, None] * Bt[1] + M[..., 1, None] * Bt[2]
-    r = _scale_into(Tf, T_rp, T_min, T_max)
-    base = Tf + r[..., None] * T_rp
+    span = T_rp.amax(-1) - T_rp.amin(-1)
+    r = ((T_max - T_min) / span.clamp_min(1e-300)).clamp(max=1.0)  # roll/pitch alone must fit
+    rp = r[..., None] * T_rp
+    # the least collective change that fits every rotor: Tf + rp + delta in [T_min, T_max]
+    lo = (T_min - (Tf_raw + rp)).amax(-1)  # delta >= lo
+    hi = (T_max - (Tf_raw + rp)).amin(-1)  # delta <= hi (lo <= hi once r fits the span)
+    delta = torch.maximum(torch.minimum(torch.zeros_like(lo), hi), lo)
+    base = Tf_raw + rp + delta[..., None]
     T_yaw = M[..., 2, None] * Bt[3]
     s = _scale_into(base, T_yaw, T_min, T_max)
     T_raw = base + s[..., None] * T_yaw
     T = T_raw.clamp(T_min, T_max)  # round-off only: the scaling kept every rotor inside
-    saturated = (r < 1) | (s < 1) | (Tf != Tf_raw).any(-1) | (T != T_raw).any(-1)
-    authority = r * Tf.sum(-1) / Tf_raw.sum(-1).clamp_min(1e-300)
+    saturated = (r < 1) | (s < 1) | (delta != 0) | (T != T_raw).any(-1)
+    f_delivered = f + delta * Bt.shape[-1]  # every rotor moved by delta
+    authority = r * f_delivered / f.clamp_min(1e-300)
     return (T / p.C_T_prime).sqrt(), saturated, (1 - s) * M[..., 2], authority.clamp(0.0, 1.0)
 
 
