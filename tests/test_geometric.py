@@ -113,3 +113,24 @@ def test_allocation_round_trip_and_saturation_flag():
     _, sat2, _, auth2 = a(torch.tensor([4 * T_max * (1 - 1e-9), 4 * T_max * (1 + 1e-9)], dtype=torch.float64),
                           torch.zeros(2, 3, dtype=torch.float64))  # fmt: skip
     assert sat2.tolist() == [False, True] and float((auth2 - 1).abs().max()) < 1e-8
+
+
+def test_commanded_rates_are_limited_where_the_demanded_force_passes_near_zero():
+    # an updraft: the vehicle rising at 2 m/s makes A ~ 0 (b3c = -A/|A| turns arbitrarily fast);
+    # Omega_c and dOmega_c are scaled to norms 6 rad/s and 100 rad/s^2 (quadnn/controllers/geometric.py)
+    from quadnn.controllers.geometric import DOMEGA_C_MAX, OMEGA_C_MAX, limit_norm
+
+    w = torch.tensor([[3.0, 4.0, 0.0], [0.3, 0.4, 0.0]], dtype=torch.float64)
+    want = torch.tensor([[0.6, 0.8, 0.0], [0.3, 0.4, 0.0]], dtype=torch.float64)
+    torch.testing.assert_close(limit_norm(w, 1.0), want)
+    xd = torch.zeros(5, 3, dtype=torch.float64)
+    xd[0, 2] = -2.0
+    b1d = torch.zeros(3, 3, dtype=torch.float64)
+    b1d[0, 0] = 1.0
+    R = torch.eye(3, dtype=torch.float64)
+    v = torch.tensor([0.01, 0.0, -1.7], dtype=torch.float64)  # k_v e_v cancels most of m g: |A| = 1.3 N
+    x = torch.tensor([0.0, 0.0, -2.0], dtype=torch.float64)
+    out = _ctrl(x, v, R, Z3, xd, b1d)
+    assert float(torch.linalg.vector_norm(out.Omega_c)) <= OMEGA_C_MAX * (1 + 1e-12)
+    assert float(torch.linalg.vector_norm(out.dOmega_c)) <= DOMEGA_C_MAX * (1 + 1e-12)
+    assert float(torch.linalg.vector_norm(out.dOmega_c)) > 0.999 * DOMEGA_C_MAX  # the limit acts here

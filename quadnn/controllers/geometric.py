@@ -23,6 +23,15 @@ from quadnn.controllers.protocol import ControlOutput
 from quadnn.params import GeometricGains
 from quadnn.so3 import matmul, matvec, vee
 
+#: rad/s and rad/s^2: the commanded rate and its derivative are limited in norm (scaled, so the
+#: direction is kept and the law stays continuous). b3c = -A/|A| has derivatives ~ dA/|A|, which
+#: blow up when the demanded force passes near zero (an updraft in severe turbulence: dOmega_c of
+#: thousands of rad/s^2, a 35 N m moment spike, a flip; README, "Robust where the baseline is").
+#: 100 rad/s^2 is about the largest roll/pitch acceleration the paper vehicle's rotors give
+#: (d_h C'_T omega_max^2 / J_11 = 103 rad/s^2); 6 rad/s is 3x the rate eq. D's analysis assumes.
+OMEGA_C_MAX = 6.0
+DOMEGA_C_MAX = 100.0
+
 
 class GeometricParams(NamedTuple):
     """What eqs. f, A, Mc read: the model and the gains, as tensors (0-d, ``J`` (3,))."""
@@ -85,6 +94,7 @@ def geometric_control(
     ddA = ddD1 - kx * dev - kv * ddev + m * xd4
 
     Rc, Omega_c, dOmega_c = attitude_command(torch.stack([A, dA, ddA], dim=-2), b1d)
+    Omega_c, dOmega_c = limit_norm(Omega_c, OMEGA_C_MAX), limit_norm(dOmega_c, DOMEGA_C_MAX)
 
     RtRc = matmul(R.transpose(-1, -2), Rc)
     eR = 0.5 * vee(RtRc.transpose(-1, -2) - RtRc)  # eq. eR: (Rc^T R - R^T Rc)^vee / 2
@@ -94,6 +104,11 @@ def geometric_control(
     M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, J * Omega, dim=-1) - J * inner  # eq. Mc
     Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
     return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar, dD1)
+
+
+def limit_norm(w: Tensor, limit: float) -> Tensor:
+    """``w (*b, 3)`` scaled down to norm ``limit`` where it is longer."""
+    return w * (limit / torch.linalg.vector_norm(w, dim=-1, keepdim=True).clamp_min(limit))
 
 
 def attitude_command(A: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor, Tensor]:
