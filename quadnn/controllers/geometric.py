@@ -81,11 +81,7 @@ def geometric_control(
     dv[..., 2] += g
     dev = dv - xd2
     dD1 = dDelta1_bar(dv) if dDelta1_bar is not None else torch.zeros_like(dv)
-    if measured is None:  # the model's: Delta1_bar's rate is the disturbance's; its 2nd derivative neglected
-        dD, ddD1 = dD1, torch.zeros_like(dD1)
-    else:  # measured: the disturbance's rate, and d^2 Delta1_bar/dt^2 by the difference of its rates
-        dD, ready = measured.dD, measured.ready
-        ddD1 = torch.where(ready, (dD1 - measured.dD1_prev) / measured.dt, torch.zeros_like(dD1))
+    dD, ddD1 = _disturbance_rates(dD1, measured)
     dA = dD1 - kx * ev - kv * dev + m * xd3
     W1, W2, _ = Omega.unbind(-1)
     RWe3 = matvec(R, torch.stack([W2, -W1, torch.zeros_like(W1)], -1))  # d(R e3)/dt = R (Omega x e3)
@@ -104,6 +100,16 @@ def geometric_control(
     M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, J * Omega, dim=-1) - J * inner  # eq. Mc
     Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
     return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar, dD1)
+
+
+def _disturbance_rates(dD1: Tensor, measured: accel.Measured | None) -> tuple[Tensor, Tensor]:
+    """The disturbance's rate in the jerk of ``ddA``, and ``d^2 Delta1_bar/dt^2``, given ``dD1``,
+    the rate of ``Delta1_bar``."""
+    if measured is None:  # the model's: Delta1_bar's rate is the disturbance's; its 2nd derivative neglected
+        return dD1, torch.zeros_like(dD1)
+    # measured: the disturbance's rate, and d^2 Delta1_bar/dt^2 by the difference of its rates
+    ddD1 = torch.where(measured.ready, (dD1 - measured.dD1_prev) / measured.dt, torch.zeros_like(dD1))
+    return measured.dD, ddD1
 
 
 def limit_norm(w: Tensor, limit: float) -> Tensor:
