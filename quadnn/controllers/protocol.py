@@ -38,7 +38,10 @@ class Controller(Protocol):
     dataclasses, :mod:`quadnn.tree`) that ``law`` reads by name; the compiled backend flattens
     them generically, so a new gain or a new piece of state is declared in one place.
     ``law`` must be pure and written in batched torch ops without Python branches on tensor
-    values, so that it traces into one graph.
+    values, so that it traces into one graph. Optional: ``on_allocation(state, next_state,
+    authority) -> next_state``, called in the same period once the allocation is known
+    (``authority (B,)`` in [0, 1], the share of thrust and roll/pitch moment the rotors deliver;
+    the adaptive controller's anti-windup uses it).
     """
 
     name: str
