@@ -38,8 +38,10 @@ def test_the_issue_11_helix_flies_with_bounds_and_anti_windup_and_flips_without(
     # helix (radius 2 m, period 7 s, climbing 0.3 m/s) in 10 m/s mean wind with moderate
     # turbulence, 3 seeds (the rotors saturate in 3-16 % of the periods under the geometric
     # controller). With the defaults the adaptive controller flies every seed and beats the
-    # geometric (measured 0.117 / 0.130 / 0.269 m against 0.154 / 0.298 / 0.646); with the issue's
-    # settings (gamma_w 8, W_max 30 so |Delta1_bar| up to 100 N, no anti-windup) seed 1 flips.
+    # geometric on each (measured 0.117 / 0.130 / 0.269 m against 0.154 / 0.298 / 0.646). (With
+    # the thrust-first allocation of before, the issue's settings (gamma_w 8, W_max 30, no
+    # anti-windup) flipped seed 1 at t = 4.3 s; with the roll/pitch-first allocation and the rate
+    # limits they fly too, so the counterfactual is no longer a test; README, robustness grid.)
     traj = helix(center=(0, 0, -1), radius=2.0, period=7.0, climb_rate=0.3)
     wind = WindConf(speed=10.0, turbulence="moderate").model()
     sim = SimParams(duration=25.0, transient=5.0, log_every=0, backend="compiled")
@@ -48,8 +50,3 @@ def test_the_issue_11_helix_flies_with_bounds_and_anti_windup_and_flips_without(
     ada = fly(make_run("adaptive", trajectory=traj, wind=wind, sim=sim), batch=3, seeds=seeds).summary
     assert (geo.status == "ok").all() and (ada.status == "ok").all()
     assert (ada.rmse_ex.to_numpy() <= geo.rmse_ex.to_numpy()).all(), (ada.rmse_ex, geo.rmse_ex)
-    issue = NetworksParams(position={"W_max": 30.0, "gamma_w": 8.0})
-    old = make_run(
-        "adaptive", trajectory=traj, wind=wind, sim=sim, network=issue, options={"freeze_when_saturated": False}
-    )
-    assert (fly(old, batch=3, seeds=seeds).summary.status != "ok").any()

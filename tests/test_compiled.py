@@ -174,8 +174,10 @@ def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatc
 @pytest.mark.parametrize("arch", [a for a in sorted(ARCHITECTURES) if a != "mlp"])
 def test_every_architecture_runs_the_same_on_both_backends(arch):
     # the approximator protocol is all the period needs: another architecture's state and gains
-    # pass through both backends untouched by hand (mlp: the tests above)
-    nets = NetworksParams(position={"architecture": arch}, attitude={"architecture": arch, "features": "euler"})
+    # pass through both backends untouched by hand (mlp: the tests above; "none", which holds no
+    # state, in the attitude slot as the ablation uses it)
+    position = {"architecture": arch} if arch != "none" else {}
+    nets = NetworksParams(position=position, attitude={"architecture": arch, "features": "euler"})
     seeds, traj = [4, 5], figure8(center=(0, 0, -2), size=2.0, period=10.0)
     eager, compiled = (_step("adaptive", b, seeds, networks=nets) for b in ("eager", "compiled"))
     with torch.inference_mode():
