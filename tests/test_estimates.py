@@ -69,7 +69,7 @@ def omega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
 
 @pytest.mark.slow
 def test_omega_c_is_the_rate_of_R_c_at_hover_in_wind(hover_40s):
-    # measured acceleration in dA, ddA (quadnn/controllers/acceleration.py): relative RMS 0.0016
+    # measured acceleration in dA, ddA (quadnn/controllers/acceleration.py): relative RMS 0.0013
     # (issue 11's bound 5 %); the rate is not trivial (RMS 0.04 rad/s, 0.9 rad/s at t = 0.1 s)
     assert omega_c_error(hover_40s) < 0.05
     _, fd = rate_of_Rc(hover_40s)
@@ -79,7 +79,7 @@ def test_omega_c_is_the_rate_of_R_c_at_hover_in_wind(hover_40s):
 @pytest.mark.slow
 def test_omega_c_from_the_model_acceleration_is_not_the_rate_of_R_c():
     # the paper's dv (eq. E1 with Delta1_bar) is off by (Delta1_bar - Delta1)/m in wind: the
-    # analytic Omega_c misses the rate of R_c by a relative RMS of 0.82 over 40 s (0.8 over 10 s)
+    # analytic Omega_c misses the rate of R_c by a relative RMS of 1.19 over 10 s
     assert omega_c_error(_hover(10.0, acceleration="model")) > 0.5
 
 
@@ -101,10 +101,10 @@ def domega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
 @pytest.mark.slow
 def test_domega_c_is_the_rate_of_omega_c(hover_40s):
     # ddA with the measured disturbance's rate (low-passed, 20 ms) and d^2 Delta1_bar/dt^2 by
-    # difference quotients (quadnn/controllers/acceleration.py): relative RMS measured 0.037 at
+    # difference quotients (quadnn/controllers/acceleration.py): relative RMS measured 0.038 at
     # hover, 0.028 on a figure-eight in constant 8 m/s wind (0.0003 without the filter, which the
     # loop under saturation needs; see RATE_FILTER). (Dryden turbulence is driven by white noise, so the disturbance's
-    # rate is rough at the period scale and no one-step feedforward predicts it: ~1.0 on the
+    # rate is rough at the period scale and no one-step feedforward predicts it: 0.93 on the
     # paper scenario, where Omega_c itself still agrees within 2.3 %; README.)
     assert domega_c_error(hover_40s) < 0.06
     sim = SimParams(duration=10.0, transient=5.0, backend="compiled")
@@ -116,7 +116,7 @@ def test_domega_c_is_the_rate_of_omega_c(hover_40s):
 
 @pytest.mark.slow
 def test_both_estimates_converge_to_the_true_disturbances_at_hover(hover_40s):
-    # last 10 s of 40 s: Delta1_bar within 5 % where |Delta1| > 0.5 N (measured 0.7 %, 1.9 %);
+    # last 10 s of 40 s: Delta1_bar within 5 % where |Delta1| > 0.5 N (measured 1.9 %, 2.0 %);
     # Delta2_bar with Delta2's sign and within 25 % where |Delta2| > 0.005 N m (measured -2.5 %)
     last = hover_40s[hover_40s.t >= 30.0]
     true1, est1 = _cols(last, "Delta1").mean(0), _cols(last, "Delta1_bar").mean(0)
@@ -133,7 +133,7 @@ def test_both_estimates_converge_to_the_true_disturbances_at_hover(hover_40s):
 @pytest.mark.slow
 def test_both_estimates_track_the_disturbances_on_the_paper_scenario(paper_flight):
     # RMS(Delta_bar - Delta) below RMS(Delta) after the 5 s transient, for both networks
-    # (measured: 0.41 position, 0.64 attitude)
+    # (measured: 0.49 position, 0.61 attitude)
     ts = paper_flight[paper_flight.t >= 5.0]
     assert relative_rms(_cols(ts, "Delta1_bar"), _cols(ts, "Delta1")) < 0.6
     assert relative_rms(_cols(ts, "Delta2_bar"), _cols(ts, "Delta2")) < 1.0

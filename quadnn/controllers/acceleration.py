@@ -5,7 +5,7 @@ follows ``A``, whose derivative holds the vehicle's acceleration ``dv``. Lee 201
 paper) take ``dv`` from the controller's simplified model ``m dv = m g e3 - f R e3 - Delta1_bar``
 (eq. E1). Against the plant, that is off by ``(Delta1_bar - Delta_1)/m`` (1.5 m/s^2 at 8 m/s
 before any estimate), ``Omega_c`` is then not the rate of ``R_c``, and the attitude network learns
-the difference instead of ``Delta_2`` (issue 11: relative RMS 0.82 at hover in 8 m/s wind).
+the difference instead of ``Delta_2`` (issue 11: relative RMS 1.19 at hover in 8 m/s wind over 10 s).
 
 ``acceleration = "measured"`` (the default, ``controller.acceleration``) replaces the model's
 disturbance in ``dv`` by the one the last period shows, what an accelerometer gives::
