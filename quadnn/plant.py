@@ -155,9 +155,13 @@ class Plant:
         self._set_real = fmu._functions["fmi2SetReal"]
         self._get_real = fmu._functions["fmi2GetReal"]
         self._do_step = fmu._functions["fmi2DoStep"]
-        dbl = ctypes.POINTER(ctypes.c_double)
         self._vr_in = self._vr_array(INPUT_NAMES)
         self._vr_out = self._vr_array(OUTPUT_NAMES)
+        self._buffers()
+
+    def _buffers(self) -> None:
+        """The preallocated input and output arrays the hot path hands to the FMU, and the clock."""
+        dbl = ctypes.POINTER(ctypes.c_double)
         self.inputs = np.zeros(len(INPUT_NAMES))
         self.out = np.zeros(len(OUTPUT_NAMES))
         self._in_ptr = self.inputs.ctypes.data_as(dbl)
@@ -357,12 +361,7 @@ class Plant3(Plant):
         self._set3, self._get3 = dll.fmi3SetFloat64, dll.fmi3GetFloat64
         self._vr_in, self._n_in = self._arrays(INPUT_NAMES)
         self._vr_out, self._n_out = self._arrays(OUTPUT_NAMES)
-        self.inputs = np.zeros(len(INPUT_NAMES))
-        self.out = np.zeros(len(OUTPUT_NAMES))
-        self._in_ptr = self.inputs.ctypes.data_as(dbl)
-        self._out_ptr = self.out.ctypes.data_as(dbl)
-        self.index = {n: i for i, n in enumerate(OUTPUT_NAMES)}
-        self.time = 0.0
+        self._buffers()
 
     def _read(self) -> np.ndarray:
         self._check(self._get3(self._comp, self._vr_out, len(self._vr_out), self._out_ptr, self._n_out),
