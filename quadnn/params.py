@@ -176,10 +176,12 @@ class ControllerParams:
 
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
-        if self.acceleration not in ("measured", "model"):
-            raise ConfigError(f"{prefix}.acceleration = {self.acceleration!r}: allowed ['measured', 'model']")
-        if self.allocation not in ("desaturate", "clip"):
-            raise ConfigError(f"{prefix}.allocation = {self.allocation!r}: allowed ['desaturate', 'clip']")
+        from quadnn.allocation import ALLOCATIONS
+        from quadnn.controllers.acceleration import ACCELERATIONS
+
+        for key, allowed in (("acceleration", ACCELERATIONS), ("allocation", ALLOCATIONS)):
+            if getattr(self, key) not in allowed:
+                raise ConfigError(f"{prefix}.{key} = {getattr(self, key)!r}: allowed {list(allowed)}")
         self.gains.validate(f"{prefix}.gains")
 
     def resolve(self, sim: SimParams | None = None, prefix: str = "controller") -> ControllerParams:

@@ -89,11 +89,6 @@ def leaf_names(tree: Any, prefix: str = "") -> list[str]:
     return [prefix + "".join(str(k) for k in path) for path, _ in paths]
 
 
-def map_tensors(fn: Any, tree: Any) -> Any:
-    """Apply ``fn`` to every tensor leaf."""
-    return pytree.tree_map(fn, tree)
-
-
-def map2(fn: Any, a: Any, b: Any) -> Any:
-    """``fn(x, y)`` over the leaves of two trees of the same structure, as a tree of that structure."""
-    return pytree.tree_map(fn, a, b)
+def map_tensors(fn: Any, tree: Any, *rest: Any) -> Any:
+    """Apply ``fn`` to every tensor leaf (leaf by leaf over ``rest``, trees of the same structure)."""
+    return pytree.tree_map(fn, tree, *rest)

@@ -155,5 +155,5 @@ class AdaptiveController(GeometricController):
         def keep(old: Tensor, new: Tensor) -> Tensor:
             return old + authority.reshape(-1, *([1] * (new.dim() - 1))) * (new - old)
 
-        pos, att = (tree.map2(keep, o, n) for o, n in ((state.position, nxt.position), (state.attitude, nxt.attitude)))
+        pos, att = tree.map_tensors(keep, (state.position, state.attitude), (nxt.position, nxt.attitude))
         return nxt._replace(position=pos, attitude=att)
