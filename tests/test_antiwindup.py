@@ -23,7 +23,7 @@ def test_each_weight_step_is_scaled_by_the_allocations_authority():
     for w_out, w_old in zip(out.position, old.position, strict=True):
         want = torch.tensor([0.0, 0.5, 1.0], dtype=torch.float64).reshape(3, 1, 1).expand_as(w_old)
         torch.testing.assert_close(w_out - w_old, want)
-    off = make_controller(Vehicle(), ControllerParams(name="adaptive", options={"freeze_when_saturated": False}))
+    off = make_controller(Vehicle(), ControllerParams(name="adaptive", options={"anti_windup": False}))
     assert off.on_allocation(old, new, torch.zeros(3, dtype=torch.float64)) is new
 
 

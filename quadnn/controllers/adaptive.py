@@ -23,7 +23,7 @@ NETWORKS = ("1", "2")  # i = 1 position (Delta_bar_1), i = 2 attitude (Delta_bar
 class AdaptiveOptions:
     """``controller.options`` of ``adaptive``.
 
-    ``freeze_when_saturated``: the adaptation's anti-windup. While the allocation has to limit
+    ``anti_windup``: the adaptation's anti-windup. While the allocation has to limit
     the rotor speeds, what the vehicle does is not what the law commanded, so the tracking error
     no longer measures the estimate's error: the gradient laws would integrate the actuators'
     shortfall into the weights, which then demand still more than the rotors give (the runaway
@@ -34,11 +34,11 @@ class AdaptiveOptions:
     flag turns round-off into different flights: 4e-5 m between a batch and a single run).
     """
 
-    freeze_when_saturated: bool = True
+    anti_windup: bool = True
 
     def validate(self, prefix: str) -> None:
-        if not isinstance(self.freeze_when_saturated, bool):
-            raise ConfigError(f"{prefix}.freeze_when_saturated = {self.freeze_when_saturated!r}: allowed [true, false]")
+        if not isinstance(self.anti_windup, bool):
+            raise ConfigError(f"{prefix}.anti_windup = {self.anti_windup!r}: allowed [true, false]")
 
 
 class AdaptiveParams(NamedTuple):
@@ -92,7 +92,7 @@ class AdaptiveController(GeometricController):
 
     def structure(self) -> tuple:
         nets = tuple((p.features, net.structure()) for p, net in zip(self.net_params, self.nets, strict=True))
-        return (self.name, self.acceleration, self.delta_rate, self.options.freeze_when_saturated, *nets)
+        return (self.name, self.acceleration, self.delta_rate, self.options.anti_windup, *nets)
 
     def plugins(self) -> tuple:
         feats = [f for (_, fn), rate in zip(self.features, self.feature_rates, strict=True) for f in (fn, rate) if f]
@@ -149,7 +149,7 @@ class AdaptiveController(GeometricController):
 
     def on_allocation(self, state: AdaptiveState, nxt: AdaptiveState, authority: Tensor) -> AdaptiveState:
         """Anti-windup (:class:`AdaptiveOptions`): each network's step scaled by ``authority (B,)``."""
-        if not self.options.freeze_when_saturated:
+        if not self.options.anti_windup:
             return nxt
 
         def keep(old: Tensor, new: Tensor) -> Tensor:
