@@ -10,13 +10,12 @@ RMS(``Delta_2``) and the position RMSE after 5 s). Compiled backend, the FMU pla
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import itertools
 
 import numpy as np
 import pandas as pd
 import torch
+from scan import gain_grid
 
 from quadnn.config import Config, GustConf, WindConf, build
 from quadnn.params import NetworksParams, SimParams
@@ -37,14 +36,11 @@ def _relative_rms(ts: pd.DataFrame, name: str) -> float:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--gamma-w", default="0.01,0.3,1,2,5")
-    ap.add_argument("--kappa", default="0.1,0.01")
-    args = ap.parse_args()
+    grid = gain_grid(__doc__, gamma_w="0.01,0.3,1,2,5", kappa="0.1,0.01")
     torch.set_num_threads(1)
     print("| attitude gamma_w, kappa | hover: Delta2_bar / Delta_2 - 1 | paper: RMS ratio | paper: position RMSE (m) |")
     print("|---|---|---|---|")
-    for gw, k in itertools.product(map(float, args.gamma_w.split(",")), map(float, args.kappa.split(","))):
+    for gw, k in grid:
         net = NetworksParams(attitude={"gamma_w": gw, "gamma_v": gw / 4, "kappa": k})
         ts = _fly(net, hover((0, 0, -2)), WindConf(speed=8.0), 40.0)
         last = ts[ts.t >= 30.0]

@@ -9,23 +9,17 @@ turbulence seeds flown as one batch per cell; prints the mean position RMSE afte
 
 from __future__ import annotations
 
-import argparse
-import itertools
-
 import torch
-from scan import header, row
+from scan import gain_grid, header, row
 
 from quadnn.params import NetworksParams
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--gamma-w", default="2,4,8,16")
-    ap.add_argument("--kappa", default="0.01,0.001")
-    args = ap.parse_args()
+    grid = gain_grid(__doc__, gamma_w="2,4,8,16", kappa="0.01,0.001")
     torch.set_num_threads(1)
     print(header("gamma_w, kappa"))
-    for gw, k in itertools.product(map(float, args.gamma_w.split(",")), map(float, args.kappa.split(","))):
+    for gw, k in grid:
         print(row(f"{gw:g}, {k:g}", network=NetworksParams(position={"gamma_w": gw, "kappa": k})), flush=True)
 
 

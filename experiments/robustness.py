@@ -109,10 +109,10 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true", help="the 24 corner cells only")
     args = ap.parse_args()
     jobs = [(c, args.seeds) for c in cells(args.quick)]
-    t0, rows = time.perf_counter(), []
-    fly_cell(jobs[0])  # compile both control periods into the cache once, before the workers start
+    t0 = time.perf_counter()
+    rows = fly_cell(jobs[0])  # here first: it compiles both control periods into the cache for the workers
     with ProcessPoolExecutor(args.workers) as pool:
-        for i, r in enumerate(pool.map(fly_cell, jobs), 1):
+        for i, r in enumerate(pool.map(fly_cell, jobs[1:]), 2):
             rows += r
             if i % 10 == 0 or i == len(jobs):
                 print(f"robustness: {i}/{len(jobs)} cells, {time.perf_counter() - t0:.0f} s", file=sys.stderr)

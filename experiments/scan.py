@@ -7,6 +7,9 @@ or ``div`` when a seed diverged.
 
 from __future__ import annotations
 
+import argparse
+import itertools
+from collections.abc import Iterator
 from typing import Any
 
 from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
@@ -14,6 +17,16 @@ from quadnn.params import SimParams
 from quadnn.simulation import fly
 
 SPEEDS = (4.0, 8.0, 12.0)
+
+
+def gain_grid(doc: str, gamma_w: str, kappa: str) -> Iterator[tuple[float, float]]:
+    """``(gamma_w, kappa)`` over the grid of ``--gamma-w`` and ``--kappa`` (comma lists; defaults
+    given), the command line of the gain scans."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--gamma-w", default=gamma_w)
+    ap.add_argument("--kappa", default=kappa)
+    args = ap.parse_args()
+    return itertools.product(map(float, args.gamma_w.split(",")), map(float, args.kappa.split(",")))
 
 
 def header(label: str) -> str:
