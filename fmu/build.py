@@ -32,7 +32,7 @@ else:  # python fmu/build.py
     sys.path.insert(0, str(HERE))
     import variables  # noqa: E402
 
-SOURCES = [HERE / "src" / name for name in ("fmi2.c", "quadrotor.c", "quadrotor.h", "variables.h")]
+SOURCES = [HERE / "src" / name for name in ("fmi2.c", "quadrotor.c", "lanes.c", "quadrotor.h", "variables.h")]
 SOURCES_3 = [*SOURCES, HERE / "src" / "fmi3.c", HERE / "src" / "variables3.h"]  # + fmi3_unsupported.c, generated
 FMU_NAME = f"{variables.MODEL_IDENTIFIER}.fmu"
 FMU_NAME_3 = f"{variables.MODEL_IDENTIFIER_3}.fmu"
@@ -62,7 +62,11 @@ def default_target() -> Path:
     return cache_dir() / "fmu" / source_digest() / FMU_NAME
 
 
-CFLAGS = ["-O2", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror"]
+# -O3: the lane kernel (src/lanes.c) is vectorised across vehicles; -std=c99 keeps -ffp-contract=off
+# (no fused multiply-add), so every lane rounds as the scalar step does; -fno-math-errno lets sqrt be one
+# instruction (errno is never read) and -fno-trapping-math lets a lane compute both sides of a select
+# (the FP exception flags are never read); neither changes a computed value
+CFLAGS = ["-O3", "-fno-math-errno", "-fno-trapping-math", "-fPIC", "-std=c99", "-ffp-contract=off", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror"]
 
 
 def fmi_include_dir() -> Path:
@@ -185,7 +189,7 @@ def build_leak_check() -> Path:
     _compile(
         out,
         ["-g", "-fsanitize=address", "-fno-omit-frame-pointer"],
-        [HERE / "tests" / "leak_check.c", HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c"],
+        [HERE / "tests" / "leak_check.c", HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c", HERE / "src" / "lanes.c"],
         shared=False,
     )
     return out

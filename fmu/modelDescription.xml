@@ -11,12 +11,14 @@
     <SourceFiles>
       <File name="fmi2.c"/>
       <File name="quadrotor.c"/>
+      <File name="lanes.c"/>
     </SourceFiles>
   </ModelExchange>
   <CoSimulation modelIdentifier="QuadrotorWind" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true">
     <SourceFiles>
       <File name="fmi2.c"/>
       <File name="quadrotor.c"/>
+      <File name="lanes.c"/>
     </SourceFiles>
   </CoSimulation>
   <UnitDefinitions>

@@ -19,7 +19,7 @@ from xml.sax.saxutils import quoteattr
 
 HERE = Path(__file__).resolve().parent
 MODEL_IDENTIFIER = "QuadrotorWind"
-SOURCE_FILES = ("fmi2.c", "quadrotor.c")
+SOURCE_FILES = ("fmi2.c", "quadrotor.c", "lanes.c")
 
 
 @dataclass(frozen=True)

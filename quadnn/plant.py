@@ -471,6 +471,7 @@ class BatchPlant:
                 ctypes.POINTER(ctypes.c_int),
             ]
             self._fn.restype = ctypes.c_int
+        self._dll = first._fmu.dll if self._fn is not None else None
         self.n = n
         self.out = np.zeros((n, len(OUTPUT_NAMES)))
         self.inputs = np.zeros((n, len(INPUT_NAMES)))
@@ -481,6 +482,32 @@ class BatchPlant:
         self.diagnostics = True
         self.set_active(np.ones(n, dtype=bool))
         self._gather_outputs()
+
+    @property
+    def isa(self) -> str:
+        """The instruction set the FMU's lane kernel runs with on this CPU (``avx512f``, ``avx2`` or
+        ``baseline``, picked when the library loads); ``none`` for an FMU without the extension."""
+        if self._dll is None:
+            return "none"
+        self._dll.qw_batch_isa.restype = ctypes.c_char_p
+        return self._dll.qw_batch_isa().decode()
+
+    @property
+    def lanes(self) -> bool:
+        """Whether the extension steps vehicles with the same parameters ``QW_LANES`` (8) at a time
+        (fmu/src/lanes.c, the default) rather than one ``fmi2DoStep`` each. Both give the same states
+        to the bit (tests/test_plant_lanes.py); the setting belongs to the loaded FMU binary, so it
+        holds for every BatchPlant of that binary in the process."""
+        if self._dll is None:
+            return False
+        was = self._dll.qw_batch_config(1)
+        self._dll.qw_batch_config(was)
+        return bool(was)
+
+    @lanes.setter
+    def lanes(self, on: bool) -> None:
+        if self._dll is not None:
+            self._dll.qw_batch_config(int(bool(on)))
 
     @property
     def diagnostics(self) -> bool:

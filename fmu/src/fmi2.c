@@ -585,9 +585,8 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
     return ERR((Instance *)c, "fmi2GetRealOutputDerivatives: not supported");
 }
 
-fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
-    (void)noSetPrior;
-    Instance *c = (Instance *)comp;
+/* The checks of fmi2DoStep; on success *nsub is the number of internal steps (of h / *nsub). */
+static fmi2Status step_begin(Instance *c, fmi2Real t, fmi2Real h, long *nsub) {
     if (!allowed(c, "fmi2DoStep", ST_STEP) || c->type != fmi2CoSimulation) return fmi2Error;
     if (!(h > 0.0) || !isfinite(h)) return ERR(c, "fmi2DoStep: communication step %g must be > 0", h);
     if (!(fabs(t - c->time) <= 1e-9 * fmax(1.0, fabs(c->time))))
@@ -601,10 +600,13 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean no
         return ERR(c, "fmi2DoStep: a step of %g s needs %.3g internal steps of dt_internal = %g s, more than "
                    "max_substeps = %.3g (shorten the step, or raise dt_internal or max_substeps)", h, nd, dt,
                    c->r[VR_max_substeps]);
-    const long n = (long)nd;
-    const double sub = h / nd;
-    double *st = c->r + VR_x_1;
-    for (long k = 0; k < n; k++) qw_step(&c->p, st, c->r + VR_omega_1, sub);
+    *nsub = (long)nd;
+    return fmi2OK;
+}
+
+/* After the internal steps: the new time, and an error if a state is not finite. */
+static fmi2Status step_end(Instance *c, fmi2Real t, fmi2Real h) {
+    const double *st = c->r + VR_x_1;
     c->time = t + h;
     c->dirty = 1;
     for (int i = 0; i < QW_NX; i++)
@@ -613,6 +615,18 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean no
             return ERR(c, "fmi2DoStep: state %s is not finite at t=%g", qw_real_name[VR_x_1 + i],
                        c->time);
         }
+    return fmi2OK;
+}
+
+fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
+    (void)noSetPrior;
+    Instance *c = (Instance *)comp;
+    long n;
+    if (step_begin(c, t, h, &n) != fmi2OK) return fmi2Error;
+    const double sub = h / (double)n;
+    double *st = c->r + VR_x_1;
+    for (long k = 0; k < n; k++) qw_step(&c->p, st, c->r + VR_omega_1, sub);
+    if (step_end(c, t, h) != fmi2OK) return fmi2Error;
     update_outputs(c);
     return fmi2OK;
 }
@@ -651,25 +665,92 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 
 /* ---------------------------------------------------------------- batch extension (not FMI) */
 
+static int batch_lanes = 1; /* qw_batch_config */
+
+/* Whether the lane kernel (fmu/src/lanes.c) steps the batches; returns the previous setting.
+ * Off, every instance is stepped by fmi2DoStep (the reference the lane kernel is tested against). */
+int qw_batch_config(int lanes) {
+    const int was = batch_lanes;
+    batch_lanes = lanes != 0;
+    return was;
+}
+
+/* The instruction set the lane kernel runs with on this CPU (target_clones picks the same). */
+const char *qw_batch_isa(void) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QW_NO_CLONES)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f")) return "avx512f";
+    if (__builtin_cpu_supports("avx2")) return "avx2";
+#endif
+    return "baseline";
+}
+
+static int same_params(const qw_params *a, const qw_params *b) {
+    return memcmp(a, b, sizeof *a) == 0; /* instances are calloc'd, params loaded field by field */
+}
+
+/* Steps the k <= QW_LANES instances g[] (same parameters, n internal steps each) with the lane
+ * kernel and writes each one's status into status[idx[]]. */
+static void step_group(Instance **g, const size_t *idx, int k, long n, double t, double h, int *status) {
+    double st[QW_NX][QW_LANES], in[QW_NU][QW_LANES];
+    for (int l = 0; l < QW_LANES; l++) { /* unused lanes repeat the first vehicle */
+        const Instance *c = g[l < k ? l : 0];
+        for (int i = 0; i < QW_NX; i++) st[i][l] = c->r[VR_x_1 + i];
+        for (int i = 0; i < QW_NU; i++) in[i][l] = c->r[VR_omega_1 + i];
+    }
+    const double sub = h / (double)n;
+    for (long s = 0; s < n; s++) qw_step_lanes(&g[0]->p, st, in, sub);
+    for (int l = 0; l < k; l++) {
+        for (int i = 0; i < QW_NX; i++) g[l]->r[VR_x_1 + i] = st[i][l];
+        status[idx[l]] = step_end(g[l], t, h);
+    }
+}
+
 /* Steps n Co-Simulation instances of this model in one call: for each instance, set the 7
  * inputs (omega_1..4, vw_1..3) from inputs[7 i..], do one step of h from t, and read nout Reals
- * into outputs[stride i..] (reading states only skips the diagnostics evaluation). Used by quadnn.plant.BatchPlant to fly many vehicles with one foreign
- * call per control step; any FMI importer can ignore it. status[i] receives each instance's
- * worst fmi2Status; the return value is the worst over all. */
+ * into outputs[stride i..] (reading states only skips the diagnostics evaluation). Used by
+ * quadnn.plant.BatchPlant to fly many vehicles with one foreign call per control step; any FMI
+ * importer can ignore it. Consecutive instances with the same parameters are stepped QW_LANES
+ * at a time by the lane kernel (bit for bit fmi2DoStep; the diagnostics are evaluated when read,
+ * not after every step); status[i] receives each instance's worst fmi2Status; the return value
+ * is the worst over all. */
 int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t, double h,
                   const fmi2ValueReference *vr_out, size_t nout, double *outputs, size_t stride,
                   int *status) {
     static const fmi2ValueReference vr_in[QW_NU] = {VR_omega_1, VR_omega_2, VR_omega_3, VR_omega_4,
                                                    VR_vw_1, VR_vw_2, VR_vw_3};
+    Instance *g[QW_LANES];
+    size_t idx[QW_LANES];
+    int k = 0;
+    long gn = 0;
+    for (size_t i = 0; i < n; i++) {
+        Instance *c = (Instance *)comps[i];
+        int s = fmi2SetReal(comps[i], vr_in, QW_NU, inputs + QW_NU * i);
+        status[i] = s;
+        if (s > fmi2Warning) continue;
+        if (!batch_lanes) {
+            int d = fmi2DoStep(comps[i], t, h, fmi2True);
+            status[i] = d > s ? d : s;
+            continue;
+        }
+        long nsub;
+        if ((status[i] = step_begin(c, t, h, &nsub)) != fmi2OK) continue;
+        if (k && (nsub != gn || !same_params(&c->p, &g[0]->p))) { /* a new group */
+            step_group(g, idx, k, gn, t, h, status);
+            k = 0;
+        }
+        g[k] = c, idx[k] = i, gn = nsub;
+        if (++k == QW_LANES) {
+            step_group(g, idx, k, gn, t, h, status);
+            k = 0;
+        }
+    }
+    if (k) step_group(g, idx, k, gn, t, h, status);
     int worst = fmi2OK;
     for (size_t i = 0; i < n; i++) {
-        int s = fmi2SetReal(comps[i], vr_in, QW_NU, inputs + QW_NU * i);
-        if (s <= fmi2Warning) {
-            int d = fmi2DoStep(comps[i], t, h, fmi2True);
-            if (d > s) s = d;
-        }
-        int g = fmi2GetReal(comps[i], vr_out, nout, outputs + stride * i);
-        if (g > s) s = g;
+        int s = status[i];
+        int r = fmi2GetReal(comps[i], vr_out, nout, outputs + stride * i);
+        if (r > s) s = r;
         status[i] = s;
         if (s > worst) worst = s;
     }

@@ -46,6 +46,11 @@ void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[
  * Marthinsen & Owren 2003): R advances by products of exponentials, so it stays on SO(3). */
 void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], double h);
 
+/* qw_step on QW_LANES vehicles with the same parameters at once (fmu/src/lanes.c): st and in are
+ * structures of arrays, st[i][l] the state i of vehicle l; bit for bit qw_step on each lane. */
+#define QW_LANES 8
+void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_NU][QW_LANES], double h);
+
 /* ||R^T R - I||_F for the attitude part of st. */
 double qw_orthonormality_error(const double st[QW_NX]);
 

@@ -1,0 +1,97 @@
+"""The FMU's lane kernel (fmu/src/lanes.c): eight vehicles per call, structure of arrays, equal to
+the per-instance FMI step.
+
+The reference is ``Plant.step`` (one ``fmi2DoStep`` per vehicle, qw_step of quadrotor.c). The issue
+asks for agreement to 1e-12 relative; the kernel repeats qw_step's operations in its order with
+no contraction, so here it agrees to the bit (0), and the tolerance is the issue's.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from quadnn.plant import STATE_NAMES, BatchPlant, Plant
+
+B = 11  # one full group of eight and a partial group of three (padded lanes)
+NS = len(STATE_NAMES)
+
+
+def _rotations(rng: np.random.Generator, n: int) -> np.ndarray:
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    w, x, y, z = q.T
+    return np.stack([
+        1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
+    ], -1).reshape(n, 3, 3)  # fmt: skip
+
+
+def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002) -> float:
+    """Largest relative state difference, BatchPlant (lanes) vs one Plant per vehicle, over ``steps``
+    steps of random rotor speeds and wind from random tumbling states."""
+    rng = np.random.default_rng(7)
+    x0, v0, W0 = rng.normal(size=(B, 3)), 3 * rng.normal(size=(B, 3)), 2 * rng.normal(size=(B, 3))
+    R0 = _rotations(rng, B)
+    ref = [Plant(fmu_path) for _ in range(B)]
+    worst = 0.0
+    with BatchPlant(B, fmu_path) as bp:
+        assert bp.lanes
+        bp.diagnostics = False
+        for i, (p, pb) in enumerate(zip(ref, bp.plants, strict=True)):
+            p.reset(params[i], x0[i], v0[i], R0[i], W0[i])
+            pb.reset(params[i], x0[i], v0[i], R0[i], W0[i])
+        bp.set_active(np.ones(B, dtype=bool))
+        w = ref[0].get(["omega_hover"])[0]
+        for _ in range(steps):
+            om = (w * (1 + 0.3 * rng.normal(size=(B, 4)))).clip(0.0)
+            om[0, 1] = 0.0  # a stopped rotor (no inflow solve, no flapping)
+            om[1, 2] = 3.0  # below V_TIP_LOW: the fading thrust and torque
+            vw = 6 * rng.normal(size=(B, 3))
+            vw[2] = 0.0  # still air
+            out = bp.step(om, vw, h)
+            for i, p in enumerate(ref):
+                o = p.step(om[i], vw[i], h)[:NS]
+                worst = max(worst, float((np.abs(out[i, :NS] - o) / np.maximum(1.0, np.abs(o))).max()))
+    for p in ref:
+        p.close()
+    return worst
+
+
+def test_lanes_equal_the_per_instance_step(fmu_path):
+    assert _fly([{}] * B, fmu_path) <= 1e-12
+
+
+def test_lanes_with_mixed_parameters_and_substeps(fmu_path):
+    # groups break where the parameters change (mass, the simplified model) and two internal steps
+    heavy, simple = {"m": 5.6, "dt_internal": 0.001}, {"aero": False}
+    params = [{}] * 3 + [heavy] * 5 + [simple] * 2 + [{}]
+    assert _fly(params, fmu_path) <= 1e-12
+
+
+def test_the_kernel_reports_its_instruction_set(fmu_path):
+    with BatchPlant(1, fmu_path) as bp:
+        assert bp.isa in ("avx512f", "avx2", "baseline")
+        bp.lanes = False  # per-instance fmi2DoStep, the reference
+        assert not bp.lanes
+        bp.lanes = True
+
+
+@pytest.mark.parametrize("lanes", [True, False])
+def test_a_lost_vehicle_fails_alone(fmu_path, lanes):
+    """A non-finite state in one lane stops that vehicle with its FMI error; its neighbours fly on."""
+    from quadnn.plant import PlantError
+
+    with BatchPlant(9, fmu_path) as bp:
+        bp.lanes = lanes
+        bp.diagnostics = False
+        w = bp.plants[0].get(["omega_hover"])[0]
+        om, vw = np.full((9, 4), w), np.zeros((9, 3))
+        bp.plants[4].reset(Omega0=[1e100, 0.0, 0.0])  # finite now, overflows within the step
+        bp.set_active(np.ones(9, dtype=bool))
+        with pytest.raises(PlantError) as err:
+            bp.step(om, vw, 0.002)
+        bp.lanes = True
+    assert err.value.vehicles == [4]
+    assert "not finite" in str(err.value)
