@@ -66,7 +66,8 @@ def default_target() -> Path:
 # (no fused multiply-add), so every lane rounds as the scalar step does; -fno-math-errno lets sqrt be one
 # instruction (errno is never read) and -fno-trapping-math lets a lane compute both sides of a select
 # (the FP exception flags are never read); neither changes a computed value
-CFLAGS = ["-O3", "-fno-math-errno", "-fno-trapping-math", "-fPIC", "-std=c99", "-ffp-contract=off", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror"]
+CFLAGS = ["-O3", "-fno-math-errno", "-fno-trapping-math", "-fPIC", "-std=c99", "-ffp-contract=off",
+          "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror"]  # fmt: skip
 
 
 def fmi_include_dir() -> Path:
@@ -189,7 +190,7 @@ def build_leak_check() -> Path:
     _compile(
         out,
         ["-g", "-fsanitize=address", "-fno-omit-frame-pointer"],
-        [HERE / "tests" / "leak_check.c", HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c", HERE / "src" / "lanes.c"],
+        [HERE / "tests" / "leak_check.c", *(HERE / "src" / f for f in ("fmi2.c", "quadrotor.c", "lanes.c"))],
         shared=False,
     )
     return out
