@@ -4,7 +4,9 @@
 
 C compute per control step is measured by one fmi2DoStep spanning many control periods (the
 call overhead is then negligible); the overhead is the per-step wall time of ``Plant.step``
-minus that. Prints a table.
+minus that. Prints a table; then (2) ``BatchPlant.step`` per vehicle-step for ``--batch``
+vehicles, states only, with the FMU's lane kernel (eight vehicles per call, fmu/src/lanes.c) and
+with one ``fmi2DoStep`` per vehicle, from the same start (hover thrust, 5 m/s wind, 100 steps).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import time
 
 import numpy as np
 
-from quadnn.plant import Plant
+from quadnn.plant import BatchPlant, Plant
 
 
 def main() -> None:
@@ -22,6 +24,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--rate", type=float, default=500.0, help="control rate, Hz")
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--batch", type=int, default=1000, help="vehicles for table (2)")
     args = ap.parse_args()
     h = 1.0 / args.rate
     rows = []
@@ -54,6 +57,31 @@ def main() -> None:
     )
     for r in rows:
         print(f"{r[0]:>14.4g} {r[1]:>9d} {r[2]:>13.2f} {r[3]:>14.2f} {r[4]:>12.2f} {r[5]:>16.2f}")
+    batch(args.batch, h, args.repeat)
+
+
+def batch(n: int, h: float, repeat: int, steps: int = 100) -> None:
+    """Table (2): the lane kernel against one fmi2DoStep per vehicle, best of ``repeat``."""
+    with BatchPlant(n) as bp:
+        bp.diagnostics = False
+        w = bp.plants[0].get(["omega_hover"])[0]
+        omega, vw = np.full((n, 4), w), np.tile([5.0, 1.0, 0.0], (n, 1))
+        best = {}
+        for lanes in (False, True):
+            bp.lanes = lanes
+            for _ in range(repeat):
+                bp.reset()
+                t0 = time.perf_counter()
+                for _ in range(steps):
+                    bp.step(omega, vw, h)
+                best[lanes] = min(best.get(lanes, np.inf), (time.perf_counter() - t0) / steps / n)
+        bp.lanes = True
+        isa = bp.isa
+    print(f"\n(2) BatchPlant.step, {n} vehicles, states only, best of {repeat} x {steps} steps (one core)")
+    print(f"{'path':>28} {'us/vehicle-step':>16}")
+    print(f"{'one fmi2DoStep per vehicle':>28} {best[False] * 1e6:>16.2f}")
+    print(f"{'lane kernel, ' + isa:>28} {best[True] * 1e6:>16.2f}")
+    print(f"{'speed-up':>28} {best[False] / best[True]:>16.2f}")
 
 
 if __name__ == "__main__":
