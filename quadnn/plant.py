@@ -498,11 +498,7 @@ class BatchPlant:
         (fmu/src/lanes.c, the default) rather than one ``fmi2DoStep`` each. Both give the same states
         to the bit (tests/test_plant_lanes.py); the setting belongs to the loaded FMU binary, so it
         holds for every BatchPlant of that binary in the process."""
-        if self._dll is None:
-            return False
-        was = self._dll.qw_batch_config(1)
-        self._dll.qw_batch_config(was)
-        return bool(was)
+        return self._dll is not None and bool(self._dll.qw_batch_config(-1))
 
     @lanes.setter
     def lanes(self, on: bool) -> None:

@@ -10,22 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch
 
 from quadnn.plant import STATE_NAMES, BatchPlant, Plant
+from quadnn.so3 import rotvec_to_rotmat
 
 B = 11  # one full group of eight and a partial group of three (padded lanes)
 NS = len(STATE_NAMES)
-
-
-def _rotations(rng: np.random.Generator, n: int) -> np.ndarray:
-    q = rng.normal(size=(n, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    return np.stack([
-        1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
-    ], -1).reshape(n, 3, 3)  # fmt: skip
 
 
 def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002) -> float:
@@ -33,7 +24,7 @@ def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002) -> flo
     steps of random rotor speeds and wind from random tumbling states."""
     rng = np.random.default_rng(7)
     x0, v0, W0 = rng.normal(size=(B, 3)), 3 * rng.normal(size=(B, 3)), 2 * rng.normal(size=(B, 3))
-    R0 = _rotations(rng, B)
+    R0 = rotvec_to_rotmat(torch.from_numpy(rng.normal(size=(B, 3)) * 2.0)).numpy()  # up to ~2 pi
     ref = [Plant(fmu_path) for _ in range(B)]
     worst = 0.0
     with BatchPlant(B, fmu_path) as bp:

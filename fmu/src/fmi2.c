@@ -667,11 +667,12 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 
 static int batch_lanes = 1; /* qw_batch_config */
 
-/* Whether the lane kernel (fmu/src/lanes.c) steps the batches; returns the previous setting.
- * Off, every instance is stepped by fmi2DoStep (the reference the lane kernel is tested against). */
+/* Whether the lane kernel (fmu/src/lanes.c) steps the batches (lanes 1) or fmi2DoStep every
+ * instance (0, the reference the kernel is tested against); -1 only asks. Returns the previous
+ * setting. */
 int qw_batch_config(int lanes) {
     const int was = batch_lanes;
-    batch_lanes = lanes != 0;
+    if (lanes >= 0) batch_lanes = lanes != 0;
     return was;
 }
 
@@ -702,7 +703,8 @@ static void step_group(Instance **g, const size_t *idx, int k, long n, double t,
     for (long s = 0; s < n; s++) qw_step_lanes(&g[0]->p, st, in, sub);
     for (int l = 0; l < k; l++) {
         for (int i = 0; i < QW_NX; i++) g[l]->r[VR_x_1 + i] = st[i][l];
-        status[idx[l]] = step_end(g[l], t, h);
+        const int e = step_end(g[l], t, h);
+        if (e > status[idx[l]]) status[idx[l]] = e;
     }
 }
 
@@ -730,11 +732,14 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
         if (s > fmi2Warning) continue;
         if (!batch_lanes) {
             int d = fmi2DoStep(comps[i], t, h, fmi2True);
-            status[i] = d > s ? d : s;
+            if (d > s) status[i] = d;
             continue;
         }
         long nsub;
-        if ((status[i] = step_begin(c, t, h, &nsub)) != fmi2OK) continue;
+        if (step_begin(c, t, h, &nsub) != fmi2OK) {
+            status[i] = fmi2Error;
+            continue;
+        }
         if (k && (nsub != gn || !same_params(&c->p, &g[0]->p))) { /* a new group */
             step_group(g, idx, k, gn, t, h, status);
             k = 0;

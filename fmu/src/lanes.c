@@ -47,11 +47,6 @@ void sincos(double x, double *s, double *c);
 #define QW_CLONES
 #endif
 
-/* the constants of quadrotor.c's model (kept equal by tests/test_plant_lanes.py's bit-for-bit check) */
-#define INFLOW_MAX_ITER 100
-#define INFLOW_TOL 1e-14
-#define V_TIP_STOPPED 1e-9
-#define V_TIP_LOW 1.0
 
 typedef double lane[L];
 typedef long long mask[L]; /* 0 or 1, as wide as a double: masks and values share the vector lanes */

@@ -5,15 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#define INFLOW_MAX_ITER 100
 #define QW_SO3_GAIN 1e4     /* 1/s, rate of the SO(3)-stabilising term of dR (Model Exchange) */
-#define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
-#define V_TIP_STOPPED 1e-9   /* m/s: below this tip speed the rotor is treated as stopped */
-/* m/s (~6 rad/s, 0.7 % of hover): below this tip speed the blade-element/momentum model does not
-   hold (advance ratios of 10 and more: the torque P/omega grows like 1/omega); thrust, torque and
-   the hub-spring moment fade to zero with (V / V_TIP_LOW)^2, so they stay finite and continuous
-   down to a stopped rotor */
-#define V_TIP_LOW 1.0
 
 static void cross(const double a[3], const double b[3], double c[3]) {
     c[0] = a[1] * b[2] - a[2] * b[1];

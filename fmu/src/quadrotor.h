@@ -13,6 +13,16 @@
 #define QW_NX 18
 #define QW_NU 7
 
+/* constants of the model, shared by qw_step (quadrotor.c) and its lane kernel (lanes.c) */
+#define INFLOW_MAX_ITER 100
+#define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
+#define V_TIP_STOPPED 1e-9   /* m/s: below this tip speed the rotor is treated as stopped */
+/* m/s (~6 rad/s, 0.7 % of hover): below this tip speed the blade-element/momentum model does not
+   hold (advance ratios of 10 and more: the torque P/omega grows like 1/omega); thrust, torque and
+   the hub-spring moment fade to zero with (V / V_TIP_LOW)^2, so they stay finite and continuous
+   down to a stopped rotor */
+#define V_TIP_LOW 1.0
+
 typedef struct {
     double m, J[3], dh, dv, rp, chord, Nb, Cla, theta0, rho, CD0, C_alpha, K_beta, C_d, g;
     int aero; /* 0: the plant equals the controller's simplified model (eqs. E3, E4) */
