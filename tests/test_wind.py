@@ -75,6 +75,18 @@ def test_dryden_is_seeded_per_vehicle():
     assert not np.allclose(a[:, 0], a[:, 2])
 
 
+def test_dryden_series_does_not_depend_on_the_refill_chunk(monkeypatch):
+    """Big batches refill the filter in shorter chunks (quadnn.wind.dryden.CHUNK_VALUES bounds the
+    memory); each vehicle's series must not change: 2,100 periods cross the 2,048-period refill."""
+    from quadnn.wind import dryden
+
+    model = Dryden(severity="moderate")
+    long_chunks = _series(model, 0.002, 2100, 3, seed=2)  # 2048 periods per refill
+    monkeypatch.setattr(dryden, "CHUNK_VALUES", 3 * 5 * 20)  # 3 vehicles x 5 filter states: 20 periods
+    short_chunks = _series(model, 0.002, 2100, 3, seed=2)
+    np.testing.assert_array_equal(short_chunks, long_chunks)
+
+
 def test_gust_sinusoid_constant_and_sum_closed_forms():
     g = make_wind({"kind": "gust", "amplitude": [4.0, -2.0, 0.0], "start": 1.0, "duration": 2.0})
     s = g.sampler(0.5, _rngs(2))

@@ -27,6 +27,9 @@ from quadnn.wind.base import WindModel, WindSampler, register
 
 FT = 0.3048  # m
 KT = 0.514444  # m/s
+#: doubles per buffer of the batched filter (16 MB): bounds the turbulence's memory per process
+CHUNK_VALUES = 2**21
+
 SEVERITY_W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
 
 
@@ -157,7 +160,10 @@ class Dryden(WindModel):
         state = np.concatenate(
             [s @ Lp.T for s, (_, _, _, Lp) in zip(np.split(init, split, axis=1), filt, strict=True)], axis=1
         )
-        chunk = 2048
+        # periods per refill: 2048, fewer for big batches so that each buffer stays within
+        # CHUNK_VALUES doubles (2048 periods of 10,000 vehicles would hold ~4 GB of temporaries); the
+        # noise stream of a vehicle does not depend on the chunk (numpy draws element by element)
+        chunk = int(min(2048, max(16, CHUNK_VALUES // (batch * n))))
         buf: dict[str, Any] = {"wind": None, "k": chunk, "state": state}
 
         def refill() -> None:
