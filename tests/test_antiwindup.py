@@ -50,3 +50,36 @@ def test_the_issue_11_helix_flies_with_bounds_and_anti_windup_and_flips_without(
     ada = fly(make_run("adaptive", trajectory=traj, wind=wind, sim=sim), batch=3, seeds=seeds).summary
     assert (geo.status == "ok").all() and (ada.status == "ok").all()
     assert (ada.rmse_ex.to_numpy() <= geo.rmse_ex.to_numpy()).all(), (ada.rmse_ex, geo.rmse_ex)
+
+
+def _second_rates(dD1_series: torch.Tensor, dt: float) -> torch.Tensor:
+    """``estimate_second_rate`` period after period on a series of ``Delta1_bar`` rates ``(n, 3)``."""
+    from quadnn.controllers import acceleration as accel
+
+    prev, out = accel.initial(1), []
+    z = torch.zeros(1, 3, dtype=torch.float64)
+    for k, dD1 in enumerate(dD1_series):
+        valid = torch.full((1, 1), float(min(k, 2)), dtype=torch.float64)
+        meas = accel.Measured(z, z, prev.dD1, prev.ddD1, torch.tensor(dt, dtype=torch.float64), valid > 1)
+        out.append(accel.estimate_second_rate(meas, dD1[None]))
+        prev = prev._replace(dD1=dD1[None], ddD1=out[-1])
+    return torch.cat(out)
+
+
+def test_the_estimates_second_rate_is_low_passed():
+    from quadnn.controllers.acceleration import RATE_FILTER
+
+    dt = 0.002
+    a = 1 - np.exp(-dt / RATE_FILTER)  # the first-order filter's gain per period (0.095 at 2 ms, 20 ms)
+    n = np.arange(400, dtype=np.float64)
+    # a ramp of the rate, slope 3 N/s^2: the quotient is 3 from the second period on; the filter's
+    # step response 3 (1 - (1 - a)^(k - 1)) (zero until there are two periods)
+    ramp = _second_rates(torch.tensor(3.0 * n * dt)[:, None].expand(-1, 3).contiguous(), dt)[:, 0].numpy()
+    want = np.where(n >= 2, 3.0 * (1 - (1 - a) ** (n - 1)), 0.0)
+    np.testing.assert_allclose(ramp, want, rtol=1e-9, atol=1e-12)
+    # a period-2 swing of the rate (+-q dt/2, quotient +-q: the chatter of issue 11 item 7) is cut
+    # to a / (2 - a) q in steady state (0.05 q at 2 ms), where the raw quotient passes q whole
+    q = 10.0
+    swing = _second_rates(torch.tensor(q * dt / 2 * (-1.0) ** n)[:, None].expand(-1, 3).contiguous(), dt)
+    amp = swing[-100:, 0].abs().max().item()
+    assert amp == pytest.approx(a / (2 - a) * q, rel=1e-6)

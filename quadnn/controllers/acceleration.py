@@ -18,7 +18,8 @@ disturbance at the middle of the period, so ``dv`` lags by ``dt/2``. ``A`` itsel
 estimate ``Delta1_bar``: only the derivatives, which must describe the actual closed loop, use
 the measurement. In the first period there is none and the model is used. ``ddA`` takes the
 rate of ``Delta1_m`` (difference quotient, low-passed: :data:`RATE_FILTER`) and
-``d^2 Delta1_bar/dt^2`` (difference of the estimate's rates). Measured against finite
+``d^2 Delta1_bar/dt^2`` (difference quotient of the estimate's rates, low-passed the same way:
+:func:`estimate_second_rate`). Measured against finite
 differences of the logged ``R_c`` and ``Omega_c`` in tests/test_estimates.py.
 """
 
@@ -46,8 +47,9 @@ class Measured(NamedTuple):
     D: Tensor  # (B, 3) N, Delta1_m: the disturbance in dv
     dD: Tensor  # (B, 3) N/s, its rate (the jerk in ddA)
     dD1_prev: Tensor  # (B, 3) N/s, the rate of Delta1_bar one period ago ...
+    ddD1_prev: Tensor  # (B, 3) N/s^2, ... and its second rate then (low-passed) ...
     dt: Tensor  # s ...
-    ready: Tensor  # (B, 1) bool ... so that ddA holds d^2 Delta1_bar/dt^2 by their difference quotient
+    ready: Tensor  # (B, 1) bool ... so that ddA holds d^2 Delta1_bar/dt^2 (estimate_second_rate)
 
 
 class Previous(NamedTuple):
@@ -59,13 +61,14 @@ class Previous(NamedTuple):
     D: Tensor  # (B, 3) N, the disturbance measured then
     dD: Tensor  # (B, 3) N/s, its rate, low-passed (RATE_FILTER)
     dD1: Tensor  # (B, 3) N/s, the rate of Delta1_bar then
+    ddD1: Tensor  # (B, 3) N/s^2, its second rate then, low-passed (estimate_second_rate)
     valid: Tensor  # (B, 1): periods flown so far, counted to 2
 
 
 def initial(batch: int) -> Previous:
     z = torch.zeros(batch, 3, dtype=torch.float64)
     z1 = torch.zeros(batch, 1, dtype=torch.float64)
-    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z.clone(), z1.clone())
+    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z.clone(), z.clone(), z1.clone())
 
 
 def measured_disturbance(
@@ -78,7 +81,20 @@ def measured_disturbance(
     D = torch.where(prev.valid > 0, D, model)
     alpha = -torch.expm1(-dt / RATE_FILTER)
     dD = torch.where(prev.valid > 1, prev.dD + alpha * ((D - prev.D) / dt - prev.dD), torch.zeros_like(D))
-    return Measured(D, dD, prev.dD1, dt, prev.valid > 1)
+    return Measured(D, dD, prev.dD1, prev.ddD1, dt, prev.valid > 1)
+
+
+def estimate_second_rate(meas: Measured, dD1: Tensor) -> Tensor:
+    """``d^2 Delta1_bar/dt^2 (B, 3)`` N/s^2: the difference quotient of the estimate's rates
+    ``dD1``, low-passed like the measured disturbance's rate (:data:`RATE_FILTER`); zero until
+    there are two. ``dD1`` holds the measured acceleration (the network's input rate), so the
+    raw quotient is a second difference of ``v``: under rotor saturation it chattered the
+    commanded angular acceleration at the control period (period-2 swings of ``dOmega_c`` of
+    +-10 rad/s^2 on the 0.7x-mass fast circle in severe turbulence, the rotors then saturating
+    in turn until the thrust command crossed zero and the vehicle flipped; issue 11 item 7)."""
+    alpha = -torch.expm1(-meas.dt / RATE_FILTER)
+    quotient = (dD1 - meas.dD1_prev) / meas.dt
+    return torch.where(meas.ready, meas.ddD1_prev + alpha * (quotient - meas.ddD1_prev), torch.zeros_like(dD1))
 
 
 def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1: Tensor) -> Previous:
@@ -86,4 +102,5 @@ def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1
     measurement ``meas`` and ``Delta1_bar``'s rate (copies: the inputs may be views of a buffer
     the plant overwrites)."""
     valid = (prev.valid + 1).clamp_max(2.0)
-    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, valid)
+    ddD1 = estimate_second_rate(meas, dD1)
+    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, ddD1, valid)

@@ -107,9 +107,8 @@ def _disturbance_rates(dD1: Tensor, measured: accel.Measured | None) -> tuple[Te
     the rate of ``Delta1_bar``."""
     if measured is None:  # the model's: Delta1_bar's rate is the disturbance's; its 2nd derivative neglected
         return dD1, torch.zeros_like(dD1)
-    # measured: the disturbance's rate, and d^2 Delta1_bar/dt^2 by the difference of its rates
-    ddD1 = torch.where(measured.ready, (dD1 - measured.dD1_prev) / measured.dt, torch.zeros_like(dD1))
-    return measured.dD, ddD1
+    # measured: the disturbance's rate, and d^2 Delta1_bar/dt^2 by the difference of its rates, low-passed
+    return measured.dD, accel.estimate_second_rate(measured, dD1)
 
 
 def limit_norm(w: Tensor, limit: float) -> Tensor:
