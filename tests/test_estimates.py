@@ -104,8 +104,9 @@ def test_domega_c_is_the_rate_of_omega_c(hover_40s):
     # both low-passed (20 ms; quadnn/controllers/acceleration.py): relative RMS measured 0.025 at
     # hover, 0.018 on a figure-eight in constant 8 m/s wind (0.0003 without the filters, which the
     # loop under saturation needs; see RATE_FILTER, estimate_second_rate). (Dryden turbulence is
-    # driven by white noise, so the disturbance's rate is rough at the period scale and no one-step feedforward predicts it: 0.93 on the
-    # paper scenario, where Omega_c itself still agrees within 2.3 %; README.)
+    # driven by white noise, so the disturbance's rate is rough at the period scale and no one-step
+    # feedforward predicts it: 0.93 on the paper scenario, where Omega_c itself still agrees within
+    # 2.3 %; README.)
     assert domega_c_error(hover_40s) < 0.06
     sim = SimParams(duration=10.0, transient=5.0, backend="compiled")
     eight = figure8(center=(0, 0, -2), size=2.0, period=10.0)
