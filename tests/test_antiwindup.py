@@ -52,6 +52,35 @@ def test_the_issue_11_helix_flies_with_bounds_and_anti_windup_and_flips_without(
     assert (ada.rmse_ex.to_numpy() <= geo.rmse_ex.to_numpy()).all(), (ada.rmse_ex, geo.rmse_ex)
 
 
+def _robustness_module():
+    """experiments/robustness.py, imported by path (experiments/ is scripts, not a package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "experiments" / "robustness.py"
+    spec = importlib.util.spec_from_file_location("robustness", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed", [0.0, 4.0, 8.0])
+def test_the_light_vehicle_flies_the_fast_circle_in_severe_turbulence(speed):
+    # the robustness grid's cells that the adaptive controller lost while the geometric flew
+    # (0.7x mass, severe Dryden turbulence, fast circle 0.38 g, 3 seeds): with d^2 Delta1_bar/dt^2
+    # by the raw difference quotient, seed 0 of each flipped (at 0 m/s: R_33 < 0 at t = 19.6 s,
+    # dOmega_c chattering at the control period under saturation until the thrust command crossed
+    # zero); low-passed (estimate_second_rate) every seed flies and the cell's mean beats the
+    # geometric's (measured at 0 m/s, seed 0: 0.29 vs 0.59 m)
+    rows = _robustness_module().fly_cell(((0.7, speed, "severe", "fast_circle"), 3))
+    status = {(r["controller"], r["seed"]): r["status"] for r in rows}
+    assert all(s == "ok" for s in status.values()), status
+    mean = {c: np.mean([r["rmse_ex"] for r in rows if r["controller"] == c]) for c in ("geometric", "adaptive")}
+    assert mean["adaptive"] <= mean["geometric"], mean
+
+
 def _second_rates(dD1_series: torch.Tensor, dt: float) -> torch.Tensor:
     """``estimate_second_rate`` period after period on a series of ``Delta1_bar`` rates ``(n, 3)``."""
     from quadnn.controllers import acceleration as accel

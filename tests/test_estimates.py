@@ -134,7 +134,7 @@ def test_both_estimates_converge_to_the_true_disturbances_at_hover(hover_40s):
 @pytest.mark.slow
 def test_both_estimates_track_the_disturbances_on_the_paper_scenario(paper_flight):
     # RMS(Delta_bar - Delta) below RMS(Delta) after the 5 s transient, for both networks
-    # (measured: 0.49 position, 0.61 attitude)
+    # (measured: 0.49 position, 0.60 attitude)
     ts = paper_flight[paper_flight.t >= 5.0]
     assert relative_rms(_cols(ts, "Delta1_bar"), _cols(ts, "Delta1")) < 0.6
     assert relative_rms(_cols(ts, "Delta2_bar"), _cols(ts, "Delta2")) < 1.0
