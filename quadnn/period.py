@@ -63,7 +63,8 @@ class Period(nn.Module):
         out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
         omega, sat, yaw_lost, authority = self.allocate(out.f, out.M, p.allocation)
         if hasattr(self.controller, "on_allocation"):  # (optional in the protocol)
-            nxt = self.controller.on_allocation(state, nxt, authority)
+            thrust = p.allocation.C_T_prime * (omega * omega).sum(-1)  # N, what the rotor speeds give
+            nxt = self.controller.on_allocation(state, nxt, authority, thrust)
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,

@@ -19,12 +19,15 @@ def test_each_weight_step_is_scaled_by_the_allocations_authority():
     ctrl = make_controller(Vehicle(), ControllerParams(name="adaptive"))
     old = ctrl.initial_state([0, 1, 2])
     new = old._replace(position=type(old.position)(*(w + 1.0 for w in old.position)))
-    out = ctrl.on_allocation(old, new, torch.tensor([0.0, 0.5, 1.0], dtype=torch.float64))
+    thrust = torch.tensor([10.0, 20.0, 30.0], dtype=torch.float64)
+    out = ctrl.on_allocation(old, new, torch.tensor([0.0, 0.5, 1.0], dtype=torch.float64), thrust)
     for w_out, w_old in zip(out.position, old.position, strict=True):
         want = torch.tensor([0.0, 0.5, 1.0], dtype=torch.float64).reshape(3, 1, 1).expand_as(w_old)
         torch.testing.assert_close(w_out - w_old, want)
     off = make_controller(Vehicle(), ControllerParams(name="adaptive", options={"anti_windup": False}))
-    assert off.on_allocation(old, new, torch.zeros(3, dtype=torch.float64)) is new
+    out = off.on_allocation(old, new, torch.zeros(3, dtype=torch.float64), thrust)
+    assert out.position is new.position and out.attitude is new.attitude  # the laws' step, unscaled
+    assert torch.equal(out.accel.f[:, 0], thrust)  # the allocated thrust, for the next measurement
 
 
 def test_the_default_position_bound_is_the_vehicle_weight():
@@ -52,6 +55,35 @@ def test_the_issue_11_helix_flies_with_bounds_and_anti_windup_and_flips_without(
     assert (ada.rmse_ex.to_numpy() <= geo.rmse_ex.to_numpy()).all(), (ada.rmse_ex, geo.rmse_ex)
 
 
+@pytest.mark.parametrize("name", ["geometric", "adaptive", "geometric_integral", "l1"])
+def test_the_measured_acceleration_takes_the_thrust_the_rotors_were_given(name):
+    # one eager period per vehicle: level at hover height, 0 m (vehicle 0) or 3 m (vehicle 1)
+    # below the reference, so vehicle 1's thrust command exceeds 4 C'_T omega_max^2 and saturates.
+    # The state the next period measures against holds C'_T sum omega_j^2 of the allocated speeds,
+    # the commanded f only where nothing saturated (quadnn/controllers/acceleration.py).
+    from quadnn.allocation import Allocator, rotor_positions
+    from quadnn.controllers import make_controller
+    from quadnn.period import ControlStep
+
+    veh, CT = Vehicle(), 1.37e-5
+    alloc = Allocator(rotor_positions(veh.d_h, veh.d_v), CT, 0.0105, veh.omega_min, veh.omega_max)
+    step = ControlStep(make_controller(veh, ControllerParams(name=name)), alloc, 0.002, [0, 1])
+    y = torch.zeros(2, 18, dtype=torch.float64)
+    y[:, 6:15] = torch.eye(3, dtype=torch.float64).flatten()
+    y[:, 2] = torch.tensor([-2.0, 1.0])  # NED: 3 m below the reference for vehicle 1
+    xd = torch.zeros(5, 3, dtype=torch.float64)
+    xd[0, 2] = -2.0
+    with torch.inference_mode():
+        omega, block = step(y, xd, torch.eye(3, dtype=torch.float64))
+    state = step.state
+    f_meas = (state if name == "geometric" else state.accel).f[:, 0]
+    delivered = CT * (omega * omega).sum(-1)
+    torch.testing.assert_close(f_meas, delivered, rtol=1e-14, atol=0.0)
+    f_cmd = block[:, 13]  # columns: ex, ev, eR, eOmega (12), Psi, f
+    assert f_cmd[1] > delivered[1] * 1.2, (f_cmd, delivered)  # saturated: the rotors fall short
+    torch.testing.assert_close(delivered[0], f_cmd[0], rtol=1e-12, atol=0.0)  # hover: as commanded
+
+
 def _robustness_module():
     """experiments/robustness.py, imported by path (experiments/ is scripts, not a package)."""
     import importlib.util
@@ -66,15 +98,19 @@ def _robustness_module():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("speed", [0.0, 4.0, 8.0])
-def test_the_light_vehicle_flies_the_fast_circle_in_severe_turbulence(speed):
-    # the robustness grid's cells that the adaptive controller lost while the geometric flew
-    # (0.7x mass, severe Dryden turbulence, fast circle 0.38 g, 3 seeds): with d^2 Delta1_bar/dt^2
-    # by the raw difference quotient, seed 0 of each flipped (at 0 m/s: R_33 < 0 at t = 19.6 s,
-    # dOmega_c chattering at the control period under saturation until the thrust command crossed
-    # zero); low-passed (estimate_second_rate) every seed flies and the cell's mean beats the
-    # geometric's (measured at 0 m/s, seed 0: 0.29 vs 0.59 m)
-    rows = _robustness_module().fly_cell(((0.7, speed, "severe", "fast_circle"), 3))
+@pytest.mark.parametrize(
+    ("turbulence", "speed", "seeds"), [("severe", 0.0, 3), ("severe", 4.0, 3), ("severe", 8.0, 3), ("light", 0.0, 5)]
+)
+def test_the_light_vehicle_flies_the_fast_circle_where_the_geometric_does(turbulence, speed, seeds):
+    # robustness-grid cells (0.7x mass, fast circle 0.38 g) that the adaptive controller lost while
+    # the geometric flew. Severe, 3 seeds: with d^2 Delta1_bar/dt^2 by the raw difference quotient,
+    # seed 0 of each flipped (0 m/s: R_33 < 0 at t = 19.6 s; dOmega_c chattering at the control
+    # period under saturation until the thrust command crossed zero); low-passed
+    # (estimate_second_rate) they fly. Light at 0 m/s, 5 seeds: with the commanded thrust in the
+    # measured acceleration, seeds 3 and 4 stayed saturated from the start and flipped (t = 3.0 s);
+    # with the allocated thrust they fly (measured 0.034 / 0.037 m against 0.053 / 0.061 geometric).
+    # Every seed flies and the cell's mean is at most the geometric's.
+    rows = _robustness_module().fly_cell(((0.7, speed, turbulence, "fast_circle"), seeds))
     status = {(r["controller"], r["seed"]): r["status"] for r in rows}
     assert all(s == "ok" for s in status.values()), status
     mean = {c: np.mean([r["rmse_ex"] for r in rows if r["controller"] == c]) for c in ("geometric", "adaptive")}

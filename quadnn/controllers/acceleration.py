@@ -12,9 +12,15 @@ disturbance in ``dv`` by the one the last period shows, what an accelerometer gi
 
     Delta1_m = m g e3 - f_prev (R_prev e3 + R e3)/2 - m (v - v_prev)/dt
 
-(the thrust the controller commanded over the period, its direction averaged over the period;
-a rotor that saturates shows up in ``Delta1_m`` as the force it did not deliver). It is the
-disturbance at the middle of the period, so ``dv`` lags by ``dt/2``. ``A`` itself keeps the
+with ``f_prev`` the collective thrust of the rotor speeds the allocation gave last period, in
+the controller's thrust model (``C'_T sum omega_j^2``; :func:`delivered`), its direction averaged
+over the period. It is the disturbance at the middle of the period, so ``dv`` lags by ``dt/2``.
+Unsaturated that thrust is the commanded ``f``. Under saturation the commanded ``f`` would put the
+thrust the rotors did not deliver into ``Delta1_m``, and from there into ``dA``, ``Omega_c`` and
+the moment command. That is a loop through the allocation: on the 0.7x-mass vehicle starting a
+0.38 g circle, seeds that the geometric controller flew stayed saturated for seconds and flipped
+under the adaptive one (issue 11 item 7, 5 seeds). A flight stack knows its mixer's output; so
+does this controller. ``A`` itself keeps the
 estimate ``Delta1_bar``: only the derivatives, which must describe the actual closed loop, use
 the measurement. In the first period there is none and the model is used. ``ddA`` takes the
 rate of ``Delta1_m`` (difference quotient, low-passed: :data:`RATE_FILTER`) and
@@ -56,7 +62,7 @@ class Previous(NamedTuple):
     """What the last period leaves for the measurement, per vehicle."""
 
     v: Tensor  # (B, 3) m/s
-    f: Tensor  # (B, 1) N, the thrust commanded
+    f: Tensor  # (B, 1) N, the collective thrust: commanded (advance), then as allocated (delivered)
     Re3: Tensor  # (B, 3), R e3
     D: Tensor  # (B, 3) N, the disturbance measured then
     dD: Tensor  # (B, 3) N/s, its rate, low-passed (RATE_FILTER)
@@ -104,3 +110,9 @@ def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1
     valid = (prev.valid + 1).clamp_max(2.0)
     ddD1 = estimate_second_rate(meas, dD1)
     return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, ddD1, valid)
+
+
+def delivered(prev: Previous, thrust: Tensor) -> Previous:
+    """``prev`` with the collective thrust the allocation delivered, ``thrust (B,)`` N, in place of
+    the commanded one: the measurement of the next period subtracts what the rotors were given."""
+    return prev._replace(f=thrust.unsqueeze(-1))

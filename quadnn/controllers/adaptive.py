@@ -147,8 +147,12 @@ class AdaptiveController(GeometricController):
         )
         return out, nxt
 
-    def on_allocation(self, state: AdaptiveState, nxt: AdaptiveState, authority: Tensor) -> AdaptiveState:
-        """Anti-windup (:class:`AdaptiveOptions`): each network's step scaled by ``authority (B,)``."""
+    def on_allocation(
+        self, state: AdaptiveState, nxt: AdaptiveState, authority: Tensor, thrust: Tensor
+    ) -> AdaptiveState:
+        """The allocated ``thrust`` into the measured acceleration (as the geometric controller),
+        then anti-windup (:class:`AdaptiveOptions`): each network's step scaled by ``authority (B,)``."""
+        nxt = self.delivered(nxt, thrust)
         if not self.options.anti_windup:
             return nxt
 

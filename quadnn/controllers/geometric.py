@@ -190,11 +190,21 @@ class GeometricController:
     def log_columns(self) -> tuple[str, ...]:
         return ()
 
-    def on_allocation(self, state: Any, nxt: Any, authority: Tensor) -> Any:
-        """The next state once the allocation is known (``authority (B,)`` in [0, 1]: the share of the
-        command the rotors deliver, :mod:`quadnn.allocation`); a controller with anti-windup
-        overrides it (:class:`~quadnn.controllers.adaptive.AdaptiveOptions`)."""
-        return nxt
+    def on_allocation(self, state: Any, nxt: Any, authority: Tensor, thrust: Tensor) -> Any:
+        """The next state once the allocation is known: ``authority (B,)`` in [0, 1], the share of
+        the command the rotors deliver (:mod:`quadnn.allocation`; the adaptive controller's
+        anti-windup reads it), and ``thrust (B,)`` N, the collective thrust of the allocated rotor
+        speeds, which the measured acceleration takes (:func:`~quadnn.controllers.acceleration.delivered`)."""
+        return self.delivered(nxt, thrust)
+
+    def delivered(self, nxt: Any, thrust: Tensor) -> Any:
+        """``nxt`` with the allocated ``thrust (B,)`` in its measured acceleration's state: the
+        state itself (this class) or its ``accel`` field (the controllers built on this one)."""
+        if self.acceleration != "measured":
+            return nxt
+        if isinstance(nxt, accel.Previous):
+            return accel.delivered(nxt, thrust)
+        return nxt._replace(accel=accel.delivered(nxt.accel, thrust))
 
     def law(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: Any, p: Any

@@ -39,9 +39,10 @@ class Controller(Protocol):
     them generically, so a new gain or a new piece of state is declared in one place.
     ``law`` must be pure and written in batched torch ops without Python branches on tensor
     values, so that it traces into one graph. Optional: ``on_allocation(state, next_state,
-    authority) -> next_state``, called in the same period once the allocation is known
-    (``authority (B,)`` in [0, 1], the share of thrust and roll/pitch moment the rotors deliver;
-    the adaptive controller's anti-windup uses it).
+    authority, thrust) -> next_state``, called in the same period once the allocation is known
+    (``authority (B,)`` in [0, 1], the share of thrust and roll/pitch moment the rotors deliver,
+    which the adaptive controller's anti-windup uses; ``thrust (B,)`` N, the collective thrust of
+    the allocated rotor speeds, which the measured acceleration uses).
     """
 
     name: str
