@@ -39,11 +39,10 @@ from torch import Tensor
 ACCELERATIONS = ("measured", "model")
 #: s, time constant of the first-order low-pass on the measured disturbance's rate (the jerk in
 #: ddA). Unfiltered, that rate is a second difference of v at the control period, and under
-#: rotor saturation (where it also holds the thrust the rotors did not deliver) it closes a loop
-#: with a gain of order 1/dt: the rotors saturate twice as often and round-off grows to 1e-4 m
-#: between a batch and a single run (tests/test_closed_loop.py). 20 ms keeps dOmega_c within
-#: 4 % of the rate of Omega_c in steady wind (tests/test_estimates.py; 0.03 % unfiltered,
-#: 8 % at 50 ms).
+#: rotor saturation it closes a loop with a gain of order 1/dt (measured when the commanded
+#: thrust was subtracted: the rotors saturated twice as often and round-off grew to 1e-4 m
+#: between a batch and a single run, tests/test_closed_loop.py). 20 ms keeps dOmega_c within
+#: 3 % of the rate of Omega_c in steady wind (tests/test_estimates.py; 0.03 % unfiltered).
 RATE_FILTER = 0.02
 
 
