@@ -45,6 +45,18 @@ def _states(B: int, k: int) -> torch.Tensor:
     return torch.cat([0.2 * r(B, 3) + torch.tensor([0, 0, -2.0]), r(B, 3), R.flatten(-2), 0.5 * r(B, 3)], -1)
 
 
+def _assert_period_close(compiled: ControlStep, eager: ControlStep, out_c: tuple, out_e: tuple) -> None:
+    """Rotor speeds, log block and the carried state of one period agree to :data:`TOL`. Rotor
+    speeds as thrusts (``omega^2``): ``omega = sqrt(T / C'_T)`` has an infinite slope at the lower
+    limit ``omega_min = 0``, where a thrust of round-off (4e-16 N) is 6e-6 rad/s."""
+    (w_c, blk_c), (w_e, blk_e) = out_c, out_e
+    torch.testing.assert_close(w_c * w_c, w_e * w_e, rtol=TOL["rtol"], atol=TOL["atol"] * VEH.omega_max**2)
+    cols = [i for i, c in enumerate(eager.columns) if not c.startswith("omega_")]
+    torch.testing.assert_close(blk_c[:, cols], blk_e[:, cols], **TOL)
+    for a, b in zip(tree.flatten(compiled.state)[0], tree.flatten(eager.state)[0], strict=True):
+        torch.testing.assert_close(a, b, **TOL)
+
+
 def _net(**kw) -> dict:
     """A network config node (the schema's open mapping) with the default position values and ``kw``."""
     return {**NetworksParams().position, **kw}
@@ -60,11 +72,8 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
         for k in range(4):  # the weights carried from step to step must agree too
             xd, b1d = traj(0.1 * k)
             y = _states(B, k)
-            (w_e, blk_e), (w_c, blk_c) = eager(y, xd, b1d), compiled(y, xd, b1d)
-            torch.testing.assert_close(w_c, w_e, **TOL)
-            torch.testing.assert_close(blk_c, blk_e, **TOL)
-            for a, b in zip(tree.flatten(compiled.state)[0], tree.flatten(eager.state)[0], strict=True):
-                torch.testing.assert_close(a, b, **TOL)
+            (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
+            _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
     assert blk_e.shape == (B, len(eager.columns))
     if name == "adaptive":
         assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
@@ -184,8 +193,7 @@ def test_every_architecture_runs_the_same_on_both_backends(arch):
         for k in range(3):
             xd, b1d = traj(0.1 * k)
             y = _states(2, k)
-            (w_e, blk_e), (w_c, blk_c) = eager(y, xd, b1d), compiled(y, xd, b1d)
-            torch.testing.assert_close(w_c, w_e, **TOL)
-            torch.testing.assert_close(blk_c, blk_e, **TOL)
+            (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
+            _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
     assert any(c.startswith("norm_W") for c in eager.columns)  # weight norms named by the approximator
     assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # it adapted
