@@ -102,12 +102,11 @@ def estimate_second_rate(meas: Measured, dD1: Tensor) -> Tensor:
     return torch.where(meas.ready, meas.ddD1_prev + alpha * (quotient - meas.ddD1_prev), torch.zeros_like(dD1))
 
 
-def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1: Tensor) -> Previous:
+def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1: Tensor, ddD1: Tensor) -> Previous:
     """The state the next period measures against: this period's ``v``, ``f``, ``R e3``, the
-    measurement ``meas`` and ``Delta1_bar``'s rate (copies: the inputs may be views of a buffer
-    the plant overwrites)."""
+    measurement ``meas``, ``Delta1_bar``'s rate and its second rate as ``ddA`` took it
+    (:func:`estimate_second_rate`; copies: the inputs may be views of a buffer the plant overwrites)."""
     valid = (prev.valid + 1).clamp_max(2.0)
-    ddD1 = estimate_second_rate(meas, dD1)
     return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, ddD1, valid)
 
 

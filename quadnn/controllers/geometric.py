@@ -99,7 +99,7 @@ def geometric_control(
     inner = torch.linalg.cross(Omega, RtRcWc, dim=-1) - matvec(RtRc, dOmega_c)
     M = Delta2_bar - kR * eR - kOmega * eOmega + torch.linalg.cross(Omega, J * Omega, dim=-1) - J * inner  # eq. Mc
     Psi = 0.5 * (3.0 - RtRc.diagonal(dim1=-2, dim2=-1).sum(-1))  # eq. Psi
-    return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar, dD1)
+    return ControlOutput(f, M, ex, ev, eR, eOmega, Psi, Rc, Omega_c, dOmega_c, Delta1_bar, Delta2_bar, dD1, ddD1)
 
 
 def _disturbance_rates(dD1: Tensor, measured: accel.Measured | None) -> tuple[Tensor, Tensor]:
@@ -185,7 +185,9 @@ class GeometricController:
 
     def measure(self, prev: Any, v: Tensor, out: ControlOutput, R: Tensor, measured: Any) -> Any:
         """The acceleration state for the next period (``measured``: what :meth:`measured` gave)."""
-        return accel.advance(prev, v, out.f, R, measured, out.dDelta1_bar) if measured is not None else ()
+        if measured is None:
+            return ()
+        return accel.advance(prev, v, out.f, R, measured, out.dDelta1_bar, out.ddDelta1_bar)
 
     def log_columns(self) -> tuple[str, ...]:
         return ()

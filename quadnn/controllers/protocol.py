@@ -26,6 +26,7 @@ class ControlOutput:
     Delta1_bar: Tensor  # (*b, 3) N
     Delta2_bar: Tensor  # (*b, 3) N m
     dDelta1_bar: Tensor  # (*b, 3) N/s, the rate of Delta1_bar that entered dA (zero without a network)
+    ddDelta1_bar: Tensor  # (*b, 3) N/s^2, its second rate that entered ddA (low-passed; zero with the model's)
     #: extra log columns, name -> (*b,) tensor, in the order of ``Controller.log_columns()``
     extra: dict[str, Tensor] = field(default_factory=dict)
 
