@@ -79,7 +79,7 @@ def test_the_measured_acceleration_takes_the_thrust_the_rotors_were_given(name):
     f_meas = (state if name == "geometric" else state.accel).f[:, 0]
     delivered = CT * (omega * omega).sum(-1)
     torch.testing.assert_close(f_meas, delivered, rtol=1e-14, atol=0.0)
-    f_cmd = block[:, 13]  # columns: ex, ev, eR, eOmega (12), Psi, f
+    f_cmd = block[:, step.columns.index("f")]
     assert f_cmd[1] > delivered[1] * 1.2, (f_cmd, delivered)  # saturated: the rotors fall short
     torch.testing.assert_close(delivered[0], f_cmd[0], rtol=1e-12, atol=0.0)  # hover: as commanded
 
