@@ -110,7 +110,11 @@ def test_the_light_vehicle_flies_the_fast_circle_where_the_geometric_does(turbul
     # measured acceleration, seeds 3 and 4 stayed saturated from the start and flipped (t = 3.0 s);
     # with the allocated thrust they fly (measured 0.034 / 0.037 m against 0.053 / 0.061 geometric).
     # Every seed flies and the cell's mean is at most the geometric's.
-    rows = _robustness_module().fly_cell(((0.7, speed, turbulence, "fast_circle"), seeds))
+    threads = torch.get_num_threads()
+    try:
+        rows = _robustness_module().fly_cell(((0.7, speed, turbulence, "fast_circle"), seeds))
+    finally:
+        torch.set_num_threads(threads)  # fly_cell pins its worker process to one thread
     status = {(r["controller"], r["seed"]): r["status"] for r in rows}
     assert all(s == "ok" for s in status.values()), status
     mean = {c: np.mean([r["rmse_ex"] for r in rows if r["controller"] == c]) for c in ("geometric", "adaptive")}
