@@ -27,7 +27,7 @@ from pathlib import Path
 
 import torch
 
-from quadnn import cache, tree
+from quadnn import batchlast, cache, tree
 from quadnn.locking import locked
 
 PACKAGE = Path(__file__).resolve().parent
@@ -49,6 +49,7 @@ def _vec_isa() -> str:
 
 GRAPH_SOURCES = (
     "aot.py",
+    "batchlast.py",
     "tree.py",
     "layout.py",
     "_layout_names.py",
@@ -107,10 +108,24 @@ class _Flat(torch.nn.Module):
 
 class FlatRunner:
     """A loaded artifact: :meth:`run` on the flat leaves of the traced arguments (``in_spec``) returns
-    the flat outputs (``out_spec`` rebuilds them)."""
+    the flat outputs (``out_spec`` rebuilds them).
 
-    def __init__(self, run: Callable[..., list[torch.Tensor]], in_spec: tree.TreeSpec, out_spec: tree.TreeSpec):
+    In a batch-last artifact (:mod:`quadnn.batchlast`) the leaves flagged in ``in_last`` /
+    ``out_last`` are ``(*r, B)`` contiguous (:func:`quadnn.batchlast.to_last`), not ``(B, *r)``;
+    the caller converts (or keeps its state in that layout from step to step).
+    """
+
+    def __init__(
+        self,
+        run: Callable[..., list[torch.Tensor]],
+        in_spec: tree.TreeSpec,
+        out_spec: tree.TreeSpec,
+        in_last: Sequence[bool] = (),
+        out_last: Sequence[bool] = (),
+    ):
         self.run, self.in_spec, self.out_spec = run, in_spec, out_spec
+        self.in_last, self.out_last = list(in_last), list(out_last)
+        self.batch_last = any(self.in_last)
         self.build_seconds = 0.0
         self.sha256 = ""  # of the loaded artifact, as recorded when it was built
 
@@ -135,23 +150,55 @@ def compiled(
     with torch.no_grad():
         flat(*leaves)  # one eager call: the output structure
     assert flat.out_spec is not None
+    out_batched = _batched_outputs(flat, leaves, flags)
     path = cache_dir() / f"{label.replace(' ', '_')}-{key}.pt2"
+    layout_file = path.with_suffix(".layout")
     t0 = time.perf_counter()
     with locked(path.parent / f".{path.stem}.lock"):
-        built = not cache.verified(path)  # only what a quadnn process built and recorded is loaded
+        # only what a quadnn process built and recorded is loaded
+        built = not (cache.verified(path) and layout_file.is_file())
         if built:
             if path.exists():
                 print(f"quadnn: {path} has no matching build record: not loading it, rebuilding", file=sys.stderr)
-            _compile(flat, tuple(leaves), flags, path, label)
+            last = _compile(flat, tuple(leaves), flags, path, label)
+            layout_file.write_text("batch_last\n" if last else "batch_first\n")
             cache.record(path)
-        runner = FlatRunner(_load(path), in_spec, flat.out_spec)
+        last = layout_file.read_text().strip() == "batch_last"
+        runner = FlatRunner(
+            _load(path), in_spec, flat.out_spec, [last and b for b in flags], [last and b for b in out_batched]
+        )
         runner.sha256 = cache.sha256(path)
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner
 
 
-def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str) -> None:
+def _batched_outputs(flat: _Flat, leaves: Sequence[torch.Tensor], flags: Sequence[bool]) -> list[bool]:
+    """Which outputs carry the batch axis: those whose leading size follows the inputs' batch
+    (an eager call on the first vehicle against one on all of them, traced with ``B >= 2``)."""
+    with torch.no_grad():
+        full = tree.flatten(flat(*leaves))[0]
+        one = tree.flatten(flat(*(t[:1] if b else t for t, b in zip(leaves, flags, strict=True))))[0]
+    return [a.dim() > 0 and a.shape[0] != b.shape[0] for a, b in zip(full, one, strict=True)]
+
+
+def _export_batch_last(
+    ep: torch.export.ExportedProgram, example: tuple, batched: Sequence[bool], B: object
+) -> torch.export.ExportedProgram | None:
+    """``ep`` rewritten batch-last (:mod:`quadnn.batchlast`) and exported again; ``None`` if the
+    rewrite does not cover one of its ops (the batch-first graph is compiled then)."""
+    try:
+        module = batchlast.batch_last(ep, batched)
+        leaves = tuple(batchlast.to_last(t) if b else t for t, b in zip(example, batched, strict=True))
+        shapes = (tuple({t.dim() - 1: B} if b else None for t, b in zip(leaves, batched, strict=True)),)
+        return torch.export.export(module, leaves, dynamic_shapes=shapes, strict=False)
+    except batchlast.UnsupportedError as exc:
+        print(f"quadnn: compiling batch-first ({exc})", file=sys.stderr)
+        return None
+
+
+def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str) -> bool:
+    """Export and compile ``module`` to ``path``; True if the artifact is batch-last."""
     from torch._inductor import aoti_compile_and_package
 
     print(f"quadnn: compiling the {label} for this machine (once; about a minute) -> {path}", file=sys.stderr)
@@ -164,7 +211,8 @@ def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], p
             warnings.simplefilter("ignore", FutureWarning)  # torch-internal deprecations, not ours
             warnings.simplefilter("ignore", DeprecationWarning)
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
-            aoti_compile_and_package(ep, package_path=str(tmp))
+            last = _export_batch_last(ep, example, batched, B)
+            aoti_compile_and_package(last or ep, package_path=str(tmp))
     except Exception as exc:
         tmp.unlink(missing_ok=True)
         raise RuntimeError(
@@ -173,6 +221,7 @@ def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], p
         ) from exc
     os.replace(tmp, path)  # atomic: a reader never sees half an artifact
     print(f"quadnn: compiled in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return last is not None
 
 
 def _load(path: Path) -> Callable:

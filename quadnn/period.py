@@ -24,6 +24,7 @@ from torch import Tensor, nn
 
 from quadnn import aot, layout, tree
 from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
+from quadnn.batchlast import to_last
 from quadnn.params import BACKENDS
 
 V3 = ("1", "2", "3")
@@ -106,6 +107,10 @@ class ControlStep:
         if backend == "compiled":
             self._p_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
+            self._last = self.fn.batch_last
+            if self._last:  # the artifact's own layout, kept from step to step (quadnn.batchlast)
+                self._state_last = self.fn.in_last[len(self._p_leaves) + 3 :]
+                self._leaves = [to_last(t) if b else t for t, b in zip(self._leaves, self._state_last, strict=True)]
 
     def _compiled(self, controller: Any) -> aot.FlatRunner:
         B = max(self.B, 2)  # trace with a batch > 1 so the batch axis stays symbolic
@@ -128,6 +133,9 @@ class ControlStep:
     def state(self) -> Any:
         """The controller's state (a pytree of ``(B, ...)`` tensors)."""
         if self.backend == "compiled":
+            if self._last:  # batch-first views of the batch-last leaves
+                leaves = [t.movedim(-1, 0) if b else t for t, b in zip(self._leaves, self._state_last, strict=True)]
+                return tree.unflatten(leaves, self._spec)
             return tree.unflatten(self._leaves, self._spec)
         return self._state
 
@@ -140,6 +148,11 @@ class ControlStep:
             return omega, block
         # the artifact reads dense inputs, flat: the states (plant outputs may carry diagnostics
         # after them), xd, b1d, the parameters' leaves, the state's
-        y = y[:, layout.STATE].contiguous()
-        omega, block, *self._leaves = self.fn.run(y, xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves)
-        return omega, block
+        y = y[:, layout.STATE]
+        if not self._last:
+            omega, block, *self._leaves = self.fn.run(
+                y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves
+            )
+            return omega, block
+        omega, block, *self._leaves = self.fn.run(to_last(y), to_last(xd), to_last(b1d), *self._p_leaves, *self._leaves)
+        return omega.T.contiguous(), block.T  # (B, 4) for the plant; the block a (B, n) view

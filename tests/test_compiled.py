@@ -75,6 +75,7 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
     assert blk_e.shape == (B, len(eager.columns))
+    assert compiled.fn.batch_last  # the vectorised layout (quadnn.batchlast), not the fallback
     if name == "adaptive":
         assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
     if name != "geometric":  # the controller's state moved, so carrying it is checked
@@ -195,5 +196,6 @@ def test_every_architecture_runs_the_same_on_both_backends(arch):
             y = _states(2, k)
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
+    assert compiled.fn.batch_last  # every architecture's ops have batch-last rules (quadnn.batchlast)
     assert any(c.startswith("norm_W") for c in eager.columns)  # weight norms named by the approximator
     assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # it adapted

@@ -1,0 +1,138 @@
+"""The batch-last rewrite of exported graphs (quadnn.batchlast) against the batch-first graph.
+
+Each rule is checked by exporting a small function of batch-first tensors, running its
+batch-last form (eagerly, no compiling) on the same numbers moved to ``(*r, B)``, and moving the
+result back. The rewrite only moves axes and broadcast dimensions, so elementwise results are
+equal bit for bit; reductions may sum in another order (last-bit differences, 1e-15 relative).
+"""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from quadnn import aot, layout, tree
+from quadnn.allocation import Allocator, rotor_positions
+from quadnn.batchlast import UnsupportedError, batch_last, to_last
+from quadnn.controllers import make_controller
+from quadnn.params import ControllerParams, NetworksParams, Vehicle
+from quadnn.period import ControlStep
+from quadnn.so3 import rotvec_to_rotmat
+
+B = 5
+G = torch.Generator().manual_seed(7)
+
+
+def _r(*shape: int) -> torch.Tensor:
+    return torch.randn(*shape, generator=G, dtype=torch.float64)
+
+
+class _Fn(torch.nn.Module):
+    def __init__(self, fn) -> None:
+        super().__init__()
+        self.fn = fn
+
+    def forward(self, *args):
+        return self.fn(*args)
+
+
+def _both(fn, args: tuple, batched: tuple[bool, ...]) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+    """``fn`` on ``args`` batch-first, and its batch-last rewrite on the same numbers, moved back."""
+    dim = torch.export.Dim("batch", min=1, max=1 << 20)
+    shapes = (tuple({0: dim} if b else None for b in batched),)
+    ep = torch.export.export(_Fn(fn), args, dynamic_shapes=shapes, strict=False)
+    ref = ep.run_decompositions().module()(*args)  # the same ATen ops the rewrite runs
+    ref = list(ref) if isinstance(ref, tuple) else [ref]
+    module = batch_last(ep, batched)
+    out = module(*(to_last(a) if b else a for a, b in zip(args, batched, strict=True)))
+    back = [o.movedim(-1, 0) if b else o for o, b in zip(out, module.out_batched, strict=True)]
+    return ref, back
+
+
+def _check(fn, args: tuple, batched: tuple[bool, ...], exact: bool = True) -> None:
+    ref, out = _both(fn, args, batched)
+    for r, o in zip(ref, out, strict=True):
+        assert o.shape == r.shape
+        if exact:
+            assert torch.equal(o, r)
+        else:
+            torch.testing.assert_close(o, r, rtol=1e-15, atol=1e-15)
+
+
+def test_unbatched_operands_broadcast_as_they_did_batch_first():
+    # (3,) aligns with the last component axis; (1, 3, 3) has a unit axis against the batch;
+    # a 0-d tensor broadcasts anywhere
+    fn = lambda x, c, d, s: (x * c + d) / s - torch.where(x > 0, c, -d)  # noqa: E731
+    _check(fn, (_r(B, 3, 3), _r(3), _r(1, 3, 3), torch.tensor(2.0, dtype=torch.float64)), (True, False, False, False))
+
+
+def test_reductions_over_component_axes():
+    def fn(x):
+        return (
+            x.sum(-1), x.sum((-1, -2)), x.sum(1, keepdim=True), x.amax(-1), x.amin(1),
+            (x > 0).any(-1), torch.linalg.vector_norm(x, dim=-1), torch.linalg.vector_norm(x, dim=(1, 2)),
+        )  # fmt: skip
+
+    _check(fn, (_r(B, 3, 4),), (True,), exact=False)
+
+
+def test_views_indexing_and_joins():
+    def fn(x, v, c):
+        return (
+            x.reshape(x.shape[0], 9), x.flatten(-2), x[:, 1], x[..., 1:], x[:, :, [2, 0, 1]],
+            x.mT, x.permute(0, 2, 1), torch.diagonal(x, dim1=-2, dim2=-1), x.unsqueeze(-1), v[:, None, :],
+            x[:, :1].squeeze(1), torch.cat([v, x[:, 0]], -1), torch.stack([v, v * 2], -1), torch.stack([v, v], 1),
+            torch.linalg.cross(v, x[:, 1]), c.expand(x.shape[0], 3), torch.ones_like(v[..., :1]),
+            torch.roll(v, 1, -1), x.unbind(-1)[2],
+        )  # fmt: skip
+
+    _check(fn, (_r(B, 3, 3), _r(B, 3), _r(3)), (True, True, False))
+
+
+@pytest.mark.parametrize(
+    "fn",
+    [lambda x: x.sum(0), lambda x: x.mean((0, 1)), lambda x: x[:1] * 2, lambda x: x.sum()],
+    ids=["sum over vehicles", "mean over vehicles", "slice of vehicles", "sum of all"],
+)
+def test_ops_that_mix_vehicles_are_refused(fn):
+    with pytest.raises(UnsupportedError):
+        _both(fn, (_r(B, 3),), (True,))
+
+
+VEH = Vehicle()
+
+
+def _period(name: str, networks=None) -> tuple[aot._Flat, list[torch.Tensor], list[bool]]:
+    """A control period's flat module and example leaves, as :class:`quadnn.period.ControlStep` traces it."""
+    ctrl = make_controller(VEH, ControllerParams(name=name), networks)
+    alloc = Allocator(rotor_positions(VEH.d_h, VEH.d_v), 1.37e-5, 0.0105, VEH.omega_min, VEH.omega_max)
+    step = ControlStep(ctrl, alloc, 0.002, list(range(3, 3 + B)), "eager")
+    R = rotvec_to_rotmat(0.3 * _r(B, 3))
+    y = torch.cat([0.2 * _r(B, 3) + torch.tensor([0, 0, -2.0]), _r(B, 3), R.flatten(-2), 0.5 * _r(B, 3)], -1)
+    assert y.shape[1] == layout.N_STATES
+    args = (y, _r(B, 5, 3), rotvec_to_rotmat(_r(B, 3)), step.p, step.state)
+    leaves, spec = tree.flatten(args)
+    flags = [b for a, b in zip(args, (True, True, True, False, True), strict=True) for _ in tree.flatten(a)[0]]
+    return aot._Flat(step.module, spec), leaves, flags
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "name, networks",
+    [
+        ("geometric", None),
+        ("adaptive", None),
+        ("geometric_integral", None),
+        ("l1", None),
+        ("adaptive", NetworksParams({"architecture": "deep", "hidden": [6, 5]}, {"architecture": "rbf"})),
+        ("adaptive", NetworksParams({"architecture": "linear"}, {"architecture": "none"})),
+    ],
+    ids=["geometric", "adaptive", "geometric_integral", "l1", "deep+rbf", "linear+none"],
+)
+def test_a_whole_control_period_runs_batch_last(name, networks):
+    """Every op of the four controllers and the network architectures has a rule (no
+    UnsupportedError), and the batch-last period gives the batch-first numbers to 1e-13."""
+    flat, leaves, flags = _period(name, networks)
+    ref, out = _both(flat, tuple(leaves), tuple(flags))
+    for r, o in zip(ref, out, strict=True):
+        torch.testing.assert_close(o, r, rtol=1e-13, atol=1e-13)
