@@ -6,7 +6,8 @@ Prints two tables: (1) one vehicle at 500 Hz on one core, wall time per control 
 controller + networks (+ allocation), plant (FMU step) and logging, and the real-time factor of
 the whole run, for both backends; (2) vehicle-steps per second and wall time for batches flying
 the same scenario (no time series, online metrics only) on the compiled backend, the batch
-split over ``--workers`` processes. The compiled artifacts are built first (once per machine,
+split over ``--workers`` processes, with the controller / plant / loop split per step of one
+process, and per vehicle in it (``us/veh``). The compiled artifacts are built first (once per machine,
 cached in the user cache, quadnn.cache) and that one-off time is printed separately.
 """
 
@@ -74,7 +75,8 @@ def main() -> None:
     print(f"\n(2) batches, adaptive controller, compiled, no time series, up to {args.workers} process(es)")
     print(
         f"{'vehicles':>8} {'workers':>7} {'wall s':>8} {'vehicle-steps/s':>16} {'us/vehicle-step':>16} "
-        f"{'ctrl us/step':>13} {'plant us/step':>14} {'loop us/step':>13} {'peak RSS MB':>12}"
+        f"{'ctrl us/step':>13} {'plant us/step':>14} {'loop us/step':>13} "
+        f"{'ctrl':>6} {'plant':>6} {'loop us/veh':>12} {'peak RSS MB':>12}"
     )
     for n in (int(b) for b in args.batches.split(",")):
         workers = 1 if n < 100 else args.workers  # process start-up (~3 s) only pays off for big batches
@@ -84,11 +86,13 @@ def main() -> None:
         steps = r.timing.steps * n
         t = r.timing.per_step_us()
         loop = t["total"] - t["controller"] - t["plant"]
+        per = -(-n // workers)  # vehicles in the (largest) process: the us/veh split is per process step
         rss = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
                   resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024  # fmt: skip
         print(
             f"{n:>8d} {workers:>7d} {wall:>8.1f} {steps / wall:>16.0f} {wall / steps * 1e6:>16.2f} "
-            f"{t['controller']:>13.0f} {t['plant']:>14.0f} {loop:>13.0f} {rss:>12.0f}",
+            f"{t['controller']:>13.0f} {t['plant']:>14.0f} {loop:>13.0f} "
+            f"{t['controller'] / per:>6.2f} {t['plant'] / per:>6.2f} {loop / per:>12.2f} {rss:>12.0f}",
             flush=True,
         )
 
