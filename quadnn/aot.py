@@ -11,6 +11,12 @@ a file lock makes parallel sweep jobs compile each artifact once.
 
 Inputs and outputs may be pytrees (NamedTuples of tensors): :func:`compiled` flattens them with
 one generic function (:mod:`quadnn.tree`) and the artifact runs on the flat leaves.
+
+The exported graph is rewritten batch-last before Inductor sees it (:mod:`quadnn.batchlast`), so
+its loops run along the vehicles with full vector lanes; the artifact's batched leaves are then
+``(*r, B)`` (``FlatRunner.in_last`` / ``out_last``; the ``.layout`` file beside the artifact
+says which form it holds). A graph with an op the rewrite does not cover compiles batch-first,
+with a one-line note.
 """
 
 from __future__ import annotations
@@ -136,10 +142,13 @@ def compiled(
     batched: Sequence[bool],
     key: str,
     label: str = "control period",
+    batch_last: bool = True,
 ) -> FlatRunner:
     """Load (or first compile) ``module`` for arguments like ``example`` (tensors or pytrees of
     tensors); every leaf of a ``batched`` argument has the (dynamic) batch size as its first axis.
+    ``batch_last``: compile the batch-last rewrite (:mod:`quadnn.batchlast`) where it applies.
     """
+    key = f"{key}-{'last' if batch_last else 'first'}"
     if key in _LOADED:
         runner = _LOADED[key]
         runner.build_seconds = 0.0
@@ -160,7 +169,7 @@ def compiled(
         if built:
             if path.exists():
                 print(f"quadnn: {path} has no matching build record: not loading it, rebuilding", file=sys.stderr)
-            last = _compile(flat, tuple(leaves), flags, path, label)
+            last = _compile(flat, tuple(leaves), flags, path, label, batch_last)
             layout_file.write_text("batch_last\n" if last else "batch_first\n")
             cache.record(path)
         last = layout_file.read_text().strip() == "batch_last"
@@ -197,7 +206,9 @@ def _export_batch_last(
         return None
 
 
-def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str) -> bool:
+def _compile(
+    module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str, batch_last: bool = True
+) -> bool:
     """Export and compile ``module`` to ``path``; True if the artifact is batch-last."""
     from torch._inductor import aoti_compile_and_package
 
@@ -211,7 +222,7 @@ def _compile(module: torch.nn.Module, example: tuple, batched: Sequence[bool], p
             warnings.simplefilter("ignore", FutureWarning)  # torch-internal deprecations, not ours
             warnings.simplefilter("ignore", DeprecationWarning)
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
-            last = _export_batch_last(ep, example, batched, B)
+            last = _export_batch_last(ep, example, batched, B) if batch_last else None
             aoti_compile_and_package(last or ep, package_path=str(tmp))
     except Exception as exc:
         tmp.unlink(missing_ok=True)

@@ -80,6 +80,13 @@ class Period(nn.Module):
         return omega, block, nxt
 
 
+#: batches from this size run the batch-last artifact (quadnn.batchlast), smaller ones the
+#: batch-first one: on this 2-core AVX-512 box the adaptive period costs 41 against 63 us at
+#: B = 1, 7.9 against 8.6 us per vehicle at 8, 4.8 against 4.1 at 16, and 2.1 against 1.3 at 256
+#: (the compiled period alone, best of 5 rounds; README "Speed")
+BATCH_LAST_MIN = 16
+
+
 class ControlStep:
     """The controller of a batch of ``len(seeds)`` vehicles, one :class:`Period` per call.
 
@@ -125,6 +132,7 @@ class ControlStep:
             (True, True, True, False, True),
             key,
             f"{controller.name} control period",
+            batch_last=self.B >= BATCH_LAST_MIN,
         )
         self.build_seconds, self.graph_sha256 = runner.build_seconds, runner.sha256
         return runner

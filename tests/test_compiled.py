@@ -20,7 +20,7 @@ from quadnn.config import GustConf, WindConf
 from quadnn.controllers import GeometricController, make_controller
 from quadnn.nn import ARCHITECTURES
 from quadnn.params import ConfigError, ControllerParams, GeometricGains, NetworksParams, SimParams, Vehicle
-from quadnn.period import ControlStep
+from quadnn.period import BATCH_LAST_MIN, ControlStep
 from quadnn.simulation import fly
 from quadnn.so3 import rotvec_to_rotmat
 from quadnn.trajectory import figure8
@@ -63,7 +63,7 @@ def _net(**kw) -> dict:
 
 
 @pytest.mark.parametrize("name", ["geometric", "adaptive", "geometric_integral", "l1"])
-@pytest.mark.parametrize("B", [1, 5])
+@pytest.mark.parametrize("B", [1, BATCH_LAST_MIN])
 def test_compiled_period_equals_eager_over_several_steps(name, B):
     seeds = range(3, 3 + B)
     eager, compiled = _step(name, "eager", seeds), _step(name, "compiled", seeds)
@@ -75,7 +75,8 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
     assert blk_e.shape == (B, len(eager.columns))
-    assert compiled.fn.batch_last  # the vectorised layout (quadnn.batchlast), not the fallback
+    # from BATCH_LAST_MIN vehicles the batch-last layout (quadnn.batchlast), not the fallback
+    assert compiled.fn.batch_last == (B >= BATCH_LAST_MIN)
     if name == "adaptive":
         assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
     if name != "geometric":  # the controller's state moved, so carrying it is checked
@@ -188,12 +189,12 @@ def test_every_architecture_runs_the_same_on_both_backends(arch):
     # state, in the attitude slot as the ablation uses it)
     position = {"architecture": arch} if arch != "none" else {}
     nets = NetworksParams(position=position, attitude={"architecture": arch, "features": "euler"})
-    seeds, traj = [4, 5], figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    seeds, traj = range(4, 4 + BATCH_LAST_MIN), figure8(center=(0, 0, -2), size=2.0, period=10.0)
     eager, compiled = (_step("adaptive", b, seeds, networks=nets) for b in ("eager", "compiled"))
     with torch.inference_mode():
         for k in range(3):
             xd, b1d = traj(0.1 * k)
-            y = _states(2, k)
+            y = _states(BATCH_LAST_MIN, k)
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
     assert compiled.fn.batch_last  # every architecture's ops have batch-last rules (quadnn.batchlast)
