@@ -142,13 +142,13 @@ def compiled(
     batched: Sequence[bool],
     key: str,
     label: str = "control period",
-    batch_last: bool = True,
+    batch_last: bool = False,
 ) -> FlatRunner:
     """Load (or first compile) ``module`` for arguments like ``example`` (tensors or pytrees of
     tensors); every leaf of a ``batched`` argument has the (dynamic) batch size as its first axis.
-    ``batch_last``: compile the batch-last rewrite (:mod:`quadnn.batchlast`) where it applies.
+    ``batch_last``: compile the batch-last rewrite (:mod:`quadnn.batchlast`) where it applies;
+    the runner's batched leaves are then ``(*r, B)`` (part of what ``key`` must distinguish).
     """
-    key = f"{key}-{'last' if batch_last else 'first'}"
     if key in _LOADED:
         runner = _LOADED[key]
         runner.build_seconds = 0.0
@@ -207,7 +207,7 @@ def _export_batch_last(
 
 
 def _compile(
-    module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str, batch_last: bool = True
+    module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str, batch_last: bool = False
 ) -> bool:
     """Export and compile ``module`` to ``path``; True if the artifact is batch-last."""
     from torch._inductor import aoti_compile_and_package

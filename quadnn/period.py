@@ -125,14 +125,15 @@ class ControlStep:
         y[:, layout.OUT["R"]] = torch.eye(3, dtype=torch.float64).flatten()  # R = I
         state = tree.map_tensors(lambda s: s[:1].expand(B, *s.shape[1:]).contiguous(), self._state)
         example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), torch.eye(3, dtype=torch.float64).expand(B, 3, 3))
-        key = aot.cache_key((controller.structure(), self.allocation, str(self._spec)), controller.plugins())
+        last = self.B >= BATCH_LAST_MIN
+        key = aot.cache_key((controller.structure(), self.allocation, str(self._spec), last), controller.plugins())
         runner = aot.compiled(
             self.module,
             (*example, self.p, state),
             (True, True, True, False, True),
             key,
             f"{controller.name} control period",
-            batch_last=self.B >= BATCH_LAST_MIN,
+            batch_last=last,
         )
         self.build_seconds, self.graph_sha256 = runner.build_seconds, runner.sha256
         return runner
