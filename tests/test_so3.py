@@ -46,5 +46,8 @@ def test_euler_angles_round_trip_and_match_scipy_zyx():
 def test_batched_equals_looped():
     R = rotvec_to_rotmat(W)
     looped = torch.stack([rotvec_to_rotmat(w) for w in W])
-    torch.testing.assert_close(R, looped, rtol=0, atol=0)
+    # ATen runs sin/cos/sqrt of a 64-long tensor in its vectorised (Sleef) loop and of one
+    # vehicle's scalars in the scalar tail; on some CPUs (this AVX-512 box) they round apart by
+    # an ulp or two: 4.4e-16 seen on entries |R_ij| <= 1, so 1e-15 (~4.5 ulp at 1) bounds it
+    torch.testing.assert_close(R, looped, rtol=0, atol=1e-15)
     assert rotvec_to_rotmat(W[0]).shape == (3, 3)  # batch shape ()
