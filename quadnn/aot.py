@@ -53,6 +53,12 @@ def _vec_isa() -> str:
     return f"{platform.machine()}-{torch.backends.cpu.get_cpu_capability()}"
 
 
+#: Inductor options of every build (part of what the sources' digest keys). ``memory_planning``:
+#: the ~200 intermediates of a control period come from one pool per call instead of one
+#: allocation each, which halves the fixed cost of a batch-last call (16 vehicles: ~70 against
+#: ~135 us on the 2-core box) and takes ~10 % off one vehicle's period
+INDUCTOR_CONFIGS = {"memory_planning": True}
+
 GRAPH_SOURCES = (
     "aot.py",
     "batchlast.py",
@@ -223,7 +229,7 @@ def _compile(
             warnings.simplefilter("ignore", DeprecationWarning)
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
             last = _export_batch_last(ep, example, batched, B) if batch_last else None
-            aoti_compile_and_package(last or ep, package_path=str(tmp))
+            aoti_compile_and_package(last or ep, package_path=str(tmp), inductor_configs=INDUCTOR_CONFIGS)
     except Exception as exc:
         tmp.unlink(missing_ok=True)
         raise RuntimeError(

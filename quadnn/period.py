@@ -85,6 +85,18 @@ class Period(nn.Module):
 #: B = 1, 7.9 against 8.6 us per vehicle at 8, 4.8 against 4.1 at 16, and 2.1 against 1.3 at 256
 #: (the compiled period alone, best of 5 rounds; README "Speed")
 BATCH_LAST_MIN = 16
+#: a batch-last batch larger than this runs as equal chunks of at most this many vehicles, one
+#: artifact call each: a call's ~200 intermediates (B doubles each, or a few times that) then
+#: stay in the core's caches; at 5,000 vehicles in one call they spill to memory and the period
+#: costs 2.3 against 1.9 us per vehicle (benchmarks/closed_loop.py --chunks; README "Speed")
+CHUNK = 512
+
+
+def chunk_slices(B: int, size: int) -> list[slice]:
+    """``B`` vehicles as ``ceil(B / size)`` consecutive slices of equal size (within one)."""
+    n = max(1, -(-B // size))
+    edges = [B * i // n for i in range(n + 1)]
+    return [slice(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True)]
 
 
 class ControlStep:
@@ -117,7 +129,11 @@ class ControlStep:
             self._last = self.fn.batch_last
             if self._last:  # the artifact's own layout, kept from step to step (quadnn.batchlast)
                 self._state_last = self.fn.in_last[len(self._p_leaves) + 3 :]
-                self._leaves = [to_last(t) if b else t for t, b in zip(self._leaves, self._state_last, strict=True)]
+                self._slices = chunk_slices(self.B, CHUNK)
+                self._chunks = [  # per chunk, the state's leaves, the batched ones (*r, len(chunk))
+                    [to_last(t[s]) if b else t.clone() for t, b in zip(self._leaves, self._state_last, strict=True)]
+                    for s in self._slices
+                ]
 
     def _compiled(self, controller: Any) -> aot.FlatRunner:
         B = max(self.B, 2)  # trace with a batch > 1 so the batch axis stays symbolic
@@ -142,8 +158,11 @@ class ControlStep:
     def state(self) -> Any:
         """The controller's state (a pytree of ``(B, ...)`` tensors)."""
         if self.backend == "compiled":
-            if self._last:  # batch-first views of the batch-last leaves
-                leaves = [t.movedim(-1, 0) if b else t for t, b in zip(self._leaves, self._state_last, strict=True)]
+            if self._last:  # the chunks' batch-last leaves, joined batch-first (copies)
+                leaves = [
+                    torch.cat([c[i] for c in self._chunks], -1).movedim(-1, 0) if b else self._chunks[0][i]
+                    for i, b in enumerate(self._state_last)
+                ]
                 return tree.unflatten(leaves, self._spec)
             return tree.unflatten(self._leaves, self._spec)
         return self._state
@@ -163,5 +182,11 @@ class ControlStep:
                 y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves
             )
             return omega, block
-        omega, block, *self._leaves = self.fn.run(to_last(y), to_last(xd), to_last(b1d), *self._p_leaves, *self._leaves)
-        return omega.T.contiguous(), block.T  # (B, 4) for the plant; the block a (B, n) view
+        omega = y.new_empty(B, 4)
+        block = y.new_empty(B, len(self.columns))
+        for k, s in enumerate(self._slices):
+            omega_k, block_k, *self._chunks[k] = self.fn.run(
+                to_last(y[s]), to_last(xd[s]), to_last(b1d[s]), *self._p_leaves, *self._chunks[k]
+            )
+            omega[s], block[s] = omega_k.T, block_k.T
+        return omega, block

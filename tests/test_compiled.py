@@ -14,13 +14,13 @@ import pytest
 import torch
 
 from flights import make_run
-from quadnn import aot, layout, tree
+from quadnn import aot, layout, period, tree
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import GustConf, WindConf
 from quadnn.controllers import GeometricController, make_controller
 from quadnn.nn import ARCHITECTURES
 from quadnn.params import ConfigError, ControllerParams, GeometricGains, NetworksParams, SimParams, Vehicle
-from quadnn.period import BATCH_LAST_MIN, ControlStep
+from quadnn.period import BATCH_LAST_MIN, ControlStep, chunk_slices
 from quadnn.simulation import fly
 from quadnn.so3 import rotvec_to_rotmat
 from quadnn.trajectory import figure8
@@ -81,6 +81,32 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
         assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
     if name != "geometric":  # the controller's state moved, so carrying it is checked
         assert float(blk_e[:, eager.columns.index("Delta1_bar_1")].abs().max()) > 0
+
+
+def test_chunk_slices_cover_the_batch_in_order_in_equal_chunks():
+    for B, size in [(1, 512), (512, 512), (513, 512), (5000, 512), (10, 3), (7, 100)]:
+        sl = chunk_slices(B, size)
+        assert len(sl) == -(-B // size)  # as few calls as the size allows
+        assert [i for s in sl for i in range(B)[s]] == list(range(B))  # every vehicle once, in order
+        lengths = [s.stop - s.start for s in sl]
+        assert max(lengths) <= size and max(lengths) - min(lengths) <= 1
+
+
+def test_a_chunked_batch_runs_like_the_eager_one(monkeypatch):
+    # 40 vehicles in chunks of 14/13/13 (CHUNK = 14 here; 512 by default) call the same
+    # batch-last artifact three times a period; each chunk carries its own state
+    monkeypatch.setattr(period, "CHUNK", 14)
+    B, seeds = 40, range(7, 47)
+    eager, compiled = _step("adaptive", "eager", seeds), _step("adaptive", "compiled", seeds)
+    assert compiled.fn.batch_last and [s.stop - s.start for s in compiled._slices] == [13, 13, 14]
+    traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    with torch.inference_mode():
+        for k in range(4):
+            xd, b1d = traj(0.1 * k)
+            y = _states(B, k)
+            out_e, out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
+            _assert_period_close(compiled, eager, out_c, out_e)
+    assert out_c[1].shape == (B, len(eager.columns)) and out_c[0].shape == (B, 4)
 
 
 def test_gains_are_inputs_of_the_compiled_graph_not_constants():
