@@ -26,6 +26,7 @@ import torch
 
 from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
 from quadnn.params import ControllerParams, SimParams
+from quadnn.period import BATCH_LAST_MIN
 from quadnn.simulation import fly
 
 
@@ -54,9 +55,10 @@ def main() -> None:
     print(f"torch {torch.__version__}, {os.cpu_count()} cores; paper scenario, {args.duration:g} s at 500 Hz")
 
     t0 = time.perf_counter()  # build or load the artifacts once, outside the timed runs
+    short = SimParams(duration=0.01, transient=0.0, backend="compiled", log_every=0)
     for name in ("geometric", "adaptive"):
-        short = SimParams(duration=0.01, transient=0.0, backend="compiled", log_every=0)
         fly(run_of(name, short))
+    fly(run_of("adaptive", short), batch=BATCH_LAST_MIN)  # the batches' batch-last artifact
     print(f"compiled backend ready in {time.perf_counter() - t0:.1f} s (first build on a machine ~40 s per controller)")
 
     print("\n(1) one vehicle, one core, time series logged every step")

@@ -77,6 +77,7 @@ def quadnn_rate(n: int, duration: float) -> float:
     """Vehicle-seconds per wall second for quadnn, paper scenario, compiled adaptive, no time series."""
     from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
     from quadnn.params import SimParams
+    from quadnn.period import BATCH_LAST_MIN
     from quadnn.simulation import fly
 
     cfg = Config(
@@ -85,7 +86,8 @@ def quadnn_rate(n: int, duration: float) -> float:
         sim=SimParams(duration=duration, transient=min(5.0, duration / 2), log_every=0, backend="compiled"),
     )
     run = build(cfg)
-    fly(build(Config(sim=SimParams(duration=0.01, transient=0.0, log_every=0, backend="compiled"))))  # warm up
+    warm = build(Config(sim=SimParams(duration=0.01, transient=0.0, log_every=0, backend="compiled")))
+    fly(warm, batch=min(n, BATCH_LAST_MIN))  # builds (or loads) the artifact of this batch's layout, untimed
     t0 = time.perf_counter()
     fly(run, batch=n, workers=2 if n >= 100 else 1)
     return n * duration / (time.perf_counter() - t0)

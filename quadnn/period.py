@@ -81,14 +81,17 @@ class Period(nn.Module):
 
 
 #: batches from this size run the batch-last artifact (quadnn.batchlast), smaller ones the
-#: batch-first one: on this 2-core AVX-512 box the adaptive period costs 41 against 63 us at
-#: B = 1, 7.9 against 8.6 us per vehicle at 8, 4.8 against 4.1 at 16, and 2.1 against 1.3 at 256
-#: (the compiled period alone, best of 5 rounds; README "Speed")
+#: batch-first one. The adaptive period's call, batch-first against batch-last, on the 2-core
+#: AVX-512 box of the README's "Speed" sitting: 59 against 100 us at B = 1, 10.0 against 12.8 us
+#: per vehicle at 8, 5.8 against 6.2 at 16, 2.9 against 2.7 at 64, 2.4 against 2.0 at 256 (best of
+#: 7 rounds; an earlier box crossed over below 16). The crossover lies between 16 and 64; 16
+#: keeps the tests' batch-last cases small at a cost of < 7 % in that range
 BATCH_LAST_MIN = 16
 #: a batch-last batch larger than this runs as equal chunks of at most this many vehicles, one
 #: artifact call each: a call's ~200 intermediates (B doubles each, or a few times that) then
-#: stay in the core's caches; at 5,000 vehicles in one call they spill to memory and the period
-#: costs 2.3 against 1.9 us per vehicle (benchmarks/closed_loop.py --chunks; README "Speed")
+#: stay in the core's caches. The adaptive period alone at 5,000 vehicles, in one call against
+#: chunks of 512: 3.0-3.4 against 2.4-2.9 us per vehicle (six paired runs on the README's box;
+#: 256 and 1,024 were slower than 512: per-call fixed cost against cache misses)
 CHUNK = 512
 
 
@@ -104,7 +107,9 @@ class ControlStep:
 
     ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(columns)))`` advances the state by
     one period. ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
-    artifact; the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``).
+    artifact; the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``). From
+    :data:`BATCH_LAST_MIN` vehicles the artifact is batch-last and a batch of more than
+    :data:`CHUNK` runs as :func:`chunk_slices`, one call and one batch-last state per chunk.
     """
 
     def __init__(
