@@ -12,11 +12,11 @@ a file lock makes parallel sweep jobs compile each artifact once.
 Inputs and outputs may be pytrees (NamedTuples of tensors): :func:`compiled` flattens them with
 one generic function (:mod:`quadnn.tree`) and the artifact runs on the flat leaves.
 
-The exported graph is rewritten batch-last before Inductor sees it (:mod:`quadnn.batchlast`), so
-its loops run along the vehicles with full vector lanes; the artifact's batched leaves are then
-``(*r, B)`` (``FlatRunner.in_last`` / ``out_last``; the ``.layout`` file beside the artifact
-says which form it holds). A graph with an op the rewrite does not cover compiles batch-first,
-with a one-line note.
+Asked for (``batch_last=True``), the exported graph is rewritten batch-last before Inductor sees
+it (:mod:`quadnn.batchlast`), so its loops run along the vehicles with full vector lanes; the
+artifact's batched leaves are then ``(*r, B)`` (``FlatRunner.in_last`` / ``out_last``, recorded
+in the ``.layout`` file beside the artifact). A graph with an op the rewrite does not cover
+compiles batch-first, with a one-line note.
 """
 
 from __future__ import annotations
@@ -165,9 +165,8 @@ def compiled(
     with torch.no_grad():
         flat(*leaves)  # one eager call: the output structure
     assert flat.out_spec is not None
-    out_batched = _batched_outputs(flat, leaves, flags)
     path = cache_dir() / f"{label.replace(' ', '_')}-{key}.pt2"
-    layout_file = path.with_suffix(".layout")
+    layout_file = path.with_suffix(".layout")  # which leaves the artifact takes and gives batch-last
     t0 = time.perf_counter()
     with locked(path.parent / f".{path.stem}.lock"):
         # only what a quadnn process built and recorded is loaded
@@ -175,38 +174,29 @@ def compiled(
         if built:
             if path.exists():
                 print(f"quadnn: {path} has no matching build record: not loading it, rebuilding", file=sys.stderr)
-            last = _compile(flat, tuple(leaves), flags, path, label, batch_last)
-            layout_file.write_text("batch_last\n" if last else "batch_first\n")
+            out_last = _compile(flat, tuple(leaves), flags, path, label, batch_last)
+            in_last = list(flags) if out_last is not None else [False] * len(flags)
+            layout_file.write_text(json.dumps({"in_last": in_last, "out_last": out_last or []}))
             cache.record(path)
-        last = layout_file.read_text().strip() == "batch_last"
-        runner = FlatRunner(
-            _load(path), in_spec, flat.out_spec, [last and b for b in flags], [last and b for b in out_batched]
-        )
+        layout = json.loads(layout_file.read_text())
+        runner = FlatRunner(_load(path), in_spec, flat.out_spec, layout["in_last"], layout["out_last"])
         runner.sha256 = cache.sha256(path)
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner
 
 
-def _batched_outputs(flat: _Flat, leaves: Sequence[torch.Tensor], flags: Sequence[bool]) -> list[bool]:
-    """Which outputs carry the batch axis: those whose leading size follows the inputs' batch
-    (an eager call on the first vehicle against one on all of them, traced with ``B >= 2``)."""
-    with torch.no_grad():
-        full = tree.flatten(flat(*leaves))[0]
-        one = tree.flatten(flat(*(t[:1] if b else t for t, b in zip(leaves, flags, strict=True))))[0]
-    return [a.dim() > 0 and a.shape[0] != b.shape[0] for a, b in zip(full, one, strict=True)]
-
-
 def _export_batch_last(
     ep: torch.export.ExportedProgram, example: tuple, batched: Sequence[bool], B: object
-) -> torch.export.ExportedProgram | None:
-    """``ep`` rewritten batch-last (:mod:`quadnn.batchlast`) and exported again; ``None`` if the
-    rewrite does not cover one of its ops (the batch-first graph is compiled then)."""
+) -> tuple[torch.export.ExportedProgram, list[bool]] | None:
+    """``ep`` rewritten batch-last (:mod:`quadnn.batchlast`) and exported again, with which of its
+    outputs are batch-last; ``None`` if the rewrite does not cover one of its ops (the batch-first
+    graph is compiled then)."""
     try:
         module = batchlast.batch_last(ep, batched)
         leaves = tuple(batchlast.to_last(t) if b else t for t, b in zip(example, batched, strict=True))
         shapes = (tuple({t.dim() - 1: B} if b else None for t, b in zip(leaves, batched, strict=True)),)
-        return torch.export.export(module, leaves, dynamic_shapes=shapes, strict=False)
+        return torch.export.export(module, leaves, dynamic_shapes=shapes, strict=False), module.out_batched
     except batchlast.UnsupportedError as exc:
         print(f"quadnn: compiling batch-first ({exc})", file=sys.stderr)
         return None
@@ -214,8 +204,9 @@ def _export_batch_last(
 
 def _compile(
     module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str, batch_last: bool = False
-) -> bool:
-    """Export and compile ``module`` to ``path``; True if the artifact is batch-last."""
+) -> list[bool] | None:
+    """Export and compile ``module`` to ``path``; for a batch-last artifact, which outputs are
+    batch-last (``None``: batch-first)."""
     from torch._inductor import aoti_compile_and_package
 
     print(f"quadnn: compiling the {label} for this machine (once; about a minute) -> {path}", file=sys.stderr)
@@ -229,7 +220,8 @@ def _compile(
             warnings.simplefilter("ignore", DeprecationWarning)
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
             last = _export_batch_last(ep, example, batched, B) if batch_last else None
-            aoti_compile_and_package(last or ep, package_path=str(tmp), inductor_configs=INDUCTOR_CONFIGS)
+            program = last[0] if last else ep
+            aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=INDUCTOR_CONFIGS)
     except Exception as exc:
         tmp.unlink(missing_ok=True)
         raise RuntimeError(
@@ -238,7 +230,7 @@ def _compile(
         ) from exc
     os.replace(tmp, path)  # atomic: a reader never sees half an artifact
     print(f"quadnn: compiled in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
-    return last is not None
+    return last[1] if last else None
 
 
 def _load(path: Path) -> Callable:

@@ -169,7 +169,7 @@ def _structural(run: _BatchLast, n: Node, args: list, kwargs: dict, rank: int) -
     raise UnsupportedError(f"{op} with args {n.args}")
 
 
-def batch_last(ep: torch.export.ExportedProgram, batched: Sequence[bool]) -> torch.nn.Module:
+def batch_last(ep: torch.export.ExportedProgram, batched: Sequence[bool]) -> _Module:
     """A module computing ``ep`` (flat tensor inputs and outputs, no parameters) batch-last inside.
 
     ``batched[i]`` says whether the i-th user input has the (dynamic) batch size as its first
@@ -198,7 +198,7 @@ class _Module(torch.nn.Module):
         super().__init__()
         self.gm, self.symbol, self.batched, self.fixed, self.n = gm, symbol, batched, fixed, n
         outputs = gm.graph.find_nodes(op="output")[0].args[0]
-        self.out_batched = [_BatchLast(gm, symbol).batched(o) for o in outputs]
+        self.out_batched: list[bool] = [_BatchLast(gm, symbol).batched(o) for o in outputs]
 
     def forward(self, *leaves: Tensor) -> tuple[Tensor, ...]:
         user = iter(leaves)

@@ -123,22 +123,21 @@ class ControlStep:
         self.module = Period(controller, allocator.fn)
         self.allocation = allocator.mode
         self.backend = backend
-        state = controller.initial_state(seeds)
-        self._leaves, self._spec = tree.flatten(state)  # the compiled backend keeps the state flat
-        self._state = state
+        self._state = controller.initial_state(seeds)  # (the eager backend's)
         self.build_seconds = 0.0  # one-off compile time (0 when loaded from the cache)
         self.graph_sha256 = ""  # content hash of the compiled artifact (compiled backend)
         if backend == "compiled":
+            leaves, self._spec = tree.flatten(self._state)
             self._p_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
-            self._last = self.fn.batch_last
-            if self._last:  # the artifact's own layout, kept from step to step (quadnn.batchlast)
-                self._state_last = self.fn.in_last[len(self._p_leaves) + 3 :]
-                self._slices = chunk_slices(self.B, CHUNK)
-                self._chunks = [  # per chunk, the state's leaves, the batched ones (*r, len(chunk))
-                    [to_last(t[s]) if b else t.clone() for t, b in zip(self._leaves, self._state_last, strict=True)]
-                    for s in self._slices
-                ]
+            # the state as the artifact takes it, kept from step to step: per chunk of vehicles
+            # (one chunk of all of them batch-first), its flat leaves, the batched ones
+            # (*r, len(chunk)) in a batch-last artifact (quadnn.batchlast)
+            self._state_last = self.fn.in_last[len(self._p_leaves) + 3 :]
+            self._slices = chunk_slices(self.B, CHUNK) if self.fn.batch_last else [slice(0, self.B)]
+            self._chunks = [
+                [to_last(t[s]) if b else t for t, b in zip(leaves, self._state_last, strict=True)] for s in self._slices
+            ]
 
     def _compiled(self, controller: Any) -> aot.FlatRunner:
         B = max(self.B, 2)  # trace with a batch > 1 so the batch axis stays symbolic
@@ -161,16 +160,14 @@ class ControlStep:
 
     @property
     def state(self) -> Any:
-        """The controller's state (a pytree of ``(B, ...)`` tensors)."""
-        if self.backend == "compiled":
-            if self._last:  # the chunks' batch-last leaves, joined batch-first (copies)
-                leaves = [
-                    torch.cat([c[i] for c in self._chunks], -1).movedim(-1, 0) if b else self._chunks[0][i]
-                    for i, b in enumerate(self._state_last)
-                ]
-                return tree.unflatten(leaves, self._spec)
-            return tree.unflatten(self._leaves, self._spec)
-        return self._state
+        """The controller's state (a pytree of ``(B, ...)`` tensors; compiled: the chunks joined, copies)."""
+        if self.backend == "eager":
+            return self._state
+        leaves = [
+            torch.cat([c[i] for c in self._chunks], -1).movedim(-1, 0) if b else self._chunks[0][i]
+            for i, b in enumerate(self._state_last)
+        ]
+        return tree.unflatten(leaves, self._spec)
 
     def __call__(self, y: Tensor, xd: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor]:
         B = self.B
@@ -182,9 +179,9 @@ class ControlStep:
         # the artifact reads dense inputs, flat: the states (plant outputs may carry diagnostics
         # after them), xd, b1d, the parameters' leaves, the state's
         y = y[:, layout.STATE]
-        if not self._last:
-            omega, block, *self._leaves = self.fn.run(
-                y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._leaves
+        if not self.fn.batch_last:  # one call on the whole batch
+            omega, block, *self._chunks[0] = self.fn.run(
+                y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._chunks[0]
             )
             return omega, block
         omega = y.new_empty(B, 4)
