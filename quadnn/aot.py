@@ -57,7 +57,13 @@ def _vec_isa() -> str:
 #: the ~200 intermediates of a control period come from one pool per call instead of one
 #: allocation each, which halves the fixed cost of a batch-last call (16 vehicles: ~70 against
 #: ~135 us on the 2-core box) and takes ~10 % off one vehicle's period
-INDUCTOR_CONFIGS = {"memory_planning": True}
+INDUCTOR_CONFIGS: dict[str, object] = {"memory_planning": True}
+#: and of every batch-last build: realize a per-vehicle value read by more than one op, or one
+#: of more than 8 ops, instead of recomputing it inside each loop over a weight's elements (the
+#: networks' update read ~6 such values per element). The adaptive period at 512 vehicles, on
+#: the 2-core AVX2 box of the README's "Speed" sitting: 1.13-1.15 against 1.36-1.38 us per
+#: vehicle (paired runs); it costs a batch-first period ~9 % (more views of the pool), hence only here
+BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_cpu_opcount_threshold": 8}
 
 GRAPH_SOURCES = (
     "aot.py",
@@ -221,7 +227,8 @@ def _compile(
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
             last = _export_batch_last(ep, example, batched, B) if batch_last else None
             program = last[0] if last else ep
-            aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=INDUCTOR_CONFIGS)
+            configs = {**INDUCTOR_CONFIGS, **(BATCH_LAST_CONFIGS if last else {})}
+            aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=configs)
     except Exception as exc:
         tmp.unlink(missing_ok=True)
         raise RuntimeError(

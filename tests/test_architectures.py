@@ -17,6 +17,7 @@ import torch
 from quadnn import tree
 from quadnn.controllers import make_controller
 from quadnn.nn import ARCHITECTURES, make_approximator
+from quadnn.nn.approximator import rate_tensors
 from quadnn.nn.rbf import sobol_centres
 from quadnn.params import ConfigError, ControllerParams, NetworksParams, Vehicle, resolve_network
 
@@ -61,8 +62,9 @@ def test_estimate_rate_is_the_time_derivative_of_the_estimate(name):
     rates = net.rates(x, a, cache, state, net.gains())
     analytic = net.estimate_rate(x, dx, cache, state, rates)
     h = 1e-5
+    dense = tree.flatten(rate_tensors(rates))[0]
     shifted = lambda s: tree.unflatten(  # noqa: E731
-        [w + s * h * r for w, r in zip(tree.flatten(state)[0], tree.flatten(rates)[0], strict=True)],
+        [w + s * h * r for w, r in zip(tree.flatten(state)[0], dense, strict=True)],
         tree.flatten(state)[1],
     )
     fd = (net.forward(x + h * dx, shifted(1))[0] - net.forward(x - h * dx, shifted(-1))[0]) / (2 * h)
@@ -83,7 +85,7 @@ def test_deep_laws_are_the_layerwise_gradients_of_the_error_weighted_output(hidd
         est, _ = net.forward(x, tree.unflatten(leaves, tree.flatten(state)[1]))
         grads = torch.autograd.grad((a * est).sum(), leaves)
     out, cache = net.forward(x, state)
-    rates = tree.flatten(net.rates(x, a, cache, state, net.gains()))[0]
+    rates = tree.flatten(rate_tensors(net.rates(x, a, cache, state, net.gains())))[0]
     gains = [3.0] * len(hidden) + [2.0]  # V_1 .. V_L, then W
     assert len(rates) == len(gains)
     for r, gr, gam in zip(rates, grads, gains, strict=True):

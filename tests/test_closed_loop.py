@@ -61,10 +61,20 @@ def test_a_batch_of_16_vehicles_equals_16_single_runs():
         one = fly(replace(run, trajectory=lissajous(amplitude=sizes[i])), seeds=[seeds[i]], x0_offsets=offsets[i])
         a = batch.timeseries[batch.timeseries.vehicle == i][cols].to_numpy(float)
         b = one.timeseries[cols].to_numpy(float)
-        # the batch reorders floating-point reductions (BLAS); 1e-9 is far below any physical scale
-        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
+        # the batch reorders floating-point reductions (a few ulps); 1e-9 is far below any
+        # physical scale. Until a rotor reaches omega_min = 0: there omega = sqrt(T / C_T) turns
+        # an ulp of the commanded thrust into ~1e-5 rad/s, and the plant's blade-element forces,
+        # linear in omega, carry that on (~1e-5 relative, vehicle 0 here). From that period on
+        # the runs are compared as two physically equal flights: omega to 1e-4 rad/s, the rest to 1e-4
+        omega = [k for k, c in enumerate(cols) if c.startswith("omega_")]
+        touch = np.nonzero((np.minimum(a[:, omega], b[:, omega]) < 1e-3).any(1))[0]
+        k = touch[0] if touch.size else len(a)
+        np.testing.assert_allclose(a[:k], b[:k], rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(a[k:, omega], b[k:, omega], rtol=0, atol=1e-4)
+        np.testing.assert_allclose(a[k:], b[k:], rtol=1e-4, atol=1e-4)
+        tol = {"rel": 1e-9, "abs": 1e-12} if k == len(a) else {"rel": 1e-4, "abs": 1e-6}
         for col in ("rmse_ex", "max_ex", "rmse_eR", "final_norm_W1", "final_norm_V2"):
-            assert batch.summary[col].iloc[i] == pytest.approx(one.summary[col].iloc[0], rel=1e-9, abs=1e-12)
+            assert batch.summary[col].iloc[i] == pytest.approx(one.summary[col].iloc[0], **tol)
     assert batch.summary.rmse_ex.nunique() == 16  # sixteen different vehicles
 
 

@@ -11,7 +11,8 @@ import torch
 from quadnn import tree
 from quadnn.nn import ARCHITECTURES, make_approximator
 from quadnn.nn.activations import ACTIVATIONS, make_activation
-from quadnn.nn.adaptive import MLP, MLPState, project
+from quadnn.nn.adaptive import MLP, MLPState, project, retract
+from quadnn.nn.approximator import frobenius
 from quadnn.params import ConfigError, NetworkParams, NetworksParams
 
 
@@ -51,7 +52,7 @@ def test_update_laws_match_hand_computation_for_a_tiny_network():
     s = 1 / (1 + math.exp(-z))
     ds = s * (1 - s)
     assert out.item() == pytest.approx(0.5 - 1.2 * s, rel=1e-15)  # W^T [1, s]
-    dW, dV = net.rates(x, a, h, state, net.gains())
+    dW, dV = net.rates(x, a, h, state, net.gains()).as_state()
     dW_hand = [-2.0 * (1.0 * 0.25 + 0.1 * 0.5), -2.0 * ((s - ds * z) * 0.25 + 0.1 * -1.2)]
     back = ds * (-1.2 * 0.25)
     dV_hand = [-3.0 * (1.0 * back + 0.1 * 0.3), -3.0 * (0.4 * back + 0.1 * 0.7)]
@@ -113,14 +114,14 @@ def test_batched_network_equals_looped():
     x = torch.randn(5, 7, dtype=torch.float64, generator=g)
     a = torch.randn(5, 3, dtype=torch.float64, generator=g)
     out, h = net.forward(x, state)
-    dW, dV = net.rates(x, a, h, state, net.gains())
+    dW, dV = net.rates(x, a, h, state, net.gains()).as_state()
     # torch's reduction kernels may sum a batch of 5 and a batch of 1 in different orders: a few
     # ulps (rtol 1e-14 ~ 45 ulps), nothing more
     tol = {"rtol": 1e-14, "atol": 1e-15}
     for i in range(5):
         single = net.initial_state([torch.Generator().manual_seed(i)])
         o, hi = net.forward(x[i : i + 1], single)
-        w, v = net.rates(x[i : i + 1], a[i : i + 1], hi, single, net.gains())
+        w, v = net.rates(x[i : i + 1], a[i : i + 1], hi, single, net.gains()).as_state()
         torch.testing.assert_close(o[0], out[i], **tol)
         torch.testing.assert_close(w[0], dW[i], **tol)
         torch.testing.assert_close(v[0], dV[i], **tol)
@@ -137,3 +138,48 @@ def test_an_unknown_network_key_fails_naming_the_allowed_ones():
 def test_unknown_activation_lists_the_known_ones():
     with pytest.raises(KeyError, match="sigmoid"):
         make_activation("relu6")
+
+
+def test_factored_laws_equal_the_projected_laws_on_the_matrices():
+    # the MLP keeps its rates as alpha Z + beta u v^T (quadnn.nn.adaptive.RankOneRate); the
+    # reference is shared/DESIGN.md section 4 written on the matrices: project(), Euler, retract().
+    # Half the vehicles start on their bounds with the rate pointing out (projection active) and
+    # the step is long enough to leave the ball (retraction active). Same sums in another order:
+    # rtol 1e-13 (~450 ulp) on O(1) entries
+    B, dt = 8, 0.05
+    net = _mlp(6, 10, 3, gamma_w=5.0, gamma_v=3.0, kappa=0.01, W_max=2.0, V_max=3.0)
+    g = torch.Generator().manual_seed(3)
+    W = torch.randn(B, 11, 3, dtype=torch.float64, generator=g)
+    V = torch.randn(B, 7, 10, dtype=torch.float64, generator=g)
+    on = torch.arange(B) % 2 == 0
+    W = torch.where(on[:, None, None], W / frobenius(W)[:, None, None] * 2.0, 0.1 * W)
+    V = torch.where(on[:, None, None], V / frobenius(V)[:, None, None] * 3.0, 0.1 * V)
+    state = MLPState(W, V)
+    x = torch.cat([torch.ones(B, 1), torch.randn(B, 6, generator=g)], -1).double()
+    dx = torch.cat([torch.zeros(B, 1), torch.randn(B, 6, generator=g)], -1).double()
+    a = 3 * torch.randn(B, 3, dtype=torch.float64, generator=g)
+    _, h = net.forward(x, state)
+    gains = net.gains()
+    rates = net.rates(x, a, h, state, gains)
+
+    lin = torch.cat([torch.ones(B, 1, dtype=torch.float64), h.s - h.ds * h.z], -1)
+    dW_ref = project(W, -5.0 * (lin[:, :, None] * a[:, None, :] + 0.01 * W), 2.0)
+    back = h.ds * (W[:, 1:, :] @ a[:, :, None])[..., 0]
+    dV_ref = project(V, -3.0 * (x[:, :, None] * back[:, None, :] + 0.01 * V), 3.0)
+    tol = {"rtol": 1e-13, "atol": 1e-13}
+    dW, dV = rates.as_state()
+    torch.testing.assert_close(dW, dW_ref, **tol)
+    torch.testing.assert_close(dV, dV_ref, **tol)
+    assert bool((rates.W.alpha != -5.0 * 0.01).any()) and bool((rates.V.alpha != -3.0 * 0.01).any())  # projected
+
+    nxt = net.step(state, rates, torch.tensor(dt), gains)
+    W_ref, V_ref = retract(W + dt * dW_ref, 2.0), retract(V + dt * dV_ref, 3.0)
+    torch.testing.assert_close(nxt.W, W_ref, **tol)
+    torch.testing.assert_close(nxt.V, V_ref, **tol)
+    assert bool((frobenius(W + dt * dW_ref) > 2.0 * (1 + 1e-9)).any())  # the retraction acted
+    assert bool(((frobenius(nxt.W) - 2.0).abs() < 1e-12).any())
+
+    sigma = torch.cat([torch.ones(B, 1, dtype=torch.float64), h.s], -1)
+    dz = (x[:, :, None] * dV_ref).sum(-2) + (dx[:, :, None] * V).sum(-2)
+    est_ref = (sigma[:, :, None] * dW_ref).sum(-2) + ((h.ds * dz)[:, :, None] * W[:, 1:, :]).sum(-2)
+    torch.testing.assert_close(net.estimate_rate(x, dx, h, state, rates), est_ref, **tol)

@@ -59,7 +59,8 @@ class Approximator(Protocol):
         ...
 
     def rates(self, x_nn: Tensor, a: Tensor, cache: Any, state: Any, gains: Any) -> Any:
-        """Projected adaptive-law rates, a pytree like ``state``."""
+        """Projected adaptive-law rates: a pytree like ``state``, or one in the architecture's own
+        form with an ``as_state()`` method that gives that pytree (:func:`rate_tensors`)."""
         ...
 
     def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: Any, state: Any, rates: Any) -> Tensor:
@@ -78,6 +79,11 @@ class Approximator(Protocol):
 def make_approximator(params: Any, n_in: int, n_out: int) -> Approximator:
     """The registered architecture ``params.architecture`` for ``n_in`` features and ``n_out`` outputs."""
     return ARCHITECTURES[params.architecture](params, n_in, n_out)
+
+
+def rate_tensors(rates: Any) -> Any:
+    """The rates of :meth:`Approximator.rates` as a pytree like the state (the MLP's are factored)."""
+    return rates.as_state() if hasattr(rates, "as_state") else rates
 
 
 def frobenius(Z: Tensor) -> Tensor:
