@@ -106,7 +106,8 @@ class ControlStep:
     """The controller of a batch of ``len(seeds)`` vehicles, one :class:`Period` per call.
 
     ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(columns)))`` advances the state by
-    one period. ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
+    one period (from a batch-last artifact both are transposed views of ``(4, B)`` and
+    ``(C, B)`` buffers, not contiguous). ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
     artifact; the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``). From
     :data:`BATCH_LAST_MIN` vehicles the artifact is batch-last and a batch of more than
     :data:`CHUNK` runs as :func:`chunk_slices`, one call and one batch-last state per chunk.
@@ -184,11 +185,18 @@ class ControlStep:
                 y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._chunks[0]
             )
             return omega, block
-        omega = y.new_empty(B, 4)
-        block = y.new_empty(B, len(self.columns))
+        # batch-last outputs are returned as their transposes, (B, 4) and (B, C) views of (4, B)
+        # and (C, B) rows: no transposing copy, and a column of the block (what the metrics and
+        # the monitor read) is a contiguous row
+        if len(self._slices) == 1:
+            omega, block, *self._chunks[0] = self.fn.run(
+                to_last(y), to_last(xd), to_last(b1d), *self._p_leaves, *self._chunks[0]
+            )
+            return omega.T, block.T
+        omega = y.new_empty(4, B)
+        block = y.new_empty(len(self.columns), B)
         for k, s in enumerate(self._slices):
-            omega_k, block_k, *self._chunks[k] = self.fn.run(
+            omega[:, s], block[:, s], *self._chunks[k] = self.fn.run(
                 to_last(y[s]), to_last(xd[s]), to_last(b1d[s]), *self._p_leaves, *self._chunks[k]
             )
-            omega[s], block[s] = omega_k.T, block_k.T
-        return omega, block
+        return omega.T, block.T
