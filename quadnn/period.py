@@ -195,8 +195,17 @@ class ControlStep:
             return omega.T, block.T
         omega = y.new_empty(4, B)
         block = y.new_empty(len(self.columns), B)
+        refs: dict[int, tuple[Tensor, Tensor]] = {}  # a reference shared by the batch, per chunk length
+        shared = xd.stride(0) == 0 and b1d.stride(0) == 0
         for k, s in enumerate(self._slices):
+            n = s.stop - s.start
+            if not shared:
+                ref = to_last(xd[s]), to_last(b1d[s])
+            elif n not in refs:  # chunks are equal within one: at most two copies a call
+                ref = refs[n] = to_last(xd[:n]), to_last(b1d[:n])
+            else:
+                ref = refs[n]
             omega[:, s], block[:, s], *self._chunks[k] = self.fn.run(
-                to_last(y[s]), to_last(xd[s]), to_last(b1d[s]), *self._p_leaves, *self._chunks[k]
+                to_last(y[s]), *ref, *self._p_leaves, *self._chunks[k]
             )
         return omega.T, block.T

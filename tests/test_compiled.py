@@ -106,6 +106,14 @@ def test_a_chunked_batch_runs_like_the_eager_one(monkeypatch):
             y = _states(B, k)
             out_e, out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, out_e)
+        # a reference per vehicle (the chunks then take their own slices of it, not a shared copy)
+        for k in range(4, 6):
+            xd, b1d = traj(0.1 * k)
+            xd = xd + 0.01 * torch.arange(B, dtype=torch.float64)[:, None, None]
+            b1d = b1d.expand(B, 3, 3).contiguous()
+            y = _states(B, k)
+            out_e, out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
+            _assert_period_close(compiled, eager, out_c, out_e)
     assert out_c[1].shape == (B, len(eager.columns)) and out_c[0].shape == (B, 4)
 
 
