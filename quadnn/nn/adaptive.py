@@ -114,18 +114,15 @@ def outer(u: Tensor, v: Tensor) -> Tensor:
 
 
 def rank_one_rate(
-    Z: Tensor, u: Tensor, v: Tensor, gamma: float | Tensor, kappa: float | Tensor, Z_max: float | Tensor,
-    p: Tensor | None = None,
-) -> RankOneRate:  # fmt: skip
-    """The projected law ``proj(-gamma (u v^T + kappa Z))`` of one weight ``Z (*b, r, c)``.
+    Z: Tensor, u: Tensor, v: Tensor, p: Tensor, gamma: float | Tensor, kappa: float | Tensor, Z_max: float | Tensor
+) -> RankOneRate:
+    """The projected law ``proj(-gamma (u v^T + kappa Z))`` of one weight ``Z (*b, r, c)``, given
+    ``p = u^T Z v (*b,)`` (the caller has it from products it needs anyway).
 
-    ``<Z, -gamma (u v^T + kappa Z)> = -gamma (u^T Z v + kappa ||Z||^2)``: the projection
-    (:func:`project`) from two numbers per vehicle. ``p = u^T Z v`` may be given when the caller
-    has it from the forward pass.
+    ``<Z, -gamma (u v^T + kappa Z)> = -gamma (p + kappa ||Z||^2)``: the projection (:func:`project`)
+    from two numbers per vehicle.
     """
     nz2 = (Z * Z).sum((-1, -2))
-    if p is None:
-        p = (u * (Z * v.unsqueeze(-2)).sum(-1)).sum(-1)
     coef = projection_coefficient(nz2, -gamma * (p + kappa * nz2), Z_max)
     return RankOneRate(-gamma * kappa - coef, -gamma * torch.ones_like(nz2), Z, u, v, p, nz2)
 
@@ -146,8 +143,8 @@ def rates(
     lin = torch.cat([torch.ones_like(h.z[..., :1]), h.s - h.ds * h.z], dim=-1)  # sigma - sigma' z
     Wa = (W * a.unsqueeze(-2)).sum(-1)  # W a, (*b, N2 + 1)
     back = h.ds * Wa[..., 1:]  # sigma'^T W a, (*b, N2)
-    dW = rank_one_rate(W, lin, a, gamma_w, kappa, W_max, p=(lin * Wa).sum(-1))
-    dV = rank_one_rate(V, x_nn, back, gamma_v, kappa, V_max, p=(h.z * back).sum(-1))
+    dW = rank_one_rate(W, lin, a, (lin * Wa).sum(-1), gamma_w, kappa, W_max)
+    dV = rank_one_rate(V, x_nn, back, (h.z * back).sum(-1), gamma_v, kappa, V_max)
     return dW, dV
 
 
