@@ -185,27 +185,21 @@ class ControlStep:
                 y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._chunks[0]
             )
             return omega, block
-        # batch-last outputs are returned as their transposes, (B, 4) and (B, C) views of (4, B)
-        # and (C, B) rows: no transposing copy, and a column of the block (what the metrics and
-        # the monitor read) is a contiguous row
-        if len(self._slices) == 1:
-            omega, block, *self._chunks[0] = self.fn.run(
-                to_last(y), to_last(xd), to_last(b1d), *self._p_leaves, *self._chunks[0]
-            )
-            return omega.T, block.T
-        omega = y.new_empty(4, B)
-        block = y.new_empty(len(self.columns), B)
-        refs: dict[int, tuple[Tensor, Tensor]] = {}  # a reference shared by the batch, per chunk length
+        # a reference shared by the batch (stride 0) is laid out once per chunk length, not per
+        # chunk (chunks are equal within one); a reference per vehicle is sliced per chunk
         shared = xd.stride(0) == 0 and b1d.stride(0) == 0
+        refs: dict[int, tuple[Tensor, Tensor]] = {}
+        omegas, blocks = [], []
         for k, s in enumerate(self._slices):
-            n = s.stop - s.start
-            if not shared:
-                ref = to_last(xd[s]), to_last(b1d[s])
-            elif n not in refs:  # chunks are equal within one: at most two copies a call
-                ref = refs[n] = to_last(xd[:n]), to_last(b1d[:n])
-            else:
-                ref = refs[n]
-            omega[:, s], block[:, s], *self._chunks[k] = self.fn.run(
-                to_last(y[s]), *ref, *self._p_leaves, *self._chunks[k]
-            )
-        return omega.T, block.T
+            key = s.stop - s.start if shared else k
+            if key not in refs:
+                refs[key] = to_last(xd[s]), to_last(b1d[s])
+            omega, block, *self._chunks[k] = self.fn.run(to_last(y[s]), *refs[key], *self._p_leaves, *self._chunks[k])
+            omegas.append(omega)
+            blocks.append(block)
+        # returned as transposes, (B, 4) and (B, C) views of (4, B) and (C, B) rows: one chunk
+        # copies nothing, and a column of the block (what the metrics and the monitor read) is a
+        # contiguous row
+        if len(omegas) == 1:
+            return omegas[0].T, blocks[0].T
+        return torch.cat(omegas, -1).T, torch.cat(blocks, -1).T
