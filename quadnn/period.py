@@ -185,6 +185,15 @@ class ControlStep:
                 y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._chunks[0]
             )
             return omega, block
+        # outputs are returned as transposes, (B, 4) and (B, C) views of (4, B) and (C, B) rows:
+        # no transposing copy, and a column of the block (what the metrics and the monitor read)
+        # is a contiguous row. One chunk: the whole batch, unsliced (three slices cost ~5 % of a
+        # 512-vehicle call on the hot path)
+        if len(self._slices) == 1:
+            omega, block, *self._chunks[0] = self.fn.run(
+                to_last(y), to_last(xd), to_last(b1d), *self._p_leaves, *self._chunks[0]
+            )
+            return omega.T, block.T
         # a reference shared by the batch (stride 0) is laid out once per chunk length, not per
         # chunk (chunks are equal within one); a reference per vehicle is sliced per chunk
         shared = xd.stride(0) == 0 and b1d.stride(0) == 0
@@ -197,9 +206,4 @@ class ControlStep:
             omega, block, *self._chunks[k] = self.fn.run(to_last(y[s]), *refs[key], *self._p_leaves, *self._chunks[k])
             omegas.append(omega)
             blocks.append(block)
-        # returned as transposes, (B, 4) and (B, C) views of (4, B) and (C, B) rows: one chunk
-        # copies nothing, and a column of the block (what the metrics and the monitor read) is a
-        # contiguous row
-        if len(omegas) == 1:
-            return omegas[0].T, blocks[0].T
         return torch.cat(omegas, -1).T, torch.cat(blocks, -1).T
