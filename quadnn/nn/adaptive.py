@@ -74,10 +74,11 @@ def forward(x_nn: Tensor, W: Tensor, V: Tensor, activation: Activation) -> tuple
 class RankOneRate(NamedTuple):
     """A weight's projected rate in the form its law gives it, ``dZ = alpha Z + beta u v^T``.
 
-    ``alpha, beta (*b,)``; ``Z (*b, r, c)`` the weight; ``u (*b, r)``, ``v (*b, c)``; kept with
-    ``p = u^T Z v`` and ``nz2 = ||Z||_F^2``, so that the Euler step's retraction and the rate of
-    the estimate need no pass over an ``(r, c)`` rate matrix (in the compiled period each weight
-    is then read a few times per period, not ~15). :meth:`dense` gives the matrix.
+    ``alpha (*b,)``; ``beta``, the law's ``-gamma``, 0-d (the same for every vehicle);
+    ``Z (*b, r, c)`` the weight; ``u (*b, r)``, ``v (*b, c)``; kept with ``p = u^T Z v`` and
+    ``nz2 = ||Z||_F^2``, so that the Euler step's retraction and the rate of the estimate need no
+    pass over an ``(r, c)`` rate matrix (in the compiled period each weight is then read a few
+    times per period, not ~15). :meth:`dense` gives the matrix.
     """
 
     alpha: Tensor
@@ -124,7 +125,7 @@ def rank_one_rate(
     """
     nz2 = (Z * Z).sum((-1, -2))
     coef = projection_coefficient(nz2, -gamma * (p + kappa * nz2), Z_max)
-    return RankOneRate(-gamma * kappa - coef, -gamma * torch.ones_like(nz2), Z, u, v, p, nz2)
+    return RankOneRate(-gamma * kappa - coef, torch.as_tensor(-gamma, dtype=nz2.dtype), Z, u, v, p, nz2)
 
 
 def rates(
