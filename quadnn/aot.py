@@ -16,11 +16,15 @@ Asked for (``batch_last=True``), the exported graph is rewritten batch-last befo
 it (:mod:`quadnn.batchlast`), so its loops run along the vehicles with full vector lanes; the
 artifact's batched leaves are then ``(*r, B)`` (``FlatRunner.in_last`` / ``out_last``, recorded
 in the ``.layout`` file beside the artifact). A graph with an op the rewrite does not cover
-compiles batch-first, with a one-line note.
+compiles batch-first, with a one-line note. Asked for (``static=True``, one vehicle), the graph
+takes exactly the example's shapes and keeps its intermediates on the C stack
+(:data:`STATIC_CONFIGS`), which removes most of a small call's fixed cost.
 """
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import hashlib
 import inspect
 import json
@@ -28,7 +32,7 @@ import os
 import sys
 import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import torch
@@ -64,6 +68,14 @@ INDUCTOR_CONFIGS: dict[str, object] = {"memory_planning": True}
 #: the 2-core AVX2 box of the README's "Speed" sitting: 1.13-1.15 against 1.36-1.38 us per
 #: vehicle (paired runs); it costs a batch-first period ~9 % (more views of the pool), hence only here
 BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_cpu_opcount_threshold": 8}
+#: and of a static-shape build (one vehicle, ``static=True``): every intermediate an array on the
+#: C stack instead of a tensor viewed from a pool. The pool's ~100 views and the outputs' tensors
+#: are the fixed cost of a call (malloc and TensorImpl for each): the adaptive period of one
+#: vehicle, on the 2-core AVX2 box of the README's "Speed" sitting, 13 against 78 us a call.
+#: Inductor stack-allocates only without its memory planning, only with static shapes and only
+#: below 100 kB of intermediates (a graph over that, or with an extern kernel, falls back to heap
+#: tensors, still correct)
+STATIC_CONFIGS: dict[str, object] = {"memory_planning": False, "aot_inductor.allow_stack_allocation": True}
 
 GRAPH_SOURCES = (
     "aot.py",
@@ -155,11 +167,14 @@ def compiled(
     key: str,
     label: str = "control period",
     batch_last: bool = False,
+    static: bool = False,
 ) -> FlatRunner:
     """Load (or first compile) ``module`` for arguments like ``example`` (tensors or pytrees of
     tensors); every leaf of a ``batched`` argument has the (dynamic) batch size as its first axis.
     ``batch_last``: compile the batch-last rewrite (:mod:`quadnn.batchlast`) where it applies;
     the runner's batched leaves are then ``(*r, B)`` (part of what ``key`` must distinguish).
+    ``static``: the artifact takes exactly the example's shapes (:data:`STATIC_CONFIGS`; also
+    part of what ``key`` must distinguish).
     """
     if key in _LOADED:
         runner = _LOADED[key]
@@ -180,7 +195,7 @@ def compiled(
         if built:
             if path.exists():
                 print(f"quadnn: {path} has no matching build record: not loading it, rebuilding", file=sys.stderr)
-            out_last = _compile(flat, tuple(leaves), flags, path, label, batch_last)
+            out_last = _compile(flat, tuple(leaves), flags, path, label, batch_last, static)
             in_last = list(flags) if out_last is not None else [False] * len(flags)
             layout_file.write_text(json.dumps({"in_last": in_last, "out_last": out_last or []}))
             cache.record(path)
@@ -208,27 +223,55 @@ def _export_batch_last(
         return None
 
 
+@contextlib.contextmanager
+def _stack_allocating_wrapper() -> Iterator[None]:
+    """Inductor's C++ wrapper that can stack-allocate, for the builds inside this block.
+
+    Inductor picks the CPU wrapper class once per process, from the configuration the first build
+    ran under (``torch._inductor.codegen.common.init_backend_registration``), so a static build
+    after a dynamic one would silently get the heap-allocating wrapper. Here the class is chosen
+    per build: registered first under the default configuration, swapped in for this block only.
+    """
+    from torch._inductor.codegen import common
+    from torch._inductor.codegen.cpp_wrapper_cpu_array_ref import CppWrapperCpuArrayRef
+
+    common.init_backend_registration()
+    before = common.device_codegens["cpu"]
+    common.device_codegens["cpu"] = dataclasses.replace(before, cpp_wrapper_codegen=CppWrapperCpuArrayRef)
+    try:
+        yield
+    finally:
+        common.device_codegens["cpu"] = before
+
+
 def _compile(
-    module: torch.nn.Module, example: tuple, batched: Sequence[bool], path: Path, label: str, batch_last: bool = False
+    module: torch.nn.Module,
+    example: tuple,
+    batched: Sequence[bool],
+    path: Path,
+    label: str,
+    batch_last: bool = False,
+    static: bool = False,
 ) -> list[bool] | None:
     """Export and compile ``module`` to ``path``; for a batch-last artifact, which outputs are
-    batch-last (``None``: batch-first)."""
+    batch-last (``None``: batch-first). ``static``: for the example's shapes only."""
     from torch._inductor import aoti_compile_and_package
 
     print(f"quadnn: compiling the {label} for this machine (once; about a minute) -> {path}", file=sys.stderr)
     t0 = time.perf_counter()
     B = torch.export.Dim("batch", min=1, max=1 << 20)
-    shapes = (tuple({0: B} if b else None for b in batched),)  # forward(*leaves): one spec for ``*args``
+    shapes = None if static else (tuple({0: B} if b else None for b in batched),)  # one spec for ``*args``
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.pt2")
     try:
         with torch.no_grad(), warnings.catch_warnings():
             warnings.simplefilter("ignore", FutureWarning)  # torch-internal deprecations, not ours
             warnings.simplefilter("ignore", DeprecationWarning)
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
-            last = _export_batch_last(ep, example, batched, B) if batch_last else None
+            last = _export_batch_last(ep, example, batched, B) if batch_last and not static else None
             program = last[0] if last else ep
-            configs = {**INDUCTOR_CONFIGS, **(BATCH_LAST_CONFIGS if last else {})}
-            aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=configs)
+            configs = {**INDUCTOR_CONFIGS, **(BATCH_LAST_CONFIGS if last else {}), **(STATIC_CONFIGS if static else {})}
+            with _stack_allocating_wrapper() if static else contextlib.nullcontext():
+                aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=configs)
     except Exception as exc:
         tmp.unlink(missing_ok=True)
         raise RuntimeError(

@@ -108,7 +108,7 @@ class ControlStep:
     ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(columns)))`` advances the state by
     one period (from a batch-last artifact both are transposed views of ``(4, B)`` and
     ``(C, B)`` buffers, not contiguous). ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
-    artifact; the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``). From
+    artifact (for one vehicle a static-shape one); the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``). From
     :data:`BATCH_LAST_MIN` vehicles the artifact is batch-last and a batch of more than
     :data:`CHUNK` runs as :func:`chunk_slices`, one call and one batch-last state per chunk.
     """
@@ -141,20 +141,26 @@ class ControlStep:
             ]
 
     def _compiled(self, controller: Any) -> aot.FlatRunner:
-        B = max(self.B, 2)  # trace with a batch > 1 so the batch axis stays symbolic
+        # one vehicle gets a static-shape artifact (its intermediates on the C stack: a sixth of
+        # the call's fixed cost, quadnn.aot.STATIC_CONFIGS); otherwise trace with a batch > 1 so
+        # the batch axis stays symbolic
+        static = self.B == 1
+        B = 1 if static else max(self.B, 2)
         y = torch.zeros(B, layout.N_STATES, dtype=torch.float64)
         y[:, layout.OUT["R"]] = torch.eye(3, dtype=torch.float64).flatten()  # R = I
         state = tree.map_tensors(lambda s: s[:1].expand(B, *s.shape[1:]).contiguous(), self._state)
-        example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), torch.eye(3, dtype=torch.float64).expand(B, 3, 3))
+        b1d = torch.eye(3, dtype=torch.float64).expand(B, 3, 3).contiguous()  # as __call__ passes it
+        example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), b1d)
         last = self.B >= BATCH_LAST_MIN
-        key = aot.cache_key((controller.structure(), self.allocation, str(self._spec), last), controller.plugins())
+        structure = (controller.structure(), self.allocation, str(self._spec), last, "static" if static else "dynamic")
         runner = aot.compiled(
             self.module,
             (*example, self.p, state),
             (True, True, True, False, True),
-            key,
+            aot.cache_key(structure, controller.plugins()),
             f"{controller.name} control period",
             batch_last=last,
+            static=static,
         )
         self.build_seconds, self.graph_sha256 = runner.build_seconds, runner.sha256
         return runner

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes
 import os
 import platform
+import zipfile
 
 import pytest
 import torch
@@ -41,6 +42,32 @@ def test_a_planted_artifact_under_the_expected_name_is_not_loaded(private_cache)
     assert not cache.verified(path)
     aot.compiled(Twice(), (torch.ones(3, 2, dtype=torch.float64),), [True], "k1", "tiny")
     assert cache.verified(path)
+
+
+class Normalised(torch.nn.Module):
+    def forward(self, y):  # a reduction, then its use: one intermediate buffer
+        return (y / y.norm(dim=-1, keepdim=True),)
+
+
+def _wrapper_source(path) -> str:
+    with zipfile.ZipFile(path) as z:
+        return next(z.read(n).decode() for n in z.namelist() if n.endswith("wrapper.cpp"))
+
+
+@pytest.mark.slow
+def test_a_static_build_stack_allocates_even_after_a_dynamic_one(private_cache):
+    # Inductor chooses its C++ wrapper class once per process; aot._stack_allocating_wrapper
+    # chooses it per build. A dynamic build first, then a static one, in this process: the static
+    # one's intermediates are stack arrays (ArrayRefTensor), the dynamic one's are pool tensors
+    x = torch.tensor([[3.0, 4.0]], dtype=torch.float64)
+    dyn = aot.compiled(Normalised(), (x.expand(3, 2),), [True], "kd", "tiny dynamic")
+    static = aot.compiled(Normalised(), (x,), [True], "ks", "tiny static", static=True)
+    src = {k: _wrapper_source(aot.cache_dir() / f"tiny_{k}-k{k[0]}.pt2") for k in ("dynamic", "static")}
+    assert "ArrayRefTensor" in src["static"] and "alloc_from_pool" not in src["static"]
+    assert "ArrayRefTensor" not in src["dynamic"]
+    expected = torch.tensor([[0.6, 0.8]], dtype=torch.float64)  # (3, 4) / 5
+    for runner in (dyn, static):
+        torch.testing.assert_close(runner.run(x)[0], expected, rtol=1e-15, atol=0)
 
 
 def test_a_cache_writable_by_others_is_refused(private_cache):

@@ -62,8 +62,12 @@ def _net(**kw) -> dict:
     return {**NetworksParams().position, **kw}
 
 
-@pytest.mark.parametrize("name", ["geometric", "adaptive", "geometric_integral", "l1"])
-@pytest.mark.parametrize("B", [1, BATCH_LAST_MIN])
+# B = 1: the static-shape artifact (quadnn.aot.STATIC_CONFIGS); BATCH_LAST_MIN: the batch-last
+# one; B = 3 (adaptive only, the largest graph): the dynamic batch-first one between them
+CASES = [(n, B) for n in ("geometric", "adaptive", "geometric_integral", "l1") for B in (1, BATCH_LAST_MIN)]
+
+
+@pytest.mark.parametrize(("name", "B"), [*CASES, ("adaptive", 3)])
 def test_compiled_period_equals_eager_over_several_steps(name, B):
     seeds = range(3, 3 + B)
     eager, compiled = _step(name, "eager", seeds), _step(name, "compiled", seeds)
