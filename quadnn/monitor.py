@@ -23,6 +23,21 @@ class DivergenceMonitor:
         self.t_end = np.full(B, float(duration))  # float even for an integer duration
         self.alive = np.ones(B, dtype=bool)
 
+    def all_fine(
+        self, out: np.ndarray, ex_norm: np.ndarray, vw: np.ndarray, xd: np.ndarray, command: np.ndarray
+    ) -> bool:
+        """Whether :meth:`check` and :meth:`check_inputs` would stop no vehicle: one test of the
+        envelope and of finiteness (a NaN fails every comparison; the sum of anything non-finite
+        is non-finite), for the loop's common case. False means: ask them."""
+        add = np.add.reduce  # the ufuncs' reductions, without ndarray.sum's Python layer
+        return bool(
+            np.maximum.reduce(ex_norm) <= self.limit
+            and np.minimum.reduce(out[:, self._r33]) >= 0
+            and math.isfinite(add(out[:, : layout.N_STATES], None) + add(vw, None) + add(xd, None) + add(command, None))
+        )
+
+    _r33 = layout.OUTPUT_INDEX["R_33"]
+
     def check(self, t: float, out: np.ndarray, ex_norm: np.ndarray) -> np.ndarray:
         """Stop the vehicles that left the envelope at ``t``; returns their indices."""
         state = out[:, layout.STATE]

@@ -127,6 +127,9 @@ class ControlStep:
         self._state = controller.initial_state(seeds)  # (the eager backend's)
         self.build_seconds = 0.0  # one-off compile time (0 when loaded from the cache)
         self.graph_sha256 = ""  # content hash of the compiled artifact (compiled backend)
+        self._y_in: Tensor | None = None  # the inputs _views() last saw, and its views of them
+        self._b1d_in: Tensor | None = None
+        self._y_view = self._b1d_view = torch.empty(0)
         if backend == "compiled":
             leaves, self._spec = tree.flatten(self._state)
             self._p_leaves, _ = tree.flatten(self.p)
@@ -176,16 +179,25 @@ class ControlStep:
         ]
         return tree.unflatten(leaves, self._spec)
 
+    def _views(self, y: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor]:
+        """``y``'s state columns and ``b1d`` expanded to the batch: views, kept while the caller
+        passes the same tensors (the loop passes the plant's output buffer and a fixed heading
+        every period; two view ops are ~4 us of a one-vehicle period's ~20)."""
+        if y is not self._y_in:
+            self._y_in, self._y_view = y, y[:, layout.STATE]
+        if b1d is not self._b1d_in:
+            self._b1d_in, self._b1d_view = b1d, b1d.expand(self.B, 3, 3)
+        return self._y_view, self._b1d_view
+
     def __call__(self, y: Tensor, xd: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor]:
         B = self.B
         xd = xd.expand(B, 5, 3)
-        b1d = b1d.expand(B, 3, 3)
         if self.backend == "eager":
-            omega, block, self._state = self.module(y, xd, b1d, self.p, self._state)
+            omega, block, self._state = self.module(y, xd, b1d.expand(B, 3, 3), self.p, self._state)
             return omega, block
         # the artifact reads dense inputs, flat: the states (plant outputs may carry diagnostics
         # after them), xd, b1d, the parameters' leaves, the state's
-        y = y[:, layout.STATE]
+        y, b1d = self._views(y, b1d)
         if not self.fn.batch_last:  # one call on the whole batch
             omega, block, *self._chunks[0] = self.fn.run(
                 y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._chunks[0]

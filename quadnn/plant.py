@@ -471,9 +471,14 @@ class BatchPlant:
                 ctypes.POINTER(ctypes.c_int),
             ]
             self._fn.restype = ctypes.c_int
+            # the same function without argtypes, called with every argument already a ctypes
+            # object (_run_chunk): argtypes' conversion per call is ~2 of a one-vehicle step's ~7 us
+            self._raw = type(self._fn)(("qw_batch_step", first._fmu.dll))
+            self._raw.restype = ctypes.c_int
         self._dll = first._fmu.dll if self._fn is not None else None
         self.n = n
         self.out = np.zeros((n, len(OUTPUT_NAMES)))
+        self._n_out = ctypes.c_size_t(self.out.shape[1])
         self.inputs = np.zeros((n, len(INPUT_NAMES)))
         self.threads = max(1, int(threads))
         self.time = 0.0
@@ -516,6 +521,7 @@ class BatchPlant:
     def diagnostics(self, on: bool) -> None:
         self._diagnostics = bool(on)
         self._vr_step = self._vr_out if on else self._vr_state
+        self._n_vr = ctypes.c_size_t(len(self._vr_step))
 
     def _gather_outputs(self) -> None:
         for i, p in enumerate(self.plants):
@@ -540,7 +546,7 @@ class BatchPlant:
         self._chunks = [
             (
                 ctypes.cast(ctypes.c_void_p(base + a * vsize), ctypes.POINTER(ctypes.c_void_p)),
-                b - a,
+                ctypes.c_size_t(b - a),
                 ctypes.cast(ctypes.c_void_p(self._in_c.ctypes.data + a * n_in * dsize), dp),
                 ctypes.cast(ctypes.c_void_p(self._out_c.ctypes.data + a * self.out.shape[1] * dsize), dp),
                 ctypes.cast(ctypes.c_void_p(self._status.ctypes.data + a * 4), ip),
@@ -585,9 +591,9 @@ class BatchPlant:
         return self.out
 
     def _run_chunk(self, chunk: tuple, h: float) -> int:
-        comps, k, inp, out, status = chunk
-        vr = self._vr_step
-        return self._fn(comps, k, inp, self.time, h, vr, len(vr), out, self.out.shape[1], status)
+        comps, k, inp, out, status = chunk  # (k: a c_size_t)
+        t, dt = ctypes.c_double(self.time), ctypes.c_double(h)
+        return self._raw(comps, k, inp, t, dt, self._vr_step, self._n_vr, out, self._n_out, status)
 
     def step(self, omega: np.ndarray, vw: np.ndarray, h: float) -> np.ndarray:
         """Hold ``omega (n, 4)`` and ``vw (n, 3)`` for ``h`` s on the active vehicles; returns ``out``.

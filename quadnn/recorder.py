@@ -58,8 +58,14 @@ class Recorder:
         self.last_k = 0
         s = self.seg  # resolved once: record() runs every period
         self._t, self._state, self._ref, self._block = s["t"], s["state"], s["reference"], s["block"]
-        self._vw, self._d1, self._d2 = s["vw"], s["Delta1"], s["Delta2"]
-        self._out_d1, self._out_d2 = layout.OUT["Delta1"], layout.OUT["Delta2"]
+        # Delta1 and Delta2 are neighbours in the plant's outputs and in the log: one copy
+        d1, d2 = layout.OUT["Delta1"], layout.OUT["Delta2"]
+        assert d1.stop == d2.start and s["Delta1"].stop == s["Delta2"].start, "Delta1, Delta2 side by side"
+        self._vw, self._deltas, self._out_deltas = (
+            s["vw"],
+            slice(s["Delta1"].start, s["Delta2"].stop),
+            slice(d1.start, d2.stop),
+        )
 
     def record(self, k: int, t: float, out: np.ndarray, xd: np.ndarray, block: np.ndarray, vw: np.ndarray,
                logged: np.ndarray) -> None:  # fmt: skip
@@ -74,8 +80,7 @@ class Recorder:
         dst[:, self._ref] = xd[..., :2, :].reshape(*xd.shape[:-2], 6)
         dst[:, self._block] = block[:, : self.n_block]
         dst[:, self._vw] = vw
-        dst[:, self._d1] = out[:, self._out_d1]
-        dst[:, self._d2] = out[:, self._out_d2]
+        dst[:, self._deltas] = out[:, self._out_deltas]
         if dst is self._row:
             last[logged] = self._row[logged]
 

@@ -143,11 +143,11 @@ class Flight:
         ex_n, eR_n = block[:, self.col["ex_norm"]], block[:, self.col["eR_norm"]]
         logged = mon.alive.copy()  # the step that trips a limit is still logged
         xd_np = xd.numpy()
-        stopped = (mon.check(t, plant.out, ex_n), mon.check_inputs(t, vw, xd_np, block))
-        for idx in stopped:
-            if len(idx):
-                rec.freeze(idx, block)
-                self.active_stale = True
+        if not mon.all_fine(plant.out, ex_n, vw, xd_np, block):
+            for idx in (mon.check(t, plant.out, ex_n), mon.check_inputs(t, vw, xd_np, block)):
+                if len(idx):
+                    rec.freeze(idx, block)
+                    self.active_stale = True
         rec.record(k, t, plant.out, xd_np, block, vw, logged)
         c2 = time.perf_counter()
         tm.controller += c1 - c0

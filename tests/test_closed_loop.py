@@ -190,3 +190,42 @@ def test_an_integer_duration_keeps_fractional_stop_times():
     mon = DivergenceMonitor(2, 1.0, 4)
     mon.stop([1], 2.594, "test")
     assert mon.t_end.tolist() == [4.0, 2.594]
+
+
+def test_the_monitor_fast_test_says_fine_exactly_when_neither_check_stops_a_vehicle():
+    # DivergenceMonitor.all_fine lets the loop skip check() and check_inputs(); it must be False
+    # whenever either would stop a vehicle. Every fault each check knows, one at a time on one of
+    # three vehicles in one array, and the clean case (the reference: the checks themselves)
+    from quadnn import layout
+    from quadnn.monitor import DivergenceMonitor
+
+    rng = np.random.default_rng(7)
+    B, n_cmd = 3, 9
+    R33 = layout.OUTPUT_INDEX["R_33"]
+    out = rng.uniform(-1, 1, (B, len(layout.OUTPUTS)))
+    out[:, R33] = 0.9
+    base = {"out": out, "ex": np.full(B, 0.5), "vw": rng.normal(size=(B, 3)), "xd": rng.normal(size=(5, 3)),
+            "cmd": rng.normal(size=(B, n_cmd))}  # fmt: skip
+    faults = [("clean", None, None, None)]
+    for v in (np.nan, np.inf, -np.inf):  # (a norm is never -inf: that one only as a vector entry)
+        faults += [("out", (1, 4), v, "state"), ("vw", (2, 1), v, "wind"), ("xd", (3, 2), v, "reference"),
+                   ("cmd", (0, 5), v, "command")] + ([("ex", (1,), v, "envelope")] if v != -np.inf else [])  # fmt: skip
+    faults += [("ex", (2,), 1.0 + 1e-12, "envelope"), ("out", (0, R33), -1e-12, "flipped")]
+    for key, where, value, _ in faults:
+        arrays = {k: a.copy() for k, a in base.items()}
+        if key != "clean":
+            arrays[key][where] = value
+        mon = DivergenceMonitor(B, 1.0, 10.0)
+        fine = mon.all_fine(arrays["out"], arrays["ex"], arrays["vw"], arrays["xd"], arrays["cmd"])
+        stopped = [
+            *mon.check(0.1, arrays["out"], arrays["ex"]),
+            *mon.check_inputs(0.1, arrays["vw"], arrays["xd"], arrays["cmd"]),
+        ]
+        assert fine == (not stopped), (key, where, value)
+        assert fine == (key == "clean"), (key, where, value)  # every fault above stops a vehicle
+    # a non-finite diagnostic column (after the states) is not a fault: the loop keeps flying
+    arrays = {k: a.copy() for k, a in base.items()}
+    arrays["out"][0, layout.N_STATES] = np.nan
+    assert DivergenceMonitor(B, 1.0, 10.0).all_fine(
+        arrays["out"], arrays["ex"], arrays["vw"], arrays["xd"], arrays["cmd"]
+    )

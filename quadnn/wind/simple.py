@@ -67,7 +67,14 @@ class Gust(WindModel):
 
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
-        return lambda t: np.broadcast_to(self(t), (batch, 3))
+        calm = np.zeros((batch, 3))
+        calm.flags.writeable = False  # shared by every period outside the pulse
+        a, b = self.start, self.start + self.duration
+
+        def sample(t: float) -> np.ndarray:
+            return np.broadcast_to(self(t), (batch, 3)) if a <= t <= b else calm
+
+        return sample
 
 
 @register("sinusoid")
