@@ -412,6 +412,19 @@ def plant_class(model_description: Any) -> type[Plant]:
     return Plant3 if str(model_description.fmiVersion).startswith("3") else Plant
 
 
+def _batch_step(dll: Any) -> Any:
+    """The FMU binary's ``qw_batch_step`` (``None`` without the extension): ``int (void **comps,
+    size_t n, double *inputs, double t, double h, unsigned *vr_out, size_t nout, double *outputs,
+    size_t stride, int *status)`` (fmu/src/fmi2.c). Without ctypes argtypes, so every argument must be
+    passed as its ctypes object (:meth:`BatchPlant._run_chunk` keeps them built): argtypes'
+    conversion per call is ~2 of a one-vehicle step's ~7 us."""
+    if getattr(dll, "qw_batch_step", None) is None:
+        return None
+    fn = type(dll.qw_batch_step)(("qw_batch_step", dll))  # a fresh function object: its own restype
+    fn.restype = ctypes.c_int
+    return fn
+
+
 class BatchPlant:
     """``n`` Co-Simulation instances of the FMU, stepped together.
 
@@ -455,26 +468,7 @@ class BatchPlant:
         self.index = first.index
         self._vr_out = first._vr_out
         # the extension steps FMI 2.0 instances; an FMI 3.0 FMU is stepped instance by instance
-        self._fn: Any = getattr(first._fmu.dll, "qw_batch_step", None) if cls is Plant else None
-        if self._fn is not None:
-            vp, sz, dp = ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_double)
-            self._fn.argtypes = [
-                ctypes.POINTER(vp),
-                sz,
-                dp,
-                ctypes.c_double,
-                ctypes.c_double,
-                ctypes.POINTER(ctypes.c_uint),
-                sz,
-                dp,
-                sz,
-                ctypes.POINTER(ctypes.c_int),
-            ]
-            self._fn.restype = ctypes.c_int
-            # the same function without argtypes, called with every argument already a ctypes
-            # object (_run_chunk): argtypes' conversion per call is ~2 of a one-vehicle step's ~7 us
-            self._raw = type(self._fn)(("qw_batch_step", first._fmu.dll))
-            self._raw.restype = ctypes.c_int
+        self._fn: Any = _batch_step(first._fmu.dll) if cls is Plant else None
         self._dll = first._fmu.dll if self._fn is not None else None
         self.n = n
         self.out = np.zeros((n, len(OUTPUT_NAMES)))
@@ -593,7 +587,7 @@ class BatchPlant:
     def _run_chunk(self, chunk: tuple, h: float) -> int:
         comps, k, inp, out, status = chunk  # (k: a c_size_t)
         t, dt = ctypes.c_double(self.time), ctypes.c_double(h)
-        return self._raw(comps, k, inp, t, dt, self._vr_step, self._n_vr, out, self._n_out, status)
+        return self._fn(comps, k, inp, t, dt, self._vr_step, self._n_vr, out, self._n_out, status)
 
     def step(self, omega: np.ndarray, vw: np.ndarray, h: float) -> np.ndarray:
         """Hold ``omega (n, 4)`` and ``vw (n, 3)`` for ``h`` s on the active vehicles; returns ``out``.
