@@ -10,6 +10,16 @@ import numpy as np
 from quadnn import layout
 from quadnn.status import Status
 
+_R33 = layout.OUTPUT_INDEX["R_33"]
+
+
+def _finite(*arrays: np.ndarray) -> bool:
+    """Every entry of ``arrays`` finite: their sum is (anything non-finite makes it so)."""
+    total = 0.0
+    for a in arrays:
+        total += np.add.reduce(a, None)  # (the ufunc's reduction: no ndarray.sum Python layer)
+    return math.isfinite(total)
+
 
 class DivergenceMonitor:
     """Status, reason and end time per vehicle; a vehicle stops (``diverged``) when its state is
@@ -26,29 +36,29 @@ class DivergenceMonitor:
     def all_fine(
         self, out: np.ndarray, ex_norm: np.ndarray, vw: np.ndarray, xd: np.ndarray, command: np.ndarray
     ) -> bool:
-        """Whether :meth:`check` and :meth:`check_inputs` would stop no vehicle: one test of the
-        envelope and of finiteness (a NaN fails every comparison; the sum of anything non-finite
-        is non-finite), for the loop's common case. False means: ask them."""
-        add = np.add.reduce  # the ufuncs' reductions, without ndarray.sum's Python layer
+        """Whether neither :meth:`check` nor :meth:`check_inputs` would stop a vehicle: their two
+        fast tests, for the loop's common case (then it calls neither)."""
+        return self._envelope_fine(out, ex_norm) and _finite(vw, xd, command)
+
+    def _envelope_fine(self, out: np.ndarray, ex_norm: np.ndarray) -> bool:
+        """No vehicle out of the envelope (a NaN fails every comparison): one reduction each, not
+        the per-vehicle masks (the loop runs this every period)."""
         return bool(
             np.maximum.reduce(ex_norm) <= self.limit
-            and np.minimum.reduce(out[:, self._r33]) >= 0
-            and math.isfinite(add(out[:, : layout.N_STATES], None) + add(vw, None) + add(xd, None) + add(command, None))
+            and np.minimum.reduce(out[:, _R33]) >= 0
+            and _finite(out[:, layout.STATE])
         )
-
-    _r33 = layout.OUTPUT_INDEX["R_33"]
 
     def check(self, t: float, out: np.ndarray, ex_norm: np.ndarray) -> np.ndarray:
         """Stop the vehicles that left the envelope at ``t``; returns their indices."""
-        state = out[:, layout.STATE]
-        # fast test first (a NaN fails every comparison), the per-vehicle masks only when it fails
-        if ex_norm.max() <= self.limit and layout.column(out, "R_33").min() >= 0 and math.isfinite(state.sum()):
+        if self._envelope_fine(out, ex_norm):
             return np.empty(0, dtype=int)
+        state = out[:, layout.STATE]
         finite = np.isfinite(state).all(-1) & np.isfinite(ex_norm)
         limits = (
             (~finite, "non-finite state"),
             (ex_norm > self.limit, f"position error > {self.limit} m"),
-            (layout.column(out, "R_33") < 0, "flipped over (R_33 < 0)"),
+            (out[:, _R33] < 0, "flipped over (R_33 < 0)"),
         )
         stopped = []
         for mask, why in limits:
@@ -61,7 +71,7 @@ class DivergenceMonitor:
         """Stop, as ``failed``, the vehicles whose wind ``(B, 3)``, reference ``(B or 1, 5, 3)`` or
         command (a control block row, ``(B, n)``) is non-finite while their state is not: an error
         before the plant, not a divergence. Returns their indices."""
-        if math.isfinite(vw.sum() + xd.sum() + command.sum()):
+        if _finite(vw, xd, command):
             return np.empty(0, dtype=int)
         B = len(vw)
         ref_bad = ~np.isfinite(np.broadcast_to(xd, (B, *xd.shape[-2:]))).all((-1, -2))

@@ -418,10 +418,9 @@ def _batch_step(dll: Any) -> Any:
     size_t stride, int *status)`` (fmu/src/fmi2.c). Without ctypes argtypes, so every argument must be
     passed as its ctypes object (:meth:`BatchPlant._run_chunk` keeps them built): argtypes'
     conversion per call is ~2 of a one-vehicle step's ~7 us."""
-    if getattr(dll, "qw_batch_step", None) is None:
-        return None
-    fn = type(dll.qw_batch_step)(("qw_batch_step", dll))  # a fresh function object: its own restype
-    fn.restype = ctypes.c_int
+    fn = getattr(dll, "qw_batch_step", None)
+    if fn is not None:
+        fn.restype = ctypes.c_int
     return fn
 
 

@@ -61,11 +61,8 @@ class Recorder:
         # Delta1 and Delta2 are neighbours in the plant's outputs and in the log: one copy
         d1, d2 = layout.OUT["Delta1"], layout.OUT["Delta2"]
         assert d1.stop == d2.start and s["Delta1"].stop == s["Delta2"].start, "Delta1, Delta2 side by side"
-        self._vw, self._deltas, self._out_deltas = (
-            s["vw"],
-            slice(s["Delta1"].start, s["Delta2"].stop),
-            slice(d1.start, d2.stop),
-        )
+        self._vw = s["vw"]
+        self._deltas, self._out_deltas = slice(s["Delta1"].start, s["Delta2"].stop), slice(d1.start, d2.stop)
 
     def record(self, k: int, t: float, out: np.ndarray, xd: np.ndarray, block: np.ndarray, vw: np.ndarray,
                logged: np.ndarray) -> None:  # fmt: skip

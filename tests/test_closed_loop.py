@@ -206,12 +206,12 @@ def test_the_monitor_fast_test_says_fine_exactly_when_neither_check_stops_a_vehi
     out[:, R33] = 0.9
     base = {"out": out, "ex": np.full(B, 0.5), "vw": rng.normal(size=(B, 3)), "xd": rng.normal(size=(5, 3)),
             "cmd": rng.normal(size=(B, n_cmd))}  # fmt: skip
-    faults = [("clean", None, None, None)]
+    faults = [("clean", None, None)]  # (array, entry, value): state, wind, reference, command, envelope
     for v in (np.nan, np.inf, -np.inf):  # (a norm is never -inf: that one only as a vector entry)
-        faults += [("out", (1, 4), v, "state"), ("vw", (2, 1), v, "wind"), ("xd", (3, 2), v, "reference"),
-                   ("cmd", (0, 5), v, "command")] + ([("ex", (1,), v, "envelope")] if v != -np.inf else [])  # fmt: skip
-    faults += [("ex", (2,), 1.0 + 1e-12, "envelope"), ("out", (0, R33), -1e-12, "flipped")]
-    for key, where, value, _ in faults:
+        faults += [("out", (1, 4), v), ("vw", (2, 1), v), ("xd", (3, 2), v), ("cmd", (0, 5), v)]
+        faults += [("ex", (1,), v)] if v != -np.inf else []
+    faults += [("ex", (2,), 1.0 + 1e-12), ("out", (0, R33), -1e-12)]  # just outside; flipped
+    for key, where, value in faults:
         arrays = {k: a.copy() for k, a in base.items()}
         if key != "clean":
             arrays[key][where] = value

@@ -37,13 +37,9 @@ class Sum(WindModel):
         children = [r.spawn(len(self.parts)) for r in rngs]  # (vehicle, part)
         samplers = [p.sampler(dt, [c[j] for c in children]) for j, p in enumerate(self.parts)]
 
-        if len(samplers) == 1:
-            return samplers[0]
-        first, second, rest = samplers[0], samplers[1], samplers[2:]
-
         def sample(t: float) -> np.ndarray:
-            out = first(t) + second(t)  # a new array: the parts' own buffers stay untouched
-            for s in rest:
+            out = samplers[0](t).copy()
+            for s in samplers[1:]:
                 out += s(t)
             return out
 

@@ -59,20 +59,22 @@ class Gust(WindModel):
             raise ValueError(f"gust duration = {duration!r} s: must be > 0")
         self.amplitude, self.start, self.duration = _vec(amplitude), _finite("gust start", start), float(duration)
 
-    def __call__(self, t: float) -> np.ndarray:
+    def _phase(self, t: float) -> float | None:
+        """Where ``t`` lies in the pulse, in ``[0, 1]``; ``None`` outside it."""
         s = (t - self.start) / self.duration
-        if s < 0 or s > 1:
-            return np.zeros(3)
-        return 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s))
+        return None if s < 0 or s > 1 else s
+
+    def __call__(self, t: float) -> np.ndarray:
+        s = self._phase(t)
+        return np.zeros(3) if s is None else 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s))
 
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         calm = np.zeros((batch, 3))
         calm.flags.writeable = False  # shared by every period outside the pulse
-        a, b = self.start, self.start + self.duration
 
         def sample(t: float) -> np.ndarray:
-            return np.broadcast_to(self(t), (batch, 3)) if a <= t <= b else calm
+            return calm if self._phase(t) is None else np.broadcast_to(self(t), (batch, 3))
 
         return sample
 
