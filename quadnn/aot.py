@@ -158,6 +158,7 @@ class FlatRunner:
         self.batch_last = any(self.in_last)
         self.build_seconds = 0.0
         self.sha256 = ""  # of the loaded artifact, as recorded when it was built
+        self.path: Path | None = None  # the artifact (.pt2), checked against its record when loaded
 
 
 def compiled(
@@ -201,7 +202,7 @@ def compiled(
             cache.record(path)
         layout = json.loads(layout_file.read_text())
         runner = FlatRunner(_load(path), in_spec, flat.out_spec, layout["in_last"], layout["out_last"])
-        runner.sha256 = cache.sha256(path)
+        runner.sha256, runner.path = cache.sha256(path), path
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner

@@ -21,9 +21,10 @@ PACKAGE = Path(__file__).resolve().parent
 
 @functools.cache
 def code_digest() -> str:
-    """SHA-256 of the package's sources (``quadnn/**/*.py`` and the FMU's C sources), 16 hex digits."""
+    """SHA-256 of the package's sources (``quadnn/**/*.py``, the native loop's and the FMU's C
+    sources), 16 hex digits."""
     h = hashlib.sha256()
-    files = sorted(PACKAGE.rglob("*.py"))
+    files = sorted(PACKAGE.rglob("*.py")) + sorted((PACKAGE / "csrc").glob("*.c"))
     try:
         from quadnn.fmu import build
 

@@ -614,10 +614,14 @@ class BatchPlant:
             self.out[self.active] = self._out_c
         self.time += h
         if worst > 1:
-            bad = [int(self.active[j]) for j in np.flatnonzero(self._status > 1)]
-            msgs = "; ".join(m for i in bad[:3] for m in self.plants[i].messages[-1:])
-            raise PlantError(f"vehicles {bad} failed at t={self.time:g}: {msgs}", bad)
+            raise self.failure()
         return self.out
+
+    def failure(self) -> PlantError:
+        """The error of the last step, naming the vehicles whose status says they failed."""
+        bad = [int(self.active[j]) for j in np.flatnonzero(self._status > 1)]
+        msgs = "; ".join(m for i in bad[:3] for m in self.plants[i].messages[-1:])
+        return PlantError(f"vehicles {bad} failed at t={self.time:g}: {msgs}", bad)
 
     def close(self) -> None:
         for p in self.plants:

@@ -22,6 +22,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -31,6 +32,7 @@ from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import Run
 from quadnn.controllers import make_controller
 from quadnn.monitor import DivergenceMonitor
+from quadnn.native_loop import WINDOW, WindAhead, native_loop
 from quadnn.params import check_log_memory
 from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
@@ -103,7 +105,9 @@ class Flight:
     """One flight of ``len(seeds)`` vehicles on an open plant: set up in the constructor, then
     :meth:`step` per period or :meth:`fly` to the end."""
 
-    def __init__(self, run: Run, plant: BatchPlant, seeds: Sequence[int], x0_offsets: np.ndarray) -> None:
+    def __init__(
+        self, run: Run, plant: BatchPlant, seeds: Sequence[int], x0_offsets: np.ndarray, native: bool = True
+    ) -> None:
         t0 = time.perf_counter()
         self.run, self.plant, self.seeds, sim = run, plant, list(seeds), run.sim
         self.B, self.dt = len(seeds), 1.0 / sim.rate
@@ -120,6 +124,8 @@ class Flight:
         plant.reset(x0=x0, v0=v0)
         plant.diagnostics = bool(sim.log_every)  # true Delta_1, Delta_2 are only needed for the time series
         self.sampler = run.wind.sampler(self.dt, [np.random.default_rng(s) for s in seeds])
+        self.wind = WindAhead(self.sampler)  # (the native loop draws windows of it ahead)
+        self.native = native  # fly one vehicle's windows in C where that applies (quadnn.native_loop)
         self.y = torch.from_numpy(plant.out)  # shares memory with the plant's output buffer
         self.recorder = Recorder(
             self.B, self.n_steps, self.control.columns, sim.log_every, int(round(sim.transient * sim.rate))
@@ -134,7 +140,7 @@ class Flight:
         """Period ``k``: control, check, log, and (unless it is the last row) advance the plant.
         Returns False when the flight is over (last row, or no vehicle left flying)."""
         t, plant, mon, rec, tm = k * self.dt, self.plant, self.monitor, self.recorder, self.timing
-        vw = self.sampler(t)  # (B, 3), also at the last row, so every logged row has its wind
+        vw = self.wind(k, t)  # (B, 3), also at the last row, so every logged row has its wind
         c0 = time.perf_counter()
         xd, b1d = self.run.trajectory(t)
         omega, block_t = self.control(self.y, xd, b1d)
@@ -163,12 +169,27 @@ class Flight:
         try:
             plant.step(omega.numpy(), vw, self.dt)
         except PlantError as exc:
-            mon.stop(exc.vehicles, t + self.dt, f"plant: {exc}"[:300])
-            rec.freeze(exc.vehicles, block)
-            self.active_stale = True
+            self._plant_failed(exc, t, block)
         tm.plant += time.perf_counter() - c3
         tm.steps += 1
         return True
+
+    def _plant_failed(self, exc: PlantError, t: float, block: np.ndarray) -> None:
+        """Stop the vehicles the plant failed on in the period from ``t``."""
+        self.monitor.stop(exc.vehicles, t + self.dt, f"plant: {exc}"[:300])
+        self.recorder.freeze(exc.vehicles, block)
+        self.active_stale = True
+
+    def _progress(
+        self, k_from: int, k_to: int, tick: int, bar: Any, on_progress: Callable[[float], None] | None
+    ) -> None:
+        """Report the periods ``k_from .. k_to - 1`` flown: a bar tick and a callback at every
+        multiple of ``tick`` among them (as the period-by-period loop did)."""
+        for k in range(-(-k_from // tick) * tick, k_to, tick):
+            if bar is not None:
+                bar.update(tick)
+            if on_progress is not None:
+                on_progress(k / self.n_steps)
 
     def fly(self, progress: bool = False, on_progress: Callable[[float], None] | None = None) -> FlightResult:
         """Every period to the end; a progress bar (``progress``) or a callback with the fraction done."""
@@ -179,15 +200,27 @@ class Flight:
 
             bar = tqdm(total=self.n_steps, unit="step", mininterval=0.5, leave=False)
         tick = max(self.n_steps // 100, 1)
+        loop = native_loop(self) if self.native else None
+        k = 0
         with torch.inference_mode():
-            for k in range(self.n_steps + 1):
+            while k <= self.n_steps:
+                k_from = k
+                if loop is not None and k < self.n_steps and loop.applies():
+                    done, why = loop.fly(k, min(WINDOW, self.n_steps - k))
+                    k += done
+                    if why == 2:  # the plant failed in period k: as step() reports it
+                        self._plant_failed(self.plant.failure(), k * self.dt, loop.block)
+                        k += 1
+                    elif why == 0:
+                        self._progress(k_from, k, tick, bar, on_progress)
+                        continue
+                # period k in Python: the native loop left it (or does not apply)
                 if not self.step(k):
                     break
-                if k % tick == 0:
-                    if bar is not None:
-                        bar.update(tick)
-                    if on_progress is not None:
-                        on_progress(k / self.n_steps)
+                k += 1
+                self._progress(k_from, k, tick, bar, on_progress)
+        if loop is not None:
+            loop.close()
         if bar is not None:
             bar.close()
         self.timing.total = time.perf_counter() - wall0 + self.setup_seconds

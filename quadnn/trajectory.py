@@ -92,6 +92,16 @@ class Sinusoid:
         xd = self._amp * torch.sin(self._w * t + self._phase) + self._offset + self._drift * t
         return xd, self.heading(t[..., 0, 0])
 
+    def window(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """:func:`reference_window` in one numpy evaluation: the float path of :meth:`__call__`
+        with a leading time axis (the same operations element by element); ``None`` for a turning
+        heading (its torch path is evaluated per time)."""
+        if self.heading._constant is None:
+            return None
+        amp, w, phase, offset, drift = self._np
+        t = np.asarray(ts, float).reshape(-1, *([1] * amp.ndim))
+        return amp * np.sin(w * t + phase) + offset + drift * t, self.heading._constant.numpy()
+
 
 class Step:
     """Set-point step from ``start`` to ``end`` at ``t_step``; all derivatives zero."""
@@ -111,6 +121,19 @@ class Step:
         x = torch.where((t >= self.t_step)[..., None], self.end, self.start)
         xd = torch.cat([x[..., None, :], torch.zeros(*x.shape[:-1], 4, 3, dtype=x.dtype)], dim=-2)
         return xd, self.heading(t)
+
+
+def reference_window(traj: Any, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The reference at the times ``ts`` (s, ``(n,)``): ``xd (n, *b, 5, 3)`` and ``b1d``, ``(n, *b, 3, 3)``
+    or one heading for all times, ``(*b, 3, 3)``. Equal to the bit to ``traj(t)`` at each ``t`` (what
+    the Python loop evaluates; ``tests/test_native_loop.py``): the trajectory's own ``window`` where it
+    has one and it applies, else one call per time."""
+    window = getattr(traj, "window", None)
+    got = window(ts) if window is not None else None
+    if got is not None:
+        return got
+    pairs = [traj(float(t)) for t in ts]
+    return np.stack([x.numpy() for x, _ in pairs]), np.stack([b.numpy() for _, b in pairs])
 
 
 def hover(position: Sequence[float] = (0.0, 0.0, 0.0), yaw: float = 0.0) -> Sinusoid:

@@ -6,7 +6,7 @@ realisation per vehicle (one generator each) on a fixed time grid ``t = k dt``; 
 To add a model: subclass :class:`WindModel`, implement ``sampler``, ``@register("name")``.
 """
 
-from quadnn.wind.base import WIND_MODELS, Sum, WindModel, WindSampler, make_wind, register
+from quadnn.wind.base import WIND_MODELS, Sum, WindModel, WindSampler, make_wind, register, wind_window
 from quadnn.wind.dryden import Dryden
 from quadnn.wind.simple import Constant, CSVProfile, Gust, NoWind, Sinusoid
 
@@ -14,6 +14,7 @@ __all__ = [
     "WIND_MODELS",
     "WindModel",
     "WindSampler",
+    "wind_window",
     "Sum",
     "make_wind",
     "register",

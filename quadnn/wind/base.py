@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -16,6 +16,25 @@ register = WIND_MODELS.register
 class WindSampler(Protocol):  # noqa: D101
     def __call__(self, t: float) -> np.ndarray:
         """Wind at grid time ``t`` (called with ``t = 0, dt, 2 dt, ...``), ``(batch, 3)`` m/s."""
+
+
+def wind_window(sampler: WindSampler, ts: np.ndarray) -> np.ndarray:
+    """The sampler's next ``len(ts)`` samples, at the grid times ``ts``: ``(n, batch, 3)``.
+
+    A sampler may carry a ``window(ts)`` attribute that draws them at once (the models here do);
+    it must give, to the bit, what as many calls would (``tests/test_native_loop.py``). Without one,
+    one call per time.
+    """
+    window = getattr(sampler, "window", None)
+    if window is not None:
+        return window(ts)
+    return np.stack([sampler(float(t)) for t in ts])
+
+
+def with_window(sample: Any, window: Any) -> Any:
+    """``sample`` with its ``window`` (see :func:`wind_window`) attached."""
+    sample.window = window
+    return sample
 
 
 class WindModel:
@@ -43,7 +62,13 @@ class Sum(WindModel):
                 out += s(t)
             return out
 
-        return sample
+        def window(ts: np.ndarray) -> np.ndarray:
+            out = wind_window(samplers[0], ts).copy()
+            for s in samplers[1:]:
+                out += wind_window(s, ts)
+            return out
+
+        return with_window(sample, window)
 
 
 def make_wind(spec: Mapping | Sequence[Mapping] | None) -> WindModel:

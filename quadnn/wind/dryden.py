@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from scipy.linalg import expm, solve_discrete_lyapunov
 
-from quadnn.wind.base import WindModel, WindSampler, register
+from quadnn.wind.base import WindModel, WindSampler, register, with_window
 
 FT = 0.3048  # m
 KT = 0.514444  # m/s
@@ -184,4 +184,15 @@ class Dryden(WindModel):
             buf["k"] = k + 1
             return buf["wind"][k]
 
-        return sample
+        def window(ts: np.ndarray) -> np.ndarray:  # the rows as many calls would return them
+            parts, n = [], len(ts)
+            while n:
+                if buf["k"] == chunk:
+                    refill()
+                k = buf["k"]
+                take = min(n, chunk - k)
+                parts.append(buf["wind"][k : k + take])
+                buf["k"], n = k + take, n - take
+            return np.concatenate(parts) if len(parts) != 1 else parts[0]
+
+        return with_window(sample, window)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadnn.wind.base import WindModel, WindSampler, register
+from quadnn.wind.base import WindModel, WindSampler, register, with_window
 
 
 def _vec(v: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -28,7 +28,7 @@ class NoWind(WindModel):
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         zero = np.zeros((batch, 3))
-        return lambda t: zero
+        return with_window(lambda t: zero, lambda ts: np.zeros((len(ts), batch, 3)))
 
 
 @register("constant")
@@ -41,7 +41,7 @@ class Constant(WindModel):
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
         w = np.broadcast_to(self.velocity, (batch, 3)).copy()
-        return lambda t: w
+        return with_window(lambda t: w, lambda ts: np.broadcast_to(w, (len(ts), batch, 3)))
 
 
 @register("gust")
@@ -76,7 +76,14 @@ class Gust(WindModel):
         def sample(t: float) -> np.ndarray:
             return calm if self._phase(t) is None else np.broadcast_to(self(t), (batch, 3))
 
-        return sample
+        def window(ts: np.ndarray) -> np.ndarray:  # __call__'s operations, element by element
+            s = (np.asarray(ts, float) - self.start) / self.duration
+            inside = (s >= 0) & (s <= 1)
+            out = np.zeros((len(s), 3))
+            out[inside] = 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s[inside]))[:, None]
+            return np.broadcast_to(out[:, None, :], (len(s), batch, 3))
+
+        return with_window(sample, window)
 
 
 @register("sinusoid")
@@ -93,8 +100,16 @@ class Sinusoid(WindModel):
 
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
-        return lambda t: np.broadcast_to(
-            self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase), (batch, 3)
+
+        def window(ts: np.ndarray) -> np.ndarray:  # the sampler's operations, element by element
+            t = np.asarray(ts, float)[:, None]
+            return np.broadcast_to(
+                (self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase))[:, None, :], (len(t), batch, 3)
+            )
+
+        return with_window(
+            lambda t: np.broadcast_to(self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase), (batch, 3)),
+            window,
         )
 
 

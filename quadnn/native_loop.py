@@ -1,0 +1,315 @@
+"""The closed loop of one vehicle in C: :class:`NativeLoop` flies windows of periods of a
+:class:`~quadnn.simulation.Flight` without Python in the period.
+
+A one-vehicle period costs ~15 us of compiled controller and plant and, in Python, ~50 numpy and
+torch calls around them (reference, wind, monitor, log, metrics): ~100 us. For one vehicle on
+the compiled backend the loop runs instead in ``csrc/loop1.c``, which calls the control period's
+AOTInductor artifact through its C interface and the FMU binary's ``qw_batch_step``, and does
+the monitor's fast test, the log row and the metrics row in C, with the same floating-point
+operations as :meth:`Flight.step <quadnn.simulation.Flight.step>` (results equal to the bit,
+``tests/test_native_loop.py``). What is not the common case goes back to Python: a period the
+monitor's fast test does not pass is handed back unflown (the controller state is committed
+only after it passes) and :meth:`Flight.step` runs it with the detailed checks; a plant failure
+is reported as :meth:`Flight.step` reports it.
+
+The reference and the wind of a window are computed before it, in one vectorised call where the
+model offers one (:func:`quadnn.trajectory.reference_window`, :class:`WindAhead`).
+
+The C source is compiled on first use with the system's gcc into the per-user cache
+(``<cache>/native``), recorded and checked like every other artifact there.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import torch
+
+from quadnn import cache, layout
+from quadnn.locking import locked
+from quadnn.trajectory import reference_window
+from quadnn.wind import wind_window
+
+if TYPE_CHECKING:
+    from quadnn.simulation import Flight
+
+SOURCE = Path(__file__).resolve().parent / "csrc" / "loop1.c"
+CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-ffp-contract=off", "-D_POSIX_C_SOURCE=200809L"]
+MAX_DIM = 8  # QN_MAX_DIM in loop1.c
+#: periods per window at most: the reference and wind of a window are computed at once
+WINDOW = 256
+
+_LIB: ctypes.CDLL | None = None
+
+
+class NativeLoopUnavailableError(RuntimeError):
+    """The native loop cannot run here (the message says why); the Python loop flies instead."""
+
+
+def library() -> ctypes.CDLL:
+    """``loop1.c`` compiled (once per source and machine) into the cache, and loaded."""
+    global _LIB
+    if _LIB is not None:
+        return _LIB
+    src = SOURCE.read_bytes()
+    key = hashlib.sha256(src + repr(CFLAGS).encode() + os.uname().machine.encode()).hexdigest()[:16]
+    path = cache.private_dir("native") / f"loop1-{key}.so"
+    with locked(path.parent / f".{path.stem}.lock"):
+        if not cache.verified(path):
+            gcc = shutil.which(os.environ.get("CC", "gcc"))
+            if gcc is None:
+                raise NativeLoopUnavailableError("gcc not found")
+            tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.so")
+            try:
+                subprocess.run([gcc, *CFLAGS, str(SOURCE), "-o", str(tmp), "-ldl", "-lm"], check=True,
+                               capture_output=True)  # fmt: skip
+            except subprocess.CalledProcessError as exc:
+                tmp.unlink(missing_ok=True)
+                raise NativeLoopUnavailableError(
+                    f"compiling {SOURCE.name} failed: {exc.stderr.decode()[-400:]}"
+                ) from exc
+            os.replace(tmp, path)
+            cache.record(path)
+    lib = ctypes.CDLL(str(path))
+    lib.qn_model_open.restype = ctypes.c_void_p
+    lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_void_p,
+                                  ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int64,
+                                  ctypes.c_void_p, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int64]  # fmt: skip
+    lib.qn_model_close.argtypes = [ctypes.c_void_p]
+    lib.qn_model_check.argtypes = [ctypes.c_void_p]
+    lib.qn_model_error.argtypes = [ctypes.c_void_p]
+    lib.qn_model_error.restype = ctypes.c_char_p
+    lib.qn_fly.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+    lib.qn_fly.restype = ctypes.c_int64
+    _LIB = lib
+    return lib
+
+
+def model_library(pt2: Path) -> Path:
+    """The shared library inside the AOTInductor package ``pt2`` (itself checked by :mod:`quadnn.aot`),
+    extracted beside it once and recorded."""
+    so = pt2.with_suffix(".so")
+    with locked(pt2.parent / f".{so.stem}.so.lock"):
+        if not cache.verified(so):
+            with zipfile.ZipFile(pt2) as z:
+                names = [n for n in z.namelist() if n.endswith(".so") and "/data/aotinductor/model/" in n]
+                extra = [n for n in z.namelist() if "/data/aotinductor/model/" in n and n.rsplit(".", 1)[-1]
+                         not in ("so", "cpp", "json")]  # fmt: skip
+                if len(names) != 1 or extra:
+                    raise NativeLoopUnavailableError(f"{pt2.name}: not one self-contained library ({names + extra})")
+                tmp = so.with_name(f".{so.stem}.{os.getpid()}.tmp.so")
+                tmp.write_bytes(z.read(names[0]))
+            os.replace(tmp, so)
+            cache.record(so)
+    return so
+
+
+def _torch_library() -> str:
+    return str(Path(torch.__file__).resolve().parent / "lib" / "libtorch_cpu.so")
+
+
+class _Window(ctypes.Structure):
+    """``qn_window`` of loop1.c, field for field."""
+
+    P = ctypes.c_void_p
+    I = ctypes.c_int64  # noqa: E741
+    D = ctypes.c_double
+    _fields_ = [
+        ("k0", I), ("n", I), ("dt", D), ("wind", P), ("xd", P), ("b1d", P), ("xd_in", P), ("b1d_in", P),
+        ("omega", P), ("block", P), ("n_col", I), ("out", P), ("n_outputs", I), ("n_states", I), ("r33", I),
+        ("deltas", I), ("n_deltas", I), ("step", P), ("comps", P), ("inputs", P), ("omega_in", I), ("vw_in", I),
+        ("vr", P), ("n_vr", I), ("status", P), ("time", D), ("limit", D), ("ex_norm", I), ("eR_norm", I),
+        ("saturated", I), ("log", P), ("log_every", I), ("n_log_cols", I), ("log_t", I), ("log_state", I),
+        ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I), ("h", P), ("j", I),
+        ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
+    ]  # fmt: skip
+
+
+class WindAhead:
+    """A wind sampler read ahead: :meth:`window` draws the samples of the next periods at once and
+    keeps those not yet used, so that the samples reach the loop in period order however the
+    periods are split between the native and the Python loop (a sampler is a stream: Dryden's
+    noise advances per call)."""
+
+    def __init__(self, sampler: Any) -> None:
+        self.sampler = sampler
+        self._k = 0  # the first period drawn ahead, and the samples from it on
+        self._ahead: np.ndarray | None = None
+
+    def __call__(self, k: int, t: float) -> np.ndarray:
+        """The wind of period ``k`` at ``t = k dt``: drawn ahead, or drawn now."""
+        if self._ahead is None:
+            return self.sampler(t)
+        assert k == self._k, f"wind drawn ahead from period {self._k}, asked for {k}"
+        vw = self._ahead[0]
+        self.used(1)
+        return vw
+
+    def window(self, k0: int, dt: float, n: int) -> np.ndarray:
+        """Periods ``k0 .. k0 + n - 1``: ``(n, B, 3)`` contiguous; kept until :meth:`used`."""
+        have = self._ahead if self._ahead is not None else np.empty((0, 0, 3))
+        assert self._ahead is None or self._k == k0, "windows follow one another"
+        if len(have) < n:
+            fresh = wind_window(self.sampler, (k0 + np.arange(len(have), n)) * dt)
+            have = fresh if len(have) == 0 else np.concatenate([have, fresh])
+        self._k, self._ahead = k0, np.ascontiguousarray(have)
+        return self._ahead[:n]
+
+    def used(self, n: int) -> None:
+        """The first ``n`` periods drawn ahead were flown."""
+        if n and self._ahead is not None:
+            self._k += n
+            self._ahead = self._ahead[n:] if n < len(self._ahead) else None
+
+
+class NativeLoop:
+    """The native loop of ``flight`` (one vehicle, compiled backend, the FMU's batch extension).
+
+    :meth:`fly` flies a window; what it needs from the flight (buffers, offsets) is bound in the
+    constructor, which raises :class:`NativeLoopUnavailableError` where the loop does not apply.
+    """
+
+    def __init__(self, flight: Flight) -> None:
+        f, plant, cs = flight, flight.plant, flight.control
+        why = (
+            "more than one vehicle" if f.B != 1
+            else "not the compiled backend" if cs.backend != "compiled"
+            else "not a static artifact" if cs.fn.batch_last or cs.fn.path is None
+            else "an FMU without the batch extension" if plant._fn is None
+            else "plant threads" if len(plant._chunks) != 1
+            else ""
+        )  # fmt: skip
+        if why:
+            raise NativeLoopUnavailableError(why)
+        self.flight = f
+        self.lib = library()
+        rec, mon = f.recorder, f.monitor
+        self._xd = torch.zeros(1, 5, 3, dtype=torch.float64)
+        self._b1d = torch.zeros(1, 3, 3, dtype=torch.float64)
+        n_col = len(cs.columns)
+        self._omega, self._block = np.zeros((1, 4)), np.zeros((1, n_col))
+        # the controller state in tensors of this loop's own, bound once (see _sync)
+        self._state = [t.clone(memory_format=torch.contiguous_format) for t in cs._chunks[0]]
+        cs._chunks[0] = list(self._state)
+        y = torch.from_numpy(plant.out)[:, layout.STATE]
+        inputs = [y, self._xd, self._b1d, *cs._p_leaves, *self._state]
+        if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in inputs):
+            raise NativeLoopUnavailableError("an input that is not float64")
+        out_ptrs = [self._omega.ctypes.data, self._block.ctypes.data, *(t.data_ptr() for t in self._state)]
+        out_numel = [4, n_col, *(t.numel() for t in self._state)]
+        self._keep = inputs  # the buffers the C side points into live as long as this object
+        n = len(inputs)
+        sizes, strides = np.zeros((n, MAX_DIM), np.int64), np.zeros((n, MAX_DIM), np.int64)
+        for i, t in enumerate(inputs):
+            sizes[i, : t.dim()], strides[i, : t.dim()] = t.shape, t.stride()
+        self._dims = (sizes, strides)
+        ptrs = (ctypes.c_void_p * n)(*(t.data_ptr() for t in inputs))
+        dst = (ctypes.c_void_p * len(out_ptrs))(*out_ptrs)
+        numel = np.array(out_numel, np.int64)
+        ndim = np.array([t.dim() for t in inputs], np.int64)
+        err = ctypes.create_string_buffer(600)
+        assert cs.fn.path is not None
+        so = model_library(cs.fn.path)
+        self._m = self.lib.qn_model_open(
+            str(so).encode(), _torch_library().encode(), n, ptrs, ndim.ctypes.data, sizes.ctypes.data,
+            strides.ctypes.data, len(out_ptrs), dst, numel.ctypes.data, err, len(err),
+        )  # fmt: skip
+        if not self._m:
+            raise NativeLoopUnavailableError(err.value.decode())
+        if self.lib.qn_model_check(self._m):  # every output as announced, once
+            msg = self.lib.qn_model_error(self._m).decode()
+            self.close()
+            raise NativeLoopUnavailableError(msg)
+        w = self._w = _Window()
+        w.dt, w.xd_in, w.b1d_in = f.dt, self._xd.data_ptr(), self._b1d.data_ptr()
+        w.omega, w.block, w.n_col = self._omega.ctypes.data, self._block.ctypes.data, n_col
+        w.n_states, w.r33 = layout.N_STATES, layout.OUTPUT_INDEX["R_33"]
+        w.deltas, w.n_deltas = rec._out_deltas.start, rec._out_deltas.stop - rec._out_deltas.start
+        w.omega_in, w.vw_in = layout.IN["omega"].start, layout.IN["vw"].start
+        w.limit = mon.limit
+        w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
+        s = rec.seg
+        w.log_every, w.n_log_cols, w.n_block = max(rec.log_every, 1), len(rec.columns), rec.n_block
+        w.log_t, w.log_state, w.log_ref = s["t"].start, s["state"].start, s["reference"].start
+        w.log_block, w.log_vw, w.log_deltas = s["block"].start, s["vw"].start, s["Delta1"].start
+        self.block = self._block  # the last period's block (what Flight freezes on a plant failure)
+
+    def close(self) -> None:
+        if getattr(self, "_m", None):
+            self.lib.qn_model_close(self._m)
+            self._m = None
+
+    def __del__(self) -> None:
+        self.close()
+
+    def _sync(self) -> None:
+        """The controller state back into this loop's tensors if a Python step replaced them."""
+        chunk = self.flight.control._chunks[0]
+        for i, (mine, cur) in enumerate(zip(self._state, chunk, strict=True)):
+            if cur is not mine:
+                mine.copy_(cur)
+                chunk[i] = mine
+
+    def applies(self) -> bool:
+        """Whether the next period may be flown natively: every vehicle flying, no plant change pending."""
+        f = self.flight
+        return bool(f.monitor.alive.all()) and not f.active_stale and f.plant._all
+
+    def fly(self, k0: int, n: int) -> tuple[int, int]:
+        """Periods ``k0 ..`` (at most ``n``, within one metrics chunk); returns ``(done, why)``:
+        ``why`` 0 all flown, 1 period ``k0 + done`` left to the Python step, 2 the plant failed in
+        period ``k0 + done`` (all of it but the plant flown)."""
+        f, plant, rec = self.flight, self.flight.plant, self.flight.recorder
+        met = rec.metrics
+        n = min(n, len(met.h) - met.j)
+        self._sync()
+        ts = (k0 + np.arange(n)) * f.dt
+        xd, b1d = reference_window(f.run.trajectory, ts)
+        xd = np.ascontiguousarray(xd.reshape(n, 15))
+        b1d = np.ascontiguousarray(np.broadcast_to(b1d, (n, *b1d.shape[-2:])).reshape(n, 9))
+        vw = f.wind.window(k0, f.dt, n).reshape(n, 3)
+        w = self._w
+        w.k0, w.n, w.wind, w.xd, w.b1d = k0, n, vw.ctypes.data, xd.ctypes.data, b1d.ctypes.data
+        w.out, w.n_outputs = plant.out.ctypes.data, plant.out.shape[1]
+        chunk = plant._chunks[0]
+        w.step = ctypes.cast(plant._fn, ctypes.c_void_p).value
+        w.comps, w.inputs, w.status = (ctypes.cast(chunk[i], ctypes.c_void_p).value for i in (0, 2, 4))
+        w.vr, w.n_vr = ctypes.addressof(plant._vr_step), plant._n_vr.value
+        w.time = plant.time
+        w.log = 0 if rec.log is None else rec.log.ctypes.data
+        w.h, w.j = met.h.ctypes.data, met.j
+        w.t_ctrl = w.t_log = w.t_plant = 0.0
+        code = self.lib.qn_fly(self._m, ctypes.byref(w))
+        if code < 0:
+            raise RuntimeError(f"native loop: {self.lib.qn_model_error(self._m).decode()}")
+        done, why = int(w.done), int(w.why)
+        plant.time, met.j = w.time, int(w.j)
+        flown = done + (why == 2)  # periods logged and counted
+        f.wind.used(flown)
+        if flown:
+            rec.last_k = k0 + flown - 1
+        if met.j == len(met.h):
+            met.flush()
+        tm = f.timing
+        tm.controller, tm.logging, tm.plant = tm.controller + w.t_ctrl, tm.logging + w.t_log, tm.plant + w.t_plant
+        tm.steps += flown
+        return done, why
+
+
+def native_loop(flight: Flight) -> NativeLoop | None:
+    """The flight's native loop, or ``None`` (with the reason on stderr where it was expected to apply)."""
+    try:
+        return NativeLoop(flight)
+    except NativeLoopUnavailableError as exc:
+        if flight.B == 1 and flight.control.backend == "compiled":
+            print(f"quadnn: the one-vehicle loop runs in Python ({exc})", file=sys.stderr)
+        return None
