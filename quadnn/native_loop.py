@@ -171,6 +171,34 @@ class WindAhead:
             self._ahead = self._ahead[n:] if n < len(self._ahead) else None
 
 
+def _open_model(
+    lib: ctypes.CDLL, so: Path, inputs: list[torch.Tensor], out_ptrs: list[int], out_numel: list[int]
+) -> int:
+    """The artifact ``so`` opened in C with its inputs bound to ``inputs``' memory (sizes and
+    strides as they are) and output ``i`` copied to ``out_ptrs[i]`` (``out_numel[i]`` doubles);
+    one checked dry run. Returns the ``qn_model`` handle."""
+    n = len(inputs)
+    sizes, strides = np.zeros((n, MAX_DIM), np.int64), np.zeros((n, MAX_DIM), np.int64)
+    for i, t in enumerate(inputs):
+        sizes[i, : t.dim()], strides[i, : t.dim()] = t.shape, t.stride()
+    ptrs = (ctypes.c_void_p * n)(*(t.data_ptr() for t in inputs))
+    dst = (ctypes.c_void_p * len(out_ptrs))(*out_ptrs)
+    numel = np.array(out_numel, np.int64)
+    ndim = np.array([t.dim() for t in inputs], np.int64)
+    err = ctypes.create_string_buffer(600)
+    m = lib.qn_model_open(
+        str(so).encode(), _torch_library().encode(), n, ptrs, ndim.ctypes.data, sizes.ctypes.data,
+        strides.ctypes.data, len(out_ptrs), dst, numel.ctypes.data, err, len(err),
+    )  # fmt: skip
+    if not m:
+        raise NativeLoopUnavailableError(err.value.decode())
+    if lib.qn_model_check(m):  # every output as announced, once
+        msg = lib.qn_model_error(m).decode()
+        lib.qn_model_close(m)
+        raise NativeLoopUnavailableError(msg)
+    return int(m)
+
+
 class NativeLoop:
     """The native loop of ``flight`` (one vehicle, compiled backend, the FMU's batch extension).
 
@@ -207,28 +235,8 @@ class NativeLoop:
         out_ptrs = [self._omega.ctypes.data, self._block.ctypes.data, *(t.data_ptr() for t in self._state)]
         out_numel = [4, n_col, *(t.numel() for t in self._state)]
         self._keep = inputs  # the buffers the C side points into live as long as this object
-        n = len(inputs)
-        sizes, strides = np.zeros((n, MAX_DIM), np.int64), np.zeros((n, MAX_DIM), np.int64)
-        for i, t in enumerate(inputs):
-            sizes[i, : t.dim()], strides[i, : t.dim()] = t.shape, t.stride()
-        self._dims = (sizes, strides)
-        ptrs = (ctypes.c_void_p * n)(*(t.data_ptr() for t in inputs))
-        dst = (ctypes.c_void_p * len(out_ptrs))(*out_ptrs)
-        numel = np.array(out_numel, np.int64)
-        ndim = np.array([t.dim() for t in inputs], np.int64)
-        err = ctypes.create_string_buffer(600)
         assert cs.fn.path is not None
-        so = model_library(cs.fn.path)
-        self._m = self.lib.qn_model_open(
-            str(so).encode(), _torch_library().encode(), n, ptrs, ndim.ctypes.data, sizes.ctypes.data,
-            strides.ctypes.data, len(out_ptrs), dst, numel.ctypes.data, err, len(err),
-        )  # fmt: skip
-        if not self._m:
-            raise NativeLoopUnavailableError(err.value.decode())
-        if self.lib.qn_model_check(self._m):  # every output as announced, once
-            msg = self.lib.qn_model_error(self._m).decode()
-            self.close()
-            raise NativeLoopUnavailableError(msg)
+        self._m = _open_model(self.lib, model_library(cs.fn.path), inputs, out_ptrs, out_numel)
         w = self._w = _Window()
         w.dt, w.xd_in, w.b1d_in = f.dt, self._xd.data_ptr(), self._b1d.data_ptr()
         w.omega, w.block, w.n_col = self._omega.ctypes.data, self._block.ctypes.data, n_col
@@ -244,9 +252,10 @@ class NativeLoop:
         self.block = self._block  # the last period's block (what Flight freezes on a plant failure)
 
     def close(self) -> None:
-        if getattr(self, "_m", None):
+        """Free the C side's model container and handles (idempotent)."""
+        if getattr(self, "_m", 0):
             self.lib.qn_model_close(self._m)
-            self._m = None
+            self._m = 0
 
     def __del__(self) -> None:
         self.close()
@@ -302,6 +311,7 @@ class NativeLoop:
         tm = f.timing
         tm.controller, tm.logging, tm.plant = tm.controller + w.t_ctrl, tm.logging + w.t_log, tm.plant + w.t_plant
         tm.steps += flown
+        tm.native_steps += flown
         return done, why
 
 

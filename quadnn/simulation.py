@@ -49,6 +49,7 @@ class Timing:
     total: float = 0.0  # the whole flight, one-off builds excluded
     build: float = 0.0  # one-off builds (the compiled control period), not in ``total``
     steps: int = 0
+    native_steps: int = 0  # of ``steps``, those flown by the native loop (quadnn.native_loop)
 
     def per_step_us(self) -> dict[str, float]:
         n = max(self.steps, 1)

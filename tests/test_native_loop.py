@@ -1,0 +1,187 @@
+"""The one-vehicle loop in C (quadnn/native_loop.py, quadnn/csrc/loop1.c) flies exactly as the Python loop.
+
+Every comparison is to the bit: the C loop runs the same artifact on the same inputs and does the
+monitor's test, the log and the metrics with the same floating-point operations, so anything
+short of equality is a defect (a reordered sum, a wind sample drawn for the wrong period).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flights import make_run
+from quadnn.config import GustConf, WindConf
+from quadnn.native_loop import WINDOW, NativeLoop, WindAhead
+from quadnn.params import SimParams, Vehicle
+from quadnn.plant import BatchPlant
+from quadnn.simulation import Flight
+from quadnn.trajectory import Heading, circle, figure8, helix, hover, lissajous, reference_window, step
+from quadnn.wind import make_wind, wind_window
+from quadnn.wind.base import WindModel
+
+PAPER_WIND = WindConf(speed=8.0, turbulence="light", gust=GustConf(start=0.3, duration=0.2))
+
+
+def _fly(run, native: bool, progress=None):
+    """One vehicle of ``run``, by the native loop where it applies (``native``) or by Python."""
+    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        return Flight(run, plant, [run.sim.seed], np.zeros((1, 3)), native=native).fly(on_progress=progress)
+
+
+def _assert_same(a, b):
+    if a.timeseries is None:
+        assert b.timeseries is None
+    else:
+        pd.testing.assert_frame_equal(a.timeseries, b.timeseries, check_exact=True)
+    cols = [c for c in a.summary.columns if c not in ("wall_time", "real_time_factor", "build_time")]
+    pd.testing.assert_frame_equal(a.summary[cols], b.summary[cols], check_exact=True)
+
+
+@pytest.mark.slow  # (the compiled artifacts: ~40 s each the first time)
+@pytest.mark.parametrize("controller, log_every", [("adaptive", 1), ("geometric", 1), ("adaptive", 0), ("adaptive", 7)])
+def test_the_native_loop_flies_bit_for_bit_as_the_python_loop(controller, log_every):
+    # 0.9 s: over three wind windows (256 periods each) and the metrics' 256-row chunks, through the gust
+    sim = SimParams(duration=0.9, transient=0.2, backend="compiled", log_every=log_every, seed=5)
+    run = make_run(controller, trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim)
+    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    assert ref.timing.native_steps == 0 and nat.timing.native_steps == 450  # every period but the last row
+    _assert_same(ref, nat)
+    assert nat.summary.status[0] == "ok" and nat.timing.steps == ref.timing.steps == 450
+
+
+@pytest.mark.slow
+def test_a_divergence_is_handed_to_the_python_checks_and_kept_as_they_keep_it():
+    # the falling vehicle of test_closed_loop (omega_max too small for its weight): the native loop
+    # flies until the monitor's fast test fails, the Python step marks it, with the same log
+    weak = Vehicle(omega_max=500.0)
+    sim = SimParams(duration=3.0, transient=0.2, max_position_error=2.0, start_on_trajectory=False,
+                    backend="compiled")  # fmt: skip
+    run = make_run("geometric", vehicle=weak, trajectory=figure8(), wind=make_wind(None), sim=sim)
+    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    assert nat.timing.native_steps > 300  # natively until the period the fast test fails
+    _assert_same(ref, nat)
+    assert nat.summary.status[0] == "diverged" and "position error > 2.0 m" in nat.summary.reason[0]
+
+
+class _Burst(WindModel):
+    """A wind of ``speed`` m/s from ``t0`` on (no window of its own: one call per period)."""
+
+    def __init__(self, t0: float, speed: float) -> None:
+        self.t0, self.speed = t0, speed
+
+    def sampler(self, dt, rngs):
+        return lambda t: np.full((len(rngs), 3), self.speed if t >= self.t0 - 1e-12 else 1.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "speed, status, reason",
+    [
+        (np.nan, "failed", "non-finite wind at t=0.300 s"),  # the monitor's input check, in Python
+        (1e200, "diverged", "plant: vehicles [0] failed"),  # finite, but the FMU's state overflows: a plant error
+    ],
+)
+def test_a_bad_wind_stops_the_run_as_the_python_loop_stops_it(speed, status, reason):
+    sim = SimParams(duration=1.0, transient=0.1, backend="compiled")
+    run = make_run("adaptive", trajectory=hover((0, 0, -1)), wind=_Burst(0.3, speed), sim=sim)
+    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    assert nat.timing.native_steps >= 150
+    _assert_same(ref, nat)
+    s = nat.summary.iloc[0]
+    assert s.status == status and reason in s.reason, s.reason
+    assert s.t_end == pytest.approx(0.3 if status == "failed" else 0.302, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_progress_is_reported_as_the_period_by_period_loop_reports_it():
+    sim = SimParams(duration=0.6, transient=0.1, backend="compiled", log_every=0)
+    run = make_run("geometric", trajectory=figure8(), wind=make_wind(None), sim=sim)
+    seen = {True: [], False: []}
+    for native in (False, True):
+        _fly(run, native, progress=seen[native].append)
+    # 300 periods, a tick every 3: periods 0, 3, ..., 297
+    assert seen[True] == seen[False] == [k / 300 for k in range(0, 300, 3)]
+
+
+@pytest.mark.parametrize(
+    "traj",
+    [figure8(), circle(radius=2.0, period=7.0), lissajous(), helix(), hover((1, 2, -3)), step(),
+     figure8(yaw=0.4)],
+    ids=["figure8", "circle", "lissajous", "helix", "hover", "step", "figure8-yaw"],
+)  # fmt: skip
+def test_a_reference_window_equals_the_calls_it_replaces(traj):
+    dt = 1 / 500
+    ks = np.arange(3, 3 + 700)
+    xd, b1d = reference_window(traj, ks * dt)
+    for i, k in enumerate(ks):
+        x1, b1 = traj(int(k) * dt)  # exactly how Flight.step evaluates it
+        np.testing.assert_array_equal(xd[i], x1.numpy())
+        np.testing.assert_array_equal(np.broadcast_to(b1d, (len(ks), 3, 3))[i], b1.numpy())
+
+
+def test_a_turning_heading_is_evaluated_per_time():
+    from quadnn.trajectory import Sinusoid
+
+    traj = Sinusoid(amplitude=(1.0, 0, 0), omega=(1.0, 0, 0), heading=Heading(0.1, 0.5))
+    assert traj.window(np.zeros(2)) is None  # its torch path, not a numpy copy of it
+    xd, b1d = reference_window(traj, np.array([0.0, 0.25]))
+    np.testing.assert_array_equal(b1d[1], traj(0.25)[1].numpy())
+    assert b1d.shape == (2, 3, 3)
+
+
+@pytest.mark.parametrize(
+    "spec",
+    [
+        None,
+        {"kind": "constant", "velocity": [8.0, 1.0, 0.0]},
+        {"kind": "gust", "amplitude": [3.0, -1.0, 0.5], "start": 0.1, "duration": 0.4},
+        {"kind": "sinusoid", "amplitude": [1.0, 0.5, 0.2], "frequency": [0.7, 0.3, 2.0]},
+        {"kind": "dryden", "severity": "moderate"},
+        [{"kind": "constant", "velocity": [8.0, 0, 0]}, {"kind": "dryden"}, {"kind": "gust", "start": 0.2}],
+    ],
+    ids=["none", "constant", "gust", "sinusoid", "dryden", "sum"],
+)
+def test_a_wind_window_equals_the_calls_it_replaces(spec):
+    model, dt, B = make_wind(spec), 1 / 500, 3
+    one = model.sampler(dt, [np.random.default_rng(s) for s in range(B)])
+    many = model.sampler(dt, [np.random.default_rng(s) for s in range(B)])
+    # windows of uneven lengths across Dryden's refill (2048 periods for 3 vehicles) and the gust
+    got, k = [], 0
+    for n in (5, 300, 1800, 100, 900):
+        got.append(wind_window(many, (k + np.arange(n)) * dt))
+        k += n
+    got_all = np.concatenate(got)
+    want = np.stack([one(k * dt) for k in range(k)])
+    np.testing.assert_array_equal(got_all, want)
+    assert got_all.shape == (k, B, 3)
+
+
+def test_wind_drawn_ahead_reaches_the_loop_in_period_order():
+    model, dt = make_wind({"kind": "dryden"}), 1 / 500
+    calls = model.sampler(dt, [np.random.default_rng(1)])
+    ahead = WindAhead(model.sampler(dt, [np.random.default_rng(1)]))
+    want = [calls(k * dt) for k in range(40)]
+    np.testing.assert_array_equal(ahead.window(0, dt, 10), np.stack(want[:10]))
+    ahead.used(4)  # four flown natively, the fifth by a Python step, then a window again
+    np.testing.assert_array_equal(ahead(4, 4 * dt), want[4])
+    np.testing.assert_array_equal(ahead.window(5, dt, 20), np.stack(want[5:25]))
+    ahead.used(20)
+    np.testing.assert_array_equal(ahead(25, 25 * dt), want[25])  # nothing ahead: drawn now
+    ahead.window(26, dt, 3)
+    with pytest.raises(AssertionError, match="drawn ahead from period 26, asked for 27"):
+        ahead(27, 27 * dt)
+
+
+def test_the_native_loop_applies_to_one_compiled_vehicle_only():
+    from quadnn.native_loop import NativeLoopUnavailableError
+
+    for B, why in ((1, "not the compiled backend"), (2, "more than one vehicle")):
+        run = make_run("geometric", sim=SimParams(duration=0.02, transient=0.0, backend="eager"))
+        with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+            flight = Flight(run, plant, list(range(B)), np.zeros((B, 3)))
+            with pytest.raises(NativeLoopUnavailableError, match=why):
+                NativeLoop(flight)
+            assert flight.fly().timing.native_steps == 0
+    assert WINDOW <= 256  # a window stays within one chunk of the metrics' history (256 rows)
