@@ -4,7 +4,8 @@
 
 Prints two tables: (1) one vehicle at 500 Hz on one core, wall time per control step split into
 controller + networks (+ allocation), plant (FMU step) and logging, and the real-time factor of
-the whole run, for both backends; (2) vehicle-steps per second and wall time for batches flying
+the whole run, for both backends, the compiled one with the Python loop and the C loop
+(quadnn.native_loop; the default for one compiled vehicle); (2) vehicle-steps per second and wall time for batches flying
 the same scenario (no time series, online metrics only) on the compiled backend, the batch
 split over ``--workers`` processes, with the controller / plant / loop split per step of one
 process, and per vehicle in it (``us/veh``). The compiled artifacts are built first (once per machine,
@@ -61,19 +62,21 @@ def main() -> None:
     fly(run_of("adaptive", short), batch=BATCH_LAST_MIN)  # the batches' batch-last artifact
     print(f"compiled backend ready in {time.perf_counter() - t0:.1f} s (first build on a machine ~40 s per controller)")
 
-    print("\n(1) one vehicle, one core, time series logged every step")
+    print("\n(1) one vehicle, one core, time series logged every step (loop: C = quadnn.native_loop)")
     print(
-        f"{'controller':>10} {'backend':>9} {'ctrl+nets us':>13} {'plant us':>9} {'logging us':>11} "
+        f"{'controller':>10} {'backend':>9} {'loop':>6} {'ctrl+nets us':>13} {'plant us':>9} {'logging us':>11} "
         f"{'total us':>9} {'real-time factor':>17}"
     )
     for backend in [] if args.skip_single else args.backends.split(","):
-        for name in ("geometric", "adaptive"):
-            r = fly(run_of(name, replace(sim, backend=backend)))
-            t = r.timing.per_step_us()
-            print(
-                f"{name:>10} {backend:>9} {t['controller']:>13.0f} {t['plant']:>9.0f} {t['logging']:>11.0f} "
-                f"{t['total']:>9.0f} {args.duration / r.timing.total:>17.2f}"
-            )
+        for native in (False, True) if backend == "compiled" else (False,):
+            for name in ("geometric", "adaptive"):
+                r = fly(run_of(name, replace(sim, backend=backend)), native=native)
+                t = r.timing.per_step_us()
+                loop = "C" if r.timing.native_steps else "Python"
+                print(
+                    f"{name:>10} {backend:>9} {loop:>6} {t['controller']:>13.1f} {t['plant']:>9.1f} "
+                    f"{t['logging']:>11.1f} {t['total']:>9.1f} {args.duration / r.timing.total:>17.2f}"
+                )
     print(f"\n(2) batches, adaptive controller, compiled, no time series, up to {args.workers} process(es)")
     print(
         f"{'vehicles':>8} {'workers':>7} {'wall s':>8} {'vehicle-steps/s':>16} {'us/vehicle-step':>16} "

@@ -72,6 +72,7 @@ def fly(
     on_progress: Callable[[float], None] | None = None,
     workers: int = 1,
     threads: int = 1,
+    native: bool = True,
 ) -> FlightResult:
     """Fly ``batch`` vehicles of one validated run description (:func:`quadnn.config.build`).
 
@@ -81,7 +82,9 @@ def fly(
     start minus ``x_d(0)``. A vehicle that leaves the envelope stops, is marked ``diverged`` with
     the reason, and keeps what it logged. ``workers > 1`` splits the batch over that many
     processes (one core each); results are the same, vehicle by vehicle. ``threads`` steps the
-    plant instances on that many threads.
+    plant instances on that many threads. ``native``: fly in C where that applies (one vehicle,
+    compiled backend: :mod:`quadnn.native_loop`, the same results to the bit); ``False`` keeps
+    every period in Python.
     """
     seeds = [run.sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
     if len(seeds) != batch:
@@ -91,12 +94,12 @@ def fly(
     if need > 0.5:
         print(f"quadnn: the time series will need {need:.2f} GB", file=sys.stderr)
     if workers > 1 and batch > 1:
-        return _fly_in_processes(run, min(workers, batch), seeds, offsets)
+        return _fly_in_processes(run, min(workers, batch), seeds, offsets, native)
     gc_was_on = gc.isenabled()
     gc.disable()  # the loop makes no reference cycles: collections would only cost time (~3 %)
     try:
         with BatchPlant(batch, fmu_path=run.plant.path(), params=run.plant.params, threads=threads) as plant:
-            return Flight(run, plant, seeds, offsets).fly(progress, on_progress)
+            return Flight(run, plant, seeds, offsets, native).fly(progress, on_progress)
     finally:
         if gc_was_on:
             gc.enable()
@@ -247,13 +250,15 @@ class Flight:
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def _fly_group(job: tuple[Run, list[int], np.ndarray]) -> FlightResult:
-    run, seeds, offsets = job
+def _fly_group(job: tuple[Run, list[int], np.ndarray, bool]) -> FlightResult:
+    run, seeds, offsets, native = job
     torch.set_num_threads(1)
-    return fly(run, batch=len(seeds), seeds=seeds, x0_offsets=offsets)
+    return fly(run, batch=len(seeds), seeds=seeds, x0_offsets=offsets, native=native)
 
 
-def _fly_in_processes(run: Run, workers: int, seeds: list[int], offsets: np.ndarray) -> FlightResult:
+def _fly_in_processes(
+    run: Run, workers: int, seeds: list[int], offsets: np.ndarray, native: bool = True
+) -> FlightResult:
     """:func:`fly` with the batch split over ``workers`` spawned processes; results merged in vehicle order."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
@@ -262,7 +267,7 @@ def _fly_in_processes(run: Run, workers: int, seeds: list[int], offsets: np.ndar
         raise ValueError("workers > 1 needs an unbatched trajectory")
     t0 = time.perf_counter()
     bounds = np.linspace(0, len(seeds), workers + 1).astype(int)
-    jobs = [(run, seeds[a:b], offsets[a:b]) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+    jobs = [(run, seeds[a:b], offsets[a:b], native) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
     # one thread per process for every numerical library: idle BLAS threads spin and take the
     # cores the other workers need (the children read these when they start)
     saved = {k: os.environ.get(k) for k in _THREAD_VARS}
@@ -286,6 +291,7 @@ def _merge(parts: list[FlightResult], bounds: np.ndarray, duration: float, wall:
         for k in ("controller", "plant", "logging"):
             setattr(timing, k, getattr(timing, k) + getattr(r.timing, k) / len(parts))
     timing.steps = max(r.timing.steps for r in parts)
+    timing.native_steps = max(r.timing.native_steps for r in parts)
     timing.total = wall - timing.build
     summaries, series = [], []
     for a, r in zip(bounds[:-1], parts, strict=True):
