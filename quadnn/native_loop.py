@@ -81,7 +81,7 @@ def library() -> ctypes.CDLL:
             cache.record(path)
     lib = ctypes.CDLL(str(path))
     lib.qn_model_open.restype = ctypes.c_void_p
-    lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_void_p,
+    lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_int64, ctypes.c_void_p,
                                   ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int64,
                                   ctypes.c_void_p, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int64]  # fmt: skip
     lib.qn_model_close.argtypes = [ctypes.c_void_p]
@@ -124,13 +124,13 @@ class _Window(ctypes.Structure):
     I = ctypes.c_int64  # noqa: E741
     D = ctypes.c_double
     _fields_ = [
-        ("k0", I), ("n", I), ("dt", D), ("wind", P), ("xd", P), ("b1d", P), ("xd_in", P), ("b1d_in", P),
-        ("omega", P), ("block", P), ("n_col", I), ("out", P), ("n_outputs", I), ("n_states", I), ("r33", I),
-        ("deltas", I), ("n_deltas", I), ("step", P), ("comps", P), ("inputs", P), ("omega_in", I), ("vw_in", I),
-        ("vr", P), ("n_vr", I), ("status", P), ("time", D), ("limit", D), ("ex_norm", I), ("eR_norm", I),
-        ("saturated", I), ("log", P), ("log_every", I), ("n_log_cols", I), ("log_t", I), ("log_state", I),
-        ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I), ("h", P), ("j", I),
-        ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
+        ("k0", I), ("n", I), ("dt", D), ("B", I), ("batch_last", I), ("start", P), ("size", P), ("wind", P),
+        ("xd", P), ("b1d", P), ("n_col", I), ("out", P), ("n_outputs", I), ("n_states", I), ("r33", I),
+        ("deltas", I), ("n_deltas", I), ("step", P), ("comps", P), ("inputs", P), ("n_inputs", I), ("omega_in", I),
+        ("vw_in", I), ("vr", P), ("n_vr", I), ("status", P), ("time", D), ("limit", D), ("ex_norm", I),
+        ("eR_norm", I), ("saturated", I), ("log", P), ("log_every", I), ("n_log_cols", I), ("log_t", I),
+        ("log_state", I), ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I),
+        ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
     ]  # fmt: skip
 
 
@@ -171,24 +171,24 @@ class WindAhead:
             self._ahead = self._ahead[n:] if n < len(self._ahead) else None
 
 
-def _open_model(
-    lib: ctypes.CDLL, so: Path, inputs: list[torch.Tensor], out_ptrs: list[int], out_numel: list[int]
-) -> int:
-    """The artifact ``so`` opened in C with its inputs bound to ``inputs``' memory (sizes and
-    strides as they are) and output ``i`` copied to ``out_ptrs[i]`` (``out_numel[i]`` doubles);
-    one checked dry run. Returns the ``qn_model`` handle."""
-    n = len(inputs)
+def _open_model(lib: ctypes.CDLL, so: Path, inputs: list[list[torch.Tensor]], outputs: list[list[Any]]) -> int:
+    """The artifact ``so`` opened in C with the inputs of chunk ``c`` bound to ``inputs[c]``'s memory
+    (sizes and strides as they are) and its output ``o`` copied to ``outputs[c][o]`` (a dense
+    tensor or array of as many doubles); one checked dry run. Returns the ``qn_model`` handle."""
+    flat_in = [t for chunk in inputs for t in chunk]
+    flat_out = [o for chunk in outputs for o in chunk]
+    n = len(flat_in)
     sizes, strides = np.zeros((n, MAX_DIM), np.int64), np.zeros((n, MAX_DIM), np.int64)
-    for i, t in enumerate(inputs):
+    for i, t in enumerate(flat_in):
         sizes[i, : t.dim()], strides[i, : t.dim()] = t.shape, t.stride()
-    ptrs = (ctypes.c_void_p * n)(*(t.data_ptr() for t in inputs))
-    dst = (ctypes.c_void_p * len(out_ptrs))(*out_ptrs)
-    numel = np.array(out_numel, np.int64)
-    ndim = np.array([t.dim() for t in inputs], np.int64)
+    ptrs = (ctypes.c_void_p * n)(*(t.data_ptr() for t in flat_in))
+    dst = (ctypes.c_void_p * len(flat_out))(*(_address(o) for o in flat_out))
+    numel = np.array([o.size if isinstance(o, np.ndarray) else o.numel() for o in flat_out], np.int64)
+    ndim = np.array([t.dim() for t in flat_in], np.int64)
     err = ctypes.create_string_buffer(600)
     m = lib.qn_model_open(
-        str(so).encode(), _torch_library().encode(), n, ptrs, ndim.ctypes.data, sizes.ctypes.data,
-        strides.ctypes.data, len(out_ptrs), dst, numel.ctypes.data, err, len(err),
+        str(so).encode(), _torch_library().encode(), len(inputs), len(inputs[0]), ptrs, ndim.ctypes.data,
+        sizes.ctypes.data, strides.ctypes.data, len(outputs[0]), dst, numel.ctypes.data, err, len(err),
     )  # fmt: skip
     if not m:
         raise NativeLoopUnavailableError(err.value.decode())
@@ -199,57 +199,84 @@ def _open_model(
     return int(m)
 
 
-class NativeLoop:
-    """The native loop of ``flight`` (one vehicle, compiled backend, the FMU's batch extension).
+def _address(buf: Any) -> int:
+    return int(buf.ctypes.data) if isinstance(buf, np.ndarray) else int(buf.data_ptr())
 
-    :meth:`fly` flies a window; what it needs from the flight (buffers, offsets) is bound in the
-    constructor, which raises :class:`NativeLoopUnavailableError` where the loop does not apply.
+
+def _why_not(flight: Flight) -> str:
+    """Why the native loop does not apply to ``flight`` (empty: it does)."""
+    f, plant, cs = flight, flight.plant, flight.control
+    return (
+        "not the compiled backend" if cs.backend != "compiled"
+        else "an FMU without the batch extension" if plant._fn is None
+        else "plant threads" if len(plant._chunks) != 1
+        else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2
+        else "no artifact file" if cs.fn.path is None
+        else ""
+    )  # fmt: skip
+
+
+class NativeLoop:
+    """The native loop of ``flight`` (compiled backend, the FMU's batch extension, one plant thread;
+    a batch shares one reference).
+
+    The vehicles run as the control step's chunks (:attr:`quadnn.period.ControlStep._slices`),
+    one artifact call each, in the artifact's layout (batch-last or batch-first): this loop
+    stages each chunk's plant states, reference, rotor speeds and block in its own buffers.
+    :meth:`fly` flies a window; the constructor binds the buffers and raises
+    :class:`NativeLoopUnavailableError` where the loop does not apply.
     """
 
     def __init__(self, flight: Flight) -> None:
-        f, plant, cs = flight, flight.plant, flight.control
-        why = (
-            "more than one vehicle" if f.B != 1
-            else "not the compiled backend" if cs.backend != "compiled"
-            else "not a static artifact" if cs.fn.batch_last or cs.fn.path is None
-            else "an FMU without the batch extension" if plant._fn is None
-            else "plant threads" if len(plant._chunks) != 1
-            else ""
-        )  # fmt: skip
+        why = _why_not(flight)
         if why:
             raise NativeLoopUnavailableError(why)
-        self.flight = f
-        self.lib = library()
-        rec, mon = f.recorder, f.monitor
-        self._xd = torch.zeros(1, 5, 3, dtype=torch.float64)
-        self._b1d = torch.zeros(1, 3, 3, dtype=torch.float64)
-        n_col = len(cs.columns)
-        self._omega, self._block = np.zeros((1, 4)), np.zeros((1, n_col))
-        # the controller state in tensors of this loop's own, bound once (see _sync)
-        self._state = [t.clone(memory_format=torch.contiguous_format) for t in cs._chunks[0]]
-        cs._chunks[0] = list(self._state)
-        y = torch.from_numpy(plant.out)[:, layout.STATE]
-        inputs = [y, self._xd, self._b1d, *cs._p_leaves, *self._state]
-        if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in inputs):
+        f, cs, rec = flight, flight.control, flight.recorder
+        self.flight, self.lib = f, library()
+        last, n_col, zeros = cs.fn.batch_last, len(cs.columns), torch.zeros
+        self._slices = list(cs._slices)
+        shape = (lambda r, n: (*r, n)) if last else (lambda r, n: (n, *r))
+        inputs: list[list[torch.Tensor]] = []
+        outputs: list[list[Any]] = []
+        self._state: list[list[torch.Tensor]] = []
+        self._blocks: list[np.ndarray] = []
+        for c, s in enumerate(self._slices):
+            n = s.stop - s.start
+            staged = [zeros(shape(r, n), dtype=torch.float64) for r in ((layout.N_STATES,), (5, 3), (3, 3))]
+            # the controller state in tensors of this loop's own, bound once (see _sync)
+            state = [t.clone(memory_format=torch.contiguous_format) for t in cs._chunks[c]]
+            cs._chunks[c] = list(state)
+            inputs.append([*staged, *cs._p_leaves, *state])
+            self._blocks.append(np.zeros(shape((n_col,), n)))
+            outputs.append([np.zeros(shape((4,), n)), self._blocks[-1], *state])
+            self._state.append(state)
+        if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in inputs[0]):
             raise NativeLoopUnavailableError("an input that is not float64")
-        out_ptrs = [self._omega.ctypes.data, self._block.ctypes.data, *(t.data_ptr() for t in self._state)]
-        out_numel = [4, n_col, *(t.numel() for t in self._state)]
-        self._keep = inputs  # the buffers the C side points into live as long as this object
-        assert cs.fn.path is not None
-        self._m = _open_model(self.lib, model_library(cs.fn.path), inputs, out_ptrs, out_numel)
+        self._keep = (inputs, outputs)  # the buffers the C side points into live as long as this object
+        self._m = _open_model(self.lib, model_library(cs.fn.path), inputs, outputs)  # type: ignore[arg-type]
+        self._starts = np.array([s.start for s in self._slices], np.int64)
+        self._sizes = np.array([s.stop - s.start for s in self._slices], np.int64)
         w = self._w = _Window()
-        w.dt, w.xd_in, w.b1d_in = f.dt, self._xd.data_ptr(), self._b1d.data_ptr()
-        w.omega, w.block, w.n_col = self._omega.ctypes.data, self._block.ctypes.data, n_col
+        w.dt, w.B, w.batch_last = f.dt, f.B, int(last)
+        w.start, w.size, w.n_col = self._starts.ctypes.data, self._sizes.ctypes.data, n_col
         w.n_states, w.r33 = layout.N_STATES, layout.OUTPUT_INDEX["R_33"]
         w.deltas, w.n_deltas = rec._out_deltas.start, rec._out_deltas.stop - rec._out_deltas.start
-        w.omega_in, w.vw_in = layout.IN["omega"].start, layout.IN["vw"].start
-        w.limit = mon.limit
+        w.n_inputs, w.omega_in, w.vw_in = len(layout.INPUTS), layout.IN["omega"].start, layout.IN["vw"].start
+        w.limit = f.monitor.limit
         w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
-        s = rec.seg
+        seg = rec.seg
         w.log_every, w.n_log_cols, w.n_block = max(rec.log_every, 1), len(rec.columns), rec.n_block
-        w.log_t, w.log_state, w.log_ref = s["t"].start, s["state"].start, s["reference"].start
-        w.log_block, w.log_vw, w.log_deltas = s["block"].start, s["vw"].start, s["Delta1"].start
-        self.block = self._block  # the last period's block (what Flight freezes on a plant failure)
+        w.log_t, w.log_state, w.log_ref = seg["t"].start, seg["state"].start, seg["reference"].start
+        w.log_block, w.log_vw, w.log_deltas = seg["block"].start, seg["vw"].start, seg["Delta1"].start
+        # periods per window: the window's wind, (n, B, 3), within ~6 MB
+        self.window = int(min(WINDOW, max(1, (1 << 18) // f.B)))
+
+    @property
+    def block(self) -> np.ndarray:
+        """The last period's block, ``(B, len(columns))`` (what Flight freezes on a plant failure)."""
+        if self._w.batch_last:
+            return np.concatenate(self._blocks, axis=1).T
+        return np.concatenate(self._blocks, axis=0)
 
     def close(self) -> None:
         """Free the C side's model container and handles (idempotent)."""
@@ -261,12 +288,12 @@ class NativeLoop:
         self.close()
 
     def _sync(self) -> None:
-        """The controller state back into this loop's tensors if a Python step replaced them."""
-        chunk = self.flight.control._chunks[0]
-        for i, (mine, cur) in enumerate(zip(self._state, chunk, strict=True)):
-            if cur is not mine:
-                mine.copy_(cur)
-                chunk[i] = mine
+        """The controller state back into this loop's tensors where a Python step replaced them."""
+        for mine_c, chunk in zip(self._state, self.flight.control._chunks, strict=True):
+            for i, (mine, cur) in enumerate(zip(mine_c, chunk, strict=True)):
+                if cur is not mine:
+                    mine.copy_(cur)
+                    chunk[i] = mine
 
     def applies(self) -> bool:
         """Whether the next period may be flown natively: every vehicle flying, no plant change pending."""
@@ -274,18 +301,18 @@ class NativeLoop:
         return bool(f.monitor.alive.all()) and not f.active_stale and f.plant._all
 
     def fly(self, k0: int, n: int) -> tuple[int, int]:
-        """Periods ``k0 ..`` (at most ``n``, within one metrics chunk); returns ``(done, why)``:
-        ``why`` 0 all flown, 1 period ``k0 + done`` left to the Python step, 2 the plant failed in
-        period ``k0 + done`` (all of it but the plant flown)."""
+        """Periods ``k0 ..`` (at most ``n``, within one window and one metrics chunk); returns
+        ``(done, why)``: ``why`` 0 all flown, 1 period ``k0 + done`` left to the Python step, 2 the
+        plant failed in period ``k0 + done`` (all of it but the plant flown)."""
         f, plant, rec = self.flight, self.flight.plant, self.flight.recorder
         met = rec.metrics
-        n = min(n, len(met.h) - met.j)
+        n = min(n, self.window, len(met.h) - met.j)
         self._sync()
         ts = (k0 + np.arange(n)) * f.dt
         xd, b1d = reference_window(f.run.trajectory, ts)
         xd = np.ascontiguousarray(xd.reshape(n, 15))
         b1d = np.ascontiguousarray(np.broadcast_to(b1d, (n, *b1d.shape[-2:])).reshape(n, 9))
-        vw = f.wind.window(k0, f.dt, n).reshape(n, 3)
+        vw = f.wind.window(k0, f.dt, n)
         w = self._w
         w.k0, w.n, w.wind, w.xd, w.b1d = k0, n, vw.ctypes.data, xd.ctypes.data, b1d.ctypes.data
         w.out, w.n_outputs = plant.out.ctypes.data, plant.out.shape[1]
@@ -320,6 +347,6 @@ def native_loop(flight: Flight) -> NativeLoop | None:
     try:
         return NativeLoop(flight)
     except NativeLoopUnavailableError as exc:
-        if flight.B == 1 and flight.control.backend == "compiled":
+        if flight.control.backend == "compiled":
             print(f"quadnn: the one-vehicle loop runs in Python ({exc})", file=sys.stderr)
         return None

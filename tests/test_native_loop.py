@@ -24,10 +24,13 @@ from quadnn.wind.base import WindModel
 PAPER_WIND = WindConf(speed=8.0, turbulence="light", gust=GustConf(start=0.3, duration=0.2))
 
 
-def _fly(run, native: bool, progress=None):
-    """One vehicle of ``run``, by the native loop where it applies (``native``) or by Python."""
-    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
-        return Flight(run, plant, [run.sim.seed], np.zeros((1, 3)), native=native).fly(on_progress=progress)
+def _fly(run, native: bool, progress=None, B: int = 1):
+    """``B`` vehicles of ``run`` (seeds and starts of their own), by the native loop where it
+    applies (``native``) or by Python."""
+    offsets = 0.05 * np.random.default_rng(0).standard_normal((B, 3))
+    seeds = [run.sim.seed + i for i in range(B)]
+    with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        return Flight(run, plant, seeds, offsets, native=native).fly(on_progress=progress)
 
 
 def _assert_same(a, b):
@@ -40,15 +43,24 @@ def _assert_same(a, b):
 
 
 @pytest.mark.slow  # (the compiled artifacts: ~40 s each the first time)
-@pytest.mark.parametrize("controller, log_every", [("adaptive", 1), ("geometric", 1), ("adaptive", 0), ("adaptive", 7)])
-def test_the_native_loop_flies_bit_for_bit_as_the_python_loop(controller, log_every):
+@pytest.mark.parametrize(
+    "controller, B, log_every",
+    [
+        ("adaptive", 1, 1), ("geometric", 1, 1), ("adaptive", 1, 0), ("adaptive", 1, 7),  # the static artifact
+        ("adaptive", 3, 1),  # the dynamic batch-first one
+        ("adaptive", 16, 1), ("adaptive", 600, 3),  # batch-last: one chunk, two chunks of 300
+    ],
+)  # fmt: skip
+def test_the_native_loop_flies_bit_for_bit_as_the_python_loop(controller, B, log_every):
     # 0.9 s: over three wind windows (256 periods each) and the metrics' 256-row chunks, through the gust
     sim = SimParams(duration=0.9, transient=0.2, backend="compiled", log_every=log_every, seed=5)
     run = make_run(controller, trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim)
-    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    ref, nat = _fly(run, native=False, B=B), _fly(run, native=True, B=B)
     assert ref.timing.native_steps == 0 and nat.timing.native_steps == 450  # every period but the last row
     _assert_same(ref, nat)
-    assert nat.summary.status[0] == "ok" and nat.timing.steps == ref.timing.steps == 450
+    assert (nat.summary.status == "ok").all() and nat.timing.steps == ref.timing.steps == 450
+    if B > 1:  # the vehicles flew flights of their own
+        assert nat.summary.rmse_ex.nunique() == B
 
 
 @pytest.mark.slow
@@ -174,14 +186,27 @@ def test_wind_drawn_ahead_reaches_the_loop_in_period_order():
         ahead(27, 27 * dt)
 
 
-def test_the_native_loop_applies_to_one_compiled_vehicle_only():
+def test_the_native_loop_applies_to_the_compiled_backend_only():
     from quadnn.native_loop import NativeLoopUnavailableError
 
-    for B, why in ((1, "not the compiled backend"), (2, "more than one vehicle")):
+    for B in (1, 2):
         run = make_run("geometric", sim=SimParams(duration=0.02, transient=0.0, backend="eager"))
         with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
             flight = Flight(run, plant, list(range(B)), np.zeros((B, 3)))
-            with pytest.raises(NativeLoopUnavailableError, match=why):
+            with pytest.raises(NativeLoopUnavailableError, match="not the compiled backend"):
                 NativeLoop(flight)
             assert flight.fly().timing.native_steps == 0
     assert WINDOW <= 256  # a window stays within one chunk of the metrics' history (256 rows)
+
+
+@pytest.mark.slow
+def test_a_batch_in_which_some_vehicles_stop_flies_as_the_python_loop_flies_it():
+    # a tight envelope (starts 5 cm std off the trajectory, gusts, against 15 cm): one of the 16 stops
+    # at 0.756 s, in period 378; the native loop hands that period to Python, which flies the rest
+    sim = SimParams(duration=0.9, transient=0.2, backend="compiled", max_position_error=0.15, seed=2)
+    run = make_run("adaptive", trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim)
+    ref, nat = _fly(run, native=False, B=16), _fly(run, native=True, B=16)
+    _assert_same(ref, nat)
+    status = nat.summary.status
+    assert (status == "diverged").sum() == 1 and nat.summary.t_end.min() == pytest.approx(0.756)
+    assert nat.timing.native_steps == 378

@@ -1,4 +1,4 @@
-/* The closed loop of one vehicle on the compiled backend, in C (quadnn/native_loop.py).
+/* The closed loop on the compiled backend, in C (quadnn/native_loop.py).
 
    One call flies a window of control periods exactly as quadnn.simulation.Flight.step does, in
    the same order and with the same floating-point operations, without the ~50 Python-level
@@ -42,7 +42,6 @@ typedef int32_t (*code_fn)(void);
 typedef int (*batch_step_fn)(void **, size_t, const double *, double, double, const unsigned *, size_t, double *,
                              size_t, int *);
 
-#define QN_MAX_IO 512
 #define QN_MAX_DIM 8
 
 typedef struct {
@@ -58,40 +57,44 @@ typedef struct {
     shape_fn strides;
     shape_fn sizes;
     del_tensor_fn del_tensor;
-    size_t n_in, n_out;
-    Handle in[QN_MAX_IO];      /* persistent handles over the caller's input buffers */
-    double *dst[QN_MAX_IO];    /* where output i is copied (omega, block, then the state) */
-    int64_t count[QN_MAX_IO];  /* and how many doubles it holds */
-    Handle out[QN_MAX_IO];     /* the last run's outputs, until released */
-    int holding;
+    size_t n_chunks, n_in, n_out;
+    Handle *in;       /* [chunk][n_in] persistent handles over the caller's input buffers */
+    double **src;     /* [chunk][n_in] their data */
+    double **dst;     /* [chunk][n_out] where output o is copied (omega, block, then the state) */
+    int64_t *count;   /* [chunk][n_out] and how many doubles it holds */
+    Handle *out;      /* [chunk][n_out] the last runs' outputs, until released */
+    size_t holding;   /* chunks whose outputs are held */
     char error[600];
 } qn_model;
 
-/* One window of periods; the field order is mirrored by native_loop._Window (ctypes). */
+/* One window of periods; the field order is mirrored by native_loop._Window (ctypes). The
+   vehicles are n_chunks consecutive chunks (start, size), one artifact call each; the model's
+   inputs 0, 1, 2 (y, xd, b1d) and outputs 0, 1 (omega, block) of a chunk are staged here,
+   batch-last ((r, size): the artifact's quadnn.batchlast layout) or batch-first ((size, r)). */
 typedef struct {
     int64_t k0, n;        /* periods k0 .. k0 + n - 1 */
     double dt;            /* s */
-    const double *wind;   /* (n, 3) m/s */
-    const double *xd;     /* (n, 15): the reference jet, (5, 3) row-major */
+    int64_t B, batch_last;
+    const int64_t *start, *size; /* per chunk */
+    const double *wind;   /* (n, B, 3) m/s */
+    const double *xd;     /* (n, 15): the reference jet, (5, 3) row-major, shared by the vehicles */
     const double *b1d;    /* (n, 9) */
-    double *xd_in, *b1d_in; /* the model's reference inputs (15, 9) */
-    double *omega, *block;  /* the model's outputs as copied: (4,), (n_col,) */
-    int64_t n_col;
-    double *out;          /* plant outputs (n_outputs,), the states first; also the model's y */
+    int64_t n_col;        /* of the block */
+    double *out;          /* plant outputs (B, n_outputs), the states first */
     int64_t n_outputs, n_states, r33, deltas, n_deltas;
     batch_step_fn step;
     void **comps;
-    double *inputs;       /* plant inputs (one row) */
-    int64_t omega_in, vw_in;
+    double *inputs;       /* plant inputs (B, n_inputs) */
+    int64_t n_inputs, omega_in, vw_in;
     const unsigned *vr;
     int64_t n_vr;
     int *status;
     double time;          /* the plant's time, advanced by dt per period */
     double limit;         /* m, max_position_error */
     int64_t ex_norm, eR_norm, saturated; /* block columns */
-    double *log;          /* (n_log, n_log_cols) or NULL */
+    double *log;          /* (n_log, B, n_log_cols) or NULL */
     int64_t log_every, n_log_cols, log_t, log_state, log_ref, log_block, n_block, log_vw, log_deltas;
-    double *h;            /* the metrics history (chunk, 4), row j next */
+    double *h;            /* the metrics history (chunk, 4, B), row j next */
     int64_t j;
     int64_t done, why;    /* periods completed; 0 all, 1 monitor (period k0+done not flown), 2 plant
                              failed in period k0+done (everything but the plant done), -1 error */
@@ -109,35 +112,48 @@ static void *sym(void *lib, const char *name, char *err, size_t n) {
 }
 
 static void release(qn_model *m) {
-    if (!m->holding) return;
-    for (size_t i = 0; i < m->n_out; i++) m->del_tensor(m->out[i]);
+    for (size_t c = 0; c < m->holding; c++)
+        for (size_t o = 0; o < m->n_out; o++) m->del_tensor(m->out[c * m->n_out + o]);
     m->holding = 0;
 }
 
 void qn_model_close(qn_model *m) {
     if (!m) return;
-    release(m);
-    for (size_t i = 0; i < m->n_in; i++)
-        if (m->in[i]) m->del_tensor(m->in[i]);
+    if (m->out) release(m);
+    if (m->in)
+        for (size_t i = 0; i < m->n_chunks * m->n_in; i++)
+            if (m->in[i]) m->del_tensor(m->in[i]);
     if (m->container) m->del(m->container);
     if (m->model_lib) dlclose(m->model_lib);
     if (m->torch_lib) dlclose(m->torch_lib);
+    free(m->in);
+    free(m->src);
+    free(m->dst);
+    free(m->count);
+    free(m->out);
     free(m);
 }
 
-/* Open the artifact's library and bind its inputs: input i is a float64 tensor at in_data[i]
-   with in_ndim[i] dimensions, sizes and strides (elements) in rows i of in_sizes/in_strides
-   (QN_MAX_DIM each); output i is copied to out_dst[i], out_numel[i] doubles. */
-qn_model *qn_model_open(const char *model_so, const char *torch_so, int64_t n_in, double **in_data,
+/* Open the artifact's library and bind its inputs, chunk by chunk: input i of chunk c is a
+   float64 tensor at in_data[c n_in + i] with in_ndim[.] dimensions, sizes and strides (elements)
+   in rows c n_in + i of in_sizes/in_strides (QN_MAX_DIM each); output o of chunk c is copied to
+   out_dst[c n_out + o], out_numel[.] doubles. */
+qn_model *qn_model_open(const char *model_so, const char *torch_so, int64_t n_chunks, int64_t n_in, double **in_data,
                         const int64_t *in_ndim, const int64_t *in_sizes, const int64_t *in_strides, int64_t n_out,
                         double **out_dst, const int64_t *out_numel, char *err, int64_t err_len) {
-    size_t en = (size_t)err_len;
-    if (n_in > QN_MAX_IO || n_out > QN_MAX_IO) {
-        fail(err, en, "too many inputs or outputs for the native loop", NULL);
-        return NULL;
-    }
+    size_t en = (size_t)err_len, ni = (size_t)(n_chunks * n_in), no = (size_t)(n_chunks * n_out);
     qn_model *m = calloc(1, sizeof *m);
     if (!m) return NULL;
+    m->in = calloc(ni, sizeof *m->in);
+    m->src = calloc(ni, sizeof *m->src);
+    m->dst = calloc(no, sizeof *m->dst);
+    m->count = calloc(no, sizeof *m->count);
+    m->out = calloc(no, sizeof *m->out);
+    if (!(m->in && m->src && m->dst && m->count && m->out)) {
+        fail(err, en, "out of memory", NULL);
+        qn_model_close(m);
+        return NULL;
+    }
     m->torch_lib = dlopen(torch_so, RTLD_NOW | RTLD_NOLOAD);
     if (!m->torch_lib) m->torch_lib = dlopen(torch_so, RTLD_NOW);
     m->model_lib = m->torch_lib ? dlopen(model_so, RTLD_NOW | RTLD_LOCAL) : NULL;
@@ -171,8 +187,11 @@ qn_model *qn_model_open(const char *model_so, const char *torch_so, int64_t n_in
         qn_model_close(m);
         return NULL;
     }
+    m->n_chunks = (size_t)n_chunks;
     m->n_in = (size_t)n_in;
-    for (size_t i = 0; i < m->n_in; i++) {
+    m->n_out = (size_t)n_out;
+    for (size_t i = 0; i < ni; i++) {
+        m->src[i] = in_data[i];
         if (from_blob(in_data[i], in_ndim[i], in_sizes + QN_MAX_DIM * i, in_strides + QN_MAX_DIM * i, 0, f64(),
                       cpu(), 0, &m->in[i])) {
             m->in[i] = NULL;
@@ -181,10 +200,9 @@ qn_model *qn_model_open(const char *model_so, const char *torch_so, int64_t n_in
             return NULL;
         }
     }
-    m->n_out = (size_t)n_out;
-    for (size_t i = 0; i < m->n_out; i++) {
-        m->dst[i] = out_dst[i];
-        m->count[i] = out_numel[i];
+    for (size_t o = 0; o < no; o++) {
+        m->dst[o] = out_dst[o];
+        m->count[o] = out_numel[o];
     }
     return m;
 }
@@ -202,32 +220,32 @@ static int dense(qn_model *m, Handle t) {
     return 1;
 }
 
-/* Run the artifact once on the bound inputs; the outputs are held until release(). With
-   check set, every output must be dense with the announced number of doubles. */
-static int model_run(qn_model *m, int check) {
-    Handle in[QN_MAX_IO];
+/* Run chunk c of the artifact on its bound inputs; its outputs are held until release() (chunks
+   are run in order). With check set, every output must be dense with the announced count. */
+static int model_run(qn_model *m, size_t c, int check) {
+    Handle in[m->n_in];
+    Handle *bound = m->in + c * m->n_in, *out = m->out + c * m->n_out;
     for (size_t i = 0; i < m->n_in; i++) {
-        if (m->new_handle(m->in[i], &in[i])) {
+        if (m->new_handle(bound[i], &in[i])) {
             for (size_t j = 0; j < i; j++) m->del_tensor(in[j]);
             fail(m->error, sizeof m->error, "aoti_torch_new_tensor_handle failed", NULL);
             return -1;
         }
     }
-    if (m->run(m->container, in, m->n_in, m->out, m->n_out, NULL, NULL)) { /* (inputs stolen) */
+    if (m->run(m->container, in, m->n_in, out, m->n_out, NULL, NULL)) { /* (inputs stolen) */
         const char *msg = NULL;
         if (m->last_error) m->last_error(&msg);
         fail(m->error, sizeof m->error, "the control period's artifact failed", msg);
         return -1;
     }
-    m->holding = 1;
+    m->holding = c + 1;
     if (check) {
-        for (size_t i = 0; i < m->n_out; i++) {
+        for (size_t o = 0; o < m->n_out; o++) {
             int64_t n = -1;
-            m->numel(m->out[i], &n);
-            if (n != m->count[i] || !dense(m, m->out[i])) {
-                snprintf(m->error, sizeof m->error, "output %zu: %lld doubles or not dense, expected %lld", i,
-                         (long long)n, (long long)m->count[i]);
-                release(m);
+            m->numel(out[o], &n);
+            if (n != m->count[c * m->n_out + o] || !dense(m, out[o])) {
+                snprintf(m->error, sizeof m->error, "output %zu: %lld doubles or not dense, expected %lld", o,
+                         (long long)n, (long long)m->count[c * m->n_out + o]);
                 return -1;
             }
         }
@@ -235,15 +253,21 @@ static int model_run(qn_model *m, int check) {
     return 0;
 }
 
-static void copy_out(qn_model *m, size_t i) {
+static void copy_out(qn_model *m, size_t c, size_t o) {
     void *p = NULL;
+    size_t i = c * m->n_out + o;
     m->data_ptr(m->out[i], &p);
     memmove(m->dst[i], p, (size_t)m->count[i] * sizeof(double));
 }
 
-/* One checked run whose outputs are copied but whose state is not committed (a dry run). */
+/* One checked run of every chunk, nothing committed (a dry run). */
 int qn_model_check(qn_model *m) {
-    if (model_run(m, 1)) return -1;
+    for (size_t c = 0; c < m->n_chunks; c++) {
+        if (model_run(m, c, 1)) {
+            release(m);
+            return -1;
+        }
+    }
     release(m);
     return 0;
 }
@@ -260,56 +284,117 @@ static double now(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Element (r, vehicle b of its chunk) of a staged chunk array of r_n rows. */
+static inline size_t at(const qn_window *w, int64_t size, int64_t r, int64_t r_n, int64_t b) {
+    return (size_t)(w->batch_last ? r * size + b : b * r_n + r);
+}
+
+/* The model's y, xd, b1d of every chunk from the plant outputs and the shared reference. */
+static void stage_inputs(qn_model *m, const qn_window *w, const double *xd, const double *b1d) {
+    for (size_t c = 0; c < m->n_chunks; c++) {
+        const int64_t s0 = w->start[c], sz = w->size[c];
+        double *y = m->src[c * m->n_in], *x = m->src[c * m->n_in + 1], *b = m->src[c * m->n_in + 2];
+        for (int64_t v = 0; v < sz; v++) {
+            const double *o = w->out + (s0 + v) * w->n_outputs;
+            for (int64_t r = 0; r < w->n_states; r++) y[at(w, sz, r, w->n_states, v)] = o[r];
+            for (int64_t r = 0; r < 15; r++) x[at(w, sz, r, 15, v)] = xd[r];
+            for (int64_t r = 0; r < 9; r++) b[at(w, sz, r, 9, v)] = b1d[r];
+        }
+    }
+}
+
+/* DivergenceMonitor.all_fine on every vehicle (a NaN fails both comparisons). */
+static int all_fine(qn_model *m, const qn_window *w, const double *vw, const double *xd) {
+    if (!finite(xd, 15) || !finite(vw, 3 * w->B)) return 0;
+    for (size_t c = 0; c < m->n_chunks; c++) {
+        const int64_t s0 = w->start[c], sz = w->size[c];
+        const double *blk = m->dst[c * m->n_out + 1];
+        for (int64_t v = 0; v < sz; v++) {
+            const double *o = w->out + (s0 + v) * w->n_outputs;
+            if (!(blk[at(w, sz, w->ex_norm, w->n_col, v)] <= w->limit && o[w->r33] >= 0 && finite(o, w->n_states)))
+                return 0;
+        }
+        for (int64_t i = 0; i < sz * w->n_col; i++)
+            if (!isfinite(blk[i])) return 0;
+    }
+    return 1;
+}
+
+/* Recorder.record (period k at time t, when it is logged) and OnlineMetrics.add, every vehicle. */
+static void record(qn_model *m, qn_window *w, int64_t k, double t, const double *vw, const double *xd) {
+    double *log = w->log && k % w->log_every == 0 ? w->log + (k / w->log_every) * w->B * w->n_log_cols : NULL;
+    double *h = w->h + 4 * w->j * w->B; /* |e_x|, |e_R|, saturated, alive */
+    for (size_t c = 0; c < m->n_chunks; c++) {
+        const int64_t s0 = w->start[c], sz = w->size[c];
+        const double *blk = m->dst[c * m->n_out + 1];
+        for (int64_t v = 0; v < sz; v++) {
+            const int64_t b = s0 + v;
+            if (log) {
+                double *row = log + b * w->n_log_cols;
+                const double *o = w->out + b * w->n_outputs;
+                row[w->log_t] = t;
+                memcpy(row + w->log_state, o, (size_t)w->n_states * sizeof(double));
+                memcpy(row + w->log_ref, xd, 6 * sizeof(double)); /* x_d and v_d: the jet's rows 0, 1 */
+                for (int64_t r = 0; r < w->n_block; r++) row[w->log_block + r] = blk[at(w, sz, r, w->n_col, v)];
+                memcpy(row + w->log_vw, vw + 3 * b, 3 * sizeof(double));
+                memcpy(row + w->log_deltas, o + w->deltas, (size_t)w->n_deltas * sizeof(double));
+            }
+            h[b] = blk[at(w, sz, w->ex_norm, w->n_col, v)];
+            h[w->B + b] = blk[at(w, sz, w->eR_norm, w->n_col, v)];
+            h[2 * w->B + b] = blk[at(w, sz, w->saturated, w->n_col, v)];
+            h[3 * w->B + b] = 1.0;
+        }
+    }
+    w->j += 1;
+}
+
+/* Rotor speeds and wind into the plant's inputs, every vehicle. */
+static void stage_plant(qn_model *m, qn_window *w, const double *vw) {
+    for (size_t c = 0; c < m->n_chunks; c++) {
+        const int64_t s0 = w->start[c], sz = w->size[c];
+        const double *om = m->dst[c * m->n_out];
+        for (int64_t v = 0; v < sz; v++) {
+            double *u = w->inputs + (s0 + v) * w->n_inputs;
+            for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, r, 4, v)];
+            memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
+        }
+    }
+}
+
 int64_t qn_fly(qn_model *m, qn_window *w) {
     w->done = 0;
     w->why = 0;
     for (int64_t i = 0; i < w->n; i++) {
         const int64_t k = w->k0 + i;
         const double t = (double)k * w->dt;
-        const double *vw = w->wind + 3 * i, *xd = w->xd + 15 * i;
+        const double *vw = w->wind + 3 * w->B * i, *xd = w->xd + 15 * i;
         const double c0 = now();
-        memcpy(w->xd_in, xd, 15 * sizeof(double));
-        memcpy(w->b1d_in, w->b1d + 9 * i, 9 * sizeof(double));
-        if (model_run(m, 0)) {
-            w->why = -1;
-            return -1;
+        stage_inputs(m, w, xd, w->b1d + 9 * i);
+        for (size_t c = 0; c < m->n_chunks; c++) {
+            if (model_run(m, c, 0)) {
+                release(m);
+                w->why = -1;
+                return -1;
+            }
+            copy_out(m, c, 0);
+            copy_out(m, c, 1);
         }
-        copy_out(m, 0);
-        copy_out(m, 1);
         const double c1 = now();
         w->t_ctrl += c1 - c0;
-        const double *b = w->block;
-        /* DivergenceMonitor.all_fine: a NaN fails both comparisons */
-        const int fine = b[w->ex_norm] <= w->limit && w->out[w->r33] >= 0 && finite(w->out, w->n_states) &&
-                         finite(vw, 3) && finite(xd, 15) && finite(b, w->n_col);
-        if (!fine) {
+        if (!all_fine(m, w, vw, xd)) { /* left to the Python step, the controller state untouched */
             release(m);
             w->why = 1;
             return 1;
         }
-        for (size_t o = 2; o < m->n_out; o++) copy_out(m, o); /* the controller state, committed */
+        for (size_t c = 0; c < m->n_chunks; c++)
+            for (size_t o = 2; o < m->n_out; o++) copy_out(m, c, o); /* the controller state, committed */
         release(m);
-        if (w->log && k % w->log_every == 0) { /* Recorder.record */
-            double *row = w->log + (k / w->log_every) * w->n_log_cols;
-            row[w->log_t] = t;
-            memcpy(row + w->log_state, w->out, (size_t)w->n_states * sizeof(double));
-            memcpy(row + w->log_ref, xd, 6 * sizeof(double)); /* x_d and v_d: the jet's rows 0, 1 */
-            memcpy(row + w->log_block, b, (size_t)w->n_block * sizeof(double));
-            memcpy(row + w->log_vw, vw, 3 * sizeof(double));
-            memcpy(row + w->log_deltas, w->out + w->deltas, (size_t)w->n_deltas * sizeof(double));
-        }
-        double *hr = w->h + 4 * w->j; /* OnlineMetrics.add: |e_x|, |e_R|, saturated, alive */
-        hr[0] = b[w->ex_norm];
-        hr[1] = b[w->eR_norm];
-        hr[2] = b[w->saturated];
-        hr[3] = 1.0;
-        w->j += 1;
+        record(m, w, k, t, vw, xd);
         const double c2 = now();
         w->t_log += c2 - c1;
-        memcpy(w->inputs + w->omega_in, w->omega, 4 * sizeof(double));
-        memcpy(w->inputs + w->vw_in, vw, 3 * sizeof(double));
-        w->status[0] = 0;
-        const int worst = w->step(w->comps, 1, w->inputs, w->time, w->dt, w->vr, (size_t)w->n_vr, w->out,
+        stage_plant(m, w, vw);
+        for (int64_t b = 0; b < w->B; b++) w->status[b] = 0;
+        const int worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt, w->vr, (size_t)w->n_vr, w->out,
                                   (size_t)w->n_outputs, w->status);
         w->time += w->dt;
         w->t_plant += now() - c2;
