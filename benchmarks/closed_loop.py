@@ -5,8 +5,8 @@
 Prints two tables: (1) one vehicle at 500 Hz on one core, wall time per control step split into
 controller + networks (+ allocation), plant (FMU step) and logging, and the real-time factor of
 the whole run, for both backends, the compiled one with the Python loop and the C loop
-(quadnn.native_loop; the default for one compiled vehicle); (2) vehicle-steps per second and wall time for batches flying
-the same scenario (no time series, online metrics only) on the compiled backend, the batch
+(quadnn.native_loop; the compiled backend's default); (2) vehicle-steps per second and wall
+time for batches flying the same scenario (no time series, online metrics only) on the compiled backend, the batch
 split over ``--workers`` processes, with the controller / plant / loop split per step of one
 process, and per vehicle in it (``us/veh``). The compiled artifacts are built first (once per machine,
 cached in the user cache, quadnn.cache) and that one-off time is printed separately.

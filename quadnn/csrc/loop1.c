@@ -5,13 +5,17 @@
    numpy and torch calls a period otherwise costs:
 
      1. the reference and the wind of period k (precomputed by the caller for the window);
-     2. the control period: the AOTInductor artifact's container, run on tensor handles over the
-        caller's buffers (plant outputs, reference, parameters, controller state);
-     3. the divergence monitor's fast test (DivergenceMonitor.all_fine); if it fails, the period
-        is handed back untouched (the controller state is committed only after it passes) and
-        the caller's Python step runs it, with its detailed checks;
-     4. the log row (Recorder.record) and the metrics row (OnlineMetrics.add);
-     5. the plant: rotor speeds and wind into the inputs, the FMU binary's qw_batch_step.
+     2. per chunk of vehicles (quadnn.period.chunk_slices; one chunk of one vehicle is the common
+        case), while its outputs are in the cache: its plant states and the reference staged in
+        the artifact's layout (batch-first or batch-last), the control period run through the
+        AOTInductor artifact's model container on tensor handles over those buffers, the
+        parameters and the chunk's controller state; the divergence monitor's fast test
+        (DivergenceMonitor.all_fine); the log rows (Recorder.record) and the metrics row
+        (OnlineMetrics.add); the rotor speeds and wind into the plant's inputs;
+     3. if the fast test failed for any vehicle, the period is handed back unflown (the controller
+        state is committed only after every chunk passed) and the caller's Python step flies
+        it, with its detailed checks; otherwise the state is committed;
+     4. the plant: the FMU binary's qw_batch_step on every vehicle.
 
    Only C and the AOTI/shim C ABI are used: the artifact's functions are looked up in its shared
    library, the tensor-handle functions in libtorch_cpu (both already loaded by torch). */
@@ -113,7 +117,11 @@ static void *sym(void *lib, const char *name, char *err, size_t n) {
 
 static void release(qn_model *m) {
     for (size_t c = 0; c < m->holding; c++)
-        for (size_t o = 0; o < m->n_out; o++) m->del_tensor(m->out[c * m->n_out + o]);
+        for (size_t o = 0; o < m->n_out; o++) {
+            Handle *h = &m->out[c * m->n_out + o];
+            if (*h) m->del_tensor(*h);
+            *h = NULL;
+        }
     m->holding = 0;
 }
 
@@ -253,11 +261,14 @@ static int model_run(qn_model *m, size_t c, int check) {
     return 0;
 }
 
-static void copy_out(qn_model *m, size_t c, size_t o) {
+/* Output o of chunk c copied to its destination, its handle freed. */
+static void take_out(qn_model *m, size_t c, size_t o) {
     void *p = NULL;
     size_t i = c * m->n_out + o;
     m->data_ptr(m->out[i], &p);
     memmove(m->dst[i], p, (size_t)m->count[i] * sizeof(double));
+    m->del_tensor(m->out[i]);
+    m->out[i] = NULL;
 }
 
 /* One checked run of every chunk, nothing committed (a dry run). */
@@ -289,42 +300,37 @@ static inline size_t at(const qn_window *w, int64_t size, int64_t r, int64_t r_n
     return (size_t)(w->batch_last ? r * size + b : b * r_n + r);
 }
 
-/* The model's y, xd, b1d of every chunk from the plant outputs and the shared reference. */
-static void stage_inputs(qn_model *m, const qn_window *w, const double *xd, const double *b1d) {
-    for (size_t c = 0; c < m->n_chunks; c++) {
-        const int64_t s0 = w->start[c], sz = w->size[c];
-        double *y = m->src[c * m->n_in], *x = m->src[c * m->n_in + 1], *b = m->src[c * m->n_in + 2];
-        for (int64_t v = 0; v < sz; v++) {
-            const double *o = w->out + (s0 + v) * w->n_outputs;
-            for (int64_t r = 0; r < w->n_states; r++) y[at(w, sz, r, w->n_states, v)] = o[r];
-            for (int64_t r = 0; r < 15; r++) x[at(w, sz, r, 15, v)] = xd[r];
-            for (int64_t r = 0; r < 9; r++) b[at(w, sz, r, 9, v)] = b1d[r];
-        }
+/* The model's y, xd, b1d of chunk c from the plant outputs and the shared reference. */
+static void stage_inputs(qn_model *m, const qn_window *w, size_t c, const double *xd, const double *b1d) {
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    double *y = m->src[c * m->n_in], *x = m->src[c * m->n_in + 1], *b = m->src[c * m->n_in + 2];
+    for (int64_t v = 0; v < sz; v++) {
+        const double *o = w->out + (s0 + v) * w->n_outputs;
+        for (int64_t r = 0; r < w->n_states; r++) y[at(w, sz, r, w->n_states, v)] = o[r];
+        for (int64_t r = 0; r < 15; r++) x[at(w, sz, r, 15, v)] = xd[r];
+        for (int64_t r = 0; r < 9; r++) b[at(w, sz, r, 9, v)] = b1d[r];
     }
 }
 
-/* DivergenceMonitor.all_fine on every vehicle (a NaN fails both comparisons). */
-static int all_fine(qn_model *m, const qn_window *w, const double *vw, const double *xd) {
-    if (!finite(xd, 15) || !finite(vw, 3 * w->B)) return 0;
-    for (size_t c = 0; c < m->n_chunks; c++) {
-        const int64_t s0 = w->start[c], sz = w->size[c];
-        const double *blk = m->dst[c * m->n_out + 1];
-        for (int64_t v = 0; v < sz; v++) {
-            const double *o = w->out + (s0 + v) * w->n_outputs;
-            if (!(blk[at(w, sz, w->ex_norm, w->n_col, v)] <= w->limit && o[w->r33] >= 0 && finite(o, w->n_states)))
-                return 0;
-        }
-        for (int64_t i = 0; i < sz * w->n_col; i++)
-            if (!isfinite(blk[i])) return 0;
+/* DivergenceMonitor.all_fine on the vehicles of chunk c (a NaN fails both comparisons); the
+   reference and the wind are tested once per period by the caller. */
+static int chunk_fine(qn_model *m, const qn_window *w, size_t c) {
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    const double *blk = m->dst[c * m->n_out + 1];
+    for (int64_t v = 0; v < sz; v++) {
+        const double *o = w->out + (s0 + v) * w->n_outputs;
+        if (!(blk[at(w, sz, w->ex_norm, w->n_col, v)] <= w->limit && o[w->r33] >= 0 && finite(o, w->n_states)))
+            return 0;
     }
-    return 1;
+    return finite(blk, sz * w->n_col);
 }
 
-/* Recorder.record (period k at time t, when it is logged) and OnlineMetrics.add, every vehicle. */
-static void record(qn_model *m, qn_window *w, int64_t k, double t, const double *vw, const double *xd) {
+/* Recorder.record (period k at time t, when it is logged) and OnlineMetrics.add (row j), the
+   vehicles of chunk c. A period handed back after this is recorded again by the Python step. */
+static void record(qn_model *m, qn_window *w, size_t c, int64_t k, double t, const double *vw, const double *xd) {
     double *log = w->log && k % w->log_every == 0 ? w->log + (k / w->log_every) * w->B * w->n_log_cols : NULL;
     double *h = w->h + 4 * w->j * w->B; /* |e_x|, |e_R|, saturated, alive */
-    for (size_t c = 0; c < m->n_chunks; c++) {
+    {
         const int64_t s0 = w->start[c], sz = w->size[c];
         const double *blk = m->dst[c * m->n_out + 1];
         for (int64_t v = 0; v < sz; v++) {
@@ -345,22 +351,20 @@ static void record(qn_model *m, qn_window *w, int64_t k, double t, const double 
             h[3 * w->B + b] = 1.0;
         }
     }
-    w->j += 1;
 }
 
-/* Rotor speeds and wind into the plant's inputs, every vehicle. */
-static void stage_plant(qn_model *m, qn_window *w, const double *vw) {
-    for (size_t c = 0; c < m->n_chunks; c++) {
-        const int64_t s0 = w->start[c], sz = w->size[c];
-        const double *om = m->dst[c * m->n_out];
-        for (int64_t v = 0; v < sz; v++) {
-            double *u = w->inputs + (s0 + v) * w->n_inputs;
-            for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, r, 4, v)];
-            memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
-        }
+/* Rotor speeds and wind into the plant's inputs, the vehicles of chunk c. */
+static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    const double *om = m->dst[c * m->n_out];
+    for (int64_t v = 0; v < sz; v++) {
+        double *u = w->inputs + (s0 + v) * w->n_inputs;
+        for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, r, 4, v)];
+        memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
     }
 }
 
+/* Periods k0 .. k0 + n - 1 (see qn_window). */
 int64_t qn_fly(qn_model *m, qn_window *w) {
     w->done = 0;
     w->why = 0;
@@ -368,31 +372,41 @@ int64_t qn_fly(qn_model *m, qn_window *w) {
         const int64_t k = w->k0 + i;
         const double t = (double)k * w->dt;
         const double *vw = w->wind + 3 * w->B * i, *xd = w->xd + 15 * i;
-        const double c0 = now();
-        stage_inputs(m, w, xd, w->b1d + 9 * i);
-        for (size_t c = 0; c < m->n_chunks; c++) {
+        double c0 = now(), t_ctrl = 0, t_log = 0;
+        int fine = finite(xd, 15) && finite(vw, 3 * w->B);
+        /* chunk by chunk while its outputs are in the cache: run, test, log, stage the plant */
+        for (size_t c = 0; c < m->n_chunks && fine; c++) {
+            stage_inputs(m, w, c, xd, w->b1d + 9 * i);
             if (model_run(m, c, 0)) {
                 release(m);
                 w->why = -1;
                 return -1;
             }
-            copy_out(m, c, 0);
-            copy_out(m, c, 1);
+            take_out(m, c, 0);
+            take_out(m, c, 1);
+            const double c1 = now();
+            t_ctrl += c1 - c0;
+            fine = chunk_fine(m, w, c);
+            if (fine) {
+                record(m, w, c, k, t, vw, xd);
+                stage_plant(m, w, c, vw);
+            }
+            c0 = now();
+            t_log += c0 - c1;
         }
-        const double c1 = now();
-        w->t_ctrl += c1 - c0;
-        if (!all_fine(m, w, vw, xd)) { /* left to the Python step, the controller state untouched */
+        w->t_ctrl += t_ctrl;
+        w->t_log += t_log;
+        if (!fine) { /* left to the Python step, the controller state untouched */
             release(m);
             w->why = 1;
             return 1;
         }
+        /* the controller state, committed (an output may be a view of an input: copied, not kept) */
         for (size_t c = 0; c < m->n_chunks; c++)
-            for (size_t o = 2; o < m->n_out; o++) copy_out(m, c, o); /* the controller state, committed */
-        release(m);
-        record(m, w, k, t, vw, xd);
+            for (size_t o = 2; o < m->n_out; o++) take_out(m, c, o);
+        m->holding = 0;
+        w->j += 1;
         const double c2 = now();
-        w->t_log += c2 - c1;
-        stage_plant(m, w, vw);
         for (int64_t b = 0; b < w->B; b++) w->status[b] = 0;
         const int worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt, w->vr, (size_t)w->n_vr, w->out,
                                   (size_t)w->n_outputs, w->status);
