@@ -7,4 +7,4 @@ max_position_error: 10.0
 log_every: 1
 start_on_trajectory: true   # v(0) = xd'(0); false: start at rest at xd(0)
 x0_offset: [0.0, 0.0, 0.0]  # m, initial position minus xd(0)
-backend: eager          # eager (reference) | compiled (AOTInductor: ~1 min once, cached; ~20x faster for one vehicle)
+backend: eager          # eager (reference) | compiled (AOTInductor: ~1 min once, cached; with its loop in C ~100x faster for one vehicle)
