@@ -131,6 +131,7 @@ class _Window(ctypes.Structure):
         ("eR_norm", I), ("saturated", I), ("log", P), ("log_every", I), ("n_log_cols", I), ("log_t", I),
         ("log_state", I), ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I),
         ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
+        ("get_state", P), ("set_state", P), ("free_state", P),
     ]  # fmt: skip
 
 
@@ -227,6 +228,9 @@ class NativeLoop:
     :class:`NativeLoopUnavailableError` where the loop does not apply.
     """
 
+    #: fly a window chunk by chunk when there are several (False: period by period, all chunks)
+    chunk_by_chunk = True
+
     def __init__(self, flight: Flight) -> None:
         why = _why_not(flight)
         if why:
@@ -270,6 +274,14 @@ class NativeLoop:
         w.log_block, w.log_vw, w.log_deltas = seg["block"].start, seg["vw"].start, seg["Delta1"].start
         # periods per window: the window's wind, (n, B, 3), within ~6 MB
         self.window = int(min(WINDOW, max(1, (1 << 18) // f.B)))
+        # more than one chunk: each flies the whole window before the next (its state stays in the
+        # cache), the FMU's own state functions taking the window back to its start when a period
+        # in it is not the common case (then it is flown period by period)
+        if self.chunk_by_chunk:
+            dll = f.plant._dll
+            w.get_state, w.set_state, w.free_state = (
+                ctypes.cast(getattr(dll, f"fmi2{n}FMUstate"), ctypes.c_void_p).value for n in ("Get", "Set", "Free")
+            )
 
     @property
     def block(self) -> np.ndarray:

@@ -49,6 +49,7 @@ def _assert_same(a, b):
         ("adaptive", 1, 1), ("geometric", 1, 1), ("adaptive", 1, 0), ("adaptive", 1, 7),  # the static artifact
         ("adaptive", 3, 1),  # the dynamic batch-first one
         ("adaptive", 16, 1), ("adaptive", 600, 3),  # batch-last: one chunk, two chunks of 300
+        ("adaptive", 1100, 2),  # three chunks, each flown through a window before the next
     ],
 )  # fmt: skip
 def test_the_native_loop_flies_bit_for_bit_as_the_python_loop(controller, B, log_every):
@@ -78,13 +79,20 @@ def test_a_divergence_is_handed_to_the_python_checks_and_kept_as_they_keep_it():
 
 
 class _Burst(WindModel):
-    """A wind of ``speed`` m/s from ``t0`` on (no window of its own: one call per period)."""
+    """A wind of ``speed`` m/s from ``t0`` on, for every vehicle or only for ``vehicle`` (no window
+    of its own: one call per period)."""
 
-    def __init__(self, t0: float, speed: float) -> None:
-        self.t0, self.speed = t0, speed
+    def __init__(self, t0: float, speed: float, vehicle: int | None = None) -> None:
+        self.t0, self.speed, self.vehicle = t0, speed, vehicle
 
     def sampler(self, dt, rngs):
-        return lambda t: np.full((len(rngs), 3), self.speed if t >= self.t0 - 1e-12 else 1.0)
+        def sample(t):
+            vw = np.ones((len(rngs), 3))
+            if t >= self.t0 - 1e-12:
+                vw[slice(None) if self.vehicle is None else self.vehicle] = self.speed
+            return vw
+
+        return sample
 
 
 @pytest.mark.slow
@@ -104,6 +112,23 @@ def test_a_bad_wind_stops_the_run_as_the_python_loop_stops_it(speed, status, rea
     s = nat.summary.iloc[0]
     assert s.status == status and reason in s.reason, s.reason
     assert s.t_end == pytest.approx(0.3 if status == "failed" else 0.302, abs=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.slow
+@pytest.mark.parametrize("speed", [np.nan, 1e200])
+def test_one_bad_vehicle_in_a_window_flown_chunk_by_chunk_takes_it_back_to_its_start(speed):
+    # 1,100 vehicles: three chunks, a window of 238 periods; vehicle 900 (the third chunk) meets
+    # its bad wind in period 150, after the first two chunks flew the whole window: the window is
+    # restored (controller state, FMU states, outputs, log rows) and flown period by period
+    sim = SimParams(duration=0.6, transient=0.1, backend="compiled", log_every=3)
+    run = make_run("adaptive", trajectory=hover((0, 0, -1)), wind=_Burst(0.3, speed, vehicle=900), sim=sim)
+    ref, nat = _fly(run, native=False, B=1100), _fly(run, native=True, B=1100)
+    _assert_same(ref, nat)
+    s = nat.summary
+    assert (s.status != "ok").sum() == 1 and s.status[900] == ("failed" if np.isnan(speed) else "diverged")
+    # periods 0-149 natively, and 150 too when only its plant step failed; then Python (a vehicle stopped)
+    assert nat.timing.native_steps == (150 if np.isnan(speed) else 151)
 
 
 @pytest.mark.slow

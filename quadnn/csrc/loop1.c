@@ -43,6 +43,7 @@ typedef int32_t (*dim_fn)(Handle, int64_t *);
 typedef int32_t (*shape_fn)(Handle, int64_t **);
 typedef int32_t (*del_tensor_fn)(Handle);
 typedef int32_t (*code_fn)(void);
+typedef int (*state_fn)(void *, void **);
 typedef int (*batch_step_fn)(void **, size_t, const double *, double, double, const unsigned *, size_t, double *,
                              size_t, int *);
 
@@ -68,6 +69,13 @@ typedef struct {
     int64_t *count;   /* [chunk][n_out] and how many doubles it holds */
     Handle *out;      /* [chunk][n_out] the last runs' outputs, until released */
     size_t holding;   /* chunks whose outputs are held */
+    /* the window's start, for flying chunk by chunk: the controller state, FMU states, outputs */
+    double **state0;  /* [chunk][n_out - 2] */
+    void **fmu0;      /* [B] */
+    void **fmu_comps; /* (which instances fmu0 belongs to, and how they are freed) */
+    state_fn free_state;
+    double *out0;
+    size_t n_fmu;
     char error[600];
 } qn_model;
 
@@ -103,6 +111,9 @@ typedef struct {
     int64_t done, why;    /* periods completed; 0 all, 1 monitor (period k0+done not flown), 2 plant
                              failed in period k0+done (everything but the plant done), -1 error */
     double t_ctrl, t_log, t_plant; /* s */
+    /* chunk by chunk through the window (more than one chunk): the FMU's state functions, to
+       go back to the window's start when a period there is not the common case; NULL: never */
+    state_fn get_state, set_state, free_state;
 } qn_window;
 
 static void fail(char *err, size_t n, const char *what, const char *detail) {
@@ -128,6 +139,14 @@ static void release(qn_model *m) {
 void qn_model_close(qn_model *m) {
     if (!m) return;
     if (m->out) release(m);
+    if (m->state0)
+        for (size_t i = 0; i < m->n_chunks * (m->n_out - 2); i++) free(m->state0[i]);
+    if (m->fmu0)
+        for (size_t b = 0; b < m->n_fmu; b++)
+            if (m->fmu0[b]) m->free_state(m->fmu_comps[b], &m->fmu0[b]);
+    free(m->state0);
+    free(m->fmu0);
+    free(m->out0);
     if (m->in)
         for (size_t i = 0; i < m->n_chunks * m->n_in; i++)
             if (m->in[i]) m->del_tensor(m->in[i]);
@@ -364,10 +383,126 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
     }
 }
 
-/* Periods k0 .. k0 + n - 1 (see qn_window). */
+/* The window's start kept (qn_fly_chunks); 0 on success. */
+static int save(qn_model *m, qn_window *w) {
+    const size_t ns = m->n_out - 2, B = (size_t)w->B;
+    if (!m->state0) {
+        m->state0 = calloc(m->n_chunks * ns, sizeof *m->state0);
+        m->fmu0 = calloc(B, sizeof *m->fmu0);
+        m->out0 = malloc(B * (size_t)w->n_outputs * sizeof(double));
+        if (!m->state0 || !m->fmu0 || !m->out0) return -1;
+        for (size_t i = 0; i < m->n_chunks * ns; i++) {
+            const size_t c = i / ns, o = 2 + i % ns;
+            if (!(m->state0[i] = malloc((size_t)m->count[c * m->n_out + o] * sizeof(double)))) return -1;
+        }
+        m->n_fmu = B;
+        m->free_state = w->free_state;
+    }
+    m->fmu_comps = w->comps;
+    for (size_t i = 0; i < m->n_chunks * ns; i++) {
+        const size_t c = i / ns, o = 2 + i % ns;
+        memcpy(m->state0[i], m->dst[c * m->n_out + o], (size_t)m->count[c * m->n_out + o] * sizeof(double));
+    }
+    memcpy(m->out0, w->out, B * (size_t)w->n_outputs * sizeof(double));
+    for (size_t b = 0; b < B; b++)
+        if (w->get_state(w->comps[b], &m->fmu0[b]) > 1) return -1;
+    return 0;
+}
+
+/* Back to the window's start: controller state, FMU states and outputs; the log rows of the
+   window's periods empty again (NaN, as rows not yet flown are; the rows the chunks before the
+   failing one wrote are all rewritten when their periods are flown again, since those vehicles
+   passed every test of the window, so this only keeps the log free of rows of periods not flown). */
+static int restore(qn_model *m, qn_window *w) {
+    const size_t ns = m->n_out - 2, B = (size_t)w->B;
+    for (size_t i = 0; i < m->n_chunks * ns; i++) {
+        const size_t c = i / ns, o = 2 + i % ns;
+        memcpy(m->dst[c * m->n_out + o], m->state0[i], (size_t)m->count[c * m->n_out + o] * sizeof(double));
+    }
+    memcpy(w->out, m->out0, B * (size_t)w->n_outputs * sizeof(double));
+    for (size_t b = 0; b < B; b++)
+        if (w->set_state(w->comps[b], m->fmu0[b]) > 1) return -1;
+    if (w->log)
+        for (int64_t k = w->k0; k < w->k0 + w->n; k++)
+            if (k % w->log_every == 0)
+                for (int64_t i = 0; i < w->B * w->n_log_cols; i++)
+                    w->log[(k / w->log_every) * w->B * w->n_log_cols + i] = NAN;
+    return 0;
+}
+
+/* The window chunk by chunk: each chunk flies all its periods before the next starts, so its
+   controller state and FMU instances stay in the cache (vehicles do not interact: the same
+   operations on each as period by period). 0: the window flown; 1: a period of some chunk was
+   not the common case (nothing to keep: the caller restores); -1: an error. */
+static int fly_chunks(qn_model *m, qn_window *w) {
+    for (int64_t i = 0; i < w->n; i++)
+        if (!finite(w->xd + 15 * i, 15) || !finite(w->wind + 3 * w->B * i, 3 * w->B)) return 1;
+    double tm = w->time;
+    for (size_t c = 0; c < m->n_chunks; c++) {
+        const int64_t s0 = w->start[c], sz = w->size[c];
+        tm = w->time;
+        for (int64_t i = 0; i < w->n; i++) {
+            const int64_t k = w->k0 + i;
+            const double t = (double)k * w->dt;
+            const double *vw = w->wind + 3 * w->B * i, *xd = w->xd + 15 * i;
+            const double c0 = now();
+            stage_inputs(m, w, c, xd, w->b1d + 9 * i);
+            if (model_run(m, c, 0)) {
+                release(m);
+                return -1;
+            }
+            take_out(m, c, 0);
+            take_out(m, c, 1);
+            const double c1 = now();
+            const int fine = chunk_fine(m, w, c);
+            if (!fine) {
+                release(m);
+                return 1;
+            }
+            for (size_t o = 2; o < m->n_out; o++) take_out(m, c, o);
+            m->holding = 0;
+            const int64_t j = w->j;
+            w->j = j + i; /* row j + i of the metrics for period k */
+            record(m, w, c, k, t, vw, xd);
+            w->j = j;
+            stage_plant(m, w, c, vw);
+            const double c2 = now();
+            for (int64_t v = s0; v < s0 + sz; v++) w->status[v] = 0;
+            const int worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt, w->vr,
+                                      (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs,
+                                      w->status + s0);
+            tm += w->dt;
+            w->t_ctrl += c1 - c0;
+            w->t_log += c2 - c1;
+            w->t_plant += now() - c2;
+            if (worst > 1) return 1;
+        }
+    }
+    w->time = tm;
+    w->j += w->n;
+    w->done = w->n;
+    return 0;
+}
+
+/* Periods k0 .. k0 + n - 1 (see qn_window): chunk by chunk where that applies, else (or when a
+   period there was not the common case, from the window's start again) period by period. */
 int64_t qn_fly(qn_model *m, qn_window *w) {
     w->done = 0;
     w->why = 0;
+    if (m->n_chunks > 1 && w->get_state && w->set_state && w->free_state) {
+        if (save(m, w)) {
+            fail(m->error, sizeof m->error, "keeping the window's start failed", NULL);
+            w->why = -1;
+            return -1;
+        }
+        const int r = fly_chunks(m, w);
+        if (r == 0) return 0;
+        if (r < 0 || restore(m, w)) {
+            w->why = -1;
+            return -1;
+        }
+        w->done = 0;
+    }
     for (int64_t i = 0; i < w->n; i++) {
         const int64_t k = w->k0 + i;
         const double t = (double)k * w->dt;
