@@ -1,16 +1,18 @@
-"""The closed loop of one vehicle in C: :class:`NativeLoop` flies windows of periods of a
-:class:`~quadnn.simulation.Flight` without Python in the period.
+"""The closed loop in C for the compiled backend: :class:`NativeLoop` flies windows of periods of
+a :class:`~quadnn.simulation.Flight` without Python in the period.
 
 A one-vehicle period costs ~15 us of compiled controller and plant and, in Python, ~50 numpy and
-torch calls around them (reference, wind, monitor, log, metrics): ~100 us. For one vehicle on
-the compiled backend the loop runs instead in ``csrc/loop1.c``, which calls the control period's
-AOTInductor artifact through its C interface and the FMU binary's ``qw_batch_step``, and does
-the monitor's fast test, the log row and the metrics row in C, with the same floating-point
-operations as :meth:`Flight.step <quadnn.simulation.Flight.step>` (results equal to the bit,
-``tests/test_native_loop.py``). What is not the common case goes back to Python: a period the
-monitor's fast test does not pass is handed back unflown (the controller state is committed
-only after it passes) and :meth:`Flight.step` runs it with the detailed checks; a plant failure
-is reported as :meth:`Flight.step` reports it.
+torch calls around them (reference, wind, monitor, log, metrics): ~100 us. On the compiled
+backend the loop runs instead in ``csrc/loop1.c``, which calls the control period's AOTInductor
+artifact through its C interface (per chunk of vehicles, in the artifact's layout) and the FMU
+binary's ``qw_batch_step``, and does the monitor's fast test, the log rows and the metrics row in
+C, with the same floating-point operations as :meth:`Flight.step <quadnn.simulation.Flight.step>`
+(results equal to the bit, ``tests/test_native_loop.py``). What is not the common case goes back
+to Python: a period the monitor's fast test does not pass is handed back unflown (the controller
+state is committed only after it passes) and :meth:`Flight.step` flies it with the detailed
+checks; a plant failure is reported as :meth:`Flight.step` reports it; once a vehicle has stopped
+the flight goes on in Python. A window of several chunks is flown chunk by chunk (see
+:attr:`NativeLoop.chunk_by_chunk`).
 
 The reference and the wind of a window are computed before it, in one vectorised call where the
 model offers one (:func:`quadnn.trajectory.reference_window`, :class:`WindAhead`).
@@ -360,5 +362,5 @@ def native_loop(flight: Flight) -> NativeLoop | None:
         return NativeLoop(flight)
     except NativeLoopUnavailableError as exc:
         if flight.control.backend == "compiled":
-            print(f"quadnn: the one-vehicle loop runs in Python ({exc})", file=sys.stderr)
+            print(f"quadnn: this flight's loop runs in Python ({exc})", file=sys.stderr)
         return None
