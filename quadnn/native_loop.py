@@ -174,11 +174,11 @@ class WindAhead:
             self._ahead = self._ahead[n:] if n < len(self._ahead) else None
 
 
-def _open_model(lib: ctypes.CDLL, so: Path, inputs: list[list[torch.Tensor]], outputs: list[list[Any]]) -> int:
-    """The artifact ``so`` opened in C with the inputs of chunk ``c`` bound to ``inputs[c]``'s memory
+def _open_model(lib: ctypes.CDLL, so: Path, args: list[list[torch.Tensor]], outputs: list[list[Any]]) -> int:
+    """The artifact ``so`` opened in C with the inputs of chunk ``c`` bound to ``args[c]``'s memory
     (sizes and strides as they are) and its output ``o`` copied to ``outputs[c][o]`` (a dense
     tensor or array of as many doubles); one checked dry run. Returns the ``qn_model`` handle."""
-    flat_in = [t for chunk in inputs for t in chunk]
+    flat_in = [t for chunk in args for t in chunk]
     flat_out = [o for chunk in outputs for o in chunk]
     n = len(flat_in)
     sizes, strides = np.zeros((n, MAX_DIM), np.int64), np.zeros((n, MAX_DIM), np.int64)
@@ -190,7 +190,7 @@ def _open_model(lib: ctypes.CDLL, so: Path, inputs: list[list[torch.Tensor]], ou
     ndim = np.array([t.dim() for t in flat_in], np.int64)
     err = ctypes.create_string_buffer(600)
     m = lib.qn_model_open(
-        str(so).encode(), _torch_library().encode(), len(inputs), len(inputs[0]), ptrs, ndim.ctypes.data,
+        str(so).encode(), _torch_library().encode(), len(args), len(args[0]), ptrs, ndim.ctypes.data,
         sizes.ctypes.data, strides.ctypes.data, len(outputs[0]), dst, numel.ctypes.data, err, len(err),
     )  # fmt: skip
     if not m:
@@ -242,7 +242,7 @@ class NativeLoop:
         last, n_col, zeros = cs.fn.batch_last, len(cs.columns), torch.zeros
         self._slices = list(cs._slices)
         shape = (lambda r, n: (*r, n)) if last else (lambda r, n: (n, *r))
-        inputs: list[list[torch.Tensor]] = []
+        args: list[list[torch.Tensor]] = []
         outputs: list[list[Any]] = []
         self._state: list[list[torch.Tensor]] = []
         self._blocks: list[np.ndarray] = []
@@ -252,14 +252,14 @@ class NativeLoop:
             # the controller state in tensors of this loop's own, bound once (see _sync)
             state = [t.clone(memory_format=torch.contiguous_format) for t in cs._chunks[c]]
             cs._chunks[c] = list(state)
-            inputs.append([*staged, *cs._p_leaves, *state])
+            args.append([*staged, *cs._p_leaves, *state])
             self._blocks.append(np.zeros(shape((n_col,), n)))
             outputs.append([np.zeros(shape((4,), n)), self._blocks[-1], *state])
             self._state.append(state)
-        if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in inputs[0]):
+        if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in args[0]):
             raise NativeLoopUnavailableError("an input that is not float64")
-        self._keep = (inputs, outputs)  # the buffers the C side points into live as long as this object
-        self._m = _open_model(self.lib, model_library(cs.fn.path), inputs, outputs)  # type: ignore[arg-type]
+        self._keep = (args, outputs)  # the buffers the C side points into live as long as this object
+        self._m = _open_model(self.lib, model_library(cs.fn.path), args, outputs)  # type: ignore[arg-type]
         self._starts = np.array([s.start for s in self._slices], np.int64)
         self._sizes = np.array([s.stop - s.start for s in self._slices], np.int64)
         w = self._w = _Window()
