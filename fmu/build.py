@@ -196,6 +196,12 @@ def build_leak_check() -> Path:
     return out
 
 
+def build_sincos_check(out: Path) -> Path:
+    """A C driver (tests/sincos_ulp.c) that measures qw_sincos_poly of src/quadrotor.h against libm."""
+    _compile(out, [], [HERE / "tests" / "sincos_ulp.c", HERE / "src" / "quadrotor.c"], shared=False)
+    return out
+
+
 def ensure_built(target: Path | None = None) -> Path:
     """Build the FMU if it is missing or older than its sources (default target: the cache)."""
     target = target or default_target()

@@ -19,11 +19,17 @@ B = 11  # one full group of eight and a partial group of three (padded lanes)
 NS = len(STATE_NAMES)
 
 
-def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002) -> float:
+def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002, far: bool = False) -> float:
     """Largest relative state difference, BatchPlant (lanes) vs one Plant per vehicle, over ``steps``
-    steps of random rotor speeds and wind from random tumbling states."""
+    steps of random rotor speeds and wind from random tumbling states. ``far``: vehicle 5 spins at
+    ~970 rad/s (rotation angles |h W / 2| ~ 0.97 rad per step) and vehicle 6 flies at 250 m/s into
+    200 m/s of wind (the FMU's bound; flapping angles C_alpha u_h ~ 0.9 rad): sin and cos beyond
+    the polynomial's pi/4, from libm."""
     rng = np.random.default_rng(7)
     x0, v0, W0 = rng.normal(size=(B, 3)), 3 * rng.normal(size=(B, 3)), 2 * rng.normal(size=(B, 3))
+    if far:
+        W0[5] = [900.0, -300.0, 200.0]
+        v0[6] = [-250.0, 0.0, 0.0]
     R0 = rotvec_to_rotmat(torch.from_numpy(rng.normal(size=(B, 3)) * 2.0)).numpy()  # up to ~2 pi
     ref = [Plant(fmu_path) for _ in range(B)]
     worst = 0.0
@@ -41,6 +47,8 @@ def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002) -> flo
             om[1, 2] = 3.0  # below V_TIP_LOW: the fading thrust and torque
             vw = 6 * rng.normal(size=(B, 3))
             vw[2] = 0.0  # still air
+            if far:
+                vw[6] = [200.0, 0.0, 20.0]
             out = bp.step(om, vw, h)
             for i, p in enumerate(ref):
                 o = p.step(om[i], vw[i], h)[:NS]
@@ -59,6 +67,35 @@ def test_lanes_with_mixed_parameters_and_substeps(fmu_path):
     heavy, simple = {"m": 5.6, "dt_internal": 0.001}, {"aero": False}
     params = [{}] * 3 + [heavy] * 5 + [simple] * 2 + [{}]
     assert _fly(params, fmu_path) <= 1e-12
+
+
+def test_lanes_beyond_the_sine_polynomial(fmu_path):
+    # the lanes whose sin/cos arguments pass pi/4 take libm's values, as qw_step does. Asserted to
+    # the bit: the polynomial is still within an ulp or so at ~1 rad, so only equality tells a lane
+    # that kept the polynomial's value from one that took libm's
+    assert _fly([{}] * B, fmu_path, steps=10, far=True) == 0.0
+
+
+def test_the_sine_polynomial_is_within_an_ulp_of_libm(tmp_path):
+    """qw_sincos_poly (fmu/src/quadrotor.h) against glibc's sin and cos on 10^6 points of [-pi/4, pi/4].
+
+    Reference: libm (correctly rounded in practice, < 1 ulp documented). 1 ulp: Horner's rounding in
+    double is below half an ulp for these alternating series (|z| <= 0.62, terms falling by ~10x),
+    the truncation below 1e-19, so the result is libm's value or a neighbour of it (measured 1.000
+    on this box). Arguments beyond pi/4 (and NaN) go to libm unchanged ("beyond 1").
+    """
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
+    import build
+
+    exe = build.build_sincos_check(tmp_path / "sincos_ulp")
+    out = subprocess.run([str(exe), "1000000"], capture_output=True, text=True, check=True, timeout=60).stdout
+    _, s, _, c, _, beyond = out.split()
+    assert float(s) <= 1.0 and float(c) <= 1.0, out
+    assert beyond == "1", out
 
 
 def test_the_kernel_reports_its_instruction_set(fmu_path):

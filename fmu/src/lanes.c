@@ -7,8 +7,10 @@
  * two roundings), and the result is bit for bit the per-instance step's
  * (tests/test_plant_lanes.py). Data-dependent branches become selects; the Newton inflow solve
  * keeps its lanes in step with a mask: a lane that has converged keeps its value while the
- * others iterate, so each lane's iterates are those of the scalar solve. sin, cos (two per rotor
- * and stage, and the exponentials of CF4) are calls to libm in a lane loop of their own.
+ * others iterate, so each lane's iterates are those of the scalar solve. sin and cos (of the
+ * flapping angle, per rotor and stage, and in the exponentials of CF4) are the polynomial of
+ * quadrotor.h on every lane at once; a lane whose argument is beyond its range (a tumbling
+ * vehicle) gets libm's, as qw_step does.
  *
  * Dispatch: with GCC or Clang on x86-64 the kernel is compiled for AVX-512, AVX2 and baseline
  * x86-64 (target_clones), and the loader picks the widest the CPU has when the library is
@@ -19,21 +21,7 @@
 #include <math.h>
 #include <string.h>
 
-/* no fused multiply-add whatever the importer's flags (GNU modes contract by default, and the
- * AVX2/AVX-512 clones have FMA): a contracted lane would round differently from qw_step */
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
-
-/* glibc's sincos gives sin and cos, each bit for bit what sin and cos give, in one call */
-#if defined(__GLIBC__) || defined(__linux__)
-void sincos(double x, double *s, double *c);
-#define SINCOS(x, s, c) sincos((x), (s), (c))
-#else
-#define SINCOS(x, s, c) (*(s) = sin(x), *(c) = cos(x))
-#endif
+/* (quadrotor.h turns fused multiply-add off: a contracted lane would round differently from qw_step) */
 
 #define L QW_LANES
 #define LANES for (int l = 0; l < L; l++)
@@ -112,20 +100,29 @@ INLINE void inflow_lanes(double c, double th, const lane V, const lane uh, const
     }
 }
 
+/* the lanes that qw_sincos sends to libm (|x| > QW_SINCOS_POLY, or NaN): s and c hold the
+ * polynomial's values, every lane's; those lanes get libm's instead (a tumbling vehicle only) */
+INLINE void sincos_rest(const lane x, lane s, lane c) {
+    long long far = 0;
+    LANES far |= !(fabs(x[l]) <= QW_SINCOS_POLY);
+    if (far)
+        for (int l = 0; l < L; l++)
+            if (!(fabs(x[l]) <= QW_SINCOS_POLY)) qw_sincos(x[l], &s[l], &c[l]);
+}
+
 INLINE void exp_lanes(lane w[3], lane E[9]) {
     lane aa, bb, t2;
     LANES t2[l] = w[0][l] * w[0][l] + w[1][l] * w[1][l] + w[2][l] * w[2][l];
-    for (int l = 0; l < L; l++) { /* libm calls: not vectorised */
-        if (t2[l] < 1e-8) {
-            aa[l] = 1.0 - t2[l] / 6.0 * (1.0 - t2[l] / 20.0);
-            bb[l] = 0.5 * (1.0 - t2[l] / 12.0 * (1.0 - t2[l] / 30.0));
-        } else {
-            const double t = sqrt(t2[l]);
-            double sn, cs;
-            SINCOS(t, &sn, &cs);
-            aa[l] = sn / t;
-            bb[l] = (1.0 - cs) / t2[l];
-        }
+    lane t, sn, cs;
+    LANES {
+        t[l] = sqrt(t2[l]);
+        qw_sincos_poly(t[l], &sn[l], &cs[l]);
+    }
+    sincos_rest(t, sn, cs);
+    LANES {
+        const int small = t2[l] < 1e-8;
+        aa[l] = small ? 1.0 - t2[l] / 6.0 * (1.0 - t2[l] / 20.0) : sn[l] / t[l];
+        bb[l] = small ? 0.5 * (1.0 - t2[l] / 12.0 * (1.0 - t2[l] / 30.0)) : (1.0 - cs[l]) / t2[l];
     }
     LANES {
         const double a = aa[l], b = bb[l], w0 = w[0][l], w1 = w[1][l], w2 = w[2][l];
@@ -188,12 +185,10 @@ INLINE void rotor_lanes(const qw_params *p, int j, lane ub[3], lane W[3], const 
             Q[l] = run ? Ql : 0.0;
             alpha[l] = run ? p->C_alpha * uh[l] : 0.0;
         }
-        lane sn, cs;
-        for (int l = 0; l < L; l++) { /* libm calls: not vectorised */
-            double si;
-            SINCOS(alpha[l], &si, &cs[l]);
-            sn[l] = (alpha[l] < 1e-4) ? 1.0 - alpha[l] * alpha[l] / 6.0 : si / alpha[l];
-        }
+        lane sn, si, cs;
+        LANES qw_sincos_poly(alpha[l], &si[l], &cs[l]);
+        sincos_rest(alpha, si, cs);
+        LANES sn[l] = (alpha[l] < 1e-4) ? 1.0 - alpha[l] * alpha[l] / 6.0 : si[l] / alpha[l];
         LANES {
             const double ca = go[l] ? p->C_alpha : 0.0;
             dj[0][l] = ca * sn[l] * u[0][l];

@@ -27,6 +27,15 @@ static void mat_mul(const double A[9], const double B[9], double C[9]) {
             C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
 }
 
+void qw_sincos(double x, double *s, double *c) {
+    if (fabs(x) <= QW_SINCOS_POLY) {
+        qw_sincos_poly(x, s, c);
+    } else {
+        *s = sin(x);
+        *c = cos(x);
+    }
+}
+
 /* exp(hat(w)) by Rodrigues' formula, with series for small angles. */
 static void so3_exp(const double w[3], double E[9]) {
     double t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
@@ -35,9 +44,10 @@ static void so3_exp(const double w[3], double E[9]) {
         a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0);
         b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
     } else {
-        double t = sqrt(t2);
-        a = sin(t) / t;
-        b = (1.0 - cos(t)) / t2;
+        double t = sqrt(t2), sn, cs;
+        qw_sincos(t, &sn, &cs);
+        a = sn / t;
+        b = (1.0 - cs) / t2;
     }
     E[0] = 1.0 - b * (w[1] * w[1] + w[2] * w[2]);
     E[4] = 1.0 - b * (w[0] * w[0] + w[2] * w[2]);
@@ -191,11 +201,13 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
                 }
             }
             /* eq. d_T, corrected sign: the disc tilts downwind; sin(alpha)/u_h = C_alpha sinc(alpha) */
-            const double sinc = (alpha < 1e-4) ? 1.0 - alpha * alpha / 6.0 : sin(alpha) / alpha;
+            double sa, cosa;
+            qw_sincos(alpha, &sa, &cosa);
+            const double sinc = (alpha < 1e-4) ? 1.0 - alpha * alpha / 6.0 : sa / alpha;
             const double ca = (V < V_TIP_STOPPED) ? 0.0 : p->C_alpha;
             dj[0] = ca * sinc * u[0];
             dj[1] = ca * sinc * u[1];
-            dj[2] = -cos(alpha);
+            dj[2] = -cosa;
             /* hub spring (N_b/2) K_beta alpha (d x e3)/|d x e3| = (N_b/2) K_beta C_alpha (u2, -u1, 0) */
             const double kf = (V < V_TIP_STOPPED) ? 0.0 : fade * 0.5 * p->Nb * p->K_beta * p->C_alpha;
             flap[0] = kf * u[1];

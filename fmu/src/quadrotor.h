@@ -13,6 +13,15 @@
 #define QW_NX 18
 #define QW_NU 7
 
+/* no fused multiply-add whatever the importer's flags (GNU modes contract by default, and the lane
+ * kernel's AVX2/AVX-512 clones have FMA): qw_step and its lane kernel (lanes.c) round alike, so
+ * that each lane is bit for bit the scalar step; this covers every file that includes this one */
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 /* constants of the model, shared by qw_step (quadrotor.c) and its lane kernel (lanes.c) */
 #define INFLOW_MAX_ITER 100
 #define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
@@ -60,6 +69,27 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
  * structures of arrays, st[i][l] the state i of vehicle l; bit for bit qw_step on each lane. */
 #define QW_LANES 8
 void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_NU][QW_LANES], double h);
+
+/* sin x and cos x for |x| <= QW_SINCOS_POLY (pi/4) by their Taylor polynomials to x^17 and x^18
+ * (truncation below 1e-19 there; rounding within 2 ulp of libm, tests/test_plant_lanes.py), in
+ * plain arithmetic so that the lane kernel computes them on every lane at once, where libm's sincos
+ * is one call per lane. The arguments met here are small: flapping angles alpha = C_alpha u_h (pi/4
+ * at u_h ~ 390 m/s) and rotation angles |h w / 2| of one step (pi/4 at |w| ~ 390 rad/s at 500 Hz).
+ * qw_sincos goes to libm beyond pi/4 and for NaN; qw_step and the lane kernel use the same
+ * polynomial, so they stay bit for bit equal. */
+#define QW_SINCOS_POLY 0.78539816339744828
+static inline void qw_sincos_poly(double x, double *s, double *c) {
+    const double z = x * x;
+    *s = x + x * z * (-1.0 / 6.0 + z * (1.0 / 120.0 + z * (-1.0 / 5040.0 + z * (1.0 / 362880.0 +
+         z * (-1.0 / 39916800.0 + z * (1.0 / 6227020800.0 + z * (-1.0 / 1307674368000.0 +
+         z * (1.0 / 355687428096000.0))))))));
+    *c = 1.0 + z * (-0.5 + z * (1.0 / 24.0 + z * (-1.0 / 720.0 + z * (1.0 / 40320.0 + z * (-1.0 / 3628800.0 +
+         z * (1.0 / 479001600.0 + z * (-1.0 / 87178291200.0 + z * (1.0 / 20922789888000.0 +
+         z * (-1.0 / 6402373705728000.0)))))))));
+}
+
+/* sin x and cos x: the polynomial on |x| <= QW_SINCOS_POLY, libm elsewhere (and for NaN). */
+void qw_sincos(double x, double *s, double *c);
 
 /* ||R^T R - I||_F for the attitude part of st. */
 double qw_orthonormality_error(const double st[QW_NX]);
