@@ -6,13 +6,19 @@ C compute per control step is measured by one fmi2DoStep spanning many control p
 call overhead is then negligible); the overhead is the per-step wall time of ``Plant.step``
 minus that. Prints a table; then (2) ``BatchPlant.step`` per vehicle-step for ``--batch``
 vehicles, states only, with the FMU's lane kernel (eight vehicles per call, fmu/src/lanes.c) and
-with one ``fmi2DoStep`` per vehicle, from the same start (hover thrust, 5 m/s wind, 100 steps).
+with one ``fmi2DoStep`` per vehicle, from the same start (hover thrust, 5 m/s wind, 100 steps);
+and the lane kernel alone on states already in structure-of-arrays form (benchmarks/lanes_kernel.c,
+built here with the FMU's flags: what the batch step's FMI calls and gathering add is the rest).
 """
 
 from __future__ import annotations
 
 import argparse
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -82,6 +88,16 @@ def batch(n: int, h: float, repeat: int, steps: int = 100) -> None:
     print(f"{'one fmi2DoStep per vehicle':>28} {best[False] * 1e6:>16.2f}")
     print(f"{'lane kernel, ' + isa:>28} {best[True] * 1e6:>16.2f}")
     print(f"{'speed-up':>28} {best[False] / best[True]:>16.2f}")
+    root = Path(__file__).resolve().parents[1]
+    sys.path.insert(0, str(root / "fmu"))
+    import build  # fmu/build.py: the FMU's compiler flags
+
+    with tempfile.TemporaryDirectory() as tmp:
+        exe = Path(tmp) / "lanes_kernel"
+        src = [root / "benchmarks" / "lanes_kernel.c", *(root / "fmu" / "src" / f for f in ("lanes.c", "quadrotor.c"))]
+        build._compile(exe, [], src, shared=False)
+        out = subprocess.run([str(exe), str(n), str(steps), str(repeat)], capture_output=True, text=True, check=True)
+    print(f"{'kernel alone (SoA, no FMI)':>28} {float(out.stdout):>16.2f}")
 
 
 if __name__ == "__main__":
