@@ -716,6 +716,31 @@ static void step_group(Instance **g, const size_t *idx, int k, long n, double t,
  * at a time by the lane kernel (bit for bit fmi2DoStep; the diagnostics are evaluated when read,
  * not after every step); status[i] receives each instance's worst fmi2Status; the return value
  * is the worst over all. */
+/* Whether fmi2SetReal would accept the 7 inputs u of c in one call without logging it (a stepping
+ * Co-Simulation instance, every value finite, within its bounds, positive where it must be); the
+ * batch step then stores them itself and leaves every other case, with its message, to fmi2SetReal. */
+static int inputs_fine(const Instance *c, const fmi2ValueReference *vr, const double *u) {
+    if (!c || !u || c->state != ST_STEP || c->log_calls) return 0;
+    int ok = 1;
+    for (int i = 0; i < QW_NU; i++)
+        ok &= isfinite(u[i]) && !(qw_real_positive[vr[i]] && !(u[i] > 0.0)) && u[i] >= qw_real_min[vr[i]] &&
+              u[i] <= qw_real_max[vr[i]];
+    return ok;
+}
+
+/* outputs[0 .. nout) = c's values at vr[] as fmi2GetReal would give them, when that needs no model
+ * evaluation (plain is set: no derivative or diagnostic among vr, every reference known) and no
+ * logging, and every value is finite; 0 (nothing promised) otherwise: fmi2GetReal then reads them. */
+static int read_plain(const Instance *c, int plain, const fmi2ValueReference *vr, size_t nout, double *outputs) {
+    if (!plain || !c || !(c->state & ST_RUNNING) || c->log_calls) return 0;
+    int ok = 1;
+    for (size_t i = 0; i < nout; i++) {
+        outputs[i] = c->r[vr[i]];
+        ok &= isfinite(outputs[i]);
+    }
+    return ok;
+}
+
 int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t, double h,
                   const fmi2ValueReference *vr_out, size_t nout, double *outputs, size_t stride,
                   int *status) {
@@ -725,9 +750,20 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
     size_t idx[QW_LANES];
     int k = 0;
     long gn = 0;
+    int plain = nout == 0 || (vr_out && outputs);
+    for (size_t i = 0; i < nout && plain; i++)
+        plain = vr_out[i] < QW_N_REAL && !(vr_out[i] >= VR_der_x_1 && vr_out[i] <= VR_inflow_residual);
     for (size_t i = 0; i < n; i++) {
         Instance *c = (Instance *)comps[i];
-        int s = fmi2SetReal(comps[i], vr_in, QW_NU, inputs + QW_NU * i);
+        const double *u = inputs ? inputs + QW_NU * i : NULL;
+        int s;
+        if (inputs_fine(c, vr_in, u)) { /* what fmi2SetReal stores for these, without its lookups */
+            for (int j = 0; j < QW_NU; j++) c->r[vr_in[j]] = u[j];
+            c->dirty = 1;
+            s = fmi2OK;
+        } else {
+            s = fmi2SetReal(comps[i], vr_in, QW_NU, u);
+        }
         status[i] = s;
         if (s > fmi2Warning) continue;
         if (!batch_lanes) {
@@ -754,7 +790,9 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
     int worst = fmi2OK;
     for (size_t i = 0; i < n; i++) {
         int s = status[i];
-        int r = fmi2GetReal(comps[i], vr_out, nout, outputs + stride * i);
+        int r = read_plain((Instance *)comps[i], plain, vr_out, nout, outputs + stride * i)
+                    ? fmi2OK
+                    : fmi2GetReal(comps[i], vr_out, nout, outputs + stride * i);
         if (r > s) s = r;
         status[i] = s;
         if (s > worst) worst = s;

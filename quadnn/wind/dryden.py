@@ -165,11 +165,14 @@ class Dryden(WindModel):
         # noise stream of a vehicle does not depend on the chunk (numpy draws element by element)
         chunk = int(min(2048, max(16, CHUNK_VALUES // (batch * n))))
         buf: dict[str, Any] = {"wind": None, "k": chunk, "state": state}
+        draws = np.empty((batch, chunk, n))  # each vehicle's draws in place, no list to stack
 
         def refill() -> None:
             # the filter for the next `chunk` periods at once: one small matmul per period here,
             # a row lookup per call below
-            noise = np.stack([r.standard_normal((chunk, n)) for r in rngs], axis=1) @ LqT  # (chunk, batch, n)
+            for r, d in zip(rngs, draws, strict=True):
+                r.standard_normal(out=d)  # the values of r.standard_normal((chunk, n))
+            noise = draws.transpose(1, 0, 2) @ LqT  # (chunk, batch, n)
             states = np.empty((chunk, batch, n))
             s = buf["state"]
             for k in range(chunk):
