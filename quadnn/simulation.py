@@ -82,9 +82,9 @@ def fly(
     start minus ``x_d(0)``. A vehicle that leaves the envelope stops, is marked ``diverged`` with
     the reason, and keeps what it logged. ``workers > 1`` splits the batch over that many
     processes (one core each); results are the same, vehicle by vehicle. ``threads`` steps the
-    plant instances on that many threads. ``native``: fly in C where that applies (one vehicle,
-    compiled backend: :mod:`quadnn.native_loop`, the same results to the bit); ``False`` keeps
-    every period in Python.
+    plant instances on that many threads. ``native``: fly in C where that applies (the compiled
+    backend, one plant thread, one reference for the batch: :mod:`quadnn.native_loop`, the same
+    results to the bit); ``False`` keeps every period in Python.
     """
     seeds = [run.sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
     if len(seeds) != batch:

@@ -310,6 +310,12 @@ fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size
     return n ? ERR(c, "fmi2GetString: the model has no string variables") : fmi2OK;
 }
 
+/* Whether v is a value the variable vr (a known reference) may take: finite, positive where it
+ * must be, within its bounds. fmi2SetReal says which of these failed. */
+static int value_fine(fmi2ValueReference vr, double v) {
+    return isfinite(v) && !(qw_real_positive[vr] && !(v > 0.0)) && v >= qw_real_min[vr] && v <= qw_real_max[vr];
+}
+
 fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
                        const fmi2Real value[]) {
     Instance *c = (Instance *)comp;
@@ -325,6 +331,7 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
             return ERR(c, "fmi2SetReal: %s is not a parameter or an input", name);
         if (kind == QW_PARAM && !before_init)
             return ERR(c, "fmi2SetReal: parameter %s is fixed after initialisation", name);
+        if (value_fine(vr[i], value[i])) continue;
         if (!isfinite(value[i])) return ERR(c, "fmi2SetReal: %s = %g is not finite", name, value[i]);
         if (qw_real_positive[vr[i]] && !(value[i] > 0.0))
             return ERR(c, "fmi2SetReal: %s = %g must be > 0", name, value[i]);
@@ -717,14 +724,12 @@ static void step_group(Instance **g, const size_t *idx, int k, long n, double t,
  * not after every step); status[i] receives each instance's worst fmi2Status; the return value
  * is the worst over all. */
 /* Whether fmi2SetReal would accept the 7 inputs u of c in one call without logging it (a stepping
- * Co-Simulation instance, every value finite, within its bounds, positive where it must be); the
- * batch step then stores them itself and leaves every other case, with its message, to fmi2SetReal. */
+ * Co-Simulation instance, every value_fine); the batch step then stores them itself and leaves
+ * every other case, with its message, to fmi2SetReal. */
 static int inputs_fine(const Instance *c, const fmi2ValueReference *vr, const double *u) {
     if (!c || !u || c->state != ST_STEP || c->log_calls) return 0;
     int ok = 1;
-    for (int i = 0; i < QW_NU; i++)
-        ok &= isfinite(u[i]) && !(qw_real_positive[vr[i]] && !(u[i] > 0.0)) && u[i] >= qw_real_min[vr[i]] &&
-              u[i] <= qw_real_max[vr[i]];
+    for (int i = 0; i < QW_NU; i++) ok &= value_fine(vr[i], u[i]);
     return ok;
 }
 

@@ -64,9 +64,13 @@ class Gust(WindModel):
         s = (t - self.start) / self.duration
         return None if s < 0 or s > 1 else s
 
+    def _pulse(self, s: float | np.ndarray) -> np.ndarray:
+        """The wind at phase ``s`` of the pulse: ``(3,)``, or ``(n, 3)`` for phases ``(n, 1)``."""
+        return 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s))
+
     def __call__(self, t: float) -> np.ndarray:
         s = self._phase(t)
-        return np.zeros(3) if s is None else 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s))
+        return np.zeros(3) if s is None else self._pulse(s)
 
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
@@ -74,13 +78,14 @@ class Gust(WindModel):
         calm.flags.writeable = False  # shared by every period outside the pulse
 
         def sample(t: float) -> np.ndarray:
-            return calm if self._phase(t) is None else np.broadcast_to(self(t), (batch, 3))
+            s = self._phase(t)
+            return calm if s is None else np.broadcast_to(self._pulse(s), (batch, 3))
 
-        def window(ts: np.ndarray) -> np.ndarray:  # __call__'s operations, element by element
+        def window(ts: np.ndarray) -> np.ndarray:  # the same operations, element by element
             s = (np.asarray(ts, float) - self.start) / self.duration
             inside = (s >= 0) & (s <= 1)
             out = np.zeros((len(s), 3))
-            out[inside] = 0.5 * self.amplitude * (1 - np.cos(2 * np.pi * s[inside]))[:, None]
+            out[inside] = self._pulse(s[inside][:, None])
             return np.broadcast_to(out[:, None, :], (len(s), batch, 3))
 
         return with_window(sample, window)
@@ -101,16 +106,14 @@ class Sinusoid(WindModel):
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
 
+        def wave(t: float | np.ndarray) -> np.ndarray:  # (3,) at a time, (n, 3) at times (n, 1)
+            return self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase)
+
         def window(ts: np.ndarray) -> np.ndarray:  # the sampler's operations, element by element
             t = np.asarray(ts, float)[:, None]
-            return np.broadcast_to(
-                (self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase))[:, None, :], (len(t), batch, 3)
-            )
+            return np.broadcast_to(wave(t)[:, None, :], (len(t), batch, 3))
 
-        return with_window(
-            lambda t: np.broadcast_to(self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase), (batch, 3)),
-            window,
-        )
+        return with_window(lambda t: np.broadcast_to(wave(t), (batch, 3)), window)
 
 
 @register("csv")
