@@ -94,8 +94,7 @@ def batch(n: int, h: float, repeat: int, steps: int = 100) -> None:
 
     with tempfile.TemporaryDirectory() as tmp:
         exe = Path(tmp) / "lanes_kernel"
-        src = [root / "benchmarks" / "lanes_kernel.c", *(root / "fmu" / "src" / f for f in ("lanes.c", "quadrotor.c"))]
-        build._compile(exe, [], src, shared=False)
+        build.build_driver(exe, root / "benchmarks" / "lanes_kernel.c")
         out = subprocess.run([str(exe), str(n), str(steps), str(repeat)], capture_output=True, text=True, check=True)
     print(f"{'kernel alone (SoA, no FMI)':>28} {float(out.stdout):>16.2f}")
 

@@ -196,9 +196,10 @@ def build_leak_check() -> Path:
     return out
 
 
-def build_sincos_check(out: Path) -> Path:
-    """A C driver (tests/sincos_ulp.c) that measures qw_sincos_poly of src/quadrotor.h against libm."""
-    _compile(out, [], [HERE / "tests" / "sincos_ulp.c", HERE / "src" / "quadrotor.c"], shared=False)
+def build_driver(out: Path, driver: Path) -> Path:
+    """A C program ``driver`` linked with the model (src/quadrotor.c, src/lanes.c), built with the
+    FMU's flags: tests/sincos_ulp.c, benchmarks/lanes_kernel.c."""
+    _compile(out, [], [driver, HERE / "src" / "quadrotor.c", HERE / "src" / "lanes.c"], shared=False)
     return out
 
 

@@ -1,7 +1,7 @@
 /* The largest error of qw_sincos_poly (quadrotor.h) against libm's sin and cos, in units of the
  * last place of libm's value, over n + 1 evenly spaced points of [-pi/4, pi/4]; and whether
  * qw_sincos hands arguments beyond pi/4 (and NaN) to libm unchanged.
- * Prints "sin <ulp> cos <ulp> beyond <0|1>". Built by fmu/build.py (build_sincos_check). */
+ * Prints "sin <ulp> cos <ulp> beyond <0|1>". Built by fmu/build.py (build_driver). */
 #include "quadrotor.h"
 
 #include <math.h>
