@@ -46,6 +46,30 @@ def source_digest() -> str:
     return h.hexdigest()[:16]
 
 
+def compiler() -> str:
+    """The C compiler's path and ``gcc -dumpfullversion -dumpmachine``: which compiler builds the FMU."""
+    gcc = shutil.which(os.environ.get("CC", "gcc"))
+    if gcc is None:
+        raise RuntimeError("gcc not found: install a C compiler (apt-get install gcc)")
+    out = subprocess.run([gcc, "-dumpfullversion", "-dumpmachine"], capture_output=True, text=True, check=False)
+    return f"{Path(gcc).name} {' '.join(out.stdout.split())}"
+
+
+_BUILD_DIGEST: str | None = None
+
+
+def build_digest() -> str:
+    """SHA-256 (16 hex digits) of what a build of the FMU is a function of: its sources
+    (:func:`source_digest`), the compiler flags and the compiler. Two builds with the same digest
+    give byte-identical ``.fmu`` files (:func:`_pack`, ``-ffile-prefix-map``), so this, not the
+    archive's hash, is what a job's identity records."""
+    global _BUILD_DIGEST
+    if _BUILD_DIGEST is None:
+        blob = "\0".join([source_digest(), *CFLAGS, compiler()]).encode()
+        _BUILD_DIGEST = hashlib.sha256(blob).hexdigest()[:16]
+    return _BUILD_DIGEST
+
+
 def cache_dir() -> Path:
     """:func:`quadnn.cache.cache_root` (this script also runs from a checkout without quadnn installed)."""
     try:
@@ -97,7 +121,9 @@ def _compile(out: Path, extra: list[str], sources: list[Path], shared: bool = Tr
     gcc = shutil.which(os.environ.get("CC", "gcc"))
     if gcc is None:
         raise RuntimeError("gcc not found: install a C compiler (apt-get install gcc)")
-    cmd = [gcc, *CFLAGS, *extra, f"-I{HERE / 'src'}", f"-I{fmi_include_dir()}"]
+    # no build paths in the binary: the checkout's, fmpy's and the staging directory's prefixes are mapped
+    prefixes = [f"-ffile-prefix-map={d}=." for d in {HERE, fmi_include_dir(), *(s.parent for s in sources)}]
+    cmd = [gcc, *CFLAGS, *sorted(prefixes), *extra, f"-I{HERE / 'src'}", f"-I{fmi_include_dir()}"]
     cmd += ["-shared"] if shared else []
     cmd += [*map(str, sources), "-o", str(out), "-lm"]
     subprocess.run(cmd, check=True)
@@ -174,12 +200,23 @@ def build_3(target: Path | None = None) -> Path:
     return target
 
 
+#: the time stamp of every archive member (the zip format's earliest), so that two builds of the same
+#: sources are byte-identical (tests/test_fmu_package.py)
+ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)
+
+
 def _pack(stage: Path, target: Path) -> None:
+    """Zip ``stage`` into ``target`` reproducibly: members in sorted order, fixed time stamps and
+    permissions (0644, 0755 for the binaries), fixed compression level."""
     partial = target.with_name(f".{target.name}.{os.getpid()}.part")
-    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED, compresslevel=9) as zf:
         for path in sorted(stage.rglob("*")):
             if path.is_file():
-                zf.write(path, path.relative_to(stage).as_posix())
+                info = zipfile.ZipInfo(path.relative_to(stage).as_posix(), date_time=ZIP_EPOCH)
+                info.compress_type = zipfile.ZIP_DEFLATED
+                info.create_system = 3  # Unix, so the permissions below are read
+                info.external_attr = (0o100755 if path.suffix == ".so" else 0o100644) << 16
+                zf.writestr(info, path.read_bytes(), compresslevel=9)
     partial.replace(target)  # atomic: a concurrent reader never sees half an archive
 
 

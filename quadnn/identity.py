@@ -1,8 +1,11 @@
 """What a result is a result of: a job's identity, from its configuration, code and artifacts.
 
 ``job_id`` hashes the fully resolved configuration, the digest of the code (every source of the
-installed ``quadnn`` package and of the FMU it builds), the content hash of the FMU file the run
-uses, and what the compiled graph depends on beyond the code (torch version, CPU vector ISA).
+installed ``quadnn`` package and of the FMU it builds), what the FMU is a build of (sources, flags
+and compiler; a given FMU file by its content), the content of every plug-in and of the user
+modules it depends on (:mod:`quadnn.plugins`), the content of every data file the run read
+(:mod:`quadnn.datafiles`), and what the compiled graph depends on beyond the code (torch
+version, CPU vector ISA).
 A resumed sweep skips a job only when a complete summary carries the same ``job_id``
 (:func:`quadnn.apps.fly.main`); anything else reruns it.
 """
@@ -14,7 +17,10 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from quadnn.config import PlantSpec, Run
 
 PACKAGE = Path(__file__).resolve().parent
 
@@ -50,15 +56,38 @@ def file_digest(path: str | os.PathLike) -> str:
     return _FILE_DIGESTS[key]
 
 
-def job_identity(config: dict[str, Any], fmu: str | os.PathLike) -> dict[str, str]:
-    """``job_id`` and its parts for a resolved config (a plain dict) flown on the FMU at ``fmu``."""
+def fmu_identity(plant: PlantSpec) -> str:
+    """What the flown FMU is a build of: for the package's FMU (``plant.fmu`` null), its sources,
+    compiler flags and compiler (:func:`quadnn.fmu.build.build_digest`), not the archive's bytes,
+    so a rebuilt FMU (another cache, another node) is the same input; for a given FMU file (or
+    ``$QUADNN_FMU``), the file's SHA-256."""
+    path = plant.path()
+    if plant.fmu is None and not os.environ.get("QUADNN_FMU"):
+        from quadnn.fmu import build
+
+        return f"build:fmi{plant.fmi}:{build.build_digest()}"
+    return f"file:{file_digest(path)}"
+
+
+def job_identity(config: dict[str, Any], run: Run) -> dict[str, str]:
+    """``job_id`` and its parts for a resolved config (a plain dict) and the :class:`Run` built from it.
+
+    The parts: the config; the package's code digest; the FMU (:func:`fmu_identity`); the content
+    of every plug-in and its out-of-environment dependencies (:func:`quadnn.plugins.digests`); the
+    content of every data file the run read (``run.wind.data_files()``, :mod:`quadnn.datafiles`);
+    torch's version and the CPU's vector ISA (what a compiled graph depends on).
+    """
     import torch
 
-    code, fmu_hash = code_digest(), file_digest(fmu)
+    from quadnn.plugins import digests
+
+    code, fmu_id = code_digest(), fmu_identity(run.plant)
     parts = {
         "config": config,
         "code_digest": code,
-        "fmu_sha256": fmu_hash,
+        "fmu": fmu_id,
+        "plugins": digests(run.cfg.plugins),
+        "data_files": run.wind.data_files(),
         "torch": torch.__version__,
         "isa": str(torch.backends.cpu.get_cpu_capability()),
     }
@@ -66,5 +95,8 @@ def job_identity(config: dict[str, Any], fmu: str | os.PathLike) -> dict[str, st
     return {
         "job_id": hashlib.sha256(blob).hexdigest()[:20],
         "code_digest": code,
-        "fmu_sha256": fmu_hash,
+        "fmu_sha256": fmu_id,
+        "inputs_digest": hashlib.sha256(
+            json.dumps([parts["plugins"], parts["data_files"]], sort_keys=True).encode()
+        ).hexdigest()[:16],
     }

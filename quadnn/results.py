@@ -78,6 +78,71 @@ def write_atomic(df: pd.DataFrame, path: Path) -> Path:
     return path
 
 
+#: what a job writes into its directory; the summary, written last, lists which of these it wrote
+OUTPUTS = ("summary.parquet", "timeseries.parquet", "error.txt", "figures")
+#: where a rerun moves the outputs of the run before it (the one set before that is removed)
+PREVIOUS = ".previous"
+_PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def set_aside(out_dir: Path, why: str) -> Path | None:
+    """Move every output of an earlier run of ``out_dir`` into ``out_dir/.previous/`` (replacing
+    the set that was there) with a ``why.txt``, so that the directory never mixes two runs and a
+    rerun that fails leaves the old results out of the tables but not lost; None if there was none."""
+    import shutil
+
+    present = [out_dir / n for n in OUTPUTS if (out_dir / n).exists() or (out_dir / n).is_symlink()]
+    if not present:
+        return None
+    prev = out_dir / PREVIOUS
+    if prev.exists():
+        shutil.rmtree(prev)
+    prev.mkdir()
+    for p in present:
+        os.replace(p, prev / p.name)
+    (prev / "why.txt").write_text(f"{time.strftime('%Y-%m-%dT%H:%M:%S')} set aside: {why}\n")
+    log.info("%s: the previous outputs are set aside in %s (%s)", out_dir, prev, why)
+    return prev
+
+
+def verify_outputs(out_dir: Path, row: dict[str, Any]) -> str | None:
+    """Why the files of a job whose summary is ``row`` are not the complete set it says it wrote
+    (a missing, empty, unreadable or inconsistent file, named), or None when they are."""
+    import pyarrow.parquet as pq
+
+    outputs = row.get("outputs")
+    if outputs is None or (isinstance(outputs, float) and outputs != outputs):
+        return "the summary lists no outputs (written by an older quadnn)"
+    for name in list(outputs):
+        path = out_dir / str(name)
+        if not path.is_file() or path.is_symlink() or path.stat().st_size == 0:
+            return f"{path}: missing or empty"
+        if path.suffix == ".png" and path.read_bytes()[:8] != _PNG:
+            return f"{path}: not a PNG file"
+    if "timeseries.parquet" in list(outputs):
+        path = out_dir / "timeseries.parquet"
+        try:
+            meta = pq.ParquetFile(path).metadata
+            vehicles = pq.read_table(path, columns=["vehicle"]).column("vehicle").to_numpy()
+        except Exception as exc:
+            return f"{path}: unreadable ({type(exc).__name__}: {' '.join(str(exc).split())[:160]})"
+        if meta.num_rows != int(row.get("timeseries_rows", -1)):
+            return f"{path}: {meta.num_rows} rows, the summary says {row.get('timeseries_rows')}"
+        ids = np.unique(vehicles)
+        n = int(row.get("timeseries_vehicles", -1))
+        if len(ids) != n or (n and (ids[0] != 0 or ids[-1] != n - 1)):
+            return f"{path}: vehicles {ids[:8].tolist()}..., the summary says {n} vehicles numbered from 0"
+    return None
+
+
+def _written(out_dir: Path) -> list[str]:
+    """The outputs in ``out_dir`` (figures one by one), as the summary lists them."""
+    names = [n for n in ("timeseries.parquet", "error.txt") if (out_dir / n).is_file()]
+    fig = out_dir / "figures"
+    names += sorted(f"figures/{p.name}" for p in fig.glob("*")) if fig.is_dir() else []
+    return ["summary.parquet", *names]
+
+
 def units(path: str | Path) -> dict[str, str]:
     """Column -> unit of a table quadnn wrote (from its Parquet field metadata); columns without
     a unit (ids, names, statuses) are absent."""
@@ -108,10 +173,13 @@ def summary_row(
     choices: dict[str, str] | None = None,
     identity: dict[str, str] | None = None,
     ids: dict[str, Any] | None = None,
+    outputs: list[str] | None = None,
 ) -> pd.DataFrame:
-    """One job's row: sweep and job ids, status, reason, metrics, timing, identity, and the config
-    flattened to columns (lists as lists; a config value that is null, e.g. ``plant.fmu`` when the
-    package's FMU is flown, is left out rather than stored as an all-null column)."""
+    """One job's row: sweep and job ids, status, reason, metrics, timing, identity, the files the
+    job wrote (``outputs``, with ``timeseries_rows`` and ``timeseries_vehicles`` taken from
+    ``metrics``: what :func:`verify_outputs` checks), and the config flattened to columns (lists as
+    lists; a config value that is null, e.g. ``plant.fmu`` when the package's FMU is flown, is
+    left out rather than stored as an all-null column)."""
     try:
         seed = int(cfg.sim.seed)
     except (TypeError, ValueError):  # an invalid config still gets its row
@@ -125,10 +193,13 @@ def summary_row(
         "seed": seed,
         "git_rev": git_revision(),
         "wall_time": wall_time,
-        **(identity or {"job_id": "", "code_digest": "", "fmu_sha256": ""}),
+        **(identity or {"job_id": "", "code_digest": "", "fmu_sha256": "", "inputs_digest": ""}),
     }
     row.update({m: metrics.get(m, "" if m == "graph_sha256" else float("nan")) for m in METRICS + TIMING})
     row.update({m: v for m, v in metrics.items() if m.startswith("final_norm_")})
+    row["outputs"] = list(outputs or ["summary.parquet"])
+    row["timeseries_rows"] = int(metrics.get("timeseries_rows", -1))
+    row["timeseries_vehicles"] = int(metrics.get("timeseries_vehicles", -1))
     row["overrides"] = list(overrides or [])
     row.update({f"choice.{k}": v for k, v in (choices or {}).items()})
     try:
@@ -164,8 +235,7 @@ def run_flight(
     """
     out_dir.mkdir(parents=True, exist_ok=True)
     run = run or build(cfg)  # ConfigError here: nothing has started (``run``: built from ``cfg`` already)
-    for stale in ("summary.parquet", "timeseries.parquet", "error.txt"):  # a rerun replaces every output
-        (out_dir / stale).unlink(missing_ok=True)
+    set_aside(out_dir, f"rerun as job_id {(identity or {}).get('job_id', '?')}")  # never two runs in one directory
     t0 = time.perf_counter()
     try:
         res = fly(run, progress=progress, threads=threads, on_progress=_log_progress if not progress else None)
@@ -177,6 +247,7 @@ def run_flight(
             ts.insert(0, "job", np.int64((ids or {}).get("job", 0)))  # every row says where it is from
             ts.insert(0, "sweep", str((ids or {}).get("sweep", "")))
             write_atomic(ts, out_dir / "timeseries.parquet")
+            s["timeseries_rows"], s["timeseries_vehicles"] = len(ts), int(ts["vehicle"].nunique()) if len(ts) else 0
             if run.cfg.figures and len(ts):
                 flight_figures(ts, out_dir / "figures", title=f"{run.cfg.name} ({run.cfg.controller.name})")
         timing = res.timing.per_step_us()
@@ -188,6 +259,6 @@ def run_flight(
         s, status, reason = {}, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500]
         (out_dir / "error.txt").write_text(traceback.format_exc())
     wall = float(s.get("wall_time", time.perf_counter() - t0))  # the flight's, one-off builds excluded
-    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity, ids)
+    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity, ids, _written(out_dir))
     write_atomic(row, out_dir / "summary.parquet")  # last: a summary marks a complete job
     return row

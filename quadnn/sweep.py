@@ -72,12 +72,16 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
     sweep_dir = Path(sweep_dir)
     if not sweep_dir.is_dir():
         raise FileNotFoundError(f"{sweep_dir} is not a directory")
-    from quadnn.results import CorruptFileError, read_summary
+    from quadnn.results import CorruptFileError, read_summary, verify_outputs
 
     frames, seen = [], set()
     for path in sorted(sweep_dir.glob("*/summary.parquet"), key=lambda p: _job_key(p.parent.name)):
         try:
             df = read_summary(path)
+            if df["status"].iloc[0] in ("ok", "diverged"):
+                bad = verify_outputs(path.parent, df.iloc[0].to_dict())
+                if bad is not None:
+                    raise CorruptFileError(path, f"its outputs are not the set it lists: {bad}")
         except CorruptFileError as exc:  # kept, marked, and rerun by the same sweep command
             df = pd.DataFrame([{"status": "corrupt", "reason": str(exc), "overrides": _job_overrides(path.parent)}])
         df["job"] = _job_number(path.parent.name)  # the directory's number (older summaries had none)

@@ -92,8 +92,7 @@ def _prepare(cfg: DictConfig) -> tuple[qconfig.Run, dict[str, str]]:
     from quadnn.identity import job_identity
 
     run = qconfig.build(cfg)
-    fmu = run.plant.path()
-    return run, job_identity(OmegaConf.to_container(cfg, resolve=True), fmu)  # type: ignore[arg-type]
+    return run, job_identity(OmegaConf.to_container(cfg, resolve=True), run)  # type: ignore[arg-type]
 
 
 def _previous(path: Path, job_id: str) -> dict | None:
@@ -107,9 +106,16 @@ def _previous(path: Path, job_id: str) -> dict | None:
         return None
     row = prev.iloc[0].to_dict()
     if row.get("job_id") != job_id:
-        log.info("%s holds another configuration or code (job_id %s != %s): rerunning", path, row.get("job_id"), job_id)
+        log.info("%s holds another configuration, code or input (job_id %s != %s): rerunning", path,
+                 row.get("job_id"), job_id)  # fmt: skip
         return None
-    return row if row["status"] in (Status.OK, Status.DIVERGED) else None
+    if row["status"] not in (Status.OK, Status.DIVERGED):
+        return None
+    bad = results.verify_outputs(path.parent, row)
+    if bad is not None:
+        log.warning("the outputs are not the set the summary lists (%s); rerunning the job", bad)
+        return None
+    return row
 
 
 def _failed(cfg: DictConfig, out: Path, exc: Exception, multirun: bool, meta: dict) -> float:
@@ -117,6 +123,7 @@ def _failed(cfg: DictConfig, out: Path, exc: Exception, multirun: bool, meta: di
     what = "invalid configuration" if isinstance(exc, ConfigError) else "the run could not be built"
     log.error("%s: %s", what, exc)
     out.mkdir(parents=True, exist_ok=True)
+    results.set_aside(out, f"the rerun could not be built ({type(exc).__name__})")  # out of the tables, kept
     row = results.summary_row(cfg, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500], {}, 0.0, **meta)
     results.write_atomic(row, out / "summary.parquet")
     if not multirun:

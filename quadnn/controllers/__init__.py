@@ -34,12 +34,13 @@ class NoOptions:
         pass
 
 
-def register(name: str, options: type = NoOptions) -> Callable[[Any], Any]:
-    """``@register("name", options=Dataclass)`` on a builder ``(vehicle, params, networks) -> controller``."""
+def register(name: str, options: type = NoOptions, replace: bool = False) -> Callable[[Any], Any]:
+    """``@register("name", options=Dataclass)`` on a builder ``(vehicle, params, networks) -> controller``;
+    a name that is taken is refused unless ``replace=True`` (:class:`quadnn.registry.Registry`)."""
 
     def deco(builder: Any) -> Any:
+        CONTROLLERS.add(name, builder, replace=replace)
         builder.Options = options
-        CONTROLLERS[name] = builder
         return builder
 
     return deco

@@ -20,14 +20,19 @@ FEATURES = Registry("network feature")  # name -> (n_in, fn)
 FEATURE_RATES: dict[str, FeatureFn] = {}
 
 
-def register(name: str, n_in: int, rate: FeatureFn | None = None) -> Callable[[FeatureFn], FeatureFn]:
+def register(
+    name: str, n_in: int, rate: FeatureFn | None = None, replace: bool = False
+) -> Callable[[FeatureFn], FeatureFn]:
     """Register a feature map ``(x, v, R, Omega, ex, ev, eR, eOmega) -> (*b, n_in + 1)``, and optionally
-    its time derivative ``rate(x, v, R, Omega, dv, xd) -> (*b, n_in + 1)``."""
+    its time derivative ``rate(x, v, R, Omega, dv, xd) -> (*b, n_in + 1)``; a name that is taken is
+    refused unless ``replace=True`` (:class:`quadnn.registry.Registry`)."""
 
     def deco(fn: FeatureFn) -> FeatureFn:
-        FEATURES[name] = (n_in, fn)
+        FEATURES.add(name, (n_in, fn), replace=replace)
         if rate is not None:
             FEATURE_RATES[name] = rate
+        elif replace:
+            FEATURE_RATES.pop(name, None)
         return fn
 
     return deco

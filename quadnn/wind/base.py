@@ -42,6 +42,11 @@ class WindModel:
         """Start one realisation per vehicle; vehicle ``i`` draws only from ``rngs[i]``."""
         raise NotImplementedError
 
+    def data_files(self) -> dict[str, str]:
+        """Path -> SHA-256 of every data file the model read (:mod:`quadnn.datafiles`); a model
+        that reads a file must report it here, so that the job's identity covers its content."""
+        return {}
+
     def __add__(self, other: WindModel) -> Sum:
         return Sum([self, other])
 
@@ -51,6 +56,9 @@ class Sum(WindModel):
 
     def __init__(self, parts: Sequence[WindModel]) -> None:
         self.parts = list(parts)
+
+    def data_files(self) -> dict[str, str]:
+        return {k: v for p in self.parts for k, v in p.data_files().items()}
 
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         children = [r.spawn(len(self.parts)) for r in rngs]  # (vehicle, part)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadnn.datafiles import DEFAULT_LIMIT_MB, read_bytes
 from quadnn.wind.base import WindModel, WindSampler, register, with_window
 
 
@@ -122,9 +123,13 @@ class CSVProfile(WindModel):
 
     Linear interpolation in time; the first and last samples are held outside the record. A
     relative ``path`` that does not exist from the cwd is looked up in the package's ``quadnn/data/``.
+    The file is read bounded (a regular file of at most ``max_mb`` MB, :mod:`quadnn.datafiles`)
+    and its content hash is part of the job's identity.
     """
 
-    def __init__(self, path: str, time_scale: float = 1.0) -> None:
+    def __init__(self, path: str, time_scale: float = 1.0, max_mb: float = DEFAULT_LIMIT_MB) -> None:
+        import io
+
         import pandas as pd
 
         if not _finite("time_scale", time_scale) > 0:
@@ -135,8 +140,9 @@ class CSVProfile(WindModel):
             self.path = shipped
         if not self.path.exists():
             raise FileNotFoundError(f"wind profile {self.path} does not exist")
+        data, self.sha256 = read_bytes(self.path, max_mb)
         try:
-            df = pd.read_csv(self.path)
+            df = pd.read_csv(io.BytesIO(data))
         except Exception as exc:
             raise ValueError(f"{self.path}: not a readable CSV ({exc})") from None
         missing = {"t", "vw_1", "vw_2", "vw_3"} - set(df.columns)
@@ -152,6 +158,9 @@ class CSVProfile(WindModel):
             raise ValueError(f"{self.path}: non-finite value in data row {int(np.flatnonzero(bad)[0]) + 1}")
         if len(self.t) == 0 or np.any(np.diff(self.t) <= 0):
             raise ValueError(f"{self.path}: column t must be non-empty and strictly increasing")
+
+    def data_files(self) -> dict[str, str]:
+        return {str(self.path.resolve()): self.sha256}
 
     def __call__(self, t: float) -> np.ndarray:
         return np.array([np.interp(t, self.t, self.values[:, i]) for i in range(3)])
