@@ -22,7 +22,8 @@ _BLOCK = 1 << 20
 
 def check_limit(limit_mb: float, key: str = "max_mb") -> float:
     """A size limit in MB: finite and > 0."""
-    if isinstance(limit_mb, bool) or not isinstance(limit_mb, int | float) or not math.isfinite(limit_mb) or limit_mb <= 0:
+    number = isinstance(limit_mb, int | float) and not isinstance(limit_mb, bool)
+    if not number or not math.isfinite(limit_mb) or limit_mb <= 0:
         raise ValueError(f"{key} = {limit_mb!r}: must be a finite number of MB > 0")
     return float(limit_mb)
 
