@@ -191,21 +191,34 @@ def compiled(
     layout_file = path.with_suffix(".layout")  # which leaves the artifact takes and gives batch-last
     t0 = time.perf_counter()
     with locked(path.parent / f".{path.stem}.lock"):
-        # only what a quadnn process built and recorded is loaded
-        built = not (cache.verified(path) and layout_file.is_file())
+        # only what a quadnn process built and recorded is loaded: the artifact and its sidecar
+        built = not (cache.verified(path) and cache.verified(layout_file))
         if built:
             if path.exists():
-                print(f"quadnn: {path} has no matching build record: not loading it, rebuilding", file=sys.stderr)
+                print(f"quadnn: {path} or its layout has no matching build record: not loading it, rebuilding",
+                      file=sys.stderr)  # fmt: skip
             out_last = _compile(flat, tuple(leaves), flags, path, label, batch_last, static)
             in_last = list(flags) if out_last is not None else [False] * len(flags)
-            layout_file.write_text(json.dumps({"in_last": in_last, "out_last": out_last or []}))
+            _write_private(layout_file, json.dumps({"in_last": in_last, "out_last": out_last or []}))
+            cache.record(layout_file)
             cache.record(path)
-        layout = json.loads(layout_file.read_text())
-        runner = FlatRunner(_load(path), in_spec, flat.out_spec, layout["in_last"], layout["out_last"])
-        runner.sha256, runner.path = cache.sha256(path), path
+        layout = json.loads(cache.read_trusted(layout_file))
+        with cache.trusted(path) as verified_path:  # the loader reads the bytes that were checked
+            runner = FlatRunner(_load(verified_path), in_spec, flat.out_spec, layout["in_last"], layout["out_last"])
+            runner.sha256 = cache.sha256(Path(verified_path))
+        runner.path = path
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner
+
+
+def _write_private(path: Path, text: str) -> None:
+    """Write ``path`` atomically with mode 0600, never through a symlink planted at its name."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o600)
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
 
 
 def _export_batch_last(
@@ -284,7 +297,7 @@ def _compile(
     return last[1] if last else None
 
 
-def _load(path: Path) -> Callable:
+def _load(path: str) -> Callable:
     """The artifact's runner, called with flat tensors, returning a list of tensors.
 
     Straight to the C++ loader: ``torch._inductor.aoti_load_package`` would first import
@@ -292,12 +305,12 @@ def _load(path: Path) -> Callable:
     call (~100 us); both are needless for flat inputs. Falls back to the public loader.
     """
     try:
-        loader = torch._C._aoti.AOTIModelPackageLoader(str(path), "model", False, 1, -1)
+        loader = torch._C._aoti.AOTIModelPackageLoader(path, "model", False, 1, -1)
 
         def runner(*args: torch.Tensor) -> list[torch.Tensor]:
             return loader.boxed_run(list(args))
 
         return runner
     except (AttributeError, TypeError, RuntimeError):
-        package = torch._inductor.aoti_load_package(str(path))
+        package = torch._inductor.aoti_load_package(path)
         return lambda *args: package(*args)

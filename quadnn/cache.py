@@ -5,17 +5,23 @@ Linux, via ``platformdirs``). Nothing is written into the package or the checkou
 installed (non-editable) quadnn works from any directory.
 
 What the cache holds is native code that quadnn loads into the process, so it runs only what it
-built: every artifact is recorded with its SHA-256 (a ``.sha256`` file beside it) by the process
-that built it and checked before it is loaded (:func:`verified`); an artifact without a matching
-record is rebuilt, never loaded. A cache directory that is not the user's own or is writable by
-group or others is refused (:func:`private_dir`), so another user cannot plant an artifact or a
-record.
+built: every file a loader reads (an artifact and each sidecar) is recorded with its SHA-256 (a
+``.sha256`` file beside it) by the process that built it, and loaded only through
+:func:`trusted`: the file is opened once without following a symlink, checked (a regular file,
+the user's own, not writable by group or others; its record the same), hashed from that open
+descriptor, and the loader is handed ``/proc/self/fd/N``, the very file that was hashed, so
+nothing can be swapped between the check and the load. A file that fails is rebuilt, never
+loaded. A cache directory that is not the user's own or is writable by group or others is
+refused (:func:`private_dir`), so another user cannot plant an artifact or a record.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
+import stat
+from collections.abc import Iterator
 from pathlib import Path
 
 import platformdirs
@@ -68,18 +74,84 @@ def _record_path(path: Path) -> Path:
 
 
 def record(path: Path) -> str:
-    """Record ``path``'s SHA-256 beside it (written atomically); call from the process that built it."""
+    """Record ``path``'s SHA-256 beside it (written atomically, mode 0600); call from the process that
+    built it."""
     digest = sha256(path)
     rec = _record_path(path)
     tmp = rec.with_name(f".{rec.name}.{os.getpid()}.tmp")
-    tmp.write_text(digest + "\n")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o600)
+    with os.fdopen(fd, "w") as f:
+        f.write(digest + "\n")
     os.replace(tmp, rec)
     return digest
 
 
+def _open_private(path: Path) -> int | None:
+    """``path`` opened read-only without following a symlink, if it is a regular file of the user's
+    that group and others cannot write; else None (closed)."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | getattr(os, "O_CLOEXEC", 0))
+    except OSError:  # missing, or a symlink (ELOOP)
+        return None
+    st = os.fstat(fd)
+    if not stat.S_ISREG(st.st_mode) or st.st_uid != os.getuid() or st.st_mode & 0o022:
+        os.close(fd)
+        return None
+    return fd
+
+
+def _fd_sha256(fd: int) -> str:
+    h = hashlib.sha256()
+    os.lseek(fd, 0, os.SEEK_SET)
+    while block := os.read(fd, 1 << 20):
+        h.update(block)
+    os.lseek(fd, 0, os.SEEK_SET)
+    return h.hexdigest()
+
+
+def open_verified(path: Path) -> int | None:
+    """A descriptor of ``path`` whose content matches the SHA-256 recorded when it was built, both
+    files passing the ownership and permission checks, no symlink followed; None otherwise."""
+    rec = _open_private(_record_path(path))
+    if rec is None:
+        return None
+    try:
+        expected = os.read(rec, 200).decode(errors="replace").strip()
+    finally:
+        os.close(rec)
+    fd = _open_private(path)
+    if fd is None:
+        return None
+    if _fd_sha256(fd) != expected:
+        os.close(fd)
+        return None
+    return fd
+
+
 def verified(path: Path) -> bool:
-    """True if ``path`` exists and matches the SHA-256 recorded when it was built."""
-    rec = _record_path(path)
-    if not (path.is_file() and rec.is_file()):
+    """True if ``path`` passes :func:`open_verified` now (a loader must still use :func:`trusted`)."""
+    fd = open_verified(path)
+    if fd is None:
         return False
-    return rec.read_text().strip() == sha256(path)
+    os.close(fd)
+    return True
+
+
+@contextlib.contextmanager
+def trusted(path: Path) -> Iterator[str]:
+    """``/proc/self/fd/N`` for the verified ``path`` (:func:`open_verified`), open while the block
+    runs: load from it, and the loader reads exactly the bytes that were checked. CacheError if
+    ``path`` does not verify (its builder records it; a caller rebuilds and tries again)."""
+    fd = open_verified(path)
+    if fd is None:
+        raise CacheError(f"{path} does not match its build record (or is a symlink, not yours, or writable by others)")
+    try:
+        yield f"/proc/self/fd/{fd}"
+    finally:
+        os.close(fd)
+
+
+def read_trusted(path: Path) -> bytes:
+    """The content of the verified ``path`` (a sidecar), read from the descriptor that was checked."""
+    with trusted(path) as p:
+        return Path(p).read_bytes()

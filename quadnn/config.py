@@ -19,6 +19,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from quadnn import stability
+from quadnn.flapping import check_flyable
 from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimParams, Vehicle
 from quadnn.plugins import import_plugins
 from quadnn.ranges import check_fields, check_finite_tree, num
@@ -136,21 +137,35 @@ class WindConf:
         return model
 
 
-def _probe_wind(model: WindModel, dt: float, duration: float, n: int = 64) -> None:
-    """Sample the first grid times of the flight (at most 4096 periods: samplers are called on
-    consecutive times); a non-finite or misshapen value is a ConfigError. Recorded profiles are
-    checked whole when they are read (:class:`quadnn.wind.CSVProfile`)."""
+#: the most periods of a flight the wind probe samples (~67 min at 500 Hz); past them the FMU's own
+#: input check stops a vehicle whose wind leaves its bounds
+PROBE_PERIODS = 2_000_000
+
+
+def _probe_wind(model: WindModel, dt: float, duration: float) -> None:
+    """Sample the wind of one vehicle (seed 0) at every period of the flight (at most
+    :data:`PROBE_PERIODS`), in windows of 4096: a value that is non-finite, misshapen, or outside
+    the FMU's wind input bounds (``vw_i`` in [-VW_MAX, VW_MAX] m/s) is a ConfigError naming the
+    time and the value, before anything flies. Recorded profiles are also checked whole when
+    they are read (:class:`quadnn.wind.CSVProfile`)."""
     import numpy as np
+
+    from quadnn.fmu.variables import VW_MAX
+    from quadnn.wind import wind_window
 
     try:
         sample = model.sampler(dt, [np.random.default_rng(0)])
-        k_max = min(max(int(round(duration / dt)), 1), 4096)  # the first ~8 s at 500 Hz
-        stride = max(k_max // n, 1)
-        for k in range(0, k_max + 1):  # samplers are called on consecutive grid times
-            w = np.asarray(sample(k * dt))
-            if k % stride == 0 or k == k_max:
-                if w.shape != (1, 3) or not np.isfinite(w).all():
-                    raise ValueError(f"wind at t = {k * dt:g} s is {w.tolist()} (need finite, shape (1, 3))")
+        k_max = min(max(int(round(duration / dt)), 1), PROBE_PERIODS)
+        for k0 in range(0, k_max + 1, 4096):
+            ts = np.arange(k0, min(k0 + 4096, k_max + 1)) * dt
+            w = np.asarray(wind_window(sample, ts))
+            if w.shape != (len(ts), 1, 3):
+                raise ValueError(f"the wind sampler gives shape {w.shape[1:]} (need (1, 3) for one vehicle)")
+            bad = ~(np.abs(w) <= VW_MAX).all(axis=(1, 2))  # NaN fails the comparison too
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                what = "need finite" if not np.isfinite(w[i]).all() else f"outside the FMU's bound of +-{VW_MAX:g} m/s"
+                raise ValueError(f"wind at t = {ts[i]:g} s is {w[i, 0].tolist()} m/s ({what})")
     except ConfigError:
         raise
     except Exception as exc:
@@ -275,8 +290,11 @@ def build(cfg: DictConfig | Config) -> Run:
     registered there (controllers, architectures, activations, winds, trajectories) resolve.
     """
     import_plugins(list((cfg.get("plugins") if isinstance(cfg, DictConfig) else cfg.plugins) or []))
+    if isinstance(cfg, DictConfig):
+        check_keys(cfg)
     c: Config = OmegaConf.to_object(cfg) if isinstance(cfg, DictConfig) else cfg  # type: ignore[assignment]
     c.vehicle.validate()
+    check_flyable(c.vehicle)
     c.sim.validate()
     controller = c.controller.resolve(c.sim)
     networks = c.network.resolve()
@@ -289,6 +307,24 @@ def build(cfg: DictConfig | Config) -> Run:
     if stability.applies(run) is None:  # the paper's conditions on c1, c2 (eqs. c10, c20), before anything flies
         run = dataclasses.replace(run, stability=tuple(stability.check(run, c.stability)))
     return run
+
+
+def check_keys(node: DictConfig, prefix: str = "") -> None:
+    """Every key of a node typed by a dataclass is one of its fields (``+unknown.key=1`` adds one that
+    the schema's struct mode let through); else a ConfigError naming the key's path and the allowed
+    keys. Nodes typed ``dict`` or ``Any`` (``trajectory.params``, a network's architecture keys)
+    are checked by their owners."""
+    typ = OmegaConf.get_type(node)
+    if typ is not None and dataclasses.is_dataclass(typ):
+        allowed = [f.name for f in dataclasses.fields(typ)]
+        for key in map(str, node.keys()):
+            if key not in allowed:
+                raise ConfigError(f"{prefix}{key}: no such key; allowed under {prefix.rstrip('.') or 'the top level'}: "
+                                  f"{allowed}")  # fmt: skip
+    for key in map(str, node.keys()):
+        child = node._get_node(key)
+        if isinstance(child, DictConfig) and not child._is_none() and not child._is_missing():
+            check_keys(child, f"{prefix}{key}.")
 
 
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:

@@ -44,7 +44,7 @@ def read_bytes(path: str | os.PathLike, limit_mb: float = DEFAULT_LIMIT_MB) -> t
         if not stat.S_ISREG(st.st_mode):
             raise ValueError(f"{p}: not a regular file (a directory, device, FIFO or socket); give a data file")
         if st.st_size > limit:
-            raise ValueError(f"{p}: {st.st_size / 1e6:.1f} MB, more than the limit of {limit_mb:g} MB (raise max_mb)")
+            raise ValueError(f"{p}: {st.st_size} bytes, more than the limit of {limit_mb:g} MB (raise max_mb)")
         h, chunks, n = hashlib.sha256(), [], 0
         while block := f.read(_BLOCK):
             n += len(block)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from quadnn.params import Vehicle
+from quadnn.params import ConfigError, Vehicle
 
 
 class Hover(NamedTuple):
@@ -55,3 +55,35 @@ def hingeless(v: Vehicle, S_beta: float) -> tuple[float, float]:
     K_beta = S_beta * v.rho * v.C_la * v.chord * v.r_p**4 * h.omega**2 / 8
     C_alpha = 2 * (4 * v.theta_0 / 3 - h.inflow) / (h.omega * v.r_p * (1 + S_beta**2))
     return K_beta, C_alpha
+
+
+#: the largest thrust-to-weight ratio at ``omega_max`` that counts as a vehicle (racing quadrotors
+#: reach ~10-15); beyond it the mass is not what the rotors were sized for (``vehicle.m = 1e-9``)
+MAX_THRUST_TO_WEIGHT = 100.0
+
+
+def check_flyable(v: Vehicle, prefix: str = "vehicle") -> Hover:
+    """The vehicle's hover, after checking that it can fly: the derived quantities finite and
+    positive, hover inside ``(omega_min, omega_max)``, and a thrust-to-weight ratio at ``omega_max``
+    of at most :data:`MAX_THRUST_TO_WEIGHT`; else a ConfigError naming the keys."""
+    try:
+        h = hover(v)
+    except (ValueError, ZeroDivisionError, OverflowError) as exc:
+        raise ConfigError(
+            f"{prefix}: the hover condition has no solution ({exc}); check m, r_p, chord, theta_0"
+        ) from None
+    if not all(math.isfinite(q) and q > 0 for q in h):
+        raise ConfigError(f"{prefix}: hover gives C_T = {h.C_T:g}, lambda = {h.inflow:g}, omega = {h.omega:g} rad/s; "
+                          "need finite and > 0 (check m, r_p, chord, theta_0, rho)")  # fmt: skip
+    if not v.omega_min < h.omega < v.omega_max:
+        raise ConfigError(
+            f"{prefix}.m = {v.m:g} kg needs {h.omega:.4g} rad/s per rotor to hover, outside "
+            f"{prefix}.omega_min..omega_max = ({v.omega_min:g}, {v.omega_max:g}) rad/s"
+        )
+    ratio = (v.omega_max / h.omega) ** 2
+    if ratio > MAX_THRUST_TO_WEIGHT:
+        raise ConfigError(
+            f"{prefix}.m = {v.m:g} kg: the rotors give {ratio:.3g} times the weight at {prefix}.omega_max = "
+            f"{v.omega_max:g} rad/s (allowed at most {MAX_THRUST_TO_WEIGHT:g}): not a vehicle these rotors lift"
+        )
+    return h

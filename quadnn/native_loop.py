@@ -81,7 +81,8 @@ def library() -> ctypes.CDLL:
                 ) from exc
             os.replace(tmp, path)
             cache.record(path)
-    lib = ctypes.CDLL(str(path))
+    with cache.trusted(path) as verified_path:  # dlopen reads the file that was checked
+        lib = ctypes.CDLL(verified_path)
     lib.qn_model_open.restype = ctypes.c_void_p
     lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_int64, ctypes.c_void_p,
                                   ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int64,
@@ -102,14 +103,16 @@ def model_library(pt2: Path) -> Path:
     so = pt2.with_suffix(".so")
     with locked(pt2.parent / f".{so.stem}.so.lock"):
         if not cache.verified(so):
-            with zipfile.ZipFile(pt2) as z:
+            with cache.trusted(pt2) as verified_pt2, zipfile.ZipFile(verified_pt2) as z:
                 names = [n for n in z.namelist() if n.endswith(".so") and "/data/aotinductor/model/" in n]
                 extra = [n for n in z.namelist() if "/data/aotinductor/model/" in n and n.rsplit(".", 1)[-1]
                          not in ("so", "cpp", "json")]  # fmt: skip
                 if len(names) != 1 or extra:
                     raise NativeLoopUnavailableError(f"{pt2.name}: not one self-contained library ({names + extra})")
                 tmp = so.with_name(f".{so.stem}.{os.getpid()}.tmp.so")
-                tmp.write_bytes(z.read(names[0]))
+                fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o700)
+                with os.fdopen(fd, "wb") as f:
+                    f.write(z.read(names[0]))
             os.replace(tmp, so)
             cache.record(so)
     return so
@@ -259,7 +262,8 @@ class NativeLoop:
         if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in args[0]):
             raise NativeLoopUnavailableError("an input that is not float64")
         self._keep = (args, outputs)  # the buffers the C side points into live as long as this object
-        self._m = _open_model(self.lib, model_library(cs.fn.path), args, outputs)  # type: ignore[arg-type]
+        with cache.trusted(model_library(cs.fn.path)) as so:  # type: ignore[arg-type]
+            self._m = _open_model(self.lib, Path(so), args, outputs)
         self._starts = np.array([s.start for s in self._slices], np.int64)
         self._sizes = np.array([s.stop - s.start for s in self._slices], np.int64)
         w = self._w = _Window()

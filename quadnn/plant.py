@@ -12,6 +12,7 @@ always frees the instance. The FMU is built from its sources (``quadnn.fmu``, th
 from __future__ import annotations
 
 import copy
+import contextlib
 import ctypes
 import os
 import shutil
@@ -77,6 +78,18 @@ def default_fmu_path(fmi: int = 2) -> Path:
     return target
 
 
+def open_fmu(path: Path, unzip: bool = True) -> tuple[Any, str]:
+    """The model description of the FMU at ``path`` and the directory it is unpacked into (``""``
+    when ``unzip`` is false). An FMU in quadnn's cache is read through :func:`quadnn.cache.trusted`,
+    so what is unpacked and loaded is the archive that matched its build record; an FMU given by
+    the user is read as it is."""
+    from quadnn import cache
+
+    inside = Path(os.path.abspath(path)).is_relative_to(Path(os.path.abspath(cache.cache_root())))
+    with cache.trusted(path) if inside else contextlib.nullcontext(str(path)) as p:
+        return read_model_description(p), (extract(p) if unzip else "")
+
+
 _LIBC = ctypes.CDLL(None)
 _LIBC.calloc.restype = ctypes.c_void_p  # the default int return type would truncate the pointer
 _LIBC.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
@@ -106,9 +119,11 @@ class Plant:
         template: Plant | None = None,
     ) -> None:
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
-        self.model_description = model_description or read_model_description(str(path))
         self._owns_unzip = unzip_dir is None
-        self.unzip_dir = str(unzip_dir) if unzip_dir is not None else extract(str(path))
+        if unzip_dir is None or model_description is None:
+            md, unzip = open_fmu(path, unzip=unzip_dir is None)
+        self.model_description = model_description or md
+        self.unzip_dir = str(unzip_dir) if unzip_dir is not None else unzip
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.params = dict(params or {})
         self.messages: list[str] = []
@@ -445,8 +460,7 @@ class BatchPlant:
         self._pool: ThreadPoolExecutor | None = None
         self._unzip = ""
         path = Path(fmu_path) if fmu_path is not None else default_fmu_path()
-        md = read_model_description(str(path))  # parsed once for all instances
-        self._unzip = extract(str(path))
+        md, self._unzip = open_fmu(path)  # parsed and unpacked once for all instances
         cls = plant_class(md)
         try:
             for i in range(n):

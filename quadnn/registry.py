@@ -55,7 +55,7 @@ class Registry(dict):
     def __setitem__(self, name: str, obj: Any) -> None:
         self.add(name, obj)
 
-    def update(self, *args: Any, **kwargs: Any) -> None:  # type: ignore[override]
+    def update(self, *args: Any, **kwargs: Any) -> None:
         for k, v in dict(*args, **kwargs).items():
             self.add(k, v)
 

@@ -72,6 +72,11 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
     sweep_dir = Path(sweep_dir)
     if not sweep_dir.is_dir():
         raise FileNotFoundError(f"{sweep_dir} is not a directory")
+    if not is_sweep(sweep_dir):
+        raise NotASweepError(
+            f"{sweep_dir} is not a sweep directory (no multirun.yaml and no job directories with a .hydra/ or a "
+            "summary.parquet): give the directory a `quadnn-fly -m` run printed, e.g. multirun/paper_wind-1a2b3c4d"
+        )
     from quadnn.results import CorruptFileError, read_summary, verify_outputs
 
     frames, seen = [], set()
@@ -103,6 +108,19 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
 
         write_atomic(results, sweep_dir / "results.parquet")
     return results
+
+
+class NotASweepError(FileNotFoundError):
+    """A directory that holds no sweep: nothing is collected or written there."""
+
+
+def is_sweep(sweep_dir: Path) -> bool:
+    """Whether ``sweep_dir`` holds a sweep: Hydra's ``multirun.yaml``, or a job directory."""
+    if (sweep_dir / "multirun.yaml").is_file():
+        return True
+    return any(
+        d.is_dir() and ((d / ".hydra").is_dir() or (d / "summary.parquet").exists()) for d in sweep_dir.iterdir()
+    )
 
 
 def _missing(job: str, reason: str, overrides: list[str]) -> pd.DataFrame:
@@ -209,14 +227,30 @@ def aggregate(results: pd.DataFrame, by: list[str]) -> pd.DataFrame:
     return stats.join(counts, how="outer").reset_index()
 
 
+#: the statuses that make a sweep's command exit non-zero (``diverged`` is a result, not a failure)
+BAD = ("failed", "corrupt", "missing")
+#: what the last :class:`CollectCallback` of this process found: status -> count (None: it failed)
+LAST_COUNTS: dict[str, int] | None = None
+
+
+def bad_jobs(results: pd.DataFrame) -> dict[str, int]:
+    """Status -> count of the jobs whose status is in :data:`BAD`."""
+    counts = results["status"].value_counts().to_dict() if len(results) else {}
+    return {k: int(v) for k, v in counts.items() if k in BAD}
+
+
 class CollectCallback(Callback):
-    """Hydra callback: collect the sweep when a multirun ends (also after some jobs failed)."""
+    """Hydra callback: collect the sweep when a multirun ends (also after some jobs failed), and
+    leave the counts in :data:`LAST_COUNTS` for ``quadnn-fly``'s exit code."""
 
     def on_multirun_end(self, config: Any, **kwargs: Any) -> None:
+        global LAST_COUNTS
         sweep_dir = Path(str(config.hydra.sweep.dir))
+        LAST_COUNTS = None
         try:
             results = collect(sweep_dir)
             summarise_to_log(results, sweep_dir)
+            LAST_COUNTS = {str(k): int(v) for k, v in results["status"].value_counts().items()}
         except Exception as exc:  # collection must never hide the sweep's own outcome
             log.error("collecting %s failed: %s", sweep_dir, exc)
 

@@ -4,6 +4,10 @@
 
 Failed, diverged and missing jobs are kept and marked; safe to re-run. For sweeps over
 ``wind.speed`` it also writes ``DIR/rmse_vs_wind.png`` and prints the mean and spread over seeds.
+
+Exit status: 0 when every job is ``ok`` or ``diverged``; 1 when the table holds ``failed``,
+``corrupt`` or ``missing`` jobs (``--allow-failed``: 0 all the same); 2 when ``DIR`` is not a
+sweep directory (nothing is written there).
 """
 
 from __future__ import annotations
@@ -15,19 +19,31 @@ from pathlib import Path
 import pandas as pd
 
 from quadnn.results import write_atomic
-from quadnn.sweep import aggregate, collect, table
+from quadnn.sweep import aggregate, bad_jobs, collect, table
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir", type=Path)
     ap.add_argument("--markdown", action="store_true", help="also print the summary as a Markdown table")
+    ap.add_argument("--allow-failed", action="store_true", help="exit 0 even if jobs failed, are corrupt or missing")
     args = ap.parse_args(argv)
     try:
         results = collect(args.sweep_dir)
     except FileNotFoundError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    status = _summaries(results, args)
+    bad = bad_jobs(results)
+    if bad and not args.allow_failed:
+        print(f"error: {sum(bad.values())} of {len(results)} jobs are not results ({bad}); the same sweep command "
+              "reruns them (--allow-failed: exit 0 all the same)", file=sys.stderr)  # fmt: skip
+        return 1
+    return status
+
+
+def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> int:
+    """Print the table and the summary the swept keys call for; write aggregates and figures."""
     print(table(results))
     print()
     print(results["status"].value_counts().to_string())

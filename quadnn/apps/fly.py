@@ -142,10 +142,26 @@ def _with_sweep_dir(argv: list[str]) -> list[str]:
 
 
 def cli() -> None:
-    """The ``quadnn-fly`` console script: the Hydra app over the package's ``conf/``."""
+    """The ``quadnn-fly`` console script: the Hydra app over the package's ``conf/``.
+
+    A multirun exits 1 when any job is ``failed``, ``corrupt`` or ``missing`` after collection
+    (``--allow-failed`` before the overrides: exit 0 all the same); ``diverged`` jobs are results.
+    """
+    from quadnn import sweep
+
     qconfig.register()
-    sys.argv = _with_sweep_dir(sys.argv)
+    allow_failed = "--allow-failed" in sys.argv
+    sys.argv = _with_sweep_dir([a for a in sys.argv if a != "--allow-failed"])
+    multirun = any(a in ("-m", "--multirun") for a in sys.argv)
     hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")(main)()
+    if multirun and not allow_failed:
+        counts = sweep.LAST_COUNTS
+        bad = {k: v for k, v in (counts or {}).items() if k in sweep.BAD}
+        if counts is None or bad:
+            what = f"{sum(bad.values())} of {sum(counts.values())} jobs are {bad}" if counts else "collection failed"
+            print(f"quadnn-fly: {what}; rerun the same command to retry them (--allow-failed: exit 0 all the same)",
+                  file=sys.stderr)  # fmt: skip
+            raise SystemExit(1)
 
 
 if __name__ == "__main__":

@@ -167,4 +167,10 @@ class CSVProfile(WindModel):
 
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         batch = len(rngs)
-        return lambda t: np.broadcast_to(self(t), (batch, 3))
+
+        def window(ts: np.ndarray) -> np.ndarray:  # np.interp element by element: the calls' values
+            t = np.asarray(ts, float)
+            w = np.stack([np.interp(t, self.t, self.values[:, i]) for i in range(3)], axis=-1)
+            return np.broadcast_to(w[:, None, :], (len(t), batch, 3))
+
+        return with_window(lambda t: np.broadcast_to(self(t), (batch, 3)), window)
