@@ -11,8 +11,8 @@ always frees the instance. The FMU is built from its sources (``quadnn.fmu``, th
 
 from __future__ import annotations
 
-import copy
 import contextlib
+import copy
 import ctypes
 import os
 import shutil
