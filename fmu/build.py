@@ -233,6 +233,19 @@ def build_leak_check() -> Path:
     return out
 
 
+def build_state_fuzz() -> Path:
+    """A C driver that fuzzes fmi2DeSerializeFMUstate under AddressSanitizer (tests/state_fuzz.c)."""
+    out = cache_dir() / "state_fuzz" / source_digest() / "state_fuzz"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _compile(
+        out,
+        ["-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"],
+        [HERE / "tests" / "state_fuzz.c", *(HERE / "src" / f for f in ("fmi2.c", "quadrotor.c", "lanes.c"))],
+        shared=False,
+    )
+    return out
+
+
 def build_driver(out: Path, driver: Path) -> Path:
     """A C program ``driver`` linked with the model (src/quadrotor.c, src/lanes.c), built with the
     FMU's flags: tests/sincos_ulp.c, benchmarks/lanes_kernel.c."""
@@ -266,6 +279,7 @@ def main() -> int:
     print(f"built {path}" if path.exists() else "failed")
     if args.sanitize:
         print(f"built {build_leak_check()}")
+        print(f"built {build_state_fuzz()}")
     return 0
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import replace
 
 import numpy as np
@@ -10,7 +11,7 @@ import torch
 
 from flights import make_run
 from quadnn.config import GustConf, WindConf
-from quadnn.params import SimParams, Vehicle
+from quadnn.params import ConfigError, SimParams, Vehicle
 from quadnn.simulation import fly
 from quadnn.trajectory import figure8, lissajous
 from quadnn.wind import make_wind
@@ -109,7 +110,10 @@ def test_runs_are_reproducible_bit_for_bit():
 def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
     weak = Vehicle(omega_max=500.0)  # 4 C'_T 500^2 = 13.7 N < m g = 42.6 N: it falls
     sim = SimParams(duration=10.0, transient=1.0, max_position_error=2.0, start_on_trajectory=False)
-    res = fly(make_run("geometric", vehicle=weak, trajectory=figure8(), wind=make_wind(None), sim=sim))
+    with pytest.raises(ConfigError, match=r"needs 880.8 rad/s per rotor to hover"):  # a config cannot ask for it
+        make_run("geometric", vehicle=weak, sim=sim)
+    run = make_run("geometric", trajectory=figure8(), wind=make_wind(None), sim=sim)
+    res = fly(dataclasses.replace(run, vehicle=weak))  # a Run edited after validation flies it all the same
     s = res.summary.iloc[0]
     assert s.status == "diverged" and "position error > 2.0 m" in s.reason
     # free fall with full thrust 13.7 N up: a = g - 13.7/m = 6.65 m/s^2, 2 m in sqrt(2 * 2 / 6.65) = 0.78 s

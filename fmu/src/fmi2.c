@@ -128,19 +128,25 @@ static void set_defaults(Instance *c) {
 }
 
 /* Checks that need all parameters together; names the offending variable. */
-static fmi2Status check_consistency(Instance *c) {
-    const double *R = c->r + VR_R0_11;
+/* ||R^T R - I||_F of the row-major 3x3 matrix R, and its determinant in *det. */
+static double rotation_error(const double *R, double *det) {
     double e = 0.0;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
             double s = R[i] * R[j] + R[3 + i] * R[3 + j] + R[6 + i] * R[6 + j] - (i == j);
             e += s * s;
         }
-    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
-                 R[2] * (R[3] * R[7] - R[4] * R[6]);
-    if (!(sqrt(e) < 1e-9) || !(det > 0.0))
+    *det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+           R[2] * (R[3] * R[7] - R[4] * R[6]);
+    return sqrt(e);
+}
+
+static fmi2Status check_consistency(Instance *c) {
+    double det;
+    const double e = rotation_error(c->r + VR_R0_11, &det);
+    if (!(e < 1e-9) || !(det > 0.0))
         return ERR(c, "R0_11..R0_33 must form a rotation matrix (||R0^T R0 - I|| = %g, det = %g)",
-                   sqrt(e), det);
+                   e, det);
     if (!(c->p.CT_prime > 0.0) || !isfinite(c->p.omega_hover))
         return ERR(c, "theta_0, C_la, N_b, chord, r_p give no hover thrust (C_T_prime = %g)",
                    c->p.CT_prime);
@@ -391,6 +397,42 @@ typedef struct {
     double time;
 } Snapshot;
 
+/* Tolerance on ||R^T R - I|| of a restored attitude state: Co-Simulation keeps R on SO(3) to ~1e-12,
+ * Model Exchange at a loose solver tolerance (1e-5) to ~1e-5; a state beyond 1e-4 is not one the
+ * model produced. */
+#define QW_STATE_R_TOL 1e-4
+
+/* Why the snapshot ``s`` (read from untrusted bytes) is not a state the model can be in, written to
+ * why (returns 1), or 0 when it is: the mode one of the states, the Booleans 0 or 1, the inflow-failure
+ * count >= 0, the time finite, every real finite and inside its declared range (value_fine, the
+ * check of fmi2SetReal), R0 and R rotations. With dt_internal > 0 and max_substeps <= 1e12 in
+ * range, a step's sub-step count cannot overflow (step_begin). */
+static int snapshot_invalid(const Snapshot *s, char *why, size_t n) {
+    const unsigned mode = (unsigned)s->state;
+    if (mode == 0 || (mode & (mode - 1)) != 0 || mode > (unsigned)ST_ERROR)
+        return snprintf(why, n, "mode %u is not a state of the model", mode), 1;
+    for (int i = 0; i < QW_N_BOOLEAN; i++)
+        if (s->boolean[i] != 0 && s->boolean[i] != 1)
+            return snprintf(why, n, "%s = %d is not a Boolean", qw_boolean_name[i], s->boolean[i]), 1;
+    if (s->inflow_failures < 0)
+        return snprintf(why, n, "inflow_failures = %d is negative", s->inflow_failures), 1;
+    if (!isfinite(s->time)) return snprintf(why, n, "time = %g is not finite", s->time), 1;
+    for (int vr = 0; vr < QW_N_REAL; vr++) {
+        const double v = s->r[vr];
+        if (value_fine((fmi2ValueReference)vr, v)) continue;
+        if (!isfinite(v)) return snprintf(why, n, "%s = %g is not finite", qw_real_name[vr], v), 1;
+        if (qw_real_positive[vr] && !(v > 0.0)) return snprintf(why, n, "%s = %g must be > 0", qw_real_name[vr], v), 1;
+        return snprintf(why, n, "%s = %g is outside [%g, %g]", qw_real_name[vr], v, qw_real_min[vr], qw_real_max[vr]), 1;
+    }
+    double det, e = rotation_error(s->r + VR_R0_11, &det);
+    if (!(e < 1e-9) || !(det > 0.0))
+        return snprintf(why, n, "R0_11..R0_33 is not a rotation (||R0^T R0 - I|| = %g, det = %g)", e, det), 1;
+    e = rotation_error(s->r + VR_R_11, &det);
+    if (!(e < QW_STATE_R_TOL) || !(det > 0.0))
+        return snprintf(why, n, "R_11..R_33 is not a rotation (||R^T R - I|| = %g, det = %g)", e, det), 1;
+    return 0;
+}
+
 static void snapshot_take(const Instance *c, Snapshot *s) {
     memset(s, 0, sizeof *s);
     s->magic = QW_STATE_MAGIC;
@@ -464,6 +506,9 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte b[], size_
     memcpy(&tmp, b, sizeof tmp);
     if (tmp.magic != QW_STATE_MAGIC || strncmp(tmp.guid, QW_GUID, sizeof tmp.guid) != 0)
         return ERR(c, "fmi2DeSerializeFMUstate: not a serialised state of this model (magic or GUID)");
+    char why[200];
+    if (snapshot_invalid(&tmp, why, sizeof why))
+        return ERR(c, "fmi2DeSerializeFMUstate: invalid state: %s", why);
     Snapshot *s = (Snapshot *)*state;
     if (!s) s = malloc(sizeof *s);
     if (!s) return ERR(c, "fmi2DeSerializeFMUstate: out of memory");
@@ -603,7 +648,7 @@ static fmi2Status step_begin(Instance *c, fmi2Real t, fmi2Real h, long *nsub) {
     const double dt = c->r[VR_dt_internal];
     double nd = ceil(h / dt * (1.0 - 1e-12));
     if (nd < 1.0) nd = 1.0;
-    if (!(nd <= c->r[VR_max_substeps]))
+    if (!(nd <= c->r[VR_max_substeps]) || !(nd <= 1e15)) /* 1e15 < LONG_MAX: the cast below is exact */
         return ERR(c, "fmi2DoStep: a step of %g s needs %.3g internal steps of dt_internal = %g s, more than "
                    "max_substeps = %.3g (shorten the step, or raise dt_internal or max_substeps)", h, nd, dt,
                    c->r[VR_max_substeps]);
