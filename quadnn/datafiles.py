@@ -39,17 +39,19 @@ def read_bytes(path: str | os.PathLike, limit_mb: float = DEFAULT_LIMIT_MB) -> t
         raise FileNotFoundError(f"{p} does not exist") from None
     except OSError as exc:
         raise ValueError(f"{p}: cannot open it ({exc.strerror})") from None
-    with os.fdopen(fd, "rb", buffering=0) as f:
+    try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
             raise ValueError(f"{p}: not a regular file (a directory, device, FIFO or socket); give a data file")
         if st.st_size > limit:
             raise ValueError(f"{p}: {st.st_size} bytes, more than the limit of {limit_mb:g} MB (raise max_mb)")
         h, chunks, n = hashlib.sha256(), [], 0
-        while block := f.read(_BLOCK):
+        while block := os.read(fd, _BLOCK):
             n += len(block)
             if n > limit:  # grew while being read
                 raise ValueError(f"{p}: more than the limit of {limit_mb:g} MB (raise max_mb)")
             h.update(block)
             chunks.append(block)
+    finally:
+        os.close(fd)
     return b"".join(chunks), h.hexdigest()
