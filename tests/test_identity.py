@@ -269,8 +269,15 @@ def test_editing_a_plugin_its_helper_or_a_csv_reruns_exactly_the_jobs_that_read_
         f.write_text("t,vw_1,vw_2,vw_3\n0,1,0,0\n10,1,0,0\n")
     sweep = tmp_path / "sweep"
     env = {"PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    args = ["-m", *QUICK, f"plugins=[{plug}]", f"+wind.extra=[{{kind: scaled, speed: 1.0}},{{kind: csv, path: {a}}}],"
-            f"[{{kind: scaled, speed: 1.0}},{{kind: csv, path: {b}}}]", "hydra/launcher=local", f"hydra.sweep.dir={sweep}"]  # fmt: skip
+    extra = ",".join(f"[{{kind: scaled, speed: 1.0}},{{kind: csv, path: {f}}}]" for f in (a, b))  # a sweep of two
+    args = [
+        "-m",
+        *QUICK,
+        f"plugins=[{plug}]",
+        f"+wind.extra={extra}",
+        "hydra/launcher=local",
+        f"hydra.sweep.dir={sweep}",
+    ]
     _fly(*args, cwd=tmp_path, env=env)
     assert _ran(sweep) == [0, 1]
     _fly(*args, cwd=tmp_path, env=env)  # the same command twice: everything skipped
