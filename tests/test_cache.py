@@ -44,6 +44,56 @@ def test_a_planted_artifact_under_the_expected_name_is_not_loaded(private_cache)
     assert cache.verified(path)
 
 
+@pytest.mark.slow
+def test_a_tampered_layout_sidecar_or_a_symlinked_artifact_is_rebuilt_not_loaded(private_cache, tmp_path):
+    example = (torch.ones(3, 2, dtype=torch.float64),)
+    aot.compiled(Twice(), example, [True], "k2", "tiny")
+    path = aot.cache_dir() / "tiny-k2.pt2"
+    layout = path.with_suffix(".layout")
+    assert cache.verified(path) and cache.verified(layout)  # the sidecar has its own record
+    layout.write_text('{"in_last": [true], "out_last": [true]}')  # tampered: the wrong layout
+    aot._LOADED.clear()
+    runner = aot.compiled(Twice(), example, [True], "k2", "tiny")  # rebuilt, not "every job fails"
+    assert cache.verified(layout) and runner.in_last == [False]
+    (out,) = runner.run(torch.full((4, 2), 3.0, dtype=torch.float64))
+    torch.testing.assert_close(out, torch.full((4, 2), 6.0, dtype=torch.float64))
+    # an artifact replaced by a symlink to a copy with a valid record is refused at the open (O_NOFOLLOW)
+    elsewhere = tmp_path / "elsewhere.pt2"
+    elsewhere.write_bytes(path.read_bytes())
+    path.unlink()
+    path.symlink_to(elsewhere)
+    assert not cache.verified(path)
+    with pytest.raises(cache.CacheError, match="does not match its build record"):
+        with cache.trusted(path):
+            pass
+
+
+def test_only_the_users_own_unwritable_regular_files_with_a_matching_record_are_trusted(tmp_path):
+    f = tmp_path / "artifact.bin"
+    f.write_bytes(b"built")
+    os.chmod(f, 0o644)
+    cache.record(f)
+    assert cache.verified(f)
+    with cache.trusted(f) as p:  # the descriptor that was checked, as a path a loader can open
+        assert p.startswith("/proc/self/fd/") and open(p, "rb").read() == b"built"
+    os.chmod(f, 0o666)  # writable by others: anyone could have changed it after the record
+    assert not cache.verified(f)
+    os.chmod(f, 0o644)
+    rec = tmp_path / "artifact.bin.sha256"
+    os.chmod(rec, 0o666)  # the record itself is checked the same way
+    assert not cache.verified(f)
+    os.chmod(rec, 0o600)
+    assert cache.verified(f)
+    if os.getuid() == 0:  # only root can give a file away
+        os.chown(f, 12345, -1)
+        assert not cache.verified(f)
+        os.chown(f, 0, -1)
+    link = tmp_path / "link.bin"
+    link.symlink_to(f)
+    (tmp_path / "link.bin.sha256").write_text(rec.read_text())
+    assert not cache.verified(link)  # a symlink is never followed
+
+
 class Normalised(torch.nn.Module):
     def forward(self, y):  # a reduction, then its use: one intermediate buffer
         return (y / y.norm(dim=-1, keepdim=True),)
