@@ -4,7 +4,7 @@
 from it; both are committed so that the FMU's ``sources/`` rebuild without Python, and a test
 checks that they are up to date. Value references are the row order within each type.
 
-Every parameter carries a unit and its source (shared/DESIGN.md section 5).
+Every parameter carries a unit and its source (docs/model.md section 5).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """quadnn: geometric adaptive neural-network control of quadrotors in wind (Bisheban & Lee).
 
-Conventions (shared/DESIGN.md section 1): inertial e3 and body b3 point down, R maps body to
+Conventions (docs/model.md section 1): inertial e3 and body b3 point down, R maps body to
 inertial, Omega is the body angular velocity, SI units, float64.
 """
 

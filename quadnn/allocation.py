@@ -1,7 +1,7 @@
 """Thrust allocation: total thrust and moment to rotor speeds (eqs. E3, E4 and the matrix after eqn:Psi).
 
 The matrix is built from the rotor geometry ``r_j`` and ``C_TQ`` rather than typed: the printed
-second row ``[0 -dh 0 -dh]`` is singular (shared/DESIGN.md section 3).
+second row ``[0 -dh 0 -dh]`` is singular (docs/model.md section 3).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ E3 = (0.0, 0.0, 1.0)
 
 
 def rotor_positions(d_h: float, d_v: float) -> Tensor:
-    """``r_j`` in the body frame, ``(4, 3)`` m (shared/DESIGN.md section 1)."""
+    """``r_j`` in the body frame, ``(4, 3)`` m (docs/model.md section 1)."""
     return torch.tensor([[d_h, 0, d_v], [0, -d_h, d_v], [-d_h, 0, d_v], [0, d_h, d_v]], dtype=torch.float64)
 
 

@@ -1,6 +1,6 @@
 """Hub constants of a hingeless (stiff) rotor from its centre-spring equivalent.
 
-The FMU's flapping model (eqs. alpha, Mewind; shared/DESIGN.md section 2) tilts each disc
+The FMU's flapping model (eqs. alpha, Mewind; docs/model.md section 2) tilts each disc
 downwind by ``alpha = C_alpha |u_h|`` and adds the hub-spring moment ``(N_b/2) K_beta alpha``.
 For a rotor with flap stiffness the centre-spring equivalent rotor gives both constants
 (Padfield, *Helicopter Flight Dynamics*, 2nd ed. 2007, section 3.2.1; Johnson, *Helicopter
@@ -38,7 +38,7 @@ class Hover(NamedTuple):
 
 def hover(v: Vehicle) -> Hover:
     """Blade-element hover (``C_T = (sigma a/2)(theta_0/3 - lambda/2)``, ``lambda = sqrt(C_T/2)``;
-    shared/DESIGN.md section 2) with each rotor carrying ``m g / 4``."""
+    docs/model.md section 2) with each rotor carrying ``m g / 4``."""
     sigma = v.N_b * v.chord / (math.pi * v.r_p)
     k = sigma * v.C_la / 2
     # C_T = k (theta_0/3 - sqrt(C_T/2)/2) is a quadratic in s = sqrt(C_T): s^2 + (k/(2 sqrt 2)) s - k theta_0/3 = 0

@@ -27,7 +27,7 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Vehicle:
-    """Rigid body and rotors (shared/DESIGN.md section 5); these become FMU parameters."""
+    """Rigid body and rotors (docs/model.md section 5); these become FMU parameters."""
 
     m: float = num(4.34, gt=0)  # kg [Lee, Leok & McClamroch 2010]
     J: tuple[float, float, float] = num((0.0820, 0.0845, 0.1377), gt=0, length=3, why="three inertias > 0, kg m^2")
@@ -65,7 +65,7 @@ class GeometricGains:
     """Gains of eqs. A and Mc [Lee, Leok & McClamroch 2010].
 
     The position gains are per kilogram of vehicle mass: Lee 2010 uses ``k_x = 16 m``, ``k_v = 5.6 m``
-    (shared/DESIGN.md section 5; 69.4 N/m and 24.3 N s/m at 4.34 kg), so a heavier vehicle keeps
+    (docs/model.md section 5; 69.4 N/m and 24.3 N s/m at 4.34 kg), so a heavier vehicle keeps
     the same closed-loop poles (natural frequency 4 rad/s, damping 0.7).
     """
 
@@ -165,7 +165,7 @@ class ControllerParams:
     """
 
     name: str = "adaptive"  # registry name, quadnn.controllers
-    delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (shared/DESIGN.md section 3); false: neglected
+    delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (docs/model.md section 3); false: neglected
     acceleration: str = "measured"  # dv in dA, ddA: measured over the last period | model (eq. E1 with Delta1_bar)
     allocation: str = "desaturate"  # desaturate (give up yaw, then roll/pitch; keep thrust) | clip (per rotor)
     gains: GeometricGains = field(default_factory=GeometricGains)

@@ -1,8 +1,8 @@
-"""An independent numpy reference of the plant equations (shared/DESIGN.md section 2).
+"""An independent numpy reference of the plant equations (docs/model.md section 2).
 
-Written from the paper and DESIGN.md without looking at the C code's structure: the inflow is
+Written from the paper and docs/model.md without looking at the C code's structure: the inflow is
 solved in the paper's nondimensional form with ``scipy.optimize.brentq``, forces are summed per
-rotor as printed (with the corrections of DESIGN.md), and time integration is left to
+rotor as printed (with the corrections of docs/model.md section 2), and time integration is left to
 ``scipy.integrate.solve_ivp``. Used by the differential tests against the FMU.
 """
 
@@ -99,7 +99,7 @@ def forces(p: Params, x, v, R, Omega, omega, vw, aero: bool = True):
             ct, lam = p.hover()
             alpha = 0.0
         else:
-            u = R.T @ (vw - v) - np.cross(Omega, r)  # eq. vrel (DESIGN.md sign)
+            u = R.T @ (vw - v) - np.cross(Omega, r)  # eq. vrel (docs/model.md section 2)
             uh = np.hypot(u[0], u[1])
             V = omega[j] * p.rp
             mux, muz = uh / V, u[2] / V

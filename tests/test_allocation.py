@@ -13,7 +13,7 @@ from quadnn.simulation import fly
 from quadnn.trajectory import hover
 from quadnn.wind import make_wind
 
-CT, CTQ = 1.37e-5, 0.0105  # ~ the FMU's hover values (shared/DESIGN.md section 5)
+CT, CTQ = 1.37e-5, 0.0105  # ~ the FMU's hover values (docs/model.md section 5)
 
 
 def _alloc(mode: str, omega_max: float = 1400.0) -> Allocator:

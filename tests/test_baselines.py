@@ -1,7 +1,7 @@
 """The baselines ``geometric_integral`` and ``l1``: what each must do in steady wind, and their config.
 
 Hover at (0, 0, -2) in a constant 8 m/s wind for 20 s (eager backend); means over the last 5 s.
-The plant's true disturbance ``Delta_1`` (FMU output, shared/DESIGN.md section 6) is about
+The plant's true disturbance ``Delta_1`` (FMU output, docs/model.md section 6) is about
 (-6.55, 0, 3.21) N there. Expected values are closed forms or the plain geometric controller's
 own numbers from the same run; tolerances say what they cover.
 """

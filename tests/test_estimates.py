@@ -2,7 +2,7 @@
 networks' estimates converge to the plant's true disturbances (issue 11).
 
 The true disturbances are the FMU's outputs ``Delta1 = U'_e - U_e``, ``Delta2 = M'_e - M_e``
-(shared/DESIGN.md section 6). Every flight here is against the FMU plant, compiled backend.
+(docs/model.md section 6). Every flight here is against the FMU plant, compiled backend.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ import numpy as np
 
 from quadnn.plant import Plant
 
-JD = np.array([0.0820, 0.0845, 0.1377])  # DESIGN.md section 5
+JD = np.array([0.0820, 0.0845, 0.1377])  # docs/model.md section 5
 
 
 def _tumble(plant: Plant, seconds: float, h: float, dt_internal: float):

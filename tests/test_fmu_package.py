@@ -20,7 +20,7 @@ sys.path.insert(0, str(ROOT / "fmu"))
 import build  # noqa: E402
 import variables  # noqa: E402
 
-# DESIGN.md section 5: every physical constant is a parameter.
+# docs/model.md section 5: every physical constant is a parameter.
 PHYSICAL = [
     "m",
     "J_11",

@@ -14,7 +14,7 @@ P = ref.Params()
 
 
 def _hover_closed_form():
-    # DESIGN.md section 2: C_T = (s a/2)(theta0/3 - lambda/2), lambda = sqrt(C_T/2); i.e. the
+    # docs/model.md section 2: C_T = (s a/2)(theta0/3 - lambda/2), lambda = sqrt(C_T/2); i.e. the
     # positive root of 2 lam^2 + (k/2) lam - k theta0/3 = 0 with k = s a / 2.
     k = P.s * P.Cla / 2
     lam = np.roots([2.0, k / 2, -k * P.theta0 / 3]).max()
@@ -31,12 +31,12 @@ def test_hover_coefficients_equal_the_closed_form(plant):
     w_h = np.sqrt(P.m * P.g / (4 * ct_prime))
     np.testing.assert_allclose(plant.get(["C_T_prime", "omega_hover"]), [ct_prime, w_h], rtol=1e-13)
     np.testing.assert_allclose(plant.get(["C_TQ"])[0], P.rp * (ct * lam + P.CD0 * P.s / 8) / ct, rtol=1e-13)
-    assert 870 < w_h < 890  # DESIGN.md: "~882 rad/s per rotor"
+    assert 870 < w_h < 890  # docs/model.md section 5: "about 882 rad/s per rotor"
     plant.evaluate([w_h] * 4, [0, 0, 0])
     np.testing.assert_allclose(_out(plant, [f"C_T_{j}" for j in (1, 2, 3, 4)]), ct, rtol=1e-12)
     np.testing.assert_allclose(_out(plant, [f"lambda_{j}" for j in (1, 2, 3, 4)]), lam, rtol=1e-12)
     np.testing.assert_allclose(_out(plant, [f"alpha_{j}" for j in (1, 2, 3, 4)]), 0.0, atol=1e-15)
-    # thrust balances weight: U_e = 0, M_e = 0 (DESIGN.md section 1 convention pin)
+    # thrust balances weight: U_e = 0, M_e = 0 (docs/model.md section 1 convention pin)
     np.testing.assert_allclose(_out(plant, ["F_1", "F_2", "F_3", "M_1", "M_2", "M_3"]), 0.0, atol=1e-12)
 
 
@@ -112,7 +112,7 @@ def test_yaw_torque_signs_match_the_allocation_matrix(plant):
     plant.evaluate(w, [0, 0, 0])
     T = P.CT_prime * w**2
     dh, ctq = P.dh, P.C_TQ
-    B = np.array([[1, 1, 1, 1], [0, dh, 0, -dh], [dh, 0, -dh, 0], [-ctq, ctq, -ctq, ctq]])  # DESIGN.md s3
+    B = np.array([[1, 1, 1, 1], [0, dh, 0, -dh], [dh, 0, -dh, 0], [-ctq, ctq, -ctq, ctq]])  # docs/model.md section 3
     fM = B @ T
     np.testing.assert_allclose(_out(plant, ["M_1", "M_2", "M_3"]), fM[1:], rtol=1e-12)
     np.testing.assert_allclose(-_out(plant, ["F_3"])[0] + P.m * P.g, fM[0], rtol=1e-12)

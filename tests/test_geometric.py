@@ -30,7 +30,7 @@ def _ctrl(x, v, R, W, xd, b1d, D1=Z3, D2=Z3):
 def test_hover_equilibrium_gives_weight_and_zero_moment():
     xd, b1d = hover((1.0, 2.0, -3.0))(0.0)
     u = _ctrl(xd[0], Z3, torch.eye(3, dtype=torch.float64), Z3, xd, b1d)
-    assert math.isclose(u.f.item(), VEH.m * VEH.g, rel_tol=1e-15)  # f = m g (DESIGN.md s1 pin)
+    assert math.isclose(u.f.item(), VEH.m * VEH.g, rel_tol=1e-15)  # f = m g (docs/model.md section 1 pin)
     torch.testing.assert_close(u.M, Z3, rtol=0, atol=1e-15)
     torch.testing.assert_close(u.Rc, torch.eye(3, dtype=torch.float64), rtol=0, atol=1e-15)
 
@@ -93,7 +93,7 @@ def test_allocation_matrix_from_geometry_matches_design_rows():
     B = allocation_matrix(rotor_positions(dh, -0.007), ctq)
     expected = torch.tensor(
         [[1, 1, 1, 1], [0, dh, 0, -dh], [dh, 0, -dh, 0], [-ctq, ctq, -ctq, ctq]], dtype=torch.float64
-    )  # shared/DESIGN.md section 3
+    )  # docs/model.md section 3
     torch.testing.assert_close(B, expected, rtol=0, atol=1e-17)
 
 

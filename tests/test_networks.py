@@ -142,7 +142,7 @@ def test_unknown_activation_lists_the_known_ones():
 
 def test_factored_laws_equal_the_projected_laws_on_the_matrices():
     # the MLP keeps its rates as alpha Z + beta u v^T (quadnn.nn.adaptive.RankOneRate); the
-    # reference is shared/DESIGN.md section 4 written on the matrices: project(), Euler, retract().
+    # reference is docs/model.md section 4 written on the matrices: project(), Euler, retract().
     # Half the vehicles start on their bounds with the rate pointing out (projection active) and
     # the step is long enough to leave the ball (retraction active). Same sums in another order:
     # rtol 1e-13 (~450 ulp) on O(1) entries

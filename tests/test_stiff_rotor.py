@@ -27,7 +27,7 @@ def stiff_rotor() -> Vehicle:
 
 def test_hover_state_is_the_blade_element_closed_form():
     # C_T = (sigma a/2)(theta_0/3 - lambda/2), lambda = sqrt(C_T/2), T = m g/4 = rho pi R^2 (Omega R)^2 C_T:
-    # the fixed point by iteration (independent of the quadratic's root); Omega ~ 882 rad/s (DESIGN.md section 5)
+    # the fixed point by iteration (independent of the quadratic's root); Omega ~ 882 rad/s (docs/model.md section 5)
     sigma = 2 * 0.018 / (math.pi * 0.165)
     ct = 0.005
     for _ in range(200):

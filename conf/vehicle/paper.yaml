@@ -1,4 +1,4 @@
-# Lee, Leok & McClamroch 2010 airframe with Pounds X-4 rotors (shared/DESIGN.md section 5).
+# Lee, Leok & McClamroch 2010 airframe with Pounds X-4 rotors (docs/model.md section 5).
 # Units and sources of every field: quadnn/params.py (Vehicle).
 m: 4.34
 J: [0.0820, 0.0845, 0.1377]

@@ -1,5 +1,5 @@
 /* Physics of the quadrotor in wind: eqs. EC1-EC4, vrel, Uewind, Drag, Twind, CT, d_T, alpha,
- * Mewind, Qwind, CQ of Bisheban & Lee, with the corrections of shared/DESIGN.md section 2. */
+ * Mewind, Qwind, CQ of Bisheban & Lee, with the corrections of docs/model.md section 2. */
 #include "quadrotor.h"
 
 #include <math.h>

@@ -1,6 +1,6 @@
 /* Quadrotor on SE(3) with the blade-element wind model of Bisheban & Lee.
  *
- * Conventions (shared/DESIGN.md section 1): inertial e3 and body b3 point down, R maps body to
+ * Conventions (docs/model.md section 1): inertial e3 and body b3 point down, R maps body to
  * inertial, Omega is the body angular velocity, rotor j sits at r_j (body) and spins with
  * reaction torque sign (-1)^(j+1).  SI units.
  *

@@ -129,7 +129,7 @@ class AdaptiveController(GeometricController):
         r1 = net1.rates(x1, a1, h1, state.position, p.position)  # eqs. Wdot, Vdot, projected
         rate1 = self.feature_rates[0]
 
-        def dD1(dv: Tensor) -> Tensor:  # d Delta_bar_1 / dt for dA (shared/DESIGN.md section 3)
+        def dD1(dv: Tensor) -> Tensor:  # d Delta_bar_1 / dt for dA (docs/model.md section 3)
             dx1 = rate1(x, v, R, Omega, dv, xd) if rate1 is not None else torch.zeros_like(x1)
             return net1.estimate_rate(x1, dx1, h1, state.position, r1)
 

@@ -5,7 +5,7 @@ controller passes its networks' estimates. ``Omega_c`` and ``dOmega_c`` are anal
 of ``A`` (value and two derivatives) come from ``x_d`` up to the 4th derivative, the simplified
 model with ``Delta1_bar`` (eq. E1), or the acceleration measured over the last period
 (:mod:`quadnn.controllers.acceleration`, the default), and the time derivative of ``Delta1_bar``
-(shared/DESIGN.md section 3); then ``b3c``, ``C``, ``b2c``, ``b1c`` follow by the product rules
+(docs/model.md section 3); then ``b3c``, ``C``, ``b2c``, ``b1c`` follow by the product rules
 of :mod:`quadnn.jet`.
 """
 
@@ -38,7 +38,7 @@ class GeometricParams(NamedTuple):
 
     m: Tensor  # kg
     g: Tensor  # m/s^2
-    J: Tensor  # (3,) kg m^2, principal moments (the body axes are principal, shared/DESIGN.md section 1)
+    J: Tensor  # (3,) kg m^2, principal moments (the body axes are principal, docs/model.md section 1)
     gains: Any  # the gains dataclass with tensor fields (GeometricGains: kx, kv, kR, kOmega)
     dt: Tensor  # s, the control period (the measured acceleration's difference quotient)
 
@@ -58,7 +58,7 @@ def geometric_control(
     closed-loop poles do not move with the mass.
 
     ``dDelta1_bar(dv) -> (*b, 3)``: the time derivative of ``Delta1_bar`` given the model
-    acceleration ``dv`` (shared/DESIGN.md section 3); it enters ``dA`` and ``ddA``. None: zero.
+    acceleration ``dv`` (docs/model.md section 3); it enters ``dA`` and ``ddA``. None: zero.
     ``measured``: the disturbance force in that acceleration and its rate, measured over the
     last periods (:mod:`quadnn.controllers.acceleration`; ``ddA`` then also holds
     ``d^2 Delta1_bar/dt^2`` by a difference quotient). None: the model's, ``Delta1_bar``, with

@@ -1,7 +1,7 @@
 """L1 adaptive augmentation of the geometric controller (Wu, Cheng, Zhao et al., "L1Quad", 2023).
 
 Three parts, on the translational (``v``, inertial frame) and rotational (``Omega``, body
-frame) dynamics of the controller's model (eqs. E1, E2, shared/DESIGN.md section 6):
+frame) dynamics of the controller's model (eqs. E1, E2, docs/model.md section 6):
 
 - **State predictor** (``z_hat = [v_hat, Omega_hat]``, ``z_tilde = z_hat - z``)::
 

@@ -133,7 +133,7 @@ def rates(
     gamma_w: float | Tensor, gamma_v: float | Tensor, kappa: float | Tensor,
     W_max: float | Tensor, V_max: float | Tensor,
 ) -> tuple[RankOneRate, RankOneRate]:  # fmt: skip
-    """Projected eqs. Wdot and Vdot with the estimates ``z_bar`` (shared/DESIGN.md section 4).
+    """Projected eqs. Wdot and Vdot with the estimates ``z_bar`` (docs/model.md section 4).
 
     ``dW = -gw [sigma(z) - sigma'(z) z] a^T - kappa gw W``,
     ``dV = -gv x_nn [sigma'(z)^T W a]^T - kappa gv V``; ``a (*b, N3)`` is ``a_1`` or ``a_2``.
@@ -220,7 +220,7 @@ class MLP(nn.Module):
         return MLPRates(*rates(x_nn, a, cache, state.W, state.V, g.gamma_w, g.gamma_v, g.kappa, g.W_max, g.V_max))
 
     def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: Hidden, state: MLPState, rates: MLPRates) -> Tensor:
-        """``d/dt [W^T sigma(V^T x)] = dW^T sigma + W^T sigma' (dV^T x + V^T dx)`` (shared/DESIGN.md section 3).
+        """``d/dt [W^T sigma(V^T x)] = dW^T sigma + W^T sigma' (dV^T x + V^T dx)`` (docs/model.md section 3).
 
         With ``dV = alpha_V V + beta_V x back^T``: ``dV^T x = alpha_V z_bar + beta_V |x|^2 back``;
         with ``dW = alpha_W W + beta_W lin a^T``: ``dW^T sigma = alpha_W W^T sigma + beta_W (sigma . lin) a``,

@@ -1,6 +1,6 @@
 """Dryden turbulence (MIL-F-8785C; MIL-HDBK-1797 as an option), per axis from unit white noise.
 
-Forms (shared/DESIGN.md section 7), with ``V`` the mean airspeed:
+Forms (docs/model.md section 7), with ``V`` the mean airspeed:
 
 - ``H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + (L_u/V) s)``
 - ``H_v(s) = sigma_v sqrt(L_v / (pi V)) (1 + sqrt(3) (L_v/V) s) / (1 + (L_v/V) s)^2``, ``H_w`` alike
