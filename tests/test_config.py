@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
+import yaml
 from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException
 from omegaconf.errors import ConfigKeyError, ValidationError
 
 from quadnn import config as qconfig
+from quadnn.config import Config
 from quadnn.params import ConfigError
+
+ROOT = Path(__file__).resolve().parent.parent
 
 CONF = Path(__file__).resolve().parent.parent / "conf"  # the checkout's; installed: quadnn.conf.CONF_DIR
 GROUPS = ["vehicle", "plant", "controller", "network", "wind", "trajectory", "sim", "variant"]
@@ -194,3 +199,74 @@ def test_flatten_gives_one_column_per_leaf():
     assert flat["vehicle.J"] == [0.082, 0.0845, 0.1377] and flat["sim.rate"] == 500.0  # lists stay lists
     extra = qconfig.flatten(_compose("+wind.extra=[{kind: sinusoid, amplitude: [1, 0, 0], period: 2.0}]"))
     assert extra["wind.extra"] == ['{"amplitude": [1, 0, 0], "kind": "sinusoid", "period": 2.0}']  # JSON items
+
+
+def _defaults_restated(path: Path, data: dict, base: Any, prefix: str = "") -> list[tuple[str, Any, Any, str]]:
+    """(key, YAML value, dataclass default, the YAML line) for each leaf of ``data`` that restates a
+    field of the dataclass ``base`` with another value."""
+    import dataclasses
+
+    lines = path.read_text().splitlines()
+    out = []
+    for k, v in data.items():
+        if k == "defaults" or not dataclasses.is_dataclass(base) or not hasattr(base, k):
+            continue
+        d = getattr(base, k)
+        if isinstance(v, dict) and dataclasses.is_dataclass(d):
+            out += _defaults_restated(path, v, d, f"{prefix}{k}.")
+        elif (list(d) if isinstance(d, tuple) else d) != v:
+            line = next((ln for ln in lines if ln.lstrip().startswith(f"{k}:")), "")
+            out.append((f"{prefix}{k}", v, d, line))
+    return out
+
+
+def test_a_yaml_file_never_restates_a_dataclass_default_with_another_value_without_saying_so():
+    # the group options conf/config.yaml picks by default restate the schema's defaults, and every
+    # network option's position node restates its architecture's parameter dataclass (what
+    # network.position.architecture=X flies); a different value must say so on its line ("default").
+    # The attitude node of an architecture other than mlp has no dataclass of its own: free.
+    from quadnn.nn.approximator import ARCHITECTURES
+    from quadnn.params import ATTITUDE_NET, POSITION_NET
+
+    conf = ROOT / "conf"
+    chosen = {next(iter(d)): d[next(iter(d))] for d in yaml.safe_load((conf / "config.yaml").read_text())["defaults"]
+              if isinstance(d, dict) and not next(iter(d)).startswith("override")}  # fmt: skip
+    schema = Config()
+    silent = []
+    for group, option in chosen.items():
+        if option is None:
+            continue
+        path = conf / group / f"{option}.yaml"
+        base = getattr(schema, group)
+        if group == "network":
+            base = {"position": POSITION_NET, "attitude": ATTITUDE_NET}
+            data = yaml.safe_load(path.read_text())
+            found = [r for k in base for r in _defaults_restated(path, data[k], base[k], f"{k}.")]
+        elif group == "trajectory":  # the builder's keyword defaults are the dataclass defaults of a trajectory
+            import inspect
+
+            from quadnn.trajectory import TRAJECTORIES
+
+            data, text = yaml.safe_load(path.read_text()), path.read_text()
+            sig = {k: p.default for k, p in inspect.signature(TRAJECTORIES[data["name"]]).parameters.items()}
+            sig = {k: list(d) if isinstance(d, tuple) else d for k, d in sig.items()}
+            found = [(f"params.{k}", v, sig[k], text) for k, v in data.get("params", {}).items() if sig[k] != v]
+        else:
+            found = _defaults_restated(path, yaml.safe_load(path.read_text()) or {}, base)
+        silent += [(str(path.name), *r[:3]) for r in found if "default" not in r[3].partition("#")[2]]
+    for path in sorted((conf / "network").glob("*.yaml")):
+        position = (yaml.safe_load(path.read_text()) or {}).get("position", {})
+        arch = position.get("architecture", "mlp")
+        if arch == "mlp":  # mlp options vary the paper network on purpose (errors.yaml: other features)
+            continue
+        found = _defaults_restated(path, position, ARCHITECTURES[arch].Params(), "position.")
+        silent += [(str(path.name), *r[:3]) for r in found if "default" not in r[3].partition("#")[2]]
+    assert silent == []
+
+
+def test_the_defaults_check_has_teeth(tmp_path):
+    from quadnn.nn.rbf import RBFParams
+
+    f = tmp_path / "rbf.yaml"
+    f.write_text("architecture: rbf\ngamma_w: 8.5\nkappa: 0.001\n")
+    assert [r[:3] for r in _defaults_restated(f, yaml.safe_load(f.read_text()), RBFParams())] == [("gamma_w", 8.5, 4.0)]

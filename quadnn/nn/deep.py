@@ -39,10 +39,10 @@ class DeepParams:
     activation: str = "sigmoid"  # registry name, quadnn.nn.activations (every hidden layer)
     hidden: tuple[int, ...] = num((8, 8), ge=1, le=1024, integer=True, min_length=2)  # widths n_1..n_L, L >= 2
     features: str = "state"  # registry name, quadnn.nn.features
-    gamma_w: float = num(8.0, gt=0)  # adaptation gain of the output layer W
+    gamma_w: float = num(4.0, gt=0)  # adaptation gain of the output layer W (the paper network's)
     gamma_v: float = num(0.2, gt=0)  # adaptation gain of every inner layer V_j
     kappa: float = num(0.001, ge=0)  # sigma-modification
-    W_max: float = num(30.0, gt=0)  # ||W|| <= W_max
+    W_max: float = num(14.2, gt=0)  # ||W|| <= W_max: |Delta1_bar| <= W_max sqrt(8 + 1) = m g at (8, 8)
     V_max: float = num(30.0, gt=0)  # ||V_j|| <= V_max, each layer
     c: float = num(1.0, gt=0)  # c1 or c2 of the error signal a_i (eq. a1a2)
     init_scale: float = num(0.1, ge=0, le=10)  # std of the seeded initial V_j; W starts at zero

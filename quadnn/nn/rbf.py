@@ -35,7 +35,7 @@ class RBFParams:
     centres: int = num(64, ge=1, le=4096, integer=True)  # K, number of basis functions
     spread: float = num(3.0, gt=0)  # the centres fill [-spread, spread] on every feature (feature units)
     width: float = num(1.5, gt=0)  # Gaussian width (feature units)
-    gamma_w: float = num(8.0, gt=0)  # adaptation gain
+    gamma_w: float = num(4.0, gt=0)  # adaptation gain (conf/network/rbf.yaml flies the same)
     kappa: float = num(0.001, ge=0)  # sigma-modification
     W_max: float = num(30.0, gt=0)  # ||W|| <= W_max
     c: float = num(1.0, gt=0)  # c1 or c2 of the error signal a_i (eq. a1a2)
