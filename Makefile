@@ -1,6 +1,6 @@
 # The two commands of the README:
 #   make paper   set up .venv (pinned by constraints.txt) and run the paper's wind-rejection scenario
-#   make test    set up .venv and run the generated-file check, ruff, mypy and the whole test suite
+#   make test    set up .venv and run the generated-file check, ruff, mypy, the docs build and the whole test suite
 #   make test-fast   the inner loop (< 60 s once set up): ruff, mypy, the suite without the slow tests
 #   make test-ray    the Ray launcher's test, in .venv-ray (the [ray] extra, pinned by constraints-ray.txt)
 PYTHON ?= $(shell command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)
@@ -8,7 +8,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 EXTRAS ?= test,optuna
 
-.PHONY: paper test test-fast test-ray setup fmu bench sweep clean
+.PHONY: paper test test-fast test-ray setup fmu bench sweep docs clean
 
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
@@ -31,7 +31,11 @@ test: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/mypy
+	$(VENV)/bin/mkdocs build --strict --quiet
 	$(PY) -m pytest -q
+
+docs: setup  # the documentation site (docs/, mkdocs.yml) into build/site/, offline, warnings as errors
+	$(VENV)/bin/mkdocs build --strict
 
 test-fast: setup
 	$(VENV)/bin/ruff check .
