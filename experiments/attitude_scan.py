@@ -1,4 +1,4 @@
-"""The attitude network's adaptation-gain scan of the README ("Choices written down").
+"""The attitude network's adaptation-gain scan of docs/choices.md.
 
     python experiments/attitude_scan.py [--gamma-w 0.01,0.3,1,2,5] [--kappa 0.1,0.01]
 

@@ -1,4 +1,4 @@
-"""The position network's adaptation-gain scan of the README ("Choices written down").
+"""The position network's adaptation-gain scan of docs/choices.md.
 
     python experiments/gain_scan.py [--gamma-w 2,4,8,16] [--kappa 0.01,0.001]
 

@@ -1,4 +1,4 @@
-"""Scan one controller option on the paper scenario (the README's baseline-gain tables).
+"""Scan one controller option on the paper scenario (the baseline-gain tables of docs/choices.md).
 
     python experiments/option_scan.py geometric_integral ki_x_per_kg 1,2,4,8
     python experiments/option_scan.py l1 bandwidth_force 5,10,20,40 [--also bandwidth_moment]

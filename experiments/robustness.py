@@ -1,4 +1,4 @@
-"""The robustness grid of the README ("Robust where the baseline is"; issue 11).
+"""The robustness grid of docs/results.md ("Robust where the baseline flies"; issue 11).
 
     python experiments/robustness.py [--out results/robustness] [--workers 2] [--seeds 3] [--quick]
 

@@ -1,4 +1,4 @@
-"""One row of the README's scan tables (gain_scan.py, option_scan.py).
+"""One row of the scan tables of docs/choices.md (gain_scan.py, option_scan.py).
 
 The paper scenario (figure-eight, light turbulence, cross gust, 25 s), compiled backend, three
 turbulence seeds flown as one batch per cell: the mean position RMSE after 5 s at 4, 8 and 12 m/s,

@@ -65,13 +65,13 @@ INDUCTOR_CONFIGS: dict[str, object] = {"memory_planning": True}
 #: and of every batch-last build: realize a per-vehicle value read by more than one op, or one
 #: of more than 8 ops, instead of recomputing it inside each loop over a weight's elements (the
 #: networks' update read ~6 such values per element). The adaptive period at 512 vehicles, on
-#: the 2-core AVX2 box of the README's "Speed" sitting: 1.13-1.15 against 1.36-1.38 us per
+#: the 2-core AVX2 box of docs/speed.md's sitting: 1.13-1.15 against 1.36-1.38 us per
 #: vehicle (paired runs); it costs a batch-first period ~9 % (more views of the pool), hence only here
 BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_cpu_opcount_threshold": 8}
 #: and of a static-shape build (one vehicle, ``static=True``): every intermediate an array on the
 #: C stack instead of a tensor viewed from a pool. The pool's ~100 views and the outputs' tensors
 #: are the fixed cost of a call (malloc and TensorImpl for each): the adaptive period of one
-#: vehicle, on the 2-core AVX2 box of the README's "Speed" sitting, 13 against 78 us a call.
+#: vehicle, on the 2-core AVX2 box of docs/speed.md's sitting, 13 against 78 us a call.
 #: Inductor stack-allocates only without its memory planning, only with static shapes and only
 #: below 100 kB of intermediates (a graph over that, or with an extern kernel, falls back to heap
 #: tensors, still correct)

@@ -91,13 +91,13 @@ class NetworkParams:
     activation: str = "sigmoid"  # registry name, quadnn.nn.activations
     hidden: int = num(10, ge=1, le=4096, integer=True)  # N2
     features: str = "state"  # registry name, quadnn.nn.features
-    gamma_w: float = num(4.0, gt=0)  # adaptation gain of W (eq. Wdot); README, "Choices written down"
+    gamma_w: float = num(4.0, gt=0)  # adaptation gain of W (eq. Wdot); docs/choices.md
     gamma_v: float = num(0.2, gt=0)  # adaptation gain of V (eq. Vdot)
     kappa: float = num(0.001, ge=0)  # sigma-modification
     # ||W|| <= W_max (gradient projection). |Delta_bar| = |W^T sigma| <= W_max ||sigma|| <= W_max sqrt(N2 + 1)
     # (sigmoid units in (0, 1) and the bias), so a physical bound on the disturbance sets W_max: the
     # position default 12.8 holds |Delta1_bar| <= 42.5 N, the weight m g of the paper vehicle (the
-    # disturbance at 14 m/s is 25.6 N; README, "Robust where the baseline is")
+    # disturbance at 14 m/s is 25.6 N; docs/results.md, "Robust where the baseline flies")
     W_max: float = num(12.8, gt=0)
     V_max: float = num(30.0, gt=0)  # ||V|| <= V_max
     c: float = num(1.0, gt=0)  # c1 (position, < sqrt(k_x/m) = sqrt(kx_per_kg), eq. c10) or c2 (eq. c20)
@@ -109,7 +109,7 @@ class NetworkParams:
 
 #: the position network's defaults (i = 1): the paper's inputs [1, x, v]
 POSITION_NET = NetworkParams()
-#: the attitude network's defaults (i = 2): [1, E(R), Omega]; gains from the scan in the README
+#: the attitude network's defaults (i = 2): [1, E(R), Omega]; gains from the scan in docs/choices.md
 #: W_max 0.3: |Delta2_bar| <= 0.3 sqrt(11) = 1.0 N m, ~4x the stiff-rotor vehicle's Delta_2 at 8 m/s
 ATTITUDE_NET = NetworkParams(features="euler", gamma_w=1.0, gamma_v=0.25, kappa=0.01, W_max=0.3)
 

@@ -82,7 +82,7 @@ class Period(nn.Module):
 
 #: batches from this size run the batch-last artifact (quadnn.batchlast), smaller ones the
 #: batch-first one. The adaptive period's call, batch-first against batch-last, on the 2-core
-#: AVX-512 box of the README's "Speed" sitting: 59 against 100 us at B = 1, 10.0 against 12.8 us
+#: AVX-512 box of docs/speed.md's sitting: 59 against 100 us at B = 1, 10.0 against 12.8 us
 #: per vehicle at 8, 5.8 against 6.2 at 16, 2.9 against 2.7 at 64, 2.4 against 2.0 at 256 (best of
 #: 7 rounds; an earlier box crossed over below 16). The crossover lies between 16 and 64; 16
 #: keeps the tests' batch-last cases small at a cost of < 7 % in that range
@@ -90,7 +90,7 @@ BATCH_LAST_MIN = 16
 #: a batch-last batch larger than this runs as equal chunks of at most this many vehicles, one
 #: artifact call each: a call's ~200 intermediates (B doubles each, or a few times that) then
 #: stay in the core's caches. The adaptive period alone at 5,000 vehicles, in one call against
-#: chunks of 512: 3.0-3.4 against 2.4-2.9 us per vehicle (six paired runs on the README's box;
+#: chunks of 512: 3.0-3.4 against 2.4-2.9 us per vehicle (six paired runs on docs/speed.md's box;
 #: 256 and 1,024 were slower than 512: per-call fixed cost against cache misses)
 CHUNK = 512
 

@@ -15,7 +15,7 @@ acceleration_bound) is ``m g + m max|x_d''| + W_M1 sqrt(N2 + 1)`` (sigmoid units
 Choices written down: the proof's ``psi_2`` (in ``N2'``, ``N3'``) is read as ``psi_1``, and the
 ``C_{2_1}`` of ``C_{5_2}`` as ``C_{1_2}`` (typos by the pattern of ``C_{5_1}``). The sufficient
 conditions N1-N3 are conservative by orders of magnitude for the default network bounds (the
-table in the README shows by how much), so a run that fails them is reported, not refused;
+table in docs/results.md shows by how much), so a run that fails them is reported, not refused;
 a run that violates eq. c10 or c20 is refused before it flies unless ``stability.override=true``.
 """
 

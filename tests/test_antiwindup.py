@@ -44,7 +44,7 @@ def test_the_issue_11_helix_flies_with_bounds_and_anti_windup_and_flips_without(
     # geometric on each (measured 0.117 / 0.130 / 0.269 m against 0.154 / 0.298 / 0.646). (With
     # the thrust-first allocation of before, the issue's settings (gamma_w 8, W_max 30, no
     # anti-windup) flipped seed 1 at t = 4.3 s; with the roll/pitch-first allocation and the rate
-    # limits they fly too, so the counterfactual is no longer a test; README, robustness grid.)
+    # limits they fly too, so the counterfactual is no longer a test; docs/results.md, robustness grid.)
     traj = helix(center=(0, 0, -1), radius=2.0, period=7.0, climb_rate=0.3)
     wind = WindConf(speed=10.0, turbulence="moderate").model()
     sim = SimParams(duration=25.0, transient=5.0, log_every=0, backend="compiled")

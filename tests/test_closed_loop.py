@@ -154,7 +154,7 @@ def test_saturation_is_logged_when_it_bites():
 def test_the_adaptive_controller_beats_the_geometric_for_every_seed(speed, bound):
     # the paper scenario (figure-eight, light turbulence, cross gust) at a low and a high mean
     # wind, five turbulence seeds each: the claim holds seed by seed, not only on average
-    # (README, "Wind speed sweep": ratios 0.47-0.78 at 4 m/s, 0.29-0.39 at 12 m/s, measured with
+    # (docs/results.md, "Wind speed sweep": ratios 0.47-0.78 at 4 m/s, 0.29-0.39 at 12 m/s, measured with
     # both controllers' Omega_c from the measured acceleration; the bounds leave ~0.1 of margin)
     wind = WindConf(speed=speed, turbulence="light", gust=GustConf()).model()  # conf/wind/paper.yaml
     traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)

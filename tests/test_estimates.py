@@ -106,7 +106,7 @@ def test_domega_c_is_the_rate_of_omega_c(hover_40s):
     # loop under saturation needs; see RATE_FILTER, estimate_second_rate). (Dryden turbulence is
     # driven by white noise, so the disturbance's rate is rough at the period scale and no one-step
     # feedforward predicts it: 0.93 on the paper scenario, where Omega_c itself still agrees within
-    # 2.3 %; README.)
+    # 2.3 %; docs/results.md.)
     assert domega_c_error(hover_40s) < 0.06
     sim = SimParams(duration=10.0, transient=5.0, backend="compiled")
     eight = figure8(center=(0, 0, -2), size=2.0, period=10.0)

@@ -1,4 +1,4 @@
-"""A result is reused only when every input it came from is the same (the README's reliability table).
+"""A result is reused only when every input it came from is the same (docs/reliability.md).
 
 Plug-ins and the user modules they import, data files, the FMU's build inputs: each is in the job's
 identity; outputs are verified as a set; exit codes say when a sweep lost jobs.

@@ -1,6 +1,6 @@
 # The paper's inputs: [1, x, v] (position) and [1, E(R), Omega] (attitude), sigmoid, 10 hidden.
 # Restates the defaults of quadnn.params (POSITION_NET, ATTITUDE_NET; a test keeps them equal).
-# Gains chosen by a scan on the paper scenario (README, "Choices written down": adaptation gains).
+# Gains chosen by a scan on the paper scenario (docs/choices.md: adaptation gains).
 position:
   activation: sigmoid
   hidden: 10

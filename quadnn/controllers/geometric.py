@@ -26,7 +26,7 @@ from quadnn.so3 import matmul, matvec, vee
 #: rad/s and rad/s^2: the commanded rate and its derivative are limited in norm (scaled, so the
 #: direction is kept and the law stays continuous). b3c = -A/|A| has derivatives ~ dA/|A|, which
 #: blow up when the demanded force passes near zero (an updraft in severe turbulence: dOmega_c of
-#: thousands of rad/s^2, a 35 N m moment spike, a flip; README, "Robust where the baseline is").
+#: thousands of rad/s^2, a 35 N m moment spike, a flip; docs/results.md, "Robust where the baseline flies").
 #: 100 rad/s^2 is about the largest roll/pitch acceleration the paper vehicle's rotors give
 #: (d_h C'_T omega_max^2 / J_11 = 103 rad/s^2); 6 rad/s is 3x the rate eq. D's analysis assumes.
 OMEGA_C_MAX = 6.0

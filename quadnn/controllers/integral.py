@@ -37,7 +37,7 @@ from quadnn.ranges import check_fields, num
 
 @dataclass(frozen=True)
 class IntegralOptions:
-    """``controller.options`` of ``geometric_integral``; defaults chosen in the README ("Baselines")."""
+    """``controller.options`` of ``geometric_integral``; defaults chosen in docs/choices.md ("Baselines' defaults")."""
 
     ki_x_per_kg: float = num(8.0, ge=0)  # 1/s^3: k_Ix = ki_x_per_kg m, N/(m s)
     c1: float = num(2.0, gt=0)  # 1/s, e_Ix = int (e_v + c1 e_x)

@@ -43,7 +43,7 @@ COMPENSATE = ("full", "matched")
 
 @dataclass(frozen=True)
 class L1Options:
-    """``controller.options`` of ``l1``; defaults chosen in the README ("Baselines")."""
+    """``controller.options`` of ``l1``; defaults chosen in docs/choices.md ("Baselines' defaults")."""
 
     a_v: float = num(5.0, gt=0)  # 1/s, predictor pole of the translational channel (A_s = -a_v I)
     a_Omega: float = num(5.0, gt=0)  # 1/s, predictor pole of the rotational channel

@@ -5,7 +5,7 @@ stage, with the features as the basis). The adaptive law is the output-layer law
 with ``sigma = phi`` (no hidden layer, so no ``sigma'`` term):
 ``dW = -gamma_w (phi a^T + kappa W)``, projected onto ``||W||_F <= W_max`` (Ioannou & Sun).
 
-Also the worked example of the README's "Extending": one module (parameters dataclass + a class
+Also the worked example of docs/extending.md: one module (parameters dataclass + a class
 implementing :class:`~quadnn.nn.approximator.Approximator`) and one config file,
 ``conf/network/linear.yaml``.
 """
