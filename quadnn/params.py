@@ -132,7 +132,14 @@ def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
     if arch not in ARCHITECTURES:
         raise ConfigError(f"{prefix}.architecture = {arch!r}: allowed {sorted(ARCHITECTURES)}")
     cls = ARCHITECTURES[arch].Params
-    return from_mapping(cls, spec, prefix, default if type(default) is cls else None, f"architecture {arch!r}")
+    try:
+        return from_mapping(cls, spec, prefix, default if type(default) is cls else None, f"architecture {arch!r}")
+    except ConfigError as exc:
+        if "not a key of architecture" not in str(exc):
+            raise
+        group = prefix.replace(".", "/")  # network.position -> network/position
+        raise ConfigError(f"{exc} (to swap this network's architecture with its keys, override the group: "
+                          f"{group}={arch}; options in conf/{group}/)") from None  # fmt: skip
 
 
 @dataclass(frozen=True)

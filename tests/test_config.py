@@ -18,7 +18,18 @@ from quadnn.params import ConfigError
 ROOT = Path(__file__).resolve().parent.parent
 
 CONF = Path(__file__).resolve().parent.parent / "conf"  # the checkout's; installed: quadnn.conf.CONF_DIR
-GROUPS = ["vehicle", "plant", "controller", "network", "wind", "trajectory", "sim", "variant"]
+GROUPS = [
+    "vehicle",
+    "plant",
+    "controller",
+    "network",
+    "network/position",
+    "network/attitude",
+    "wind",
+    "trajectory",
+    "sim",
+    "variant",
+]
 qconfig.register()
 
 
@@ -222,9 +233,9 @@ def _defaults_restated(path: Path, data: dict, base: Any, prefix: str = "") -> l
 
 def test_a_yaml_file_never_restates_a_dataclass_default_with_another_value_without_saying_so():
     # the group options conf/config.yaml picks by default restate the schema's defaults, and every
-    # network option's position node restates its architecture's parameter dataclass (what
-    # network.position.architecture=X flies); a different value must say so on its line ("default").
-    # The attitude node of an architecture other than mlp has no dataclass of its own: free.
+    # position option of conf/network/position/ restates its architecture's parameter dataclass
+    # (what a missing key takes); a different value must say so on its line ("default"). The
+    # attitude options of architectures other than mlp have no dataclass defaults of their own: free.
     from quadnn.nn.approximator import ARCHITECTURES
     from quadnn.params import ATTITUDE_NET, POSITION_NET
 
@@ -238,10 +249,15 @@ def test_a_yaml_file_never_restates_a_dataclass_default_with_another_value_witho
             continue
         path = conf / group / f"{option}.yaml"
         base = getattr(schema, group)
-        if group == "network":
-            base = {"position": POSITION_NET, "attitude": ATTITUDE_NET}
-            data = yaml.safe_load(path.read_text())
-            found = [r for k in base for r in _defaults_restated(path, data[k], base[k], f"{k}.")]
+        if group == "network":  # a defaults list: one option of network/position and of network/attitude
+            picks = {k: v for d in yaml.safe_load(path.read_text())["defaults"] for k, v in d.items()}
+            found = []
+            for k, net in (("position", POSITION_NET), ("attitude", ATTITUDE_NET)):
+                sub = conf / "network" / k / f"{picks[k]}.yaml"
+                found += [
+                    (f"{sub.name}:{r[0]}", *r[1:])
+                    for r in _defaults_restated(sub, yaml.safe_load(sub.read_text()), net)
+                ]
         elif group == "trajectory":  # the builder's keyword defaults are the dataclass defaults of a trajectory
             import inspect
 
@@ -254,10 +270,10 @@ def test_a_yaml_file_never_restates_a_dataclass_default_with_another_value_witho
         else:
             found = _defaults_restated(path, yaml.safe_load(path.read_text()) or {}, base)
         silent += [(str(path.name), *r[:3]) for r in found if "default" not in r[3].partition("#")[2]]
-    for path in sorted((conf / "network").glob("*.yaml")):
-        position = (yaml.safe_load(path.read_text()) or {}).get("position", {})
+    for path in sorted((conf / "network" / "position").glob("*.yaml")):
+        position = yaml.safe_load(path.read_text())
         arch = position.get("architecture", "mlp")
-        if arch == "mlp":  # mlp options vary the paper network on purpose (errors.yaml: other features)
+        if arch == "mlp":  # mlp is the default choice's, checked above
             continue
         found = _defaults_restated(path, position, ARCHITECTURES[arch].Params(), "position.")
         silent += [(str(path.name), *r[:3]) for r in found if "default" not in r[3].partition("#")[2]]
@@ -270,3 +286,18 @@ def test_the_defaults_check_has_teeth(tmp_path):
     f = tmp_path / "rbf.yaml"
     f.write_text("architecture: rbf\ngamma_w: 8.5\nkappa: 0.001\n")
     assert [r[:3] for r in _defaults_restated(f, yaml.safe_load(f.read_text()), RBFParams())] == [("gamma_w", 8.5, 4.0)]
+
+
+def test_swapping_one_networks_architecture_is_one_override():
+    from quadnn.nn.linear import LinearParams
+    from quadnn.nn.rbf import RBFParams
+    from quadnn.params import ATTITUDE_NET, POSITION_NET
+
+    run = qconfig.build(_compose("network/position=linear"))
+    assert run.networks.position == LinearParams() and run.networks.attitude == ATTITUDE_NET
+    run = qconfig.build(_compose("network/attitude=rbf"))
+    assert run.networks.position == POSITION_NET and isinstance(run.networks.attitude, RBFParams)
+    assert run.networks.attitude.spread == 0.5  # conf/network/attitude/rbf.yaml: the attitude's own
+    # setting the key alone keeps the mlp's other keys: refused, saying which override does it
+    with pytest.raises(ConfigError, match=r"not a key of architecture 'linear'.*network/position=linear"):
+        qconfig.build(_compose("network.position.architecture=linear"))
