@@ -137,18 +137,28 @@ def verified(path: Path) -> bool:
     return True
 
 
+#: descriptors of the libraries ``dlopen``ed through :func:`trusted` (``keep=True``), held for the
+#: life of the process: the dynamic loader knows a library by the name it was opened under, so a
+#: closed descriptor whose number came back would make ``/proc/self/fd/N`` name another library
+_KEPT: list[int] = []
+
+
 @contextlib.contextmanager
-def trusted(path: Path) -> Iterator[str]:
+def trusted(path: Path, keep: bool = False) -> Iterator[str]:
     """``/proc/self/fd/N`` for the verified ``path`` (:func:`open_verified`), open while the block
-    runs: load from it, and the loader reads exactly the bytes that were checked. CacheError if
-    ``path`` does not verify (its builder records it; a caller rebuilds and tries again)."""
+    runs: load from it, and the loader reads exactly the bytes that were checked. ``keep``: the
+    descriptor stays open for the process (for a library handed to ``dlopen``, which stays loaded
+    anyway). CacheError if ``path`` does not verify (its builder records it; a caller rebuilds)."""
     fd = open_verified(path)
     if fd is None:
         raise CacheError(f"{path} does not match its build record (or is a symlink, not yours, or writable by others)")
     try:
         yield f"/proc/self/fd/{fd}"
     finally:
-        os.close(fd)
+        if keep:
+            _KEPT.append(fd)
+        else:
+            os.close(fd)
 
 
 def read_trusted(path: Path) -> bytes:

@@ -81,7 +81,7 @@ def library() -> ctypes.CDLL:
                 ) from exc
             os.replace(tmp, path)
             cache.record(path)
-    with cache.trusted(path) as verified_path:  # dlopen reads the file that was checked
+    with cache.trusted(path, keep=True) as verified_path:  # dlopen reads the file that was checked
         lib = ctypes.CDLL(verified_path)
     lib.qn_model_open.restype = ctypes.c_void_p
     lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_int64, ctypes.c_void_p,
@@ -262,7 +262,7 @@ class NativeLoop:
         if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in args[0]):
             raise NativeLoopUnavailableError("an input that is not float64")
         self._keep = (args, outputs)  # the buffers the C side points into live as long as this object
-        with cache.trusted(model_library(cs.fn.path)) as so:  # type: ignore[arg-type]
+        with cache.trusted(model_library(cs.fn.path), keep=True) as so:  # type: ignore[arg-type]
             self._m = _open_model(self.lib, Path(so), args, outputs)
         self._starts = np.array([s.start for s in self._slices], np.int64)
         self._sizes = np.array([s.stop - s.start for s in self._slices], np.int64)
