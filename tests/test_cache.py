@@ -177,3 +177,18 @@ def test_batch_plant_construction_failure_reports_the_fmu_message_and_cleans_up(
     with pytest.raises(qp.PlantError, match=r"\bm\b"):
         qp.BatchPlant(3, fmu_path=fmu_path, params={"m": -1.0})
     assert made and not any(os.path.exists(d) for d in made)  # the unpacked FMU is gone
+
+
+def test_a_kept_library_descriptor_is_never_reused_under_another_librarys_name(tmp_path):
+    # dlopen knows a library by the name it was opened under: with the descriptor closed, the next
+    # file got the same /proc/self/fd/N and dlopen handed back the first library (the native loop's
+    # "symbol not found" fallback); kept, every library has its own name for the life of the process
+    paths = []
+    for name in ("first.so", "second.so"):
+        f = tmp_path / name
+        f.write_bytes(name.encode())
+        cache.record(f)
+        with cache.trusted(f, keep=True) as p:
+            paths.append(p)
+    assert paths[0] != paths[1]
+    assert [open(p, "rb").read() for p in paths] == [b"first.so", b"second.so"]  # still open, each its own
