@@ -7,6 +7,8 @@ short of equality is a defect (a reordered sum, a wind sample drawn for the wron
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -71,7 +73,8 @@ def test_a_divergence_is_handed_to_the_python_checks_and_kept_as_they_keep_it():
     weak = Vehicle(omega_max=500.0)
     sim = SimParams(duration=3.0, transient=0.2, max_position_error=2.0, start_on_trajectory=False,
                     backend="compiled")  # fmt: skip
-    run = make_run("geometric", vehicle=weak, trajectory=figure8(), wind=make_wind(None), sim=sim)
+    run = make_run("geometric", trajectory=figure8(), wind=make_wind(None), sim=sim)
+    run = dataclasses.replace(run, vehicle=weak)  # a config cannot ask for it (quadnn.flapping.check_flyable)
     ref, nat = _fly(run, native=False), _fly(run, native=True)
     assert nat.timing.native_steps > 300  # natively until the period the fast test fails
     _assert_same(ref, nat)

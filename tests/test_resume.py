@@ -99,7 +99,7 @@ def test_a_truncated_summary_is_reported_marked_corrupt_and_rerun(tmp_path):
     path = sweep / "1" / "summary.parquet"
     path.write_bytes(path.read_bytes()[:100])  # a job killed while writing, before atomic writes
     c = subprocess.run([sys.executable, str(COLLECT), str(sweep)], capture_output=True, text=True)
-    assert c.returncode == 0, c.stderr
+    assert c.returncode == 1 and "{'corrupt': 1}" in c.stderr, c.stderr  # marked, and the table still written
     res = pd.read_parquet(sweep / "results.parquet")
     corrupt = res[res.status == "corrupt"]
     assert list(corrupt.job) == [1] and "summary.parquet" in corrupt.reason.iloc[0]

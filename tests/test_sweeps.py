@@ -77,18 +77,17 @@ def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_pa
         "experiment=smoke",
         "controller=geometric",
         f"plant.fmu=null,{bad_fmu}",
-        "vehicle.omega_max=1400,500",
+        "sim.max_position_error=1.0,0.001",  # 1 mm: the figure-eight's first periods leave it (diverged)
         "wind=none",
-        "sim.max_position_error=1.0",
         f"hydra.sweep.dir={sweep}",
     ]
     r = _run(*args, cwd=tmp_path)
-    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.returncode == 1 and "2 of 4 jobs are {'failed': 2}" in r.stderr, r.stderr[-3000:]  # diverged: a result
     res = pd.read_parquet(sweep / "results.parquet")  # written by the end-of-multirun callback
     assert len(res) == 4
     status = dict(
         zip(
-            res.overrides.map(" ".join).str.contains("broken") + 2 * res.overrides.map(" ".join).str.contains("=500"),
+            res.overrides.map(" ".join).str.contains("broken") + 2 * res.overrides.map(" ".join).str.contains("=0.001"),
             res.status,
             strict=True,
         )  # fmt: skip
@@ -98,14 +97,14 @@ def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_pa
     failed = res[res.status == "failed"]
     assert failed.reason.str.contains("broken.fmu|zip", regex=True).all()
     diverged = res[res.status == "diverged"].reason.iloc[0]
-    assert "position error > 1.0 m" in diverged
+    assert "position error > 0.001 m" in diverged
 
     # resume: remove one finished job's summary; the same command reruns only that job
     ok_job = str(res[res.status == "ok"].job.iloc[0])
     (sweep / ok_job / "summary.parquet").unlink()
     other = sweep / str(res[res.status == "diverged"].job.iloc[0]) / "summary.parquet"
     mtime = other.stat().st_mtime_ns
-    r2 = _run(*args, cwd=tmp_path)
+    r2 = _run("--allow-failed", *args, cwd=tmp_path)  # told to, a sweep with failed jobs exits 0
     assert r2.returncode == 0, r2.stderr[-3000:]
     assert (sweep / ok_job / "summary.parquet").exists()
     assert other.stat().st_mtime_ns == mtime  # not rerun
@@ -117,7 +116,9 @@ def test_joblib_sweep_keeps_failed_and_diverged_jobs_collects_and_resumes(tmp_pa
 
     shutil.rmtree(sweep / ok_job)
     c = subprocess.run([sys.executable, str(COLLECT), str(sweep)], capture_output=True, text=True, timeout=120)
-    assert c.returncode == 0, c.stderr
+    assert c.returncode == 1 and "{'failed': 2, 'missing': 1}" in c.stderr, (
+        c.stderr
+    )  # the table is written all the same
     res2 = pd.read_parquet(sweep / "results.parquet")
     assert (res2.status == "missing").sum() == 1 and "missing" in c.stdout
     assert len(res2) == 4
@@ -193,7 +194,7 @@ def test_a_job_that_cannot_be_built_is_a_failed_row_and_the_sweep_goes_on(tmp_pa
     sweep = tmp_path / "sweep"
     r = _run("-m", "experiment=smoke", "controller=geometric", "trajectory.params.period=10,0",
              f"hydra.sweep.dir={sweep}", cwd=tmp_path)  # fmt: skip
-    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.returncode == 1 and "1 of 2 jobs are {'failed': 1}" in r.stderr, r.stderr[-3000:]
     res = pd.read_parquet(sweep / "results.parquet").set_index("trajectory.params.period")
     assert res.loc[10, "status"] == "ok" and res.loc[0, "status"] == "failed"
     assert "ZeroDivisionError" in res.loc[0, "reason"] and "trajectory.params" in res.loc[0, "reason"]
