@@ -62,3 +62,18 @@ def test_the_project_stands_on_its_own_without_the_design_notes_beside_it():
     model = (root / "docs" / "model.md").read_text()
     cited = {int(n) for p in files for n in re.findall(r"docs/model\.md section (\d)", p.read_text())}
     assert cited and all(f"\n## {n}. " in model for n in cited)
+
+
+def test_every_data_directory_of_the_package_is_listed_in_pyproject():
+    # setuptools warns (and may one day drop the files) for data in a directory not in `packages`
+    import tomllib
+
+    root = PKG.parent
+    setup = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]
+    mapped = {v: k for k, v in setup["package-dir"].items()} | {"quadnn": "quadnn"}
+    dirs = set()
+    for top, name in mapped.items():
+        for d in [root / top, *(p for p in (root / top).rglob("*") if p.is_dir())]:
+            if "__pycache__" not in d.parts and any(f.is_file() for f in d.iterdir()):
+                dirs.add(".".join([name, *d.relative_to(root / top).parts]))
+    assert sorted(dirs - set(setup["packages"])) == []
