@@ -1,7 +1,7 @@
 # The two commands of the README:
 #   make paper   set up .venv (pinned by constraints.txt) and run the paper's wind-rejection scenario
 #   make test    set up .venv and run the generated-file check, ruff, mypy, the docs build and the whole test suite
-#   make test-fast   the inner loop (< 60 s once set up): ruff, mypy, the suite without the slow tests
+#   make test-fast   the inner loop (~1.5 min once set up): ruff, mypy, the suite without the slow tests
 #   make test-ray    the Ray launcher's test, in .venv-ray (the [ray] extra, pinned by constraints-ray.txt)
 PYTHON ?= $(shell command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)
 VENV   := .venv

@@ -146,6 +146,7 @@ def test_a_csv_window_equals_its_calls():
 # ------------------------------------------------------------------ the FMU
 
 
+@pytest.mark.slow  # two FMU builds, ~13 s
 def test_two_fmu_builds_from_two_directories_are_byte_identical(tmp_path):
     copy = tmp_path / "elsewhere" / "fmu"
     shutil.copytree(ROOT / "fmu", copy, ignore=shutil.ignore_patterns("__pycache__"))
@@ -335,6 +336,7 @@ def test_outputs_are_verified_as_a_set_and_a_failed_rebuild_sets_the_old_ones_as
     _fly("--allow-failed", *args, cwd=tmp_path)  # told to, it exits 0 all the same
 
 
+@pytest.mark.slow  # two processes
 def test_collect_refuses_an_empty_or_non_sweep_directory_and_writes_nothing(tmp_path):
     (tmp_path / "empty").mkdir()
     (tmp_path / "other" / "sub").mkdir(parents=True)
