@@ -403,3 +403,17 @@ def test_a_multirun_summary_lists_its_outputs(tmp_path):
     ts = pd.read_parquet(sweep / "0" / "timeseries.parquet")
     assert row["timeseries_rows"] == len(ts) and row["timeseries_vehicles"] == 1
     assert yaml.safe_load((sweep / "multirun.yaml").read_text())
+
+
+@pytest.mark.slow
+def test_editing_a_module_plugin_on_sys_path_reruns_exactly_the_job_that_names_it(tmp_path):
+    for name in ("modplug_a", "modplug_b"):
+        (tmp_path / f"{name}.py").write_text("X = 1\n")
+    sweep = tmp_path / "sweep"
+    env = {"PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    args = ["-m", *QUICK, "plugins=[modplug_a],[modplug_b]", "hydra/launcher=local", f"hydra.sweep.dir={sweep}"]
+    _fly(*args, cwd=tmp_path, env=env)
+    assert _ran(sweep) == [0, 1]
+    (tmp_path / "modplug_b.py").write_text("X = 2\n")  # imported by name from sys.path, by job 1 only
+    _fly(*args, cwd=tmp_path, env=env)
+    assert _ran(sweep) == [1]
