@@ -77,3 +77,47 @@ def test_every_data_directory_of_the_package_is_listed_in_pyproject():
             if "__pycache__" not in d.parts and any(f.is_file() for f in d.iterdir()):
                 dirs.add(".".join([name, *d.relative_to(root / top).parts]))
     assert sorted(dirs - set(setup["packages"])) == []
+
+
+def _module_imports(name: str, path: Path, modules: set[str]) -> set[str]:
+    """The quadnn modules ``name`` imports at module level (not inside functions, not under
+    ``TYPE_CHECKING``); ``from pkg import sub`` counts as importing ``pkg.sub`` alone."""
+    out: set[str] = set()
+    stack: list[ast.AST] = list(ast.parse(path.read_text()).body)
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef):
+            continue
+        if isinstance(n, ast.If) and isinstance(n.test, ast.Name) and n.test.id == "TYPE_CHECKING":
+            continue
+        if isinstance(n, ast.Import):
+            out |= {a.name for a in n.names}
+        elif isinstance(n, ast.ImportFrom):
+            parts = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
+            base = ".".join(parts[: len(parts) - n.level + 1] if n.level else [])
+            module = ".".join(p for p in (base, n.module or "") if p) if n.level else (n.module or "")
+            subs = {f"{module}.{a.name}" for a in n.names} & modules
+            out |= subs if subs else {module}
+        stack.extend(ast.iter_child_nodes(n))
+    return (out & modules) - {name}
+
+
+def test_the_module_level_import_graph_of_quadnn_has_no_cycle():
+    paths = {".".join(p.relative_to(PKG.parent).with_suffix("").parts).removesuffix(".__init__"): p for p in SOURCES}
+    graph = {m: _module_imports(m, p, set(paths)) for m, p in paths.items()}
+    done: set[str] = set()
+
+    def visit(m: str, path: list[str]) -> list[str] | None:
+        if m in path:
+            return path[path.index(m) :] + [m]
+        if m in done:
+            return None
+        for d in sorted(graph[m]):
+            if cycle := visit(d, [*path, m]):
+                return cycle
+        done.add(m)
+        return None
+
+    cycles = [c for m in sorted(graph) if (c := visit(m, []))]
+    assert cycles == []
+    assert graph["quadnn.config"] >= {"quadnn.params", "quadnn.plugins"}  # the walk sees real imports
