@@ -322,6 +322,17 @@ static int value_fine(fmi2ValueReference vr, double v) {
     return isfinite(v) && !(qw_real_positive[vr] && !(v > 0.0)) && v >= qw_real_min[vr] && v <= qw_real_max[vr];
 }
 
+/* Why v is not a value variable vr accepts, written to why (returns 1), or 0 when value_fine: the one
+ * message of fmi2SetReal and of a restored FMU state. */
+static int value_problem(fmi2ValueReference vr, double v, char *why, size_t n) {
+    const char *name = qw_real_name[vr];
+    if (value_fine(vr, v)) return 0;
+    if (!isfinite(v)) snprintf(why, n, "%s = %g is not finite", name, v);
+    else if (qw_real_positive[vr] && !(v > 0.0)) snprintf(why, n, "%s = %g must be > 0", name, v);
+    else snprintf(why, n, "%s = %g is outside [%g, %g]", name, v, qw_real_min[vr], qw_real_max[vr]);
+    return 1;
+}
+
 fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n,
                        const fmi2Real value[]) {
     Instance *c = (Instance *)comp;
@@ -337,13 +348,8 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
             return ERR(c, "fmi2SetReal: %s is not a parameter or an input", name);
         if (kind == QW_PARAM && !before_init)
             return ERR(c, "fmi2SetReal: parameter %s is fixed after initialisation", name);
-        if (value_fine(vr[i], value[i])) continue;
-        if (!isfinite(value[i])) return ERR(c, "fmi2SetReal: %s = %g is not finite", name, value[i]);
-        if (qw_real_positive[vr[i]] && !(value[i] > 0.0))
-            return ERR(c, "fmi2SetReal: %s = %g must be > 0", name, value[i]);
-        if (value[i] < qw_real_min[vr[i]] || value[i] > qw_real_max[vr[i]])
-            return ERR(c, "fmi2SetReal: %s = %g is outside [%g, %g]", name, value[i], qw_real_min[vr[i]],
-                       qw_real_max[vr[i]]);
+        char why[200];
+        if (value_problem(vr[i], value[i], why, sizeof why)) return ERR(c, "fmi2SetReal: %s", why);
     }
     for (size_t i = 0; i < n; i++) c->r[vr[i]] = value[i];
     c->dirty = 1;
@@ -417,13 +423,8 @@ static int snapshot_invalid(const Snapshot *s, char *why, size_t n) {
     if (s->inflow_failures < 0)
         return snprintf(why, n, "inflow_failures = %d is negative", s->inflow_failures), 1;
     if (!isfinite(s->time)) return snprintf(why, n, "time = %g is not finite", s->time), 1;
-    for (int vr = 0; vr < QW_N_REAL; vr++) {
-        const double v = s->r[vr];
-        if (value_fine((fmi2ValueReference)vr, v)) continue;
-        if (!isfinite(v)) return snprintf(why, n, "%s = %g is not finite", qw_real_name[vr], v), 1;
-        if (qw_real_positive[vr] && !(v > 0.0)) return snprintf(why, n, "%s = %g must be > 0", qw_real_name[vr], v), 1;
-        return snprintf(why, n, "%s = %g is outside [%g, %g]", qw_real_name[vr], v, qw_real_min[vr], qw_real_max[vr]), 1;
-    }
+    for (int vr = 0; vr < QW_N_REAL; vr++)
+        if (value_problem((fmi2ValueReference)vr, s->r[vr], why, n)) return 1;
     double det, e = rotation_error(s->r + VR_R0_11, &det);
     if (!(e < 1e-9) || !(det > 0.0))
         return snprintf(why, n, "R0_11..R0_33 is not a rotation (||R0^T R0 - I|| = %g, det = %g)", e, det), 1;
