@@ -132,14 +132,9 @@ def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
     if arch not in ARCHITECTURES:
         raise ConfigError(f"{prefix}.architecture = {arch!r}: allowed {sorted(ARCHITECTURES)}")
     cls = ARCHITECTURES[arch].Params
-    try:
-        return from_mapping(cls, spec, prefix, default if type(default) is cls else None, f"architecture {arch!r}")
-    except ConfigError as exc:
-        if "not a key of architecture" not in str(exc):
-            raise
-        group = prefix.replace(".", "/")  # network.position -> network/position
-        raise ConfigError(f"{exc} (to swap this network's architecture with its keys, override the group: "
-                          f"{group}={arch}; options in conf/{group}/)") from None  # fmt: skip
+    group = prefix.replace(".", "/")  # network.position -> the config group network/position
+    hint = f" (to swap this network's architecture with its keys, override the group: {group}={arch})"
+    return from_mapping(cls, spec, prefix, default if type(default) is cls else None, f"architecture {arch!r}", hint)
 
 
 @dataclass(frozen=True)

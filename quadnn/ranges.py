@@ -95,12 +95,12 @@ def check_finite_tree(value: Any, key: str) -> None:
             check_finite_tree(v, f"{key}[{i}]")
 
 
-def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str = "") -> Any:
+def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str = "", hint: str = "") -> Any:
     """Dataclass ``cls`` from an open config node ``spec`` (a mapping), over ``base`` (an instance of
     ``cls`` whose values fill the keys not given; None: ``cls``'s defaults), then validated.
 
-    An unknown key fails naming the allowed ones (``what`` says whose keys they are); lists
-    become tuples where the default is a tuple.
+    An unknown key fails naming the allowed ones (``what`` says whose keys they are, ``hint`` what
+    to do instead); lists become tuples where the default is a tuple.
     """
     from dataclasses import asdict
 
@@ -108,7 +108,7 @@ def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str 
     allowed = [f.name for f in fields(cls)]
     unknown = sorted(set(d) - set(allowed))
     if unknown:
-        raise ConfigError(f"{prefix}.{unknown[0]}: not a key of {what or cls.__name__}; allowed {allowed}")
+        raise ConfigError(f"{prefix}.{unknown[0]}: not a key of {what or cls.__name__}; allowed {allowed}{hint}")
     defaults = asdict(base) if base is not None else {}
     tuples = {f.name for f in fields(cls) if isinstance(f.default, tuple)}
     d = {k: tuple(v) if k in tuples and isinstance(v, list | tuple) else v for k, v in d.items()}
