@@ -233,10 +233,14 @@ BAD = ("failed", "corrupt", "missing")
 LAST_COUNTS: dict[str, int] | None = None
 
 
-def bad_jobs(results: pd.DataFrame) -> dict[str, int]:
-    """Status -> count of the jobs whose status is in :data:`BAD`."""
-    counts = results["status"].value_counts().to_dict() if len(results) else {}
-    return {k: int(v) for k, v in counts.items() if k in BAD}
+def status_counts(results: pd.DataFrame) -> dict[str, int]:
+    """Status -> number of jobs, most frequent first."""
+    return {str(k): int(v) for k, v in results["status"].value_counts().items()} if len(results) else {}
+
+
+def bad_jobs(counts: dict[str, int]) -> dict[str, int]:
+    """The part of :func:`status_counts` whose statuses are in :data:`BAD`."""
+    return {k: v for k, v in counts.items() if k in BAD}
 
 
 class CollectCallback(Callback):
@@ -250,14 +254,13 @@ class CollectCallback(Callback):
         try:
             results = collect(sweep_dir)
             summarise_to_log(results, sweep_dir)
-            LAST_COUNTS = {str(k): int(v) for k, v in results["status"].value_counts().items()}
+            LAST_COUNTS = status_counts(results)
         except Exception as exc:  # collection must never hide the sweep's own outcome
             log.error("collecting %s failed: %s", sweep_dir, exc)
 
 
 def summarise_to_log(results: pd.DataFrame, sweep_dir: Path) -> None:
-    counts = results["status"].value_counts().to_dict() if len(results) else {}
-    log.info("collected %d jobs into %s: %s", len(results), sweep_dir / "results.parquet", counts)
+    log.info("collected %d jobs into %s: %s", len(results), sweep_dir / "results.parquet", status_counts(results))
 
 
 def markdown_by_wind(results: pd.DataFrame, row: str, panel: str | None = None, metric: str = "rmse_ex") -> str:

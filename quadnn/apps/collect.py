@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from quadnn.results import write_atomic
-from quadnn.sweep import aggregate, bad_jobs, collect, table
+from quadnn.sweep import aggregate, bad_jobs, collect, status_counts, table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,16 +33,16 @@ def main(argv: list[str] | None = None) -> int:
     except FileNotFoundError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    status = _summaries(results, args)
-    bad = bad_jobs(results)
+    _summaries(results, args)
+    bad = bad_jobs(status_counts(results))
     if bad and not args.allow_failed:
         print(f"error: {sum(bad.values())} of {len(results)} jobs are not results ({bad}); the same sweep command "
               "reruns them (--allow-failed: exit 0 all the same)", file=sys.stderr)  # fmt: skip
         return 1
-    return status
+    return 0
 
 
-def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> int:
+def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> None:
     """Print the table and the summary the swept keys call for; write aggregates and figures."""
     print(table(results))
     print()
@@ -50,7 +50,7 @@ def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> int:
     if "choice.variant" in results and results["choice.variant"].nunique() > 1:  # experiment=compare
         _compare(results, args.sweep_dir, args.markdown)
         print(f"results: {args.sweep_dir / 'results.parquet'}")
-        return 0
+        return
     # the swept dimension decides the summary: wind speed per controller, or activation x width
     for swept, by in (
         ("wind.speed", ["controller.name", "wind.speed"]),
@@ -67,7 +67,6 @@ def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> int:
                 print(f"figure: {rmse_vs_wind(results, args.sweep_dir)}")
             break
     print(f"results: {args.sweep_dir / 'results.parquet'}")
-    return 0
 
 
 def _compare(results: pd.DataFrame, out: Path, markdown: bool) -> None:

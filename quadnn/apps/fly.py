@@ -156,7 +156,7 @@ def cli() -> None:
     hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")(main)()
     if multirun and not allow_failed:
         counts = sweep.LAST_COUNTS
-        bad = {k: v for k, v in (counts or {}).items() if k in sweep.BAD}
+        bad = sweep.bad_jobs(counts or {})
         if counts is None or bad:
             what = f"{sum(bad.values())} of {sum(counts.values())} jobs are {bad}" if counts else "collection failed"
             print(f"quadnn-fly: {what}; rerun the same command to retry them (--allow-failed: exit 0 all the same)",
