@@ -205,7 +205,7 @@ def compiled(
         layout = json.loads(cache.read_trusted(layout_file))
         with cache.trusted(path) as verified_path:  # the loader reads the bytes that were checked
             runner = FlatRunner(_load(verified_path), in_spec, flat.out_spec, layout["in_last"], layout["out_last"])
-            runner.sha256 = cache.sha256(Path(verified_path))
+            runner.sha256 = verified_path.sha256  # hashed once, by the check
         runner.path = path
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner

@@ -109,9 +109,9 @@ def _fd_sha256(fd: int) -> str:
     return h.hexdigest()
 
 
-def open_verified(path: Path) -> int | None:
-    """A descriptor of ``path`` whose content matches the SHA-256 recorded when it was built, both
-    files passing the ownership and permission checks, no symlink followed; None otherwise."""
+def open_verified(path: Path) -> tuple[int, str] | None:
+    """A descriptor of ``path`` and its SHA-256, when the content matches the digest recorded when it
+    was built, both files passing the ownership and permission checks, no symlink followed; else None."""
     rec = _open_private(_record_path(path))
     if rec is None:
         return None
@@ -125,15 +125,15 @@ def open_verified(path: Path) -> int | None:
     if _fd_sha256(fd) != expected:
         os.close(fd)
         return None
-    return fd
+    return fd, expected
 
 
 def verified(path: Path) -> bool:
     """True if ``path`` passes :func:`open_verified` now (a loader must still use :func:`trusted`)."""
-    fd = open_verified(path)
-    if fd is None:
+    opened = open_verified(path)
+    if opened is None:
         return False
-    os.close(fd)
+    os.close(opened[0])
     return True
 
 
@@ -143,17 +143,26 @@ def verified(path: Path) -> bool:
 _KEPT: list[int] = []
 
 
+class TrustedPath(str):
+    """``/proc/self/fd/N`` of a verified file, with the ``sha256`` it was verified against."""
+
+    sha256: str
+
+
 @contextlib.contextmanager
-def trusted(path: Path, keep: bool = False) -> Iterator[str]:
+def trusted(path: Path, keep: bool = False) -> Iterator[TrustedPath]:
     """``/proc/self/fd/N`` for the verified ``path`` (:func:`open_verified`), open while the block
     runs: load from it, and the loader reads exactly the bytes that were checked. ``keep``: the
     descriptor stays open for the process (for a library handed to ``dlopen``, which stays loaded
     anyway). CacheError if ``path`` does not verify (its builder records it; a caller rebuilds)."""
-    fd = open_verified(path)
-    if fd is None:
+    opened = open_verified(path)
+    if opened is None:
         raise CacheError(f"{path} does not match its build record (or is a symlink, not yours, or writable by others)")
+    fd, digest = opened
+    out = TrustedPath(f"/proc/self/fd/{fd}")
+    out.sha256 = digest
     try:
-        yield f"/proc/self/fd/{fd}"
+        yield out
     finally:
         if keep:
             _KEPT.append(fd)
