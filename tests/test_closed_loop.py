@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import replace
 
 import numpy as np
@@ -113,7 +112,7 @@ def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
     with pytest.raises(ConfigError, match=r"needs 880.8 rad/s per rotor to hover"):  # a config cannot ask for it
         make_run("geometric", vehicle=weak, sim=sim)
     run = make_run("geometric", trajectory=figure8(), wind=make_wind(None), sim=sim)
-    res = fly(dataclasses.replace(run, vehicle=weak))  # a Run edited after validation flies it all the same
+    res = fly(replace(run, vehicle=weak))  # a Run edited after validation flies it all the same
     s = res.summary.iloc[0]
     assert s.status == "diverged" and "position error > 2.0 m" in s.reason
     # free fall with full thrust 13.7 N up: a = g - 13.7/m = 6.65 m/s^2, 2 m in sqrt(2 * 2 / 6.65) = 0.78 s
