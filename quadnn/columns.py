@@ -30,6 +30,9 @@ _EXACT = {
     "vehicle.omega_max": "rad/s",
 }  # fmt: skip
 _DESCRIPTIONS = {
+    "fmu_identity": "what the FMU flown is: build:fmi<2|3>:<digest of sources, flags, compiler>, or file:<sha256>",
+    "inputs_digest": "digest of the plug-in sources and data files in the job's identity",
+    "outputs": "the files the job wrote, as verified on resume and by quadnn-collect",
     "rmse_ex": "RMS of the position error |x - x_d| over t >= sim.transient (the transient excluded)",
     "max_ex": "largest position error |x - x_d| over t >= sim.transient",
     "rmse_eR": "RMS of the attitude error |e_R| over t >= sim.transient",

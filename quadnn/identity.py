@@ -95,7 +95,7 @@ def job_identity(config: dict[str, Any], run: Run) -> dict[str, str]:
     return {
         "job_id": hashlib.sha256(blob).hexdigest()[:20],
         "code_digest": code,
-        "fmu_sha256": fmu_id,
+        "fmu_identity": fmu_id,
         "inputs_digest": hashlib.sha256(
             json.dumps([parts["plugins"], parts["data_files"]], sort_keys=True).encode()
         ).hexdigest()[:16],

@@ -193,7 +193,7 @@ def summary_row(
         "seed": seed,
         "git_rev": git_revision(),
         "wall_time": wall_time,
-        **(identity or {"job_id": "", "code_digest": "", "fmu_sha256": "", "inputs_digest": ""}),
+        **(identity or {"job_id": "", "code_digest": "", "fmu_identity": "", "inputs_digest": ""}),
     }
     row.update({m: metrics.get(m, "" if m == "graph_sha256" else float("nan")) for m in METRICS + TIMING})
     row.update({m: v for m, v in metrics.items() if m.startswith("final_norm_")})
