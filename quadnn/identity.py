@@ -57,12 +57,14 @@ def file_digest(path: str | os.PathLike) -> str:
 
 
 def fmu_identity(plant: PlantSpec) -> str:
-    """What the flown FMU is a build of: for the package's FMU (``plant.fmu`` null), its sources,
-    compiler flags and compiler (:func:`quadnn.fmu.build.build_digest`), not the archive's bytes,
-    so a rebuilt FMU (another cache, another node) is the same input; for a given FMU file (or
-    ``$QUADNN_FMU``), the file's SHA-256."""
-    path = plant.path()
-    if plant.fmu is None and not os.environ.get("QUADNN_FMU"):
+    """What the flown FMU is a build of: for the package's FMU (the file built in the cache), its
+    sources, compiler flags and compiler (:func:`quadnn.fmu.build.build_digest`), not the archive's
+    bytes, so a rebuilt FMU (another cache, another node) is the same input; for any other FMU file
+    (``plant.fmu``, ``$QUADNN_FMU``), the file's SHA-256."""
+    from quadnn.plant import package_fmu_target
+
+    path = Path(plant.path())
+    if path == package_fmu_target(plant.fmi):
         from quadnn.fmu import build
 
         return f"build:fmi{plant.fmi}:{build.build_digest()}"

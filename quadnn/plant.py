@@ -54,6 +54,13 @@ class PlantError(RuntimeError):
         self.vehicles = list(vehicles)
 
 
+def package_fmu_target(fmi: int = 2) -> Path:
+    """Where the package's FMU (FMI 2.0 or 3.0) is built in the cache: ``<cache>/fmu/<source digest>/``."""
+    from quadnn.fmu import build as builder
+
+    return builder.default_target() if fmi == 2 else builder.default_target().with_name(builder.FMU_NAME_3)
+
+
 def default_fmu_path(fmi: int = 2) -> Path:
     """``$QUADNN_FMU`` if set (FMI 2.0 only), else the FMU built from the package's sources into the
     cache: ``QuadrotorWind.fmu`` (``fmi=2``) or ``QuadrotorWind3.fmu`` (``fmi=3``, the FMI 3.0 one).
@@ -67,7 +74,7 @@ def default_fmu_path(fmi: int = 2) -> Path:
     from quadnn import cache
     from quadnn.fmu import build as builder
 
-    target = builder.default_target() if fmi == 2 else builder.default_target().with_name(builder.FMU_NAME_3)
+    target = package_fmu_target(fmi)
     cache.private_dir(*target.parent.relative_to(cache.cache_root()).parts)  # refused unless private
     if cache.verified(target):
         return target

@@ -172,6 +172,9 @@ def test_the_fmu_identity_is_its_build_inputs_not_the_archive(tmp_path, monkeypa
     given = tmp_path / "given.fmu"
     shutil.copy(PlantSpec(None, {}).path(), given)
     assert fmu_identity(PlantSpec(str(given), {})) == f"file:{_sha(given)}"
+    monkeypatch.setenv("QUADNN_FMU", str(given))  # flown instead of the FMI 2.0 build, by its content
+    assert fmu_identity(PlantSpec(None, {})) == f"file:{_sha(given)}"
+    assert fmu_identity(PlantSpec(None, {}, 3)) == f"build:fmi3:{build.build_digest()}"  # FMI 3.0: still the build
 
 
 def _blob_with(blob: bytes, vr: int, value: float) -> bytes:
