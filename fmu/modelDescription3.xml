@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorWind" instantiationToken="{01744d57-84df-5751-bd45-ae605249870b}"
+<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorWind" instantiationToken="{a99e7bee-2c2e-5c6a-9d29-45e79d784832}"
   description="Quadrotor on SE(3) with a blade-element wind model (Bisheban and Lee), FMI 3.0"
   generationTool="quadnn fmu/variables.py" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="QuadrotorWind3" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
@@ -32,8 +32,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002" tolerance="1e-10"/>
   <ModelVariables>
-    <Float64 name="m" valueReference="0" causality="parameter" variability="fixed" description="vehicle mass [Lee, Leok &amp; McClamroch 2010]" unit="kg" min="0.0" start="4.34"/>
-    <Float64 name="J" valueReference="1" causality="parameter" variability="fixed" description="inertia about b1, b2, b3 [Lee 2010]" unit="kg.m2" min="0.0" start="0.082 0.0845 0.1377"><Dimension start="3"/></Float64>
+    <Float64 name="m" valueReference="0" causality="parameter" variability="tunable" description="vehicle mass [Lee, Leok &amp; McClamroch 2010]" unit="kg" min="0.0" start="4.34"/>
+    <Float64 name="J" valueReference="1" causality="parameter" variability="tunable" description="inertia about b1, b2, b3 [Lee 2010]" unit="kg.m2" min="0.0" start="0.082 0.0845 0.1377"><Dimension start="3"/></Float64>
     <Float64 name="d_h" valueReference="2" causality="parameter" variability="fixed" description="horizontal rotor offset from the centre of mass [Lee 2010]" unit="m" min="0.0" start="0.315"/>
     <Float64 name="d_v" valueReference="3" causality="parameter" variability="fixed" description="b3 coordinate of the rotor discs, &lt; 0 above the CoM [Pounds X-4]" unit="m" min="-1.0" max="1.0" start="-0.007"/>
     <Float64 name="r_p" valueReference="4" causality="parameter" variability="fixed" description="rotor radius [Pounds X-4]" unit="m" min="0.0" start="0.165"/>
@@ -45,82 +45,94 @@
     <Float64 name="C_D0" valueReference="10" causality="parameter" variability="fixed" description="blade profile drag coefficient (&gt;= 0) [typical]" unit="1" min="0.0" start="0.008"/>
     <Float64 name="C_alpha" valueReference="11" causality="parameter" variability="fixed" description="flapping-angle coefficient (&gt;= 0) [order of magnitude]" unit="rad.s/m" min="0.0" start="0.002"/>
     <Float64 name="K_beta" valueReference="12" causality="parameter" variability="fixed" description="hub stiffness of the blade (&gt;= 0) [order of magnitude]" unit="N.m/rad" min="0.0" start="0.25"/>
-    <Float64 name="C_d" valueReference="13" causality="parameter" variability="fixed" description="body drag coefficient, N/(m/s)^2 (&gt;= 0) [order of magnitude]" unit="kg/m" min="0.0" start="0.1"/>
+    <Float64 name="C_d" valueReference="13" causality="parameter" variability="tunable" description="body drag coefficient, N/(m/s)^2 (&gt;= 0) [order of magnitude]" unit="kg/m" min="0.0" start="0.1"/>
     <Float64 name="g" valueReference="14" causality="parameter" variability="fixed" description="gravitational acceleration" unit="m/s2" min="0.0" start="9.81"/>
     <Float64 name="dt_internal" valueReference="15" causality="parameter" variability="fixed" description="largest internal step of the Co-Simulation integrator" unit="s" min="0.0" max="1.0" start="0.001"/>
     <Float64 name="max_substeps" valueReference="16" causality="parameter" variability="fixed" description="most internal steps one fmi2DoStep may take (bounded work per call; beyond it the call fails naming the step)" unit="1" min="1.0" max="1000000000000.0" start="1000000.0"/>
-    <Float64 name="x0" valueReference="17" causality="parameter" variability="fixed" description="initial position (inertial)" unit="m" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
-    <Float64 name="v0" valueReference="18" causality="parameter" variability="fixed" description="initial velocity (inertial)" unit="m/s" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
-    <Float64 name="R0" valueReference="19" causality="parameter" variability="fixed" description="initial attitude (body to inertial)" unit="1" start="1.0 0.0 0.0 0.0 1.0 0.0 0.0 0.0 1.0"><Dimension start="3"/><Dimension start="3"/></Float64>
-    <Float64 name="Omega0" valueReference="20" causality="parameter" variability="fixed" description="initial body angular velocity" unit="rad/s" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
-    <Float64 name="omega" valueReference="21" causality="input" variability="continuous" description="speed of rotors 1..4 (&gt;= 0; starts at hover for the default vehicle)" unit="rad/s" min="0.0" max="10000.0" nominal="1000.0" start="880.7605152935089 880.7605152935089 880.7605152935089 880.7605152935089"><Dimension start="4"/></Float64>
-    <Float64 name="vw" valueReference="22" causality="input" variability="continuous" description="wind velocity (inertial)" unit="m/s" min="-200.0" max="200.0" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
-    <Float64 name="x" valueReference="23" causality="output" variability="continuous" initial="calculated" description="position of the centre of mass (inertial)" unit="m"><Dimension start="3"/></Float64>
-    <Float64 name="v" valueReference="24" causality="output" variability="continuous" initial="calculated" description="velocity (inertial)" unit="m/s"><Dimension start="3"/></Float64>
-    <Float64 name="R" valueReference="25" causality="output" variability="continuous" initial="calculated" description="attitude (body to inertial)" unit="1"><Dimension start="3"/><Dimension start="3"/></Float64>
-    <Float64 name="Omega" valueReference="26" causality="output" variability="continuous" initial="calculated" description="body angular velocity" unit="rad/s"><Dimension start="3"/></Float64>
-    <Float64 name="der(x)" valueReference="27" causality="local" variability="continuous" initial="calculated" description="time derivative of x_1" unit="m/s" derivative="23"><Dimension start="3"/></Float64>
-    <Float64 name="der(v)" valueReference="28" causality="local" variability="continuous" initial="calculated" description="time derivative of v_1" unit="m/s2" derivative="24"><Dimension start="3"/></Float64>
-    <Float64 name="der(R)" valueReference="29" causality="local" variability="continuous" initial="calculated" description="time derivative of R_11" unit="1/s" derivative="25"><Dimension start="3"/><Dimension start="3"/></Float64>
-    <Float64 name="der(Omega)" valueReference="30" causality="local" variability="continuous" initial="calculated" description="time derivative of Omega_1" unit="rad/s2" derivative="26"><Dimension start="3"/></Float64>
-    <Float64 name="T" valueReference="31" causality="output" variability="continuous" initial="calculated" description="thrust of rotors 1..4" unit="N"><Dimension start="4"/></Float64>
-    <Float64 name="Q" valueReference="32" causality="output" variability="continuous" initial="calculated" description="reaction torque of rotors 1..4" unit="N.m"><Dimension start="4"/></Float64>
-    <Float64 name="C_T" valueReference="33" causality="output" variability="continuous" initial="calculated" description="thrust coefficient of rotors 1..4" unit="1"><Dimension start="4"/></Float64>
-    <Float64 name="lambda" valueReference="34" causality="output" variability="continuous" initial="calculated" description="induced inflow ratio of rotors 1..4" unit="1"><Dimension start="4"/></Float64>
-    <Float64 name="alpha" valueReference="35" causality="output" variability="continuous" initial="calculated" description="blade flapping angle of rotors 1..4" unit="rad"><Dimension start="4"/></Float64>
-    <Float64 name="F" valueReference="36" causality="output" variability="continuous" initial="calculated" description="total external force U_e (inertial)" unit="N"><Dimension start="3"/></Float64>
-    <Float64 name="M" valueReference="37" causality="output" variability="continuous" initial="calculated" description="total external moment M_e (body)" unit="N.m"><Dimension start="3"/></Float64>
-    <Float64 name="Delta1" valueReference="38" causality="output" variability="continuous" initial="calculated" description="true disturbance U'_e - U_e (inertial)" unit="N"><Dimension start="3"/></Float64>
-    <Float64 name="Delta2" valueReference="39" causality="output" variability="continuous" initial="calculated" description="true disturbance M'_e - M_e (body)" unit="N.m"><Dimension start="3"/></Float64>
-    <Float64 name="inflow_residual" valueReference="40" causality="output" variability="continuous" initial="calculated" description="largest scaled residual of the inflow solve" unit="1"/>
-    <Float64 name="C_T_prime" valueReference="41" causality="calculatedParameter" variability="fixed" initial="calculated" description="controller thrust constant C'_T from the hover closed form" unit="N.s2/rad2"/>
-    <Float64 name="C_TQ" valueReference="42" causality="calculatedParameter" variability="fixed" initial="calculated" description="controller torque-to-thrust ratio from the hover closed form" unit="m"/>
-    <Float64 name="omega_hover" valueReference="43" causality="calculatedParameter" variability="fixed" initial="calculated" description="rotor speed for hover in still air, m g = 4 C'_T w^2; computed from the parameters on every parameter change (readable from instantiation on, for the defaults the inputs' start value)" unit="rad/s"/>
-    <Float64 name="time" valueReference="44" causality="independent" variability="continuous" description="simulation time" unit="s"/>
-    <Int32 name="inflow_failures" valueReference="45" causality="output" variability="discrete" initial="calculated" description="inflow solves that hit the iteration cap so far"/>
-    <Boolean name="aero" valueReference="46" causality="parameter" variability="fixed" description="blade-element wind model on; off: the plant equals the controller model" start="true"/>
+    <Float64 name="tau_up" valueReference="17" causality="parameter" variability="tunable" description="motor time constant while speeding up (0: instant) [RotorPy, PX4 SIH]" unit="s" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="tau_down" valueReference="18" causality="parameter" variability="tunable" description="motor time constant while slowing down (0: instant) [RotorS Iris]" unit="s" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="omega_dot_max" valueReference="19" causality="parameter" variability="tunable" description="slew-rate limit of the rotor speed (0: no limit)" unit="rad/s2" min="0.0" max="1000000000.0" start="0.0"/>
+    <Float64 name="omega_min" valueReference="20" causality="parameter" variability="tunable" description="lowest rotor speed the ESC runs (commands below are raised to it)" unit="rad/s" min="0.0" max="10000.0" start="0.0"/>
+    <Float64 name="omega_max" valueReference="21" causality="parameter" variability="tunable" description="highest rotor speed the ESC runs (commands above are cut to it)" unit="rad/s" min="0.0" max="10000.0" start="10000.0"/>
+    <Float64 name="eta" valueReference="22" causality="parameter" variability="tunable" description="efficiency of rotors 1..4 on its thrust, torque and hub moment (1 nominal, 0 no load: a stopped or lost rotor)" unit="1" min="0.0" max="1.0" start="1.0 1.0 1.0 1.0"><Dimension start="4"/></Float64>
+    <Float64 name="x0" valueReference="23" causality="parameter" variability="fixed" description="initial position (inertial)" unit="m" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
+    <Float64 name="v0" valueReference="24" causality="parameter" variability="fixed" description="initial velocity (inertial)" unit="m/s" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
+    <Float64 name="R0" valueReference="25" causality="parameter" variability="fixed" description="initial attitude (body to inertial)" unit="1" start="1.0 0.0 0.0 0.0 1.0 0.0 0.0 0.0 1.0"><Dimension start="3"/><Dimension start="3"/></Float64>
+    <Float64 name="Omega0" valueReference="26" causality="parameter" variability="fixed" description="initial body angular velocity" unit="rad/s" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
+    <Float64 name="omega" valueReference="27" causality="input" variability="continuous" description="commanded speed of rotors 1..4 (&gt;= 0; starts at hover for the default vehicle)" unit="rad/s" min="0.0" max="10000.0" nominal="1000.0" start="880.7605152935089 880.7605152935089 880.7605152935089 880.7605152935089"><Dimension start="4"/></Float64>
+    <Float64 name="vw" valueReference="28" causality="input" variability="continuous" description="wind velocity (inertial)" unit="m/s" min="-200.0" max="200.0" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
+    <Float64 name="x" valueReference="29" causality="output" variability="continuous" initial="calculated" description="position of the centre of mass (inertial)" unit="m"><Dimension start="3"/></Float64>
+    <Float64 name="v" valueReference="30" causality="output" variability="continuous" initial="calculated" description="velocity (inertial)" unit="m/s"><Dimension start="3"/></Float64>
+    <Float64 name="R" valueReference="31" causality="output" variability="continuous" initial="calculated" description="attitude (body to inertial)" unit="1"><Dimension start="3"/><Dimension start="3"/></Float64>
+    <Float64 name="Omega" valueReference="32" causality="output" variability="continuous" initial="calculated" description="body angular velocity" unit="rad/s"><Dimension start="3"/></Float64>
+    <Float64 name="omega_r" valueReference="33" causality="output" variability="continuous" initial="calculated" description="speed of rotors 1..4 (starts at its clipped command)" unit="rad/s"><Dimension start="4"/></Float64>
+    <Float64 name="der(x)" valueReference="34" causality="local" variability="continuous" initial="calculated" description="time derivative of x_1" unit="m/s" derivative="29"><Dimension start="3"/></Float64>
+    <Float64 name="der(v)" valueReference="35" causality="local" variability="continuous" initial="calculated" description="time derivative of v_1" unit="m/s2" derivative="30"><Dimension start="3"/></Float64>
+    <Float64 name="der(R)" valueReference="36" causality="local" variability="continuous" initial="calculated" description="time derivative of R_11" unit="1/s" derivative="31"><Dimension start="3"/><Dimension start="3"/></Float64>
+    <Float64 name="der(Omega)" valueReference="37" causality="local" variability="continuous" initial="calculated" description="time derivative of Omega_1" unit="rad/s2" derivative="32"><Dimension start="3"/></Float64>
+    <Float64 name="der(omega_r)" valueReference="38" causality="local" variability="continuous" initial="calculated" description="time derivative of omega_r_1" unit="rad/s2" derivative="33"><Dimension start="4"/></Float64>
+    <Float64 name="T" valueReference="39" causality="output" variability="continuous" initial="calculated" description="thrust of rotors 1..4" unit="N"><Dimension start="4"/></Float64>
+    <Float64 name="Q" valueReference="40" causality="output" variability="continuous" initial="calculated" description="reaction torque of rotors 1..4" unit="N.m"><Dimension start="4"/></Float64>
+    <Float64 name="C_T" valueReference="41" causality="output" variability="continuous" initial="calculated" description="thrust coefficient of rotors 1..4" unit="1"><Dimension start="4"/></Float64>
+    <Float64 name="lambda" valueReference="42" causality="output" variability="continuous" initial="calculated" description="induced inflow ratio of rotors 1..4" unit="1"><Dimension start="4"/></Float64>
+    <Float64 name="alpha" valueReference="43" causality="output" variability="continuous" initial="calculated" description="blade flapping angle of rotors 1..4" unit="rad"><Dimension start="4"/></Float64>
+    <Float64 name="F" valueReference="44" causality="output" variability="continuous" initial="calculated" description="total external force U_e (inertial)" unit="N"><Dimension start="3"/></Float64>
+    <Float64 name="M" valueReference="45" causality="output" variability="continuous" initial="calculated" description="total external moment M_e (body)" unit="N.m"><Dimension start="3"/></Float64>
+    <Float64 name="Delta1" valueReference="46" causality="output" variability="continuous" initial="calculated" description="true disturbance U'_e - U_e (inertial)" unit="N"><Dimension start="3"/></Float64>
+    <Float64 name="Delta2" valueReference="47" causality="output" variability="continuous" initial="calculated" description="true disturbance M'_e - M_e (body)" unit="N.m"><Dimension start="3"/></Float64>
+    <Float64 name="inflow_residual" valueReference="48" causality="output" variability="continuous" initial="calculated" description="largest scaled residual of the inflow solve" unit="1"/>
+    <Float64 name="C_T_prime" valueReference="49" causality="calculatedParameter" variability="fixed" initial="calculated" description="controller thrust constant C'_T from the hover closed form" unit="N.s2/rad2"/>
+    <Float64 name="C_TQ" valueReference="50" causality="calculatedParameter" variability="fixed" initial="calculated" description="controller torque-to-thrust ratio from the hover closed form" unit="m"/>
+    <Float64 name="omega_hover" valueReference="51" causality="calculatedParameter" variability="fixed" initial="calculated" description="rotor speed for hover in still air, m g = 4 C'_T w^2; computed from the parameters on every parameter change (readable from instantiation on, for the defaults the inputs' start value)" unit="rad/s"/>
+    <Float64 name="time" valueReference="52" causality="independent" variability="continuous" description="simulation time" unit="s"/>
+    <Int32 name="inflow_failures" valueReference="53" causality="output" variability="discrete" initial="calculated" description="inflow solves that hit the iteration cap so far"/>
+    <Boolean name="aero" valueReference="54" causality="parameter" variability="fixed" description="blade-element wind model on; off: the plant equals the controller model" start="true"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="23" dependencies="23"/>
-    <Output valueReference="24" dependencies="24"/>
-    <Output valueReference="25" dependencies="25"/>
-    <Output valueReference="26" dependencies="26"/>
-    <Output valueReference="31" dependencies="21 22 24 25 26"/>
-    <Output valueReference="32" dependencies="21 22 24 25 26"/>
-    <Output valueReference="33" dependencies="21 22 24 25 26"/>
-    <Output valueReference="34" dependencies="21 22 24 25 26"/>
-    <Output valueReference="35" dependencies="21 22 24 25 26"/>
-    <Output valueReference="36" dependencies="21 22 24 25 26"/>
-    <Output valueReference="37" dependencies="21 22 24 25 26"/>
-    <Output valueReference="38" dependencies="21 22 24 25 26"/>
-    <Output valueReference="39" dependencies="21 22 24 25 26"/>
-    <Output valueReference="40" dependencies="21 22 24 25 26"/>
-    <Output valueReference="45" dependencies=""/>
-    <ContinuousStateDerivative valueReference="27" dependencies="24"/>
-    <ContinuousStateDerivative valueReference="28" dependencies="21 22 24 25 26"/>
-    <ContinuousStateDerivative valueReference="29" dependencies="25 26"/>
-    <ContinuousStateDerivative valueReference="30" dependencies="21 22 24 25 26"/>
-    <InitialUnknown valueReference="23" dependencies="17"/>
-    <InitialUnknown valueReference="24" dependencies="18"/>
-    <InitialUnknown valueReference="25" dependencies="19"/>
-    <InitialUnknown valueReference="26" dependencies="20"/>
-    <InitialUnknown valueReference="27" dependencies="18"/>
-    <InitialUnknown valueReference="28" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="29" dependencies="19 20"/>
-    <InitialUnknown valueReference="30" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="31" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="32" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="33" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="34" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="35" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="36" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="37" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="38" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="39" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="40" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 18 19 20 21 22 46"/>
-    <InitialUnknown valueReference="41" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <InitialUnknown valueReference="42" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <InitialUnknown valueReference="43" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <InitialUnknown valueReference="45" dependencies=""/>
+    <Output valueReference="29" dependencies="29"/>
+    <Output valueReference="30" dependencies="30"/>
+    <Output valueReference="31" dependencies="31"/>
+    <Output valueReference="32" dependencies="32"/>
+    <Output valueReference="33" dependencies="33"/>
+    <Output valueReference="39" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="40" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="41" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="42" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="43" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="44" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="45" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="46" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="47" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="48" dependencies="27 28 30 31 32 33"/>
+    <Output valueReference="53" dependencies=""/>
+    <ContinuousStateDerivative valueReference="34" dependencies="30"/>
+    <ContinuousStateDerivative valueReference="35" dependencies="27 28 30 31 32 33"/>
+    <ContinuousStateDerivative valueReference="36" dependencies="31 32"/>
+    <ContinuousStateDerivative valueReference="37" dependencies="27 28 30 31 32 33"/>
+    <ContinuousStateDerivative valueReference="38" dependencies="27 33"/>
+    <InitialUnknown valueReference="29" dependencies="23"/>
+    <InitialUnknown valueReference="30" dependencies="24"/>
+    <InitialUnknown valueReference="31" dependencies="25"/>
+    <InitialUnknown valueReference="32" dependencies="26"/>
+    <InitialUnknown valueReference="33" dependencies="20 21 27"/>
+    <InitialUnknown valueReference="34" dependencies="24"/>
+    <InitialUnknown valueReference="35" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="36" dependencies="25 26"/>
+    <InitialUnknown valueReference="37" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="38" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 27 54"/>
+    <InitialUnknown valueReference="39" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="40" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="41" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="42" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="43" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="44" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="45" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="46" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="47" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="48" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22 24 25 26 27 28 54"/>
+    <InitialUnknown valueReference="49" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22"/>
+    <InitialUnknown valueReference="50" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22"/>
+    <InitialUnknown valueReference="51" dependencies="0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 17 18 19 20 21 22"/>
+    <InitialUnknown valueReference="53" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -36,6 +36,7 @@ class Var:
     min: float | None = None  # inclusive bounds, in the XML and checked by fmi2SetReal
     max: float | None = None
     nominal: float | None = None  # scale for solvers (FMI nominal)
+    tunable: bool = False  # a parameter an importer may set between steps (FMI variability="tunable")
 
 
 def _vec(prefix: str, kind: str, unit: str, what: str, n: int = 3, start=None) -> list[Var]:
@@ -46,11 +47,13 @@ def _vec(prefix: str, kind: str, unit: str, what: str, n: int = 3, start=None) -
 _R_NAMES = [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
 _EYE = [1.0 if i == j else 0.0 for i in range(3) for j in range(3)]
 
+OMEGA_MAX = 1e4  # rad/s, the input bound: ~11x hover, beyond any motor (tip speed 1650 m/s)
+VW_MAX = 200.0  # m/s, the wind input bound
 PARAMETERS: list[Var] = [
-    Var("m", "param", "kg", "vehicle mass [Lee, Leok & McClamroch 2010]", 4.34, True),
-    Var("J_11", "param", "kg.m2", "inertia about b1 [Lee 2010]", 0.0820, True),
-    Var("J_22", "param", "kg.m2", "inertia about b2 [Lee 2010]", 0.0845, True),
-    Var("J_33", "param", "kg.m2", "inertia about b3 [Lee 2010]", 0.1377, True),
+    Var("m", "param", "kg", "vehicle mass [Lee, Leok & McClamroch 2010]", 4.34, True, tunable=True),
+    Var("J_11", "param", "kg.m2", "inertia about b1 [Lee 2010]", 0.0820, True, tunable=True),
+    Var("J_22", "param", "kg.m2", "inertia about b2 [Lee 2010]", 0.0845, True, tunable=True),
+    Var("J_33", "param", "kg.m2", "inertia about b3 [Lee 2010]", 0.1377, True, tunable=True),
     Var("d_h", "param", "m", "horizontal rotor offset from the centre of mass [Lee 2010]", 0.315, True),
     Var(
         "d_v",
@@ -70,7 +73,8 @@ PARAMETERS: list[Var] = [
     Var("C_D0", "param", "1", "blade profile drag coefficient (>= 0) [typical]", 0.008, min=0.0),
     Var("C_alpha", "param", "rad.s/m", "flapping-angle coefficient (>= 0) [order of magnitude]", 0.002, min=0.0),
     Var("K_beta", "param", "N.m/rad", "hub stiffness of the blade (>= 0) [order of magnitude]", 0.25, min=0.0),
-    Var("C_d", "param", "kg/m", "body drag coefficient, N/(m/s)^2 (>= 0) [order of magnitude]", 0.1, min=0.0),
+    Var("C_d", "param", "kg/m", "body drag coefficient, N/(m/s)^2 (>= 0) [order of magnitude]", 0.1, min=0.0,
+        tunable=True),
     Var("g", "param", "m/s2", "gravitational acceleration", 9.81, True),
     Var("dt_internal", "param", "s", "largest internal step of the Co-Simulation integrator", 1e-3, True, max=1.0),
     Var(
@@ -83,6 +87,22 @@ PARAMETERS: list[Var] = [
         min=1.0,
         max=1e12,
     ),
+    # motors and rotor faults (docs/model.md section 9): first-order lag with separate up and down
+    # time constants, a slew-rate limit and the speed limits of the ESC; zero time constants and no
+    # slew limit are today's instant rotors (the paper's vehicle)
+    Var("tau_up", "param", "s", "motor time constant while speeding up (0: instant) [RotorPy, PX4 SIH]", 0.0,
+        min=0.0, max=10.0, tunable=True),
+    Var("tau_down", "param", "s", "motor time constant while slowing down (0: instant) [RotorS Iris]", 0.0,
+        min=0.0, max=10.0, tunable=True),
+    Var("omega_dot_max", "param", "rad/s2", "slew-rate limit of the rotor speed (0: no limit)", 0.0, min=0.0,
+        max=1e9, tunable=True),
+    Var("omega_min", "param", "rad/s", "lowest rotor speed the ESC runs (commands below are raised to it)", 0.0,
+        min=0.0, max=OMEGA_MAX, tunable=True),
+    Var("omega_max", "param", "rad/s", "highest rotor speed the ESC runs (commands above are cut to it)",
+        OMEGA_MAX, min=0.0, max=OMEGA_MAX, tunable=True),
+    *[Var(f"eta_{j}", "param", "1", f"efficiency of rotor {j} on its thrust, torque and hub moment "
+          "(1 nominal, 0 no load: a stopped or lost rotor)", 1.0, min=0.0, max=1.0, tunable=True)
+      for j in (1, 2, 3, 4)],
     *_vec("x0", "param", "m", "initial position (inertial)", start=[0.0] * 3),
     *_vec("v0", "param", "m/s", "initial velocity (inertial)", start=[0.0] * 3),
     *[
@@ -105,8 +125,6 @@ def hover_speed(params: list[Var]) -> float:
     return math.sqrt(p["m"] * p["g"] / (4.0 * ct_prime))
 
 
-OMEGA_MAX = 1e4  # rad/s, the input bound: ~11x hover, beyond any motor (tip speed 1650 m/s)
-VW_MAX = 200.0  # m/s, the wind input bound
 _HOVER = hover_speed(PARAMETERS)
 INPUTS: list[Var] = [
     *[
@@ -114,7 +132,7 @@ INPUTS: list[Var] = [
             f"omega_{j}",
             "input",
             "rad/s",
-            f"speed of rotor {j} (>= 0; starts at hover for the default vehicle)",
+            f"commanded speed of rotor {j} (>= 0; starts at hover for the default vehicle)",
             _HOVER,
             min=0.0,
             max=OMEGA_MAX,
@@ -133,6 +151,7 @@ STATES: list[Var] = [
     *_vec("v", "state", "m/s", "velocity (inertial)"),
     *[Var(n, "state", "1", f"attitude, entry {n[2:]} (body to inertial)") for n in _R_NAMES],
     *_vec("Omega", "state", "rad/s", "body angular velocity"),
+    *[Var(f"omega_r_{j}", "state", "rad/s", f"speed of rotor {j} (starts at its clipped command)") for j in (1, 2, 3, 4)],
 ]
 
 _STATE_UNIT_DT = {"m": "m/s", "m/s": "m/s2", "1": "1/s", "rad/s": "rad/s2"}
@@ -265,7 +284,7 @@ def model_description() -> str:
     def emit(v: Var, vref: int, typ: str) -> None:
         index[v.name] = len(index) + 1
         if v.kind == "param":
-            attrs = 'causality="parameter" variability="fixed" initial="exact"'
+            attrs = f'causality="parameter" variability="{"tunable" if v.tunable else "fixed"}" initial="exact"'
         elif v.kind == "input":
             attrs = 'causality="input" variability="continuous"'
         elif v.kind == "calculated":
@@ -323,7 +342,11 @@ def model_description() -> str:
 _V = [f"v_{i}" for i in (1, 2, 3)]
 _OMEGA = [f"Omega_{i}" for i in (1, 2, 3)]
 _VW = [v.name for v in INPUTS if v.name.startswith("vw")]
-_ROTORS = [v.name for v in INPUTS if v.name.startswith("omega")]
+_COMMANDS = [v.name for v in INPUTS if v.name.startswith("omega")]
+#: the rotor speed of rotor j: its state, and its command, which acts at once where the time
+#: constant on that side is zero (the default): ModelStructure must hold for every value of the
+#: tunable time constants, so the command is listed wherever the rotor speed is read
+_ROTORS = [v.name for v in STATES if v.name.startswith("omega_r")] + _COMMANDS
 #: what the rotor aerodynamics and the force and moment read: the airspeed (v - vw, in the body
 #: frame through R), the body rate, and the rotor speeds; never the position (no ground effect)
 _AERO = _V + _R_NAMES + _OMEGA + _VW
@@ -345,10 +368,12 @@ def run_dependencies(v: Var) -> list[str]:
             return ["v_" + s[2:]]  # eq. EC1
         if s.startswith("R_"):
             return _R_NAMES + _OMEGA  # eq. EC3 and its SO(3)-stabilising term (all of R)
+        if s.startswith("omega_r_"):
+            return [s, "omega_" + s[8:]]  # eq. motor: the rotor's own speed and command
         return _AERO + _ROTORS  # eqs. EC2, EC4
     for j in "1234":  # one rotor's own outputs read its own speed only
         if v.name in (f"T_{j}", f"Q_{j}", f"C_T_{j}", f"lambda_{j}", f"alpha_{j}"):
-            return _AERO + [f"omega_{j}"]
+            return _AERO + [f"omega_r_{j}", f"omega_{j}"]
     return _AERO + _ROTORS  # F, M, Delta1, Delta2, inflow_residual
 
 
@@ -364,9 +389,13 @@ def initial_dependencies(v: Var) -> list[str]:
     if v.kind == "calculated":
         return _PHYSICS
     state_names = {s.name for s in STATES}
+    if v.name.startswith("omega_r_"):  # a rotor starts at its command, clipped to the ESC's range
+        return sorted([f"omega_{v.name[8:]}", "omega_min", "omega_max"])
     deps = []
     for d in run_dependencies(v):
-        if d in state_names:
+        if d.startswith("omega_r_"):
+            deps += [f"omega_{d[8:]}", "omega_min", "omega_max"]
+        elif d in state_names:
             base, _, i = d.partition("_")
             deps.append(f"{_INITIAL_STATE[base]}_{i}")
         else:
@@ -407,6 +436,8 @@ def c_header() -> str:
     lines += [f"    {v.max if v.max is not None else 'HUGE_VAL'}, /* {v.name} */" for v in REALS]
     lines += ["};", "static const unsigned char qw_real_positive[QW_N_REAL] = {"]
     lines += ["    " + ", ".join("1" if v.positive else "0" for v in REALS)]
+    lines += ["};", "static const unsigned char qw_real_tunable[QW_N_REAL] = {"]
+    lines += ["    " + ", ".join("1" if v.tunable else "0" for v in REALS)]
     lines += ["};", "static const char *const qw_integer_name[QW_N_INTEGER] = {"]
     lines += [f'    "{v.name}",' for v in INTEGERS]
     lines += ["};", "static const char *const qw_boolean_name[QW_N_BOOLEAN] = {"]
@@ -433,7 +464,7 @@ def py_names() -> str:
         '"""The plant\'s variables for Python: names, order, units. Generated by fmu/variables.py -- do not edit.\n\n'
         "quadnn/layout.py builds the slices and accessors the rest of the package uses from these.\n"
         '"""\n\n'
-        f"#: the 18 states x, v, vec(R) (row-major), Omega\nSTATES = {names(STATES)}\n"
+        f"#: the {len(STATES)} states x, v, vec(R) (row-major), Omega, omega_r\nSTATES = {names(STATES)}\n"
         f"#: the diagnostic outputs the loop reads after the states\nDIAGNOSTICS = {names(OUTPUTS)}\n"
         f"#: the FMU's inputs, in the order of one row of the input array\nINPUTS = {names(INPUTS)}\n"
         f"#: unit of every FMU variable (FMI unit names)\nUNITS = {{\n{units}}}\n"
@@ -444,7 +475,7 @@ def py_names() -> str:
 
 # ---------------------------------------------------------------- FMI 3.0 (QuadrotorWind3.fmu)
 #: scalar families that become one FMI 3.0 array variable (the rest stay scalars)
-ARRAY_BASES = {"x", "v", "R", "Omega", "omega", "vw", "x0", "v0", "R0", "Omega0", "J", "T", "Q", "C_T", "lambda",
+ARRAY_BASES = {"x", "v", "R", "Omega", "omega", "omega_r", "eta", "vw", "x0", "v0", "R0", "Omega0", "J", "T", "Q", "C_T", "lambda",
                "alpha", "F", "M", "Delta1", "Delta2"}  # fmt: skip
 MODEL_IDENTIFIER_3 = MODEL_IDENTIFIER + "3"
 
@@ -546,7 +577,7 @@ def _variable3(v: Var3, vr: dict[str, int]) -> str:
         )
     m = v.members[0]
     kind_attrs = {
-        "param": 'causality="parameter" variability="fixed"',
+        "param": f'causality="parameter" variability="{"tunable" if m.tunable else "fixed"}"',
         "input": 'causality="input" variability="continuous"',
         "calculated": 'causality="calculatedParameter" variability="fixed" initial="calculated"',
         "derivative": 'causality="local" variability="continuous" initial="calculated"',
@@ -604,7 +635,7 @@ def c_header_3() -> str:
         )
     lines = ["/* Generated by fmu/variables.py -- do not edit. */", "#ifndef QW_VARIABLES3_H",
              "#define QW_VARIABLES3_H", "", "enum { QW3_FLOAT64 = 0, QW3_INT32, QW3_BOOLEAN, QW3_TIME };",
-             f"#define QW3_N_VARIABLES {len(vs)}", "#define QW3_NX 18", f"#define QW3_VR_TIME {_vr3()['time']}", "",
+             f"#define QW3_N_VARIABLES {len(vs)}", f"#define QW3_NX {len(STATES)}", f"#define QW3_VR_TIME {_vr3()['time']}", "",
              "static const unsigned char qw3_type[QW3_N_VARIABLES] = {"]  # fmt: skip
     lines += [f"    {types[v.type] if v.members else 'QW3_TIME'}, /* {v.name} */" for v in vs]
     lines += ["};", "static const unsigned qw3_first[QW3_N_VARIABLES] = {"]

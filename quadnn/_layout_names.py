@@ -3,7 +3,7 @@
 quadnn/layout.py builds the slices and accessors the rest of the package uses from these.
 """
 
-#: the 18 states x, v, vec(R) (row-major), Omega
+#: the 22 states x, v, vec(R) (row-major), Omega, omega_r
 STATES = (
     "x_1",
     "x_2",
@@ -23,6 +23,10 @@ STATES = (
     "Omega_1",
     "Omega_2",
     "Omega_3",
+    "omega_r_1",
+    "omega_r_2",
+    "omega_r_3",
+    "omega_r_4",
 )
 #: the diagnostic outputs the loop reads after the states
 DIAGNOSTICS = (
@@ -91,6 +95,15 @@ UNITS = {
     "g": "m/s2",
     "dt_internal": "s",
     "max_substeps": "1",
+    "tau_up": "s",
+    "tau_down": "s",
+    "omega_dot_max": "rad/s2",
+    "omega_min": "rad/s",
+    "omega_max": "rad/s",
+    "eta_1": "1",
+    "eta_2": "1",
+    "eta_3": "1",
+    "eta_4": "1",
     "x0_1": "m",
     "x0_2": "m",
     "x0_3": "m",
@@ -134,6 +147,10 @@ UNITS = {
     "Omega_1": "rad/s",
     "Omega_2": "rad/s",
     "Omega_3": "rad/s",
+    "omega_r_1": "rad/s",
+    "omega_r_2": "rad/s",
+    "omega_r_3": "rad/s",
+    "omega_r_4": "rad/s",
     "der(x_1)": "m/s",
     "der(x_2)": "m/s",
     "der(x_3)": "m/s",
@@ -152,6 +169,10 @@ UNITS = {
     "der(Omega_1)": "rad/s2",
     "der(Omega_2)": "rad/s2",
     "der(Omega_3)": "rad/s2",
+    "der(omega_r_1)": "rad/s2",
+    "der(omega_r_2)": "rad/s2",
+    "der(omega_r_3)": "rad/s2",
+    "der(omega_r_4)": "rad/s2",
     "T_1": "N",
     "T_2": "N",
     "T_3": "N",
@@ -197,6 +218,12 @@ ARRAYS_3 = {
         "J_11",
         "J_22",
         "J_33",
+    ),
+    "eta": (
+        "eta_1",
+        "eta_2",
+        "eta_3",
+        "eta_4",
     ),
     "x0": (
         "x0_1",
@@ -261,6 +288,12 @@ ARRAYS_3 = {
         "Omega_2",
         "Omega_3",
     ),
+    "omega_r": (
+        "omega_r_1",
+        "omega_r_2",
+        "omega_r_3",
+        "omega_r_4",
+    ),
     "der(x)": (
         "der(x_1)",
         "der(x_2)",
@@ -286,6 +319,12 @@ ARRAYS_3 = {
         "der(Omega_1)",
         "der(Omega_2)",
         "der(Omega_3)",
+    ),
+    "der(omega_r)": (
+        "der(omega_r_1)",
+        "der(omega_r_2)",
+        "der(omega_r_3)",
+        "der(omega_r_4)",
     ),
     "T": (
         "T_1",

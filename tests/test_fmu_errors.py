@@ -71,8 +71,9 @@ def test_illegal_call_sequences_return_errors(fmu_path):
         fmu.enterInitializationMode()
         fmu.exitInitializationMode()
         with pytest.raises(FMICallException):
-            fmu.setReal([vr["m"]], [5.0])  # parameters are fixed after initialisation
-        assert "parameter m is fixed after initialisation" in messages[-1]
+            fmu.setReal([vr["r_p"]], [0.2])  # the geometry is fixed after initialisation
+        assert "parameter r_p is fixed after initialisation" in messages[-1]
+        fmu.setReal([vr["m"]], [5.0])  # the mass is tunable: a payload (docs/model.md section 9)
         with pytest.raises(FMICallException):
             fmu.setReal([vr["x_1"]], [1.0])  # an output
         with pytest.raises(FMICallException):

@@ -22,6 +22,8 @@ from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2CallbackFunctions, fmi2CallbackL
 
 R_NAMES = [f"R_{i}{j}" for i in "123" for j in "123"]
 STATES = [f"x_{i}" for i in "123"] + [f"v_{i}" for i in "123"] + R_NAMES + [f"Omega_{i}" for i in "123"]
+STATES += [f"omega_r_{j}" for j in "1234"]  # the rotor speeds (docs/model.md section 9)
+INPUTS = {f"omega_{j}" for j in "1234"} | {f"vw_{i}" for i in "123"}
 
 
 def _xml(fmu_path):
@@ -45,7 +47,9 @@ def test_outputs_declare_exact_dependencies(fmu_path):
     out = _deps(fmu_path, "Outputs")
     for s in STATES:  # a state reaches no input without integration
         assert out[s] == {s}
-    assert "omega_1" in out["T_1"] and "omega_2" not in out["T_1"]  # each rotor reads its own speed
+    assert {"omega_1", "omega_r_1"} <= out["T_1"] and not {"omega_2", "omega_r_2"} & out["T_1"]  # its own speed
+    der = _deps(fmu_path, "Derivatives")
+    assert der["der(omega_r_3)"] == {"omega_r_3", "omega_3"}  # eq. motor: its own state and command
     assert {"vw_1", "v_1", "R_11", "Omega_3"} <= out["F_1"] and "x_1" not in out["F_1"]  # no ground effect
     der = _deps(fmu_path, "Derivatives")
     assert der["der(x_2)"] == {"v_2"}  # eq. EC1
@@ -61,7 +65,7 @@ def _direct_feedthrough_loop(deps: dict[str, set[str]], connections: list[tuple[
     for inst in ("a", "b"):
         for o, ds in deps.items():
             for d in ds:
-                if d.startswith(("omega_", "vw_")):  # only inputs feed through; states are knowns
+                if d in INPUTS:  # only inputs feed through; states are knowns
                     edges.setdefault(f"{inst}.{d}", set()).add(f"{inst}.{o}")  # input -> output it feeds
     for src, dst in connections:
         edges.setdefault(src, set()).add(dst)
@@ -294,13 +298,14 @@ def test_non_finite_derivatives_are_errors_in_model_exchange(fmu_path):
         fmu.enterInitializationMode()
         fmu.exitInitializationMode()
         fmu.enterContinuousTimeMode()
-        x = np.zeros(18)
+        n = md.numberOfContinuousStates
+        x = np.zeros(n)
         x[6:15] = np.eye(3).ravel()
-        x[15:] = 1e200  # finite, but Omega x J Omega overflows
-        fmu.setContinuousStates(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 18)
-        dx = np.zeros(18)
+        x[15:18] = 1e200  # finite, but Omega x J Omega overflows
+        fmu.setContinuousStates(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), n)
+        dx = np.zeros(n)
         with pytest.raises(FMICallException):
-            fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 18)
+            fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), n)
         assert "fmi2GetDerivatives: der(v_1) is not finite" in messages[-1] or "is not finite" in messages[-1]
         vr = {v.name: v.valueReference for v in md.modelVariables}
         with pytest.raises(FMICallException):  # and the outputs computed from them

@@ -69,7 +69,7 @@ def test_archive_layout(fmu_path):
     md = read_model_description(str(fmu_path))
     assert md.fmiVersion == "2.0"
     assert md.modelExchange is not None and md.coSimulation is not None
-    assert md.numberOfContinuousStates == 18
+    assert md.numberOfContinuousStates == 22  # x, v, R, Omega, and the four rotor speeds
 
 
 def test_variables_have_units_descriptions_and_the_right_causality(fmu_path):
@@ -79,8 +79,12 @@ def test_variables_have_units_descriptions_and_the_right_causality(fmu_path):
         assert v.description, v.name
         if v.type == "Real":
             assert v.unit, v.name
+    tunable = {"m", "J_11", "J_22", "J_33", "C_d"}  # a payload, a changed airframe (docs/model.md section 9)
     for name in PHYSICAL + ["dt_internal"]:
-        assert by_name[name].causality == "parameter" and by_name[name].variability == "fixed", name
+        want = "tunable" if name in tunable else "fixed"
+        assert by_name[name].causality == "parameter" and by_name[name].variability == want, name
+    for name in ["tau_up", "tau_down", "omega_dot_max", "omega_min", "omega_max"] + [f"eta_{j}" for j in "1234"]:
+        assert by_name[name].variability == "tunable", name
     inputs = [v.name for v in md.modelVariables if v.causality == "input"]
     assert inputs == ["omega_1", "omega_2", "omega_3", "omega_4", "vw_1", "vw_2", "vw_3"]
     outputs = {v.name for v in md.modelVariables if v.causality == "output"}

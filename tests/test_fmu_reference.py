@@ -16,12 +16,13 @@ WIND = np.array([4.0, -2.0, 1.0])
 W0 = np.array([0.2, -0.1, 0.3])
 V0 = np.array([0.5, 0.0, -0.2])
 TIMES = np.arange(1, 201) * 0.01  # 2 s at a 10 ms communication step
+RIGID = STATE_NAMES[:18]  # x, v, R, Omega: the rotor speeds that follow are the constant OMEGA here
 
 
 def _cs_run(fmu_path, dt_internal=1e-3) -> np.ndarray:
     with Plant(fmu_path, params={"dt_internal": dt_internal}) as p:
         p.reset(v0=V0, Omega0=W0)
-        return np.array([p.step(OMEGA, WIND, 0.01)[:18].copy() for _ in TIMES])
+        return np.array([p.step(OMEGA, WIND, 0.01)[: len(RIGID)].copy() for _ in TIMES])
 
 
 def _rel_err(a: np.ndarray, b: np.ndarray) -> float:
@@ -61,9 +62,9 @@ def test_model_exchange_with_cvode_matches_cosimulation(fmu_path):
         output_interval=0.01,
         input=inp,
         start_values=start,
-        output=list(STATE_NAMES),
+        output=list(RIGID),
     )
-    me_y = np.column_stack([me[n] for n in STATE_NAMES])
+    me_y = np.column_stack([me[n] for n in RIGID])
     idx = np.searchsorted(np.round(me["time"], 9), np.round(TIMES, 9))
     cs = _cs_run(fmu_path, dt_internal=5e-4)
     assert _rel_err(me_y[idx], cs) < 1e-6
@@ -87,7 +88,7 @@ def test_libcosim_runs_the_fmu_and_agrees_with_fmpy(fmu_path):
         *zip(["Omega0_1", "Omega0_2", "Omega0_3"], W0, strict=True),
     ]:
         ex.real_initial_value(idx, vr[name], float(value))
-    refs = [vr[n] for n in STATE_NAMES]
+    refs = [vr[n] for n in RIGID]
     got = []
     for _ in range(20):
         assert ex.step(10)

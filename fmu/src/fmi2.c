@@ -76,6 +76,9 @@ static void load_params(Instance *c) {
     p->Nb = r[VR_N_b]; p->Cla = r[VR_C_la]; p->theta0 = r[VR_theta_0]; p->rho = r[VR_rho];
     p->CD0 = r[VR_C_D0]; p->C_alpha = r[VR_C_alpha]; p->K_beta = r[VR_K_beta]; p->C_d = r[VR_C_d];
     p->g = r[VR_g];
+    for (int j = 0; j < 4; j++) p->eta[j] = r[VR_eta_1 + j];
+    p->tau_up = r[VR_tau_up]; p->tau_down = r[VR_tau_down]; p->omega_dot_max = r[VR_omega_dot_max];
+    p->omega_min = r[VR_omega_min]; p->omega_max = r[VR_omega_max];
     p->aero = c->boolean[VRB_aero];
     qw_derive(p);
     c->r[VR_C_T_prime] = p->CT_prime;
@@ -88,6 +91,8 @@ static void load_initial_state(Instance *c) {
     memcpy(c->r + VR_v_1, c->r + VR_v0_1, 3 * sizeof(double));
     memcpy(c->r + VR_R_11, c->r + VR_R0_11, 9 * sizeof(double));
     memcpy(c->r + VR_Omega_1, c->r + VR_Omega0_1, 3 * sizeof(double));
+    /* each rotor starts spinning at its command, clipped to the ESC's range (eq. motor) */
+    for (int j = 0; j < 4; j++) c->r[VR_omega_r_1 + j] = qw_motor_command(&c->p, c->r[VR_omega_1 + j]);
 }
 
 static void update_outputs(Instance *c) {
@@ -141,8 +146,19 @@ static double rotation_error(const double *R, double *det) {
     return sqrt(e);
 }
 
+/* Why the parameters in r[] do not fit together (written to why, returns 1), or 0: the checks on
+ * more than one parameter that fmi2SetReal of a tunable one, initialisation and a restored state
+ * share. */
+static int params_problem(const double *r, char *why, size_t n) {
+    if (!(r[VR_omega_min] <= r[VR_omega_max]))
+        return snprintf(why, n, "omega_min = %g must be <= omega_max = %g", r[VR_omega_min], r[VR_omega_max]), 1;
+    return 0;
+}
+
 static fmi2Status check_consistency(Instance *c) {
     double det;
+    char why[200];
+    if (params_problem(c->r, why, sizeof why)) return ERR(c, "%s", why);
     const double e = rotation_error(c->r + VR_R0_11, &det);
     if (!(e < 1e-9) || !(det > 0.0))
         return ERR(c, "R0_11..R0_33 must form a rotation matrix (||R0^T R0 - I|| = %g, det = %g)",
@@ -339,6 +355,9 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     if (!allowed(c, "fmi2SetReal", ST_INSTANTIATED | ST_INIT | ST_RUNNING)) return fmi2Error;
     if (n && (!vr || !value)) return ERR(c, "fmi2SetReal: NULL array");
     const int before_init = c->state & (ST_INSTANTIATED | ST_INIT);
+    /* tunable parameters change between steps (Co-Simulation) and in event mode (Model Exchange) */
+    const int tunable_now = c->state & (ST_STEP | ST_EVENT);
+    int params = 0;
     /* check everything first: a rejected call changes nothing */
     for (size_t i = 0; i < n; i++) {
         if (vr[i] >= QW_N_REAL) return ERR(c, "fmi2SetReal: unknown value reference %u", vr[i]);
@@ -346,12 +365,23 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         const int kind = qw_real_kind[vr[i]];
         if (kind != QW_PARAM && kind != QW_INPUT)
             return ERR(c, "fmi2SetReal: %s is not a parameter or an input", name);
-        if (kind == QW_PARAM && !before_init)
+        if (kind == QW_PARAM && !before_init && !qw_real_tunable[vr[i]])
             return ERR(c, "fmi2SetReal: parameter %s is fixed after initialisation", name);
+        if (kind == QW_PARAM && !before_init && !tunable_now)
+            return ERR(c, "fmi2SetReal: tunable parameter %s is set between steps or in event mode only", name);
         char why[200];
         if (value_problem(vr[i], value[i], why, sizeof why)) return ERR(c, "fmi2SetReal: %s", why);
+        params |= kind == QW_PARAM;
+    }
+    if (params && !before_init) { /* tunables: the set must fit together before it is applied */
+        double r[QW_N_REAL];
+        char why[200];
+        memcpy(r, c->r, sizeof r);
+        for (size_t i = 0; i < n; i++) r[vr[i]] = value[i];
+        if (params_problem(r, why, sizeof why)) return ERR(c, "fmi2SetReal: %s", why);
     }
     for (size_t i = 0; i < n; i++) c->r[vr[i]] = value[i];
+    if (params && !before_init) load_params(c); /* derived parameters (C_T_prime, omega_hover) follow */
     c->dirty = 1;
     return fmi2OK;
 }
@@ -425,6 +455,7 @@ static int snapshot_invalid(const Snapshot *s, char *why, size_t n) {
     if (!isfinite(s->time)) return snprintf(why, n, "time = %g is not finite", s->time), 1;
     for (int vr = 0; vr < QW_N_REAL; vr++)
         if (value_problem((fmi2ValueReference)vr, s->r[vr], why, n)) return 1;
+    if (params_problem(s->r, why, n)) return 1;
     double det, e = rotation_error(s->r + VR_R0_11, &det);
     if (!(e < 1e-9) || !(det > 0.0))
         return snprintf(why, n, "R0_11..R0_33 is not a rotation (||R0^T R0 - I|| = %g, det = %g)", e, det), 1;

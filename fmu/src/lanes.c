@@ -149,13 +149,14 @@ INLINE void rotor_lanes(const qw_params *p, int j, lane ub[3], lane W[3], const 
                                lane Fb[3], lane Mb[3]) {
     const double *rj = p->r[j];
     const double sgn = (j % 2 == 0) ? 1.0 : -1.0;
-    const double c = 0.5 * p->s * p->Cla;
+    const double c = 0.5 * p->s * p->Cla, eta = p->eta[j];
     lane T, Q, dj[3], flap[3], u[3], uh, V, fade, alpha, Lam, tau;
     mask go;
     if (!p->aero) {
         LANES {
-            T[l] = p->CT_prime * om[l] * om[l];
-            Q[l] = p->C_TQ * T[l];
+            const double Tp = p->CT_prime * om[l] * om[l];
+            T[l] = eta * Tp;
+            Q[l] = eta * (p->C_TQ * Tp);
             dj[0][l] = 0.0; dj[1][l] = 0.0; dj[2][l] = -1.0;
             flap[0][l] = 0.0; flap[1][l] = 0.0;
         }
@@ -173,9 +174,10 @@ INLINE void rotor_lanes(const qw_params *p, int j, lane ub[3], lane W[3], const 
         LANES {
             const int run = go[l];
             guess[l] = run ? Lam[l] : guess[l];
-            double Tl = p->rho * p->Ap * tau[l];
-            double Ql = p->rho * p->Ap * p->rp *
-                        (tau[l] * (Lam[l] + u[2][l]) / V[l] + p->CD0 * p->s / 8.0 * (V[l] * V[l] + 3.0 * uh[l] * uh[l]));
+            double Tl = eta * (p->rho * p->Ap * tau[l]);
+            double Ql = eta * (p->rho * p->Ap * p->rp *
+                               (tau[l] * (Lam[l] + u[2][l]) / V[l] + p->CD0 * p->s / 8.0 *
+                                (V[l] * V[l] + 3.0 * uh[l] * uh[l])));
             const double fd = (V[l] / V_TIP_LOW) * (V[l] / V_TIP_LOW);
             const int low = V[l] < V_TIP_LOW;
             fade[l] = (run && low) ? fd : 1.0;
@@ -194,7 +196,7 @@ INLINE void rotor_lanes(const qw_params *p, int j, lane ub[3], lane W[3], const 
             dj[0][l] = ca * sn[l] * u[0][l];
             dj[1][l] = ca * sn[l] * u[1][l];
             dj[2][l] = -cs[l];
-            const double kf = go[l] ? fade[l] * 0.5 * p->Nb * p->K_beta * p->C_alpha : 0.0;
+            const double kf = go[l] ? eta * (fade[l] * 0.5 * p->Nb * p->K_beta * p->C_alpha) : 0.0;
             flap[0][l] = kf * u[1][l];
             flap[1][l] = -kf * u[0][l];
         }
@@ -212,7 +214,7 @@ INLINE void rotor_lanes(const qw_params *p, int j, lane ub[3], lane W[3], const 
 }
 
 /* the parts of derivatives() that CF4 reads: dx, dv and dOmega (not dR) */
-INLINE void derivatives_lanes(const qw_params *p, lane st[QW_NX], lane in[QW_NU], lane dst[QW_NX],
+INLINE void derivatives_lanes(const qw_params *p, lane st[QW_NX], lane in[QW_NU], lane om[4], lane dst[QW_NX],
                                      lane guess[4]) {
     lane *v = st + 3, *R = st + 6, *W = st + 15;
     lane rel[3], ub[3], Fb[3], Mb[3];
@@ -222,7 +224,7 @@ INLINE void derivatives_lanes(const qw_params *p, lane st[QW_NX], lane in[QW_NU]
         LANES Fb[i][l] = 0.0;
         LANES Mb[i][l] = 0.0;
     }
-    for (int j = 0; j < 4; j++) rotor_lanes(p, j, ub, W, in[j], guess[j], Fb, Mb);
+    for (int j = 0; j < 4; j++) rotor_lanes(p, j, ub, W, om[j], guess[j], Fb, Mb);
     const double e3[3] = {0.0, 0.0, 1.0};
     LANES {
         const double nrel = sqrt(rel[0][l] * rel[0][l] + rel[1][l] * rel[1][l] + rel[2][l] * rel[2][l]);
@@ -248,7 +250,13 @@ void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_
     lane *R0 = st + 6;
     static const double ce[3] = {0.5, 0.5, 1.0};
     for (int j = 0; j < 4; j++) LANES guess[j][l] = NAN;
-    derivatives_lanes(p, st, in, k[0], guess);
+    lane wn[3][4]; /* rotor speeds at the stage times 0, h/2, h: the scalar motor model on each lane */
+    for (int j = 0; j < 4; j++) LANES {
+        double n3[3];
+        qw_motor_nodes(p, st[QW_OMR + j][l], in[j][l], h, n3);
+        wn[0][j][l] = n3[0], wn[1][j][l] = n3[1], wn[2][j][l] = n3[2];
+    }
+    derivatives_lanes(p, st, in, wn[0], k[0], guess);
     memcpy(w[0], st[15], sizeof w[0]);
     for (int s = 1; s < 4; s++) {
         for (int i = 0; i < 18; i++) {
@@ -265,7 +273,7 @@ void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_
             exp_lanes(t, E);
             mat_mul_lanes(R2, E, Y + 6);
         }
-        derivatives_lanes(p, Y, in, k[s], guess);
+        derivatives_lanes(p, Y, in, wn[s == 3 ? 2 : 1], k[s], guess);
         memcpy(w[s], Y[15], sizeof w[s]);
     }
     lane A[3], B[3], RA[9];
@@ -282,4 +290,5 @@ void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_
         if (i >= 6 && i < 15) continue;
         LANES st[i][l] += h * (k[0][i][l] + 2.0 * k[1][i][l] + 2.0 * k[2][i][l] + k[3][i][l]) / 6.0;
     }
+    for (int j = 0; j < 4; j++) LANES st[QW_OMR + j][l] = wn[2][j][l];
 }

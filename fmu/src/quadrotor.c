@@ -137,9 +137,56 @@ int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambd
     return inflow_from(c, th, V, uh, u3, NAN, Lambda, tau, residual);
 }
 
-/* qw_derivatives with per-rotor inflow starts guess[4] (in/out; NULL: cold starts). */
+double qw_motor_command(const qw_params *p, double cmd) {
+    return cmd < p->omega_min ? p->omega_min : (cmd > p->omega_max ? p->omega_max : cmd);
+}
+
+int qw_motor_instant(const qw_params *p) {
+    return p->tau_up == 0.0 && p->tau_down == 0.0 && p->omega_dot_max == 0.0;
+}
+
+double qw_motor_at(const qw_params *p, double w0, double cmd, double t) {
+    const double c = qw_motor_command(p, cmd), e = c - w0, S = p->omega_dot_max;
+    if (e == 0.0) return c;
+    const double tau = e > 0.0 ? p->tau_up : p->tau_down;
+    const double sg = e > 0.0 ? 1.0 : -1.0, a = fabs(e);
+    if (tau == 0.0) { /* instant, or a ramp at the slew limit */
+        if (S == 0.0) return c;
+        const double rem = a - S * t;
+        return rem > 0.0 ? c - sg * rem : c;
+    }
+    if (S > 0.0 && a > S * tau) { /* the slew limit binds until |e| = S tau, at t1 */
+        const double t1 = (a - S * tau) / S;
+        if (t <= t1) return c - sg * (a - S * t);
+        return c - sg * (S * tau) * exp(-(t - t1) / tau);
+    }
+    return c - sg * a * exp(-t / tau);
+}
+
+double qw_motor_rate(const qw_params *p, double w, double cmd) {
+    const double e = qw_motor_command(p, cmd) - w, S = p->omega_dot_max;
+    const double tau = e > 0.0 ? p->tau_up : p->tau_down;
+    if (e == 0.0 || (tau == 0.0 && S == 0.0)) return 0.0;
+    const double sg = e > 0.0 ? 1.0 : -1.0;
+    if (tau == 0.0) return sg * S;
+    const double r = fabs(e) / tau;
+    return sg * ((S > 0.0 && r > S) ? S : r);
+}
+
+void qw_motor_nodes(const qw_params *p, double w0, double cmd, double h, double wn[3]) {
+    if (qw_motor_instant(p)) {
+        wn[0] = wn[1] = wn[2] = qw_motor_command(p, cmd);
+        return;
+    }
+    wn[0] = qw_motor_at(p, w0, cmd, 0.0);
+    wn[1] = qw_motor_at(p, w0, cmd, 0.5 * h);
+    wn[2] = qw_motor_at(p, w0, cmd, h);
+}
+
+/* qw_derivatives at the rotor speeds om[4], with per-rotor inflow starts guess[4] (in/out; NULL:
+ * cold starts); dst[QW_OMR..] is the caller's. */
 static void derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
-                        double dst[QW_NX], qw_diag *d, double *guess) {
+                        const double om4[4], double dst[QW_NX], qw_diag *d, double *guess) {
     const double *v = st + 3, *R = st + 6, *W = st + 15;
     const double e3[3] = {0.0, 0.0, 1.0};
     const double c = 0.5 * p->s * p->Cla;
@@ -152,7 +199,7 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
     for (int j = 0; j < 4; j++) {
         const double *rj = p->r[j];
         const double sgn = (j % 2 == 0) ? 1.0 : -1.0; /* (-1)^(j+1) for rotor j+1 */
-        const double om = in[j];
+        const double om = om4[j], eta = p->eta[j];
         double T, Q, CT, lam, alpha, dj[3], flap[3] = {0, 0, 0}, tmp[3];
 
         /* controller's model, eqs. E3-E4: T' = C'_T omega^2, Q' = C_TQ T', d = -e3 */
@@ -163,8 +210,8 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
         Mp[2] -= sgn * p->C_TQ * Tp;
 
         if (!p->aero) {
-            T = Tp;
-            Q = p->C_TQ * Tp;
+            T = eta * Tp;
+            Q = eta * (p->C_TQ * Tp);
             CT = p->CT_hover;
             lam = p->lambda_hover;
             alpha = 0.0;
@@ -188,12 +235,12 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
                 if (inflow_from(c, p->theta0, V, uh, u[2], L0, &L, &tau, &res) < 0) fails++;
                 if (guess) guess[j] = L;
                 if (res > res_max) res_max = res;
-                T = p->rho * p->Ap * tau; /* eq. Twind with C_T = tau / V^2 */
+                T = eta * (p->rho * p->Ap * tau); /* eq. Twind with C_T = tau / V^2, times eta */
                 CT = tau / (V * V);
                 lam = L / V;
                 /* eq. CQ times V^2: C_T (lambda + mu_z) V^2 + (C_D0 s / 8)(V^2 + 3 u_h^2) */
-                Q = p->rho * p->Ap * p->rp *
-                    (tau * (L + u[2]) / V + p->CD0 * p->s / 8.0 * (V * V + 3.0 * uh * uh));
+                Q = eta * (p->rho * p->Ap * p->rp *
+                           (tau * (L + u[2]) / V + p->CD0 * p->s / 8.0 * (V * V + 3.0 * uh * uh)));
                 if (V < V_TIP_LOW) {
                     fade = (V / V_TIP_LOW) * (V / V_TIP_LOW);
                     T *= fade;
@@ -209,7 +256,7 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
             dj[1] = ca * sinc * u[1];
             dj[2] = -cosa;
             /* hub spring (N_b/2) K_beta alpha (d x e3)/|d x e3| = (N_b/2) K_beta C_alpha (u2, -u1, 0) */
-            const double kf = (V < V_TIP_STOPPED) ? 0.0 : fade * 0.5 * p->Nb * p->K_beta * p->C_alpha;
+            const double kf = (V < V_TIP_STOPPED) ? 0.0 : eta * (fade * 0.5 * p->Nb * p->K_beta * p->C_alpha);
             flap[0] = kf * u[1];
             flap[1] = -kf * u[0];
         }
@@ -268,7 +315,12 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
 
 void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
                     double dst[QW_NX], qw_diag *d) {
-    derivatives(p, st, in, dst, d, NULL);
+    double om[4];
+    for (int j = 0; j < 4; j++) {
+        om[j] = qw_motor_at(p, st[QW_OMR + j], in[j], 0.0);
+        dst[QW_OMR + j] = qw_motor_rate(p, st[QW_OMR + j], in[j]);
+    }
+    derivatives(p, st, in, om, dst, d, NULL);
 }
 
 void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], double h) {
@@ -278,7 +330,12 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
     static const double ce[3] = {0.5, 0.5, 1.0}; /* Euclidean stage coefficients */
 
     double guess[4] = {NAN, NAN, NAN, NAN}; /* inflow of the previous stage, per rotor */
-    derivatives(p, st, in, k[0], NULL, guess);
+    double wn[3][4], n3[3]; /* rotor speeds at the stage times 0, h/2, h (eq. motor, exact) */
+    for (int j = 0; j < 4; j++) {
+        qw_motor_nodes(p, st[QW_OMR + j], in[j], h, n3);
+        wn[0][j] = n3[0], wn[1][j] = n3[1], wn[2][j] = n3[2];
+    }
+    derivatives(p, st, in, wn[0], k[0], NULL, guess);
     memcpy(w[0], st + 15, sizeof w[0]);
     for (int s = 1; s < 4; s++) {
         for (int i = 0; i < 6; i++) Y[i] = st[i] + ce[s - 1] * h * k[s - 1][i];
@@ -293,7 +350,7 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
             so3_exp(t, E);
             mat_mul(R2, E, Y + 6);
         }
-        derivatives(p, Y, in, k[s], NULL, guess);
+        derivatives(p, Y, in, wn[s == 3 ? 2 : 1], k[s], NULL, guess);
         memcpy(w[s], Y + 15, sizeof w[s]);
     }
     /* R1 = R exp(h(w1/4 + w2/6 + w3/6 - w4/12)) exp(h(-w1/12 + w2/6 + w3/6 + w4/4)) */
@@ -310,6 +367,7 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
         st[i] += h * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]) / 6.0;
     for (int i = 15; i < 18; i++)
         st[i] += h * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]) / 6.0;
+    for (int j = 0; j < 4; j++) st[QW_OMR + j] = wn[2][j];
 }
 
 double qw_orthonormality_error(const double st[QW_NX]) {

@@ -4,13 +4,15 @@
  * inertial, Omega is the body angular velocity, rotor j sits at r_j (body) and spins with
  * reaction torque sign (-1)^(j+1).  SI units.
  *
- * State layout st[18]: x[0..2], v[3..5], R[6..14] row-major, Omega[15..17].
- * Input layout  in[7]: omega_1..4 (rad/s), v_w (m/s, inertial).
+ * State layout st[22]: x[0..2], v[3..5], R[6..14] row-major, Omega[15..17], rotor speeds
+ * omega_r[18..21] (rad/s).
+ * Input layout  in[7]: commanded rotor speeds omega_1..4 (rad/s), v_w (m/s, inertial).
  */
 #ifndef QUADROTOR_H
 #define QUADROTOR_H
 
-#define QW_NX 18
+#define QW_NX 22
+#define QW_OMR 18 /* first rotor-speed state */
 #define QW_NU 7
 
 /* no fused multiply-add whatever the importer's flags (GNU modes contract by default, and the lane
@@ -34,6 +36,10 @@
 
 typedef struct {
     double m, J[3], dh, dv, rp, chord, Nb, Cla, theta0, rho, CD0, C_alpha, K_beta, C_d, g;
+    double eta[4];                  /* rotor efficiencies on thrust, torque and hub moment, [0, 1] */
+    double tau_up, tau_down;        /* s, motor time constants (0: instant on that side) */
+    double omega_dot_max;           /* rad/s^2, slew-rate limit (0: none) */
+    double omega_min, omega_max;    /* rad/s, the ESC's speed range: commands are clipped to it */
     int aero; /* 0: the plant equals the controller's simplified model (eqs. E3, E4) */
     /* derived by qw_derive */
     double s, Ap, r[4][3], CT_hover, lambda_hover, CT_prime, C_TQ, omega_hover;
@@ -45,6 +51,26 @@ typedef struct {
     double inflow_residual; /* largest scaled residual over the four rotors */
     int inflow_failures;    /* rotors whose solve hit the iteration cap in this evaluation */
 } qw_diag;
+
+/* Motor model (eq. motor, docs/model.md section 9): the rotor speed w follows the command clipped to
+ * [omega_min, omega_max], c, through dw/dt = sign(e) min(|e| / tau, omega_dot_max), e = c - w, with
+ * tau = tau_up when e > 0 and tau_down otherwise; tau = 0 is an instant jump (or a ramp at
+ * omega_dot_max when that is set) and omega_dot_max = 0 no slew limit. The command is held over a
+ * step, so the solution is exact in closed form: a ramp at the slew limit while |e| > tau
+ * omega_dot_max, then the exponential |e| exp(-t / tau). Co-Simulation and the lane kernel use
+ * this closed form at the stage times of CF4; Model Exchange integrates the rate. */
+double qw_motor_command(const qw_params *p, double cmd);
+/* w(t) from w(0) = w0 under the held command cmd, for t >= 0 (t = 0: the speed just after the
+ * command arrives, which differs from w0 only for an instant rotor). */
+double qw_motor_at(const qw_params *p, double w0, double cmd, double t);
+/* dw/dt at w under the command cmd (Model Exchange); 0 where the rotor is instant (its speed is the
+ * command: qw_motor_at(p, w, cmd, 0)). */
+double qw_motor_rate(const qw_params *p, double w, double cmd);
+/* Whether every rotor is instant with no slew limit: the rotor speed is the clipped command. */
+int qw_motor_instant(const qw_params *p);
+/* The speeds a CF4 step of length h reads of one rotor from w0 under cmd: wn[0] at its start,
+ * wn[1] at h/2 and wn[2] at its end (qw_step and the lane kernel, lane by lane). */
+void qw_motor_nodes(const qw_params *p, double w0, double cmd, double h, double wn[3]);
 
 /* Fills the derived fields (solidity, disc area, rotor positions, hover closed form). */
 void qw_derive(qw_params *p);

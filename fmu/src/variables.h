@@ -24,104 +24,121 @@ enum {
     VR_g = 16,
     VR_dt_internal = 17,
     VR_max_substeps = 18,
-    VR_x0_1 = 19,
-    VR_x0_2 = 20,
-    VR_x0_3 = 21,
-    VR_v0_1 = 22,
-    VR_v0_2 = 23,
-    VR_v0_3 = 24,
-    VR_R0_11 = 25,
-    VR_R0_12 = 26,
-    VR_R0_13 = 27,
-    VR_R0_21 = 28,
-    VR_R0_22 = 29,
-    VR_R0_23 = 30,
-    VR_R0_31 = 31,
-    VR_R0_32 = 32,
-    VR_R0_33 = 33,
-    VR_Omega0_1 = 34,
-    VR_Omega0_2 = 35,
-    VR_Omega0_3 = 36,
-    VR_omega_1 = 37,
-    VR_omega_2 = 38,
-    VR_omega_3 = 39,
-    VR_omega_4 = 40,
-    VR_vw_1 = 41,
-    VR_vw_2 = 42,
-    VR_vw_3 = 43,
-    VR_x_1 = 44,
-    VR_x_2 = 45,
-    VR_x_3 = 46,
-    VR_v_1 = 47,
-    VR_v_2 = 48,
-    VR_v_3 = 49,
-    VR_R_11 = 50,
-    VR_R_12 = 51,
-    VR_R_13 = 52,
-    VR_R_21 = 53,
-    VR_R_22 = 54,
-    VR_R_23 = 55,
-    VR_R_31 = 56,
-    VR_R_32 = 57,
-    VR_R_33 = 58,
-    VR_Omega_1 = 59,
-    VR_Omega_2 = 60,
-    VR_Omega_3 = 61,
-    VR_der_x_1 = 62,
-    VR_der_x_2 = 63,
-    VR_der_x_3 = 64,
-    VR_der_v_1 = 65,
-    VR_der_v_2 = 66,
-    VR_der_v_3 = 67,
-    VR_der_R_11 = 68,
-    VR_der_R_12 = 69,
-    VR_der_R_13 = 70,
-    VR_der_R_21 = 71,
-    VR_der_R_22 = 72,
-    VR_der_R_23 = 73,
-    VR_der_R_31 = 74,
-    VR_der_R_32 = 75,
-    VR_der_R_33 = 76,
-    VR_der_Omega_1 = 77,
-    VR_der_Omega_2 = 78,
-    VR_der_Omega_3 = 79,
-    VR_T_1 = 80,
-    VR_T_2 = 81,
-    VR_T_3 = 82,
-    VR_T_4 = 83,
-    VR_Q_1 = 84,
-    VR_Q_2 = 85,
-    VR_Q_3 = 86,
-    VR_Q_4 = 87,
-    VR_C_T_1 = 88,
-    VR_C_T_2 = 89,
-    VR_C_T_3 = 90,
-    VR_C_T_4 = 91,
-    VR_lambda_1 = 92,
-    VR_lambda_2 = 93,
-    VR_lambda_3 = 94,
-    VR_lambda_4 = 95,
-    VR_alpha_1 = 96,
-    VR_alpha_2 = 97,
-    VR_alpha_3 = 98,
-    VR_alpha_4 = 99,
-    VR_F_1 = 100,
-    VR_F_2 = 101,
-    VR_F_3 = 102,
-    VR_M_1 = 103,
-    VR_M_2 = 104,
-    VR_M_3 = 105,
-    VR_Delta1_1 = 106,
-    VR_Delta1_2 = 107,
-    VR_Delta1_3 = 108,
-    VR_Delta2_1 = 109,
-    VR_Delta2_2 = 110,
-    VR_Delta2_3 = 111,
-    VR_inflow_residual = 112,
-    VR_C_T_prime = 113,
-    VR_C_TQ = 114,
-    VR_omega_hover = 115,
-    QW_N_REAL = 116
+    VR_tau_up = 19,
+    VR_tau_down = 20,
+    VR_omega_dot_max = 21,
+    VR_omega_min = 22,
+    VR_omega_max = 23,
+    VR_eta_1 = 24,
+    VR_eta_2 = 25,
+    VR_eta_3 = 26,
+    VR_eta_4 = 27,
+    VR_x0_1 = 28,
+    VR_x0_2 = 29,
+    VR_x0_3 = 30,
+    VR_v0_1 = 31,
+    VR_v0_2 = 32,
+    VR_v0_3 = 33,
+    VR_R0_11 = 34,
+    VR_R0_12 = 35,
+    VR_R0_13 = 36,
+    VR_R0_21 = 37,
+    VR_R0_22 = 38,
+    VR_R0_23 = 39,
+    VR_R0_31 = 40,
+    VR_R0_32 = 41,
+    VR_R0_33 = 42,
+    VR_Omega0_1 = 43,
+    VR_Omega0_2 = 44,
+    VR_Omega0_3 = 45,
+    VR_omega_1 = 46,
+    VR_omega_2 = 47,
+    VR_omega_3 = 48,
+    VR_omega_4 = 49,
+    VR_vw_1 = 50,
+    VR_vw_2 = 51,
+    VR_vw_3 = 52,
+    VR_x_1 = 53,
+    VR_x_2 = 54,
+    VR_x_3 = 55,
+    VR_v_1 = 56,
+    VR_v_2 = 57,
+    VR_v_3 = 58,
+    VR_R_11 = 59,
+    VR_R_12 = 60,
+    VR_R_13 = 61,
+    VR_R_21 = 62,
+    VR_R_22 = 63,
+    VR_R_23 = 64,
+    VR_R_31 = 65,
+    VR_R_32 = 66,
+    VR_R_33 = 67,
+    VR_Omega_1 = 68,
+    VR_Omega_2 = 69,
+    VR_Omega_3 = 70,
+    VR_omega_r_1 = 71,
+    VR_omega_r_2 = 72,
+    VR_omega_r_3 = 73,
+    VR_omega_r_4 = 74,
+    VR_der_x_1 = 75,
+    VR_der_x_2 = 76,
+    VR_der_x_3 = 77,
+    VR_der_v_1 = 78,
+    VR_der_v_2 = 79,
+    VR_der_v_3 = 80,
+    VR_der_R_11 = 81,
+    VR_der_R_12 = 82,
+    VR_der_R_13 = 83,
+    VR_der_R_21 = 84,
+    VR_der_R_22 = 85,
+    VR_der_R_23 = 86,
+    VR_der_R_31 = 87,
+    VR_der_R_32 = 88,
+    VR_der_R_33 = 89,
+    VR_der_Omega_1 = 90,
+    VR_der_Omega_2 = 91,
+    VR_der_Omega_3 = 92,
+    VR_der_omega_r_1 = 93,
+    VR_der_omega_r_2 = 94,
+    VR_der_omega_r_3 = 95,
+    VR_der_omega_r_4 = 96,
+    VR_T_1 = 97,
+    VR_T_2 = 98,
+    VR_T_3 = 99,
+    VR_T_4 = 100,
+    VR_Q_1 = 101,
+    VR_Q_2 = 102,
+    VR_Q_3 = 103,
+    VR_Q_4 = 104,
+    VR_C_T_1 = 105,
+    VR_C_T_2 = 106,
+    VR_C_T_3 = 107,
+    VR_C_T_4 = 108,
+    VR_lambda_1 = 109,
+    VR_lambda_2 = 110,
+    VR_lambda_3 = 111,
+    VR_lambda_4 = 112,
+    VR_alpha_1 = 113,
+    VR_alpha_2 = 114,
+    VR_alpha_3 = 115,
+    VR_alpha_4 = 116,
+    VR_F_1 = 117,
+    VR_F_2 = 118,
+    VR_F_3 = 119,
+    VR_M_1 = 120,
+    VR_M_2 = 121,
+    VR_M_3 = 122,
+    VR_Delta1_1 = 123,
+    VR_Delta1_2 = 124,
+    VR_Delta1_3 = 125,
+    VR_Delta2_1 = 126,
+    VR_Delta2_2 = 127,
+    VR_Delta2_3 = 128,
+    VR_inflow_residual = 129,
+    VR_C_T_prime = 130,
+    VR_C_TQ = 131,
+    VR_omega_hover = 132,
+    QW_N_REAL = 133
 };
 
 #define VRI_inflow_failures 0
@@ -129,7 +146,7 @@ enum {
 #define VRB_aero 0
 #define QW_N_BOOLEAN 1
 
-#define QW_GUID "{01744d57-84df-5751-bd45-ae605249870b}"
+#define QW_GUID "{a99e7bee-2c2e-5c6a-9d29-45e79d784832}"
 enum { QW_PARAM = 0, QW_INPUT, QW_STATE, QW_DERIVATIVE, QW_OUTPUT, QW_CALCULATED };
 static const double qw_real_start[QW_N_REAL] = {
     4.34, /* m */
@@ -151,6 +168,15 @@ static const double qw_real_start[QW_N_REAL] = {
     9.81, /* g */
     0.001, /* dt_internal */
     1000000.0, /* max_substeps */
+    0.0, /* tau_up */
+    0.0, /* tau_down */
+    0.0, /* omega_dot_max */
+    0.0, /* omega_min */
+    10000.0, /* omega_max */
+    1.0, /* eta_1 */
+    1.0, /* eta_2 */
+    1.0, /* eta_3 */
+    1.0, /* eta_4 */
     0.0, /* x0_1 */
     0.0, /* x0_2 */
     0.0, /* x0_3 */
@@ -194,6 +220,10 @@ static const double qw_real_start[QW_N_REAL] = {
     0.0, /* Omega_1 */
     0.0, /* Omega_2 */
     0.0, /* Omega_3 */
+    0.0, /* omega_r_1 */
+    0.0, /* omega_r_2 */
+    0.0, /* omega_r_3 */
+    0.0, /* omega_r_4 */
     0.0, /* der(x_1) */
     0.0, /* der(x_2) */
     0.0, /* der(x_3) */
@@ -212,6 +242,10 @@ static const double qw_real_start[QW_N_REAL] = {
     0.0, /* der(Omega_1) */
     0.0, /* der(Omega_2) */
     0.0, /* der(Omega_3) */
+    0.0, /* der(omega_r_1) */
+    0.0, /* der(omega_r_2) */
+    0.0, /* der(omega_r_3) */
+    0.0, /* der(omega_r_4) */
     0.0, /* T_1 */
     0.0, /* T_2 */
     0.0, /* T_3 */
@@ -269,6 +303,15 @@ static const char *const qw_real_name[QW_N_REAL] = {
     "g",
     "dt_internal",
     "max_substeps",
+    "tau_up",
+    "tau_down",
+    "omega_dot_max",
+    "omega_min",
+    "omega_max",
+    "eta_1",
+    "eta_2",
+    "eta_3",
+    "eta_4",
     "x0_1",
     "x0_2",
     "x0_3",
@@ -312,6 +355,10 @@ static const char *const qw_real_name[QW_N_REAL] = {
     "Omega_1",
     "Omega_2",
     "Omega_3",
+    "omega_r_1",
+    "omega_r_2",
+    "omega_r_3",
+    "omega_r_4",
     "der(x_1)",
     "der(x_2)",
     "der(x_3)",
@@ -330,6 +377,10 @@ static const char *const qw_real_name[QW_N_REAL] = {
     "der(Omega_1)",
     "der(Omega_2)",
     "der(Omega_3)",
+    "der(omega_r_1)",
+    "der(omega_r_2)",
+    "der(omega_r_3)",
+    "der(omega_r_4)",
     "T_1",
     "T_2",
     "T_3",
@@ -387,6 +438,15 @@ static const unsigned char qw_real_kind[QW_N_REAL] = {
     0, /* g */
     0, /* dt_internal */
     0, /* max_substeps */
+    0, /* tau_up */
+    0, /* tau_down */
+    0, /* omega_dot_max */
+    0, /* omega_min */
+    0, /* omega_max */
+    0, /* eta_1 */
+    0, /* eta_2 */
+    0, /* eta_3 */
+    0, /* eta_4 */
     0, /* x0_1 */
     0, /* x0_2 */
     0, /* x0_3 */
@@ -430,6 +490,10 @@ static const unsigned char qw_real_kind[QW_N_REAL] = {
     2, /* Omega_1 */
     2, /* Omega_2 */
     2, /* Omega_3 */
+    2, /* omega_r_1 */
+    2, /* omega_r_2 */
+    2, /* omega_r_3 */
+    2, /* omega_r_4 */
     3, /* der(x_1) */
     3, /* der(x_2) */
     3, /* der(x_3) */
@@ -448,6 +512,10 @@ static const unsigned char qw_real_kind[QW_N_REAL] = {
     3, /* der(Omega_1) */
     3, /* der(Omega_2) */
     3, /* der(Omega_3) */
+    3, /* der(omega_r_1) */
+    3, /* der(omega_r_2) */
+    3, /* der(omega_r_3) */
+    3, /* der(omega_r_4) */
     4, /* T_1 */
     4, /* T_2 */
     4, /* T_3 */
@@ -505,6 +573,15 @@ static const double qw_real_min[QW_N_REAL] = {
     -HUGE_VAL, /* g */
     -HUGE_VAL, /* dt_internal */
     1.0, /* max_substeps */
+    0.0, /* tau_up */
+    0.0, /* tau_down */
+    0.0, /* omega_dot_max */
+    0.0, /* omega_min */
+    0.0, /* omega_max */
+    0.0, /* eta_1 */
+    0.0, /* eta_2 */
+    0.0, /* eta_3 */
+    0.0, /* eta_4 */
     -HUGE_VAL, /* x0_1 */
     -HUGE_VAL, /* x0_2 */
     -HUGE_VAL, /* x0_3 */
@@ -548,6 +625,10 @@ static const double qw_real_min[QW_N_REAL] = {
     -HUGE_VAL, /* Omega_1 */
     -HUGE_VAL, /* Omega_2 */
     -HUGE_VAL, /* Omega_3 */
+    -HUGE_VAL, /* omega_r_1 */
+    -HUGE_VAL, /* omega_r_2 */
+    -HUGE_VAL, /* omega_r_3 */
+    -HUGE_VAL, /* omega_r_4 */
     -HUGE_VAL, /* der(x_1) */
     -HUGE_VAL, /* der(x_2) */
     -HUGE_VAL, /* der(x_3) */
@@ -566,6 +647,10 @@ static const double qw_real_min[QW_N_REAL] = {
     -HUGE_VAL, /* der(Omega_1) */
     -HUGE_VAL, /* der(Omega_2) */
     -HUGE_VAL, /* der(Omega_3) */
+    -HUGE_VAL, /* der(omega_r_1) */
+    -HUGE_VAL, /* der(omega_r_2) */
+    -HUGE_VAL, /* der(omega_r_3) */
+    -HUGE_VAL, /* der(omega_r_4) */
     -HUGE_VAL, /* T_1 */
     -HUGE_VAL, /* T_2 */
     -HUGE_VAL, /* T_3 */
@@ -623,6 +708,15 @@ static const double qw_real_max[QW_N_REAL] = {
     HUGE_VAL, /* g */
     1.0, /* dt_internal */
     1000000000000.0, /* max_substeps */
+    10.0, /* tau_up */
+    10.0, /* tau_down */
+    1000000000.0, /* omega_dot_max */
+    10000.0, /* omega_min */
+    10000.0, /* omega_max */
+    1.0, /* eta_1 */
+    1.0, /* eta_2 */
+    1.0, /* eta_3 */
+    1.0, /* eta_4 */
     HUGE_VAL, /* x0_1 */
     HUGE_VAL, /* x0_2 */
     HUGE_VAL, /* x0_3 */
@@ -666,6 +760,10 @@ static const double qw_real_max[QW_N_REAL] = {
     HUGE_VAL, /* Omega_1 */
     HUGE_VAL, /* Omega_2 */
     HUGE_VAL, /* Omega_3 */
+    HUGE_VAL, /* omega_r_1 */
+    HUGE_VAL, /* omega_r_2 */
+    HUGE_VAL, /* omega_r_3 */
+    HUGE_VAL, /* omega_r_4 */
     HUGE_VAL, /* der(x_1) */
     HUGE_VAL, /* der(x_2) */
     HUGE_VAL, /* der(x_3) */
@@ -684,6 +782,10 @@ static const double qw_real_max[QW_N_REAL] = {
     HUGE_VAL, /* der(Omega_1) */
     HUGE_VAL, /* der(Omega_2) */
     HUGE_VAL, /* der(Omega_3) */
+    HUGE_VAL, /* der(omega_r_1) */
+    HUGE_VAL, /* der(omega_r_2) */
+    HUGE_VAL, /* der(omega_r_3) */
+    HUGE_VAL, /* der(omega_r_4) */
     HUGE_VAL, /* T_1 */
     HUGE_VAL, /* T_2 */
     HUGE_VAL, /* T_3 */
@@ -722,7 +824,10 @@ static const double qw_real_max[QW_N_REAL] = {
     HUGE_VAL, /* omega_hover */
 };
 static const unsigned char qw_real_positive[QW_N_REAL] = {
-    1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+    1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+};
+static const unsigned char qw_real_tunable[QW_N_REAL] = {
+    1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
 };
 static const char *const qw_integer_name[QW_N_INTEGER] = {
     "inflow_failures",

@@ -3,9 +3,9 @@
 #define QW_VARIABLES3_H
 
 enum { QW3_FLOAT64 = 0, QW3_INT32, QW3_BOOLEAN, QW3_TIME };
-#define QW3_N_VARIABLES 47
-#define QW3_NX 18
-#define QW3_VR_TIME 44
+#define QW3_N_VARIABLES 55
+#define QW3_NX 22
+#define QW3_VR_TIME 52
 
 static const unsigned char qw3_type[QW3_N_VARIABLES] = {
     QW3_FLOAT64, /* m */
@@ -25,6 +25,12 @@ static const unsigned char qw3_type[QW3_N_VARIABLES] = {
     QW3_FLOAT64, /* g */
     QW3_FLOAT64, /* dt_internal */
     QW3_FLOAT64, /* max_substeps */
+    QW3_FLOAT64, /* tau_up */
+    QW3_FLOAT64, /* tau_down */
+    QW3_FLOAT64, /* omega_dot_max */
+    QW3_FLOAT64, /* omega_min */
+    QW3_FLOAT64, /* omega_max */
+    QW3_FLOAT64, /* eta */
     QW3_FLOAT64, /* x0 */
     QW3_FLOAT64, /* v0 */
     QW3_FLOAT64, /* R0 */
@@ -35,10 +41,12 @@ static const unsigned char qw3_type[QW3_N_VARIABLES] = {
     QW3_FLOAT64, /* v */
     QW3_FLOAT64, /* R */
     QW3_FLOAT64, /* Omega */
+    QW3_FLOAT64, /* omega_r */
     QW3_FLOAT64, /* der(x) */
     QW3_FLOAT64, /* der(v) */
     QW3_FLOAT64, /* der(R) */
     QW3_FLOAT64, /* der(Omega) */
+    QW3_FLOAT64, /* der(omega_r) */
     QW3_FLOAT64, /* T */
     QW3_FLOAT64, /* Q */
     QW3_FLOAT64, /* C_T */
@@ -74,33 +82,41 @@ static const unsigned qw3_first[QW3_N_VARIABLES] = {
     16, /* g */
     17, /* dt_internal */
     18, /* max_substeps */
-    19, /* x0 */
-    22, /* v0 */
-    25, /* R0 */
-    34, /* Omega0 */
-    37, /* omega */
-    41, /* vw */
-    44, /* x */
-    47, /* v */
-    50, /* R */
-    59, /* Omega */
-    62, /* der(x) */
-    65, /* der(v) */
-    68, /* der(R) */
-    77, /* der(Omega) */
-    80, /* T */
-    84, /* Q */
-    88, /* C_T */
-    92, /* lambda */
-    96, /* alpha */
-    100, /* F */
-    103, /* M */
-    106, /* Delta1 */
-    109, /* Delta2 */
-    112, /* inflow_residual */
-    113, /* C_T_prime */
-    114, /* C_TQ */
-    115, /* omega_hover */
+    19, /* tau_up */
+    20, /* tau_down */
+    21, /* omega_dot_max */
+    22, /* omega_min */
+    23, /* omega_max */
+    24, /* eta */
+    28, /* x0 */
+    31, /* v0 */
+    34, /* R0 */
+    43, /* Omega0 */
+    46, /* omega */
+    50, /* vw */
+    53, /* x */
+    56, /* v */
+    59, /* R */
+    68, /* Omega */
+    71, /* omega_r */
+    75, /* der(x) */
+    78, /* der(v) */
+    81, /* der(R) */
+    90, /* der(Omega) */
+    93, /* der(omega_r) */
+    97, /* T */
+    101, /* Q */
+    105, /* C_T */
+    109, /* lambda */
+    113, /* alpha */
+    117, /* F */
+    120, /* M */
+    123, /* Delta1 */
+    126, /* Delta2 */
+    129, /* inflow_residual */
+    130, /* C_T_prime */
+    131, /* C_TQ */
+    132, /* omega_hover */
     0, /* time */
     0, /* inflow_failures */
     0, /* aero */
@@ -123,6 +139,12 @@ static const unsigned qw3_count[QW3_N_VARIABLES] = {
     1, /* g */
     1, /* dt_internal */
     1, /* max_substeps */
+    1, /* tau_up */
+    1, /* tau_down */
+    1, /* omega_dot_max */
+    1, /* omega_min */
+    1, /* omega_max */
+    4, /* eta */
     3, /* x0 */
     3, /* v0 */
     9, /* R0 */
@@ -133,10 +155,12 @@ static const unsigned qw3_count[QW3_N_VARIABLES] = {
     3, /* v */
     9, /* R */
     3, /* Omega */
+    4, /* omega_r */
     3, /* der(x) */
     3, /* der(v) */
     9, /* der(R) */
     3, /* der(Omega) */
+    4, /* der(omega_r) */
     4, /* T */
     4, /* Q */
     4, /* C_T */
