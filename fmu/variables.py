@@ -73,8 +73,15 @@ PARAMETERS: list[Var] = [
     Var("C_D0", "param", "1", "blade profile drag coefficient (>= 0) [typical]", 0.008, min=0.0),
     Var("C_alpha", "param", "rad.s/m", "flapping-angle coefficient (>= 0) [order of magnitude]", 0.002, min=0.0),
     Var("K_beta", "param", "N.m/rad", "hub stiffness of the blade (>= 0) [order of magnitude]", 0.25, min=0.0),
-    Var("C_d", "param", "kg/m", "body drag coefficient, N/(m/s)^2 (>= 0) [order of magnitude]", 0.1, min=0.0,
-        tunable=True),
+    Var(
+        "C_d",
+        "param",
+        "kg/m",
+        "body drag coefficient, N/(m/s)^2 (>= 0) [order of magnitude]",
+        0.1,
+        min=0.0,
+        tunable=True,
+    ),
     Var("g", "param", "m/s2", "gravitational acceleration", 9.81, True),
     Var("dt_internal", "param", "s", "largest internal step of the Co-Simulation integrator", 1e-3, True, max=1.0),
     Var(
@@ -90,19 +97,70 @@ PARAMETERS: list[Var] = [
     # motors and rotor faults (docs/model.md section 9): first-order lag with separate up and down
     # time constants, a slew-rate limit and the speed limits of the ESC; zero time constants and no
     # slew limit are today's instant rotors (the paper's vehicle)
-    Var("tau_up", "param", "s", "motor time constant while speeding up (0: instant) [RotorPy, PX4 SIH]", 0.0,
-        min=0.0, max=10.0, tunable=True),
-    Var("tau_down", "param", "s", "motor time constant while slowing down (0: instant) [RotorS Iris]", 0.0,
-        min=0.0, max=10.0, tunable=True),
-    Var("omega_dot_max", "param", "rad/s2", "slew-rate limit of the rotor speed (0: no limit)", 0.0, min=0.0,
-        max=1e9, tunable=True),
-    Var("omega_min", "param", "rad/s", "lowest rotor speed the ESC runs (commands below are raised to it)", 0.0,
-        min=0.0, max=OMEGA_MAX, tunable=True),
-    Var("omega_max", "param", "rad/s", "highest rotor speed the ESC runs (commands above are cut to it)",
-        OMEGA_MAX, min=0.0, max=OMEGA_MAX, tunable=True),
-    *[Var(f"eta_{j}", "param", "1", f"efficiency of rotor {j} on its thrust, torque and hub moment "
-          "(1 nominal, 0 no load: a stopped or lost rotor)", 1.0, min=0.0, max=1.0, tunable=True)
-      for j in (1, 2, 3, 4)],
+    Var(
+        "tau_up",
+        "param",
+        "s",
+        "motor time constant while speeding up (0: instant) [RotorPy, PX4 SIH]",
+        0.0,
+        min=0.0,
+        max=10.0,
+        tunable=True,
+    ),
+    Var(
+        "tau_down",
+        "param",
+        "s",
+        "motor time constant while slowing down (0: instant) [RotorS Iris]",
+        0.0,
+        min=0.0,
+        max=10.0,
+        tunable=True,
+    ),
+    Var(
+        "omega_dot_max",
+        "param",
+        "rad/s2",
+        "slew-rate limit of the rotor speed (0: no limit)",
+        0.0,
+        min=0.0,
+        max=1e9,
+        tunable=True,
+    ),
+    Var(
+        "omega_min",
+        "param",
+        "rad/s",
+        "lowest rotor speed the ESC runs (commands below are raised to it)",
+        0.0,
+        min=0.0,
+        max=OMEGA_MAX,
+        tunable=True,
+    ),
+    Var(
+        "omega_max",
+        "param",
+        "rad/s",
+        "highest rotor speed the ESC runs (commands above are cut to it)",
+        OMEGA_MAX,
+        min=0.0,
+        max=OMEGA_MAX,
+        tunable=True,
+    ),
+    *[
+        Var(
+            f"eta_{j}",
+            "param",
+            "1",
+            f"efficiency of rotor {j} on its thrust, torque and hub moment "
+            "(1 nominal, 0 no load: a stopped or lost rotor)",
+            1.0,
+            min=0.0,
+            max=1.0,
+            tunable=True,
+        )
+        for j in (1, 2, 3, 4)
+    ],
     *_vec("x0", "param", "m", "initial position (inertial)", start=[0.0] * 3),
     *_vec("v0", "param", "m/s", "initial velocity (inertial)", start=[0.0] * 3),
     *[
@@ -151,8 +209,10 @@ STATES: list[Var] = [
     *_vec("v", "state", "m/s", "velocity (inertial)"),
     *[Var(n, "state", "1", f"attitude, entry {n[2:]} (body to inertial)") for n in _R_NAMES],
     *_vec("Omega", "state", "rad/s", "body angular velocity"),
-    *[Var(f"omega_r_{j}", "state", "rad/s", f"speed of rotor {j} (starts at its clipped command)")
-      for j in (1, 2, 3, 4)],
+    *[
+        Var(f"omega_r_{j}", "state", "rad/s", f"speed of rotor {j} (starts at its clipped command)")
+        for j in (1, 2, 3, 4)
+    ],
 ]
 
 _STATE_UNIT_DT = {"m": "m/s", "m/s": "m/s2", "1": "1/s", "rad/s": "rad/s2"}
