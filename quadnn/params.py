@@ -44,8 +44,17 @@ class Vehicle:
     K_beta: float = num(0.25, ge=0)  # N m/rad, hub stiffness [order of magnitude]
     C_d: float = num(0.1, ge=0)  # N/(m/s)^2, body drag [order of magnitude]
     g: float = num(9.81, gt=0)  # m/s^2
-    omega_min: float = num(0.0, ge=0)  # rad/s, motor limit
-    omega_max: float = num(1400.0, gt=0)  # rad/s, motor limit: ~2.5x hover thrust per rotor (hover ~881 rad/s)
+    omega_min: float = num(0.0, ge=0)  # rad/s, motor limit (the ESC's, in the plant; the allocation keeps inside it)
+    # rad/s, motor limit: ~2.5x hover thrust per rotor (hover ~881 rad/s); at most the FMU's input bound
+    omega_max: float = num(1400.0, gt=0, le=1e4)
+    # the motors (docs/model.md section 9, eq. motor): zero time constants and no slew limit are the
+    # paper's instant rotors; conf/vehicle/ presets with sourced constants turn the lag on
+    tau_up: float = num(0.0, ge=0, le=10)  # s, time constant while the rotor speeds up (0: instant)
+    tau_down: float = num(0.0, ge=0, le=10)  # s, time constant while it slows down (0: instant)
+    omega_dot_max: float = num(0.0, ge=0, le=1e9)  # rad/s^2, slew-rate limit (0: none)
+    # per-rotor efficiency on thrust, torque and hub moment: 1 nominal, 0 a rotor that gives no load
+    eta: tuple[float, float, float, float] = num((1.0, 1.0, 1.0, 1.0), ge=0, le=1, length=4,
+                                                 why="four rotor efficiencies in [0, 1]")  # fmt: skip
 
     def validate(self, prefix: str = "vehicle") -> None:
         check_fields(self, prefix)
@@ -53,11 +62,10 @@ class Vehicle:
             raise ConfigError(f"{prefix}.omega_min must be < omega_max ({self.omega_min} >= {self.omega_max})")
 
     def fmu_params(self) -> dict[str, float]:
+        """The FMU's parameters of this vehicle, by FMU name (``J`` -> ``J_11..J_33``, ``eta`` -> ``eta_1..4``)."""
         d = asdict(self)
-        J = d.pop("J")
-        d.pop("omega_min")
-        d.pop("omega_max")
-        return {**d, "J_11": J[0], "J_22": J[1], "J_33": J[2]}
+        J, eta = d.pop("J"), d.pop("eta")
+        return {**d, "J_11": J[0], "J_22": J[1], "J_33": J[2], **{f"eta_{j + 1}": e for j, e in enumerate(eta)}}
 
 
 @dataclass(frozen=True)

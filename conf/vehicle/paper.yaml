@@ -17,3 +17,9 @@ C_d: 0.1
 g: 9.81
 omega_min: 0.0
 omega_max: 1400.0
+# motors (docs/model.md section 9): the paper's rotors are instant; the presets paper_motors and
+# iris_motors set sourced time constants
+tau_up: 0.0
+tau_down: 0.0
+omega_dot_max: 0.0
+eta: [1.0, 1.0, 1.0, 1.0]
