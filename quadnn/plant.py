@@ -250,9 +250,15 @@ class Plant:
             self._call(self._fmu.setReal, list(self._vr_array(list(values))), list(map(float, values.values())))
 
     def _initialise(self, t0: float) -> None:
-        self._call(self._fmu.setupExperiment, startTime=t0)
-        self._call(self._fmu.enterInitializationMode)
-        self._call(self._fmu.exitInitializationMode)
+        """Initialise with the rotors commanded at this vehicle's hover speed: a rotor starts at its
+        command (docs/model.md section 9), so a vehicle with motor lag starts in trim."""
+        fmu = self._fmu
+        self._call(fmu.setupExperiment, startTime=t0)
+        self._call(fmu.enterInitializationMode)
+        hover = self._call(fmu.getReal, [self.variables["omega_hover"].valueReference])[0]
+        self._call(fmu.setReal, [self.variables[n].valueReference for n in layout.INPUTS[layout.IN["omega"]]],
+                   [hover] * 4)  # fmt: skip
+        self._call(fmu.exitInitializationMode)
 
     def _read(self) -> np.ndarray:
         """All outputs into ``out`` (the FMU's values now)."""
@@ -304,6 +310,14 @@ class Plant:
         self._check(self._set_real(self._comp, self._vr_in, len(self._vr_in), self._in_ptr), "fmi2SetReal")
         self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
         return self.out
+
+    def set(self, values: Mapping[str, float]) -> np.ndarray:
+        """Set tunable parameters (``m``, ``J_11``, ``eta_3``, ``tau_up``, ...; docs/model.md section 9)
+        between steps through ``fmi2SetReal``; they act from the next step. Returns ``out`` re-read
+        (the diagnostics at the new values). Raises :class:`PlantError` with the FMU's message for a
+        fixed or unknown name or a value out of range, and then changes nothing."""
+        self._set_parameters(values)
+        return self._read()
 
     def get(self, names: Sequence[str]) -> np.ndarray:
         """Read any Real variables by name (slow path, for parameters and checks)."""
@@ -592,6 +606,12 @@ class BatchPlant:
         self.time = 0.0
         self.set_active(np.ones(self.n, dtype=bool))
         self._gather_outputs()
+        return self.out
+
+    def set(self, values: Mapping[str, float], vehicles: Sequence[int] | None = None) -> np.ndarray:
+        """:meth:`Plant.set` on ``vehicles`` (default: all), e.g. a timed event; returns ``out``."""
+        for i in range(self.n) if vehicles is None else vehicles:
+            self.out[i] = self.plants[i].set(values)  # the instance's outputs now (the batch's are newer)
         return self.out
 
     def fork(self, snapshot: bytes) -> np.ndarray:

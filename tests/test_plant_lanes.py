@@ -69,6 +69,14 @@ def test_lanes_with_mixed_parameters_and_substeps(fmu_path):
     assert _fly(params, fmu_path) <= 1e-12
 
 
+def test_lanes_with_motor_lag_slew_limits_and_faults(fmu_path):
+    # eq. motor on every lane (random commands +-30 % of hover: the lag and the slew limit bind, up
+    # and down) and a weak rotor; the lanes call the scalar motor model, so equality is to the bit
+    lag = {"tau_up": 0.03, "tau_down": 0.05, "omega_dot_max": 2e4, "eta_2": 0.6}
+    params = [lag] * 8 + [{}] * 2 + [{"tau_up": 0.01, "omega_min": 200.0}]
+    assert _fly(params, fmu_path) == 0.0
+
+
 def test_lanes_beyond_the_sine_polynomial(fmu_path):
     # the lanes whose sin/cos arguments pass pi/4 take libm's values, as qw_step does. Asserted to
     # the bit: the polynomial is still within an ulp or so at ~1 rad, so only equality tells a lane
