@@ -519,6 +519,16 @@ def py_names() -> str:
         return "(\n" + "".join(f"    {json.dumps(v.name)},\n" for v in vs) + ")"
 
     units = "".join(f"    {json.dumps(v.name)}: {json.dumps(v.unit)},\n" for v in REALS + INTEGERS + BOOLEANS)
+
+    def bound(x: float | None, default: float) -> str:
+        v = float(default if x is None else x)
+        return repr(v) if math.isfinite(v) else f'float("{v}")'
+
+    tunable = "".join(
+        f"    {json.dumps(v.name)}: ({bound(v.min, -math.inf)}, {bound(v.max, math.inf)}, {v.positive}),\n"
+        for v in PARAMETERS
+        if v.tunable
+    )
     members = {v.name: "".join(f"        {json.dumps(m.name)},\n" for m in v.members) for v in variables3() if v.dims}
     arrays = "".join(f"    {json.dumps(name)}: (\n{ms}    ),\n" for name, ms in members.items())
     return (
@@ -529,6 +539,8 @@ def py_names() -> str:
         f"#: the diagnostic outputs the loop reads after the states\nDIAGNOSTICS = {names(OUTPUTS)}\n"
         f"#: the FMU's inputs, in the order of one row of the input array\nINPUTS = {names(INPUTS)}\n"
         f"#: unit of every FMU variable (FMI unit names)\nUNITS = {{\n{units}}}\n"
+        "#: the tunable parameters (set between steps, e.g. by timed events) -> (min, max, must be > 0)\n"
+        f"TUNABLE = {{\n{tunable}}}\n"
         "#: FMI 3.0 (QuadrotorWind3.fmu): each array variable -> the FMI 2.0 scalars it holds, in order\n"
         f"ARRAYS_3 = {{\n{arrays}}}\n"
     )

@@ -212,6 +212,23 @@ UNITS = {
     "inflow_failures": "",
     "aero": "",
 }
+#: the tunable parameters (set between steps, e.g. by timed events) -> (min, max, must be > 0)
+TUNABLE = {
+    "m": (float("-inf"), float("inf"), True),
+    "J_11": (float("-inf"), float("inf"), True),
+    "J_22": (float("-inf"), float("inf"), True),
+    "J_33": (float("-inf"), float("inf"), True),
+    "C_d": (0.0, float("inf"), False),
+    "tau_up": (0.0, 10.0, False),
+    "tau_down": (0.0, 10.0, False),
+    "omega_dot_max": (0.0, 1000000000.0, False),
+    "omega_min": (0.0, 10000.0, False),
+    "omega_max": (0.0, 10000.0, False),
+    "eta_1": (0.0, 1.0, False),
+    "eta_2": (0.0, 1.0, False),
+    "eta_3": (0.0, 1.0, False),
+    "eta_4": (0.0, 1.0, False),
+}
 #: FMI 3.0 (QuadrotorWind3.fmu): each array variable -> the FMI 2.0 scalars it holds, in order
 ARRAYS_3 = {
     "J": (

@@ -47,6 +47,8 @@ _DESCRIPTIONS = {
     "job": "the job's number in its sweep (Hydra's job.num; -1: a grid job that never started)",
     "swept_keys": "the config keys the sweep varies",
     "vehicle": "index of the vehicle in its batch",
+    "events": "the config's timed plant changes (quadnn.events), one JSON object each",
+    "events_applied": "the events as they took effect: period start times (s) and the values set, JSON",
 }
 
 
@@ -56,6 +58,8 @@ def unit(column: str) -> str | None:
         return _EXACT[column]
     if column.startswith("vehicle."):
         return PLANT_UNITS.get(column[len("vehicle.") :])
+    if column.startswith("plant_"):  # a tunable parameter in force per row (timed events)
+        return PLANT_UNITS.get(column[len("plant_") :])
     if column in PLANT_UNITS and PLANT_UNITS[column]:
         return PLANT_UNITS[column]
     for prefix, u in _PREFIX:
@@ -66,4 +70,6 @@ def unit(column: str) -> str | None:
 
 def description(column: str) -> str | None:
     """What a column covers where its name does not say it (e.g. metrics after the transient)."""
+    if column.startswith("plant_"):
+        return f"the plant's {column[len('plant_') :]} in force over the period starting at t (timed events)"
     return _DESCRIPTIONS.get(column)

@@ -19,6 +19,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from quadnn import stability
+from quadnn.events import Event, EventSchedule, schedule
 from quadnn.flapping import check_flyable
 from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimParams, Vehicle
 from quadnn.plugins import import_plugins
@@ -220,6 +221,7 @@ class Config:
     figures: bool = True  # write the per-run figures
     plugins: list[str] = field(default_factory=list)  # modules (or .py files) imported first: user registrations
     stability: Assumptions = field(default_factory=Assumptions)  # Prop. 2's given constants (quadnn.stability)
+    events: list[Event] = field(default_factory=list)  # timed plant changes (quadnn.events): faults, payloads
 
 
 def schema() -> DictConfig:
@@ -277,6 +279,7 @@ class Run:
     wind: WindModel
     plant: PlantSpec
     stability: tuple = ()  # quadnn.stability rows for the built parts, computed once by build() (empty: not covered)
+    events: EventSchedule = field(default_factory=EventSchedule)  # cfg.events on the period grid, validated
 
     @property
     def name(self) -> str:
@@ -302,7 +305,9 @@ def build(cfg: DictConfig | Config) -> Run:
     trajectory = c.trajectory.build(c.sim.duration)
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
-    run = Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi))
+    events = schedule(c.events, c.sim.duration, c.sim.rate, params)
+    run = Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi),
+              events=events)  # fmt: skip
     c.stability.validate()
     if stability.applies(run) is None:  # the paper's conditions on c1, c2 (eqs. c10, c20), before anything flies
         run = dataclasses.replace(run, stability=tuple(stability.check(run, c.stability)))

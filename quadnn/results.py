@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: the metrics every summary row has; ``final_norm_<weight><i>`` columns follow from the
 #: controller's approximators (none for the plain geometric controller)
 METRICS = ["rmse_ex", "max_ex", "rmse_eR", "max_eR", "rmse_ex_all", "saturation_share", "t_end", "real_time_factor",
-           "build_time", "graph_sha256"]  # fmt: skip
+           "build_time", "graph_sha256", "events_applied"]  # fmt: skip
 
 
 def git_revision() -> str:

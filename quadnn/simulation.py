@@ -138,12 +138,14 @@ class Flight:
         self.col = self.recorder.col
         self.active_stale = False  # the plant steps exactly the vehicles still flying
         self.timing = Timing(build=self.control.build_seconds)
+        self.events, self._events_done = run.events, -1  # the last period whose events were applied
         self.setup_seconds = time.perf_counter() - t0 - self.control.build_seconds
 
     def step(self, k: int) -> bool:
         """Period ``k``: control, check, log, and (unless it is the last row) advance the plant.
         Returns False when the flight is over (last row, or no vehicle left flying)."""
         t, plant, mon, rec, tm = k * self.dt, self.plant, self.monitor, self.recorder, self.timing
+        self._apply_events(k)
         vw = self.wind(k, t)  # (B, 3), also at the last row, so every logged row has its wind
         c0 = time.perf_counter()
         xd, b1d = self.run.trajectory(t)
@@ -178,6 +180,21 @@ class Flight:
         tm.steps += 1
         return True
 
+    def _apply_events(self, k: int) -> None:
+        """The events that act from period ``k`` (quadnn.events), once, on the vehicles still flying,
+        before the period's control: its log row holds the state at ``t_k`` and the new parameters."""
+        if not self.events or k <= self._events_done:
+            return
+        self._events_done = k
+        values = self.events.at(k)
+        if values:
+            alive = np.flatnonzero(self.monitor.alive)
+            try:
+                self.plant.set(values, alive)
+            except PlantError as exc:  # refused by the FMU (validated before flight: not expected)
+                self.monitor.stop(alive, k * self.dt, f"plant: event at period {k}: {exc}"[:300])
+                self.active_stale = True
+
     def _plant_failed(self, exc: PlantError, t: float, block: np.ndarray) -> None:
         """Stop the vehicles the plant failed on in the period from ``t``."""
         self.monitor.stop(exc.vehicles, t + self.dt, f"plant: {exc}"[:300])
@@ -210,7 +227,9 @@ class Flight:
             while k <= self.n_steps:
                 k_from = k
                 if loop is not None and k < self.n_steps and loop.applies():
-                    done, why = loop.fly(k, min(WINDOW, self.n_steps - k))
+                    self._apply_events(k)
+                    nxt = self.events.next_from(k + 1)  # a window ends before the next event's period
+                    done, why = loop.fly(k, min(WINDOW, self.n_steps - k, (nxt - k) if nxt is not None else WINDOW))
                     k += done
                     if why == 2:  # the plant failed in period k: as step() reports it
                         self._plant_failed(self.plant.failure(), k * self.dt, loop.block)
@@ -228,7 +247,10 @@ class Flight:
         if bar is not None:
             bar.close()
         self.timing.total = time.perf_counter() - wall0 + self.setup_seconds
-        return FlightResult(self.recorder.timeseries(self.B), self.summary(), self.timing)
+        series = self.recorder.timeseries(self.B)
+        if series is not None and self.events:  # the parameters in force per row (one column per name set)
+            series = series.assign(**self.events.columns(series["t"].to_numpy(), self.run.plant.params))
+        return FlightResult(series, self.summary(), self.timing)
 
     def summary(self) -> pd.DataFrame:
         """One row per vehicle: status, reason, end time, metrics, timing."""
@@ -244,6 +266,7 @@ class Flight:
             "build_time": self.timing.build,
             "graph_sha256": self.control.graph_sha256,
             "real_time_factor": self.run.sim.duration / total if total > 0 else np.inf,
+            "events_applied": self.events.describe() if self.events else "[]",
         })  # fmt: skip
 
 

@@ -21,6 +21,7 @@ def make_run(
     aero: bool = True,
     options: dict | None = None,
     acceleration: str = "measured",
+    events: list | None = None,
 ) -> Run:
     """``build`` of a Config with these parts; ``trajectory`` and ``wind`` objects replace the built ones."""
     cfg = Config(
@@ -31,6 +32,7 @@ def make_run(
         network=network or NetworksParams(),
         sim=sim or SimParams(),
         plant=PlantConf(aero=aero),
+        events=list(events or []),
     )
     run = build(cfg)
     return dataclasses.replace(run, trajectory=trajectory or run.trajectory, wind=wind or run.wind)

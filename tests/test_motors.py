@@ -77,7 +77,9 @@ def test_the_vertical_velocity_under_lag_converges_to_its_closed_form_at_fourth_
             c = w0 + 200.0
             v3 = _steps(p, c, int(round(T / H)))[-1, W["v_3"]]
         e = c - w0
-        integral = c * c * T - 2 * c * e * tau * (1 - math.exp(-T / tau)) + e * e * tau / 2 * (1 - math.exp(-2 * T / tau))
+        integral = (
+            c * c * T - 2 * c * e * tau * (1 - math.exp(-T / tau)) + e * e * tau / 2 * (1 - math.exp(-2 * T / tau))
+        )
         exact = g * T - 4 * C / m * integral
         errs.append(abs(v3 - exact))
     assert errs[0] < 1e-9 * abs(exact)  # CF4 at 2 ms: its local error on exp(-t / 30 ms) is tiny

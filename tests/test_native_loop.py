@@ -238,3 +238,20 @@ def test_a_batch_in_which_some_vehicles_stop_flies_as_the_python_loop_flies_it()
     status = nat.summary.status
     assert (status == "diverged").sum() == 1 and nat.summary.t_end.min() == pytest.approx(0.756)
     assert nat.timing.native_steps == 378
+
+
+@pytest.mark.slow
+def test_events_and_motor_lag_fly_bit_for_bit_in_the_native_loop():
+    # a lagged vehicle with a rotor fault at 0.3 s and a payload at 0.5 s: the C loop's windows end at
+    # each event's period, the event is set through the plant's public set, and the flight is the
+    # Python loop's to the bit, every period still flown in C
+    from quadnn.events import Event
+
+    sim = SimParams(duration=0.9, transient=0.2, backend="compiled", log_every=1, seed=5)
+    events = [Event(t=0.3, set={"eta_3": 0.7}), Event(t=0.5, set={"m": 5.2, "J_33": 0.16})]
+    run = make_run("adaptive", trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim,
+                   vehicle=Vehicle(tau_up=0.05, tau_down=0.05), events=events)  # fmt: skip
+    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    assert nat.timing.native_steps == 450
+    _assert_same(ref, nat)
+    assert (nat.timeseries["plant_m"].iloc[250:] == 5.2).all() and nat.timeseries["plant_m"].iloc[249] == 4.34
