@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorWind"
-  guid="{a99e7bee-2c2e-5c6a-9d29-45e79d784832}"
+  guid="{d48c58e6-5ec0-57c1-b365-b5340207d7ed}"
   description="Quadrotor on SE(3) with a blade-element wind model (Bisheban and Lee)"
   generationTool="quadnn fmu/variables.py"
   variableNamingConvention="flat"
@@ -72,7 +72,7 @@
     <!-- 21 --><ScalarVariable name="tau_down" valueReference="20" description="motor time constant while slowing down (0: instant) [RotorS Iris]" causality="parameter" variability="tunable" initial="exact"><Real unit="s" start="0.0" min="0.0" max="10.0"/></ScalarVariable>
     <!-- 22 --><ScalarVariable name="omega_dot_max" valueReference="21" description="slew-rate limit of the rotor speed (0: no limit)" causality="parameter" variability="tunable" initial="exact"><Real unit="rad/s2" start="0.0" min="0.0" max="1000000000.0"/></ScalarVariable>
     <!-- 23 --><ScalarVariable name="omega_min" valueReference="22" description="lowest rotor speed the ESC runs (commands below are raised to it)" causality="parameter" variability="tunable" initial="exact"><Real unit="rad/s" start="0.0" min="0.0" max="10000.0"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="omega_max" valueReference="23" description="highest rotor speed the ESC runs (commands above are cut to it)" causality="parameter" variability="tunable" initial="exact"><Real unit="rad/s" start="10000.0" min="0.0" max="10000.0"/></ScalarVariable>
+    <!-- 24 --><ScalarVariable name="omega_max" valueReference="23" description="highest rotor speed the ESC runs (commands above are cut to it) [the paper vehicle's motor limit]" causality="parameter" variability="tunable" initial="exact"><Real unit="rad/s" start="1400.0" min="0.0" max="10000.0"/></ScalarVariable>
     <!-- 25 --><ScalarVariable name="eta_1" valueReference="24" description="efficiency of rotor 1 on its thrust, torque and hub moment (1 nominal, 0 no load: a stopped or lost rotor)" causality="parameter" variability="tunable" initial="exact"><Real unit="1" start="1.0" min="0.0" max="1.0"/></ScalarVariable>
     <!-- 26 --><ScalarVariable name="eta_2" valueReference="25" description="efficiency of rotor 2 on its thrust, torque and hub moment (1 nominal, 0 no load: a stopped or lost rotor)" causality="parameter" variability="tunable" initial="exact"><Real unit="1" start="1.0" min="0.0" max="1.0"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="eta_3" valueReference="26" description="efficiency of rotor 3 on its thrust, torque and hub moment (1 nominal, 0 no load: a stopped or lost rotor)" causality="parameter" variability="tunable" initial="exact"><Real unit="1" start="1.0" min="0.0" max="1.0"/></ScalarVariable>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorWind" instantiationToken="{a99e7bee-2c2e-5c6a-9d29-45e79d784832}"
+<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorWind" instantiationToken="{d48c58e6-5ec0-57c1-b365-b5340207d7ed}"
   description="Quadrotor on SE(3) with a blade-element wind model (Bisheban and Lee), FMI 3.0"
   generationTool="quadnn fmu/variables.py" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="QuadrotorWind3" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
@@ -53,7 +53,7 @@
     <Float64 name="tau_down" valueReference="18" causality="parameter" variability="tunable" description="motor time constant while slowing down (0: instant) [RotorS Iris]" unit="s" min="0.0" max="10.0" start="0.0"/>
     <Float64 name="omega_dot_max" valueReference="19" causality="parameter" variability="tunable" description="slew-rate limit of the rotor speed (0: no limit)" unit="rad/s2" min="0.0" max="1000000000.0" start="0.0"/>
     <Float64 name="omega_min" valueReference="20" causality="parameter" variability="tunable" description="lowest rotor speed the ESC runs (commands below are raised to it)" unit="rad/s" min="0.0" max="10000.0" start="0.0"/>
-    <Float64 name="omega_max" valueReference="21" causality="parameter" variability="tunable" description="highest rotor speed the ESC runs (commands above are cut to it)" unit="rad/s" min="0.0" max="10000.0" start="10000.0"/>
+    <Float64 name="omega_max" valueReference="21" causality="parameter" variability="tunable" description="highest rotor speed the ESC runs (commands above are cut to it) [the paper vehicle's motor limit]" unit="rad/s" min="0.0" max="10000.0" start="1400.0"/>
     <Float64 name="eta" valueReference="22" causality="parameter" variability="tunable" description="efficiency of rotors 1..4 on its thrust, torque and hub moment (1 nominal, 0 no load: a stopped or lost rotor)" unit="1" min="0.0" max="1.0" start="1.0 1.0 1.0 1.0"><Dimension start="4"/></Float64>
     <Float64 name="x0" valueReference="23" causality="parameter" variability="fixed" description="initial position (inertial)" unit="m" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>
     <Float64 name="v0" valueReference="24" causality="parameter" variability="fixed" description="initial velocity (inertial)" unit="m/s" start="0.0 0.0 0.0"><Dimension start="3"/></Float64>

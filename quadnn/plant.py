@@ -404,18 +404,29 @@ class Plant3(Plant):
                     "fmi3GetFloat64")  # fmt: skip
         return self.out
 
-    def _set_parameters(self, values: Mapping[str, float]) -> None:
-        """Scalar names (m, J_11, R0_12) into the FMU's variables, arrays filled from their start values."""
+    def _set_parameters(self, values: Mapping[str, float], current: bool = False) -> None:
+        """Scalar names (m, J_11, R0_12) into the FMU's variables, arrays filled from their start values
+        (``current``: from their values now, so that setting ``eta_2`` keeps an earlier ``eta_3``)."""
         arrays: dict[str, list[float]] = {}
         for name, val in values.items():
             group, k = self._owner[name]
-            arrays.setdefault(group, self.start_values(group))[k] = float(val)
+            if group not in arrays:
+                members = self._members[group]
+                arrays[group] = [float(x) for x in self.get(members)] if current else self.start_values(group)
+            arrays[group][k] = float(val)
         for group, vals in arrays.items():
             self._call(self._fmu.setFloat64, [self.variables[group].valueReference], vals)
 
+    def set(self, values: Mapping[str, float]) -> np.ndarray:
+        self._set_parameters(values, current=True)
+        return self._read()
+
     def _initialise(self, t0: float) -> None:
-        self._call(self._fmu.enterInitializationMode, startTime=t0)
-        self._call(self._fmu.exitInitializationMode)
+        fmu = self._fmu
+        self._call(fmu.enterInitializationMode, startTime=t0)
+        hover = self.get(["omega_hover"])[0]  # the rotors start at this vehicle's hover command (Plant)
+        self._call(fmu.setFloat64, [self.variables["omega"].valueReference], [hover] * 4)
+        self._call(fmu.exitInitializationMode)
 
     def start_values(self, name: str) -> list[float]:
         """A variable's start values (one per member)."""

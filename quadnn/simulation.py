@@ -190,7 +190,7 @@ class Flight:
         if values:
             alive = np.flatnonzero(self.monitor.alive)
             try:
-                self.plant.set(values, alive)
+                self.plant.set(values, alive.tolist())
             except PlantError as exc:  # refused by the FMU (validated before flight: not expected)
                 self.monitor.stop(alive, k * self.dt, f"plant: event at period {k}: {exc}"[:300])
                 self.active_stale = True

@@ -21,9 +21,14 @@ from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import quoteattr
 
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from quadnn import config as qconfig
 from quadnn import layout
 from quadnn._layout_names import UNITS
 from quadnn.conf import CONF_DIR
+from quadnn.params import Vehicle
 
 NS = (
     'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
@@ -34,18 +39,15 @@ DEFAULT_PRESET = "paper"
 
 
 def vehicle_presets() -> dict[str, dict[str, float]]:
-    """Preset name -> FMU parameter values, from ``conf/vehicle/*.yaml`` over the dataclass defaults."""
-    from omegaconf import OmegaConf
-
-    from quadnn.params import Vehicle
-
+    """Preset name -> FMU parameter values: each ``conf/vehicle/<preset>.yaml`` composed as
+    ``vehicle=<preset>`` is (its defaults list included: presets build on ``paper``)."""
+    qconfig.register()
     out = {}
-    for path in sorted(Path(CONF_DIR, "vehicle").glob("*.yaml")):
-        node: Any = OmegaConf.to_container(OmegaConf.load(path)) or {}
-        given: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in dict(node).items()}
-        vehicle = Vehicle(**given)
-        vehicle.validate(f"conf/vehicle/{path.name}")
-        out[path.stem] = vehicle.fmu_params()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        for path in sorted(Path(CONF_DIR, "vehicle").glob("*.yaml")):
+            vehicle: Vehicle = OmegaConf.to_object(compose("config", overrides=[f"vehicle={path.stem}"]).vehicle)  # type: ignore[assignment]
+            vehicle.validate(f"conf/vehicle/{path.name}")
+            out[path.stem] = vehicle.fmu_params()
     return out
 
 

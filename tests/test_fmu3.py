@@ -83,3 +83,23 @@ def test_the_fmi_switch_is_checked():
 def test_an_fmi3_fmu_given_by_path_is_accepted(fmu3):
     run = build(Config(plant=PlantConf(fmu=str(fmu3)), sim=SimParams(duration=0.1, transient=0.0)))
     assert fly(run).summary["status"].iloc[0] == "ok"
+
+
+def test_fmi3_flies_motor_lag_and_mid_run_parameter_sets_as_fmi2(fmu3):
+    # the tunable parameters through fmi3SetFloat64 between steps: two events on the eta array keep each
+    # other (the array is filled from its current values); bit for bit the FMI 2.0 FMU's flight
+    lag = {"tau_up": 0.04, "tau_down": 0.02, "omega_dot_max": 5e3}
+    with Plant(default_fmu_path(2), params=lag) as p2, Plant3(fmu3, params=lag) as p3:
+        outs = []
+        for p in (p2, p3):
+            p.reset()
+            rows = []
+            for k in range(60):
+                if k == 10:
+                    p.set({"eta_3": 0.7})
+                if k == 30:
+                    p.set({"eta_2": 0.9, "m": 5.0})
+                rows.append(p.step([950.0, 900.0, 800.0, 990.0], [3.0, 0.0, 0.0], 0.01).copy())
+            outs.append(np.array(rows))
+        assert p3.get([f"eta_{j}" for j in "1234"]).tolist() == [1.0, 0.9, 0.7, 1.0]
+    np.testing.assert_array_equal(outs[1], outs[0])

@@ -89,7 +89,7 @@ def test_the_vertical_velocity_under_lag_converges_to_its_closed_form_at_fourth_
 def test_zero_time_constants_are_the_instant_rotors_bit_for_bit(fmu_path):
     # explicit zeros equal the defaults and the command equals the rotor speed after each step
     rng = np.random.default_rng(3)
-    om = 880 + 200 * rng.normal(size=(30, 4))
+    om = (880 + 200 * rng.normal(size=(30, 4))).clip(0.0, 1400.0)  # inside the ESC range
     vw = 5 * rng.normal(size=(30, 3))
     runs = []
     for params in ({}, {"tau_up": 0.0, "tau_down": 0.0, "omega_dot_max": 0.0}):
@@ -182,7 +182,7 @@ def test_tunable_parameters_act_from_the_next_step_and_fixed_ones_are_refused(fm
             p.set({"r_p": 0.2})
         with pytest.raises(PlantError, match="omega_min = 1000 must be <= omega_max = 900"):
             p.set({"omega_max": 900.0, "omega_min": 1000.0})
-        assert p.get(["omega_max", "omega_min"]).tolist() == [1e4, 0.0]  # a refused set changes nothing
+        assert p.get(["omega_max", "omega_min"]).tolist() == [1400.0, 0.0]  # a refused set changes nothing
 
 
 @pytest.mark.parametrize(
@@ -206,3 +206,42 @@ def test_the_model_description_declares_the_rotor_states(fmu_path):
     assert md.numberOfContinuousStates == 22
     assert by["der(omega_r_2)"].derivative is by["omega_r_2"]
     assert by["tau_up"].variability == "tunable" and by["r_p"].variability == "fixed"
+
+
+def test_libcosim_flies_the_lagged_fmu_through_a_mid_run_parameter_set(fmu_path):
+    # libcosim (another importer): motor lag from the initial values, and a rotor fault set by its override
+    # manipulator after 10 steps (fmi2SetReal of a tunable parameter between steps); fmpy with
+    # Plant.set at the same step is the reference (same binary, same arithmetic)
+    cosim = pytest.importorskip("libcosimpy.CosimExecution")
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    md = read_model_description(str(fmu_path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    with Plant(fmu_path, params={"tau_up": 0.05, "tau_down": 0.05}) as p:
+        w0 = p.reset()[OMR][0]
+        ref = []
+        for k in range(30):
+            if k == 10:
+                p.set({"eta_2": 0.5})
+            ref.append(p.step([w0 + 100.0] * 4, [2.0, 0.0, 0.0], 0.01)[: layout.N_STATES].copy())
+    ex = cosim.CosimExecution.from_step_size(step_size=int(1e7))  # 10 ms
+    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmu_path), instance_name="quadrotor"))
+    obs, man = CosimObserver.create_last_value(), CosimManipulator.create_override()
+    ex.add_observer(obs)
+    ex.add_manipulator(manipulator=man)
+    for name, value in [("tau_up", 0.05), ("tau_down", 0.05), *[(f"omega_{j}", w0) for j in "1234"], ("vw_1", 2.0)]:
+        ex.real_initial_value(idx, vr[name], float(value))
+    refs = [vr[n] for n in layout.STATES]
+    got = []
+    for k in range(30):
+        if k == 0:
+            man.slave_real_values(idx, [vr[f"omega_{j}"] for j in "1234"], [w0 + 100.0] * 4)
+        if k == 10:
+            man.slave_real_values(idx, [vr["eta_2"]], [0.5])
+        assert ex.step(1)
+        got.append(obs.last_real_values(idx, refs))
+    got, ref = np.array(got), np.array(ref)
+    assert abs(got[-1, W["Omega_1"]]) > 1e-2  # the fault on rotor 2 rolls the vehicle: not a trivial agreement
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)

@@ -146,7 +146,7 @@ enum {
 #define VRB_aero 0
 #define QW_N_BOOLEAN 1
 
-#define QW_GUID "{a99e7bee-2c2e-5c6a-9d29-45e79d784832}"
+#define QW_GUID "{d48c58e6-5ec0-57c1-b365-b5340207d7ed}"
 enum { QW_PARAM = 0, QW_INPUT, QW_STATE, QW_DERIVATIVE, QW_OUTPUT, QW_CALCULATED };
 static const double qw_real_start[QW_N_REAL] = {
     4.34, /* m */
@@ -172,7 +172,7 @@ static const double qw_real_start[QW_N_REAL] = {
     0.0, /* tau_down */
     0.0, /* omega_dot_max */
     0.0, /* omega_min */
-    10000.0, /* omega_max */
+    1400.0, /* omega_max */
     1.0, /* eta_1 */
     1.0, /* eta_2 */
     1.0, /* eta_3 */
