@@ -18,7 +18,6 @@ import sys
 import tempfile
 import zipfile
 from pathlib import Path
-from typing import Any
 from xml.sax.saxutils import quoteattr
 
 from hydra import compose, initialize_config_dir
