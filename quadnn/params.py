@@ -21,6 +21,7 @@ __all__ = [
     "NetworkParams",
     "NetworksParams",
     "ControllerParams",
+    "ControllerModel",
     "SimParams",
 ]
 
@@ -166,6 +167,23 @@ class NetworksParams:
 
 
 @dataclass(frozen=True)
+class ControllerModel:
+    """The vehicle as the controller and its allocation believe it (docs/model.md section 3). A field
+    left None takes the vehicle's own value (for ``C_T_prime``, ``C_TQ``: the hover closed form of
+    the vehicle's rotors, the FMU's ``C_T_prime``/``C_TQ``); a value is a model error, e.g.
+    ``vehicle.m=5.0 controller.model.m=4.34``. Nothing is read back from the plant."""
+
+    m: float | None = num(None, gt=0)  # kg
+    J: tuple[float, float, float] | None = num(None, gt=0, length=3, why="three inertias > 0, kg m^2")
+    d_h: float | None = num(None, gt=0)  # m, rotor arm
+    C_T_prime: float | None = num(None, gt=0)  # N s^2/rad^2, rotor thrust per speed squared (eq. E3)
+    C_TQ: float | None = num(None, gt=0)  # m, reaction torque per thrust (eq. E4)
+
+    def validate(self, prefix: str = "controller.model") -> None:
+        check_fields(self, prefix, skip_none=True)
+
+
+@dataclass(frozen=True)
 class ControllerParams:
     """Controller choice, the geometric gains every controller here shares, and the controller's own keys.
 
@@ -180,6 +198,7 @@ class ControllerParams:
     allocation: str = "desaturate"  # desaturate (give up yaw, then roll/pitch; keep thrust) | clip (per rotor)
     gains: GeometricGains = field(default_factory=GeometricGains)
     options: Any = field(default_factory=dict)  # the controller's own keys (conf/controller/<name>.yaml)
+    model: ControllerModel = field(default_factory=ControllerModel)  # what it believes of the vehicle
 
     def validate(self, prefix: str = "controller") -> None:
         from quadnn.controllers import CONTROLLERS
@@ -193,6 +212,7 @@ class ControllerParams:
             if getattr(self, key) not in allowed:
                 raise ConfigError(f"{prefix}.{key} = {getattr(self, key)!r}: allowed {list(allowed)}")
         self.gains.validate(f"{prefix}.gains")
+        self.model.validate(f"{prefix}.model")
 
     def resolve(self, sim: SimParams | None = None, prefix: str = "controller") -> ControllerParams:
         """Validated, with ``options`` as the controller's ``Options`` dataclass (checked against

@@ -72,11 +72,12 @@ def check_value(value: Any, rng: Range, key: str) -> None:
         raise ConfigError(f"{key} = {value!r}: {rng.text()}")
 
 
-def check_fields(obj: Any, prefix: str) -> None:
-    """Check every field of dataclass ``obj`` that declares a range."""
+def check_fields(obj: Any, prefix: str, skip_none: bool = False) -> None:
+    """Check every field of dataclass ``obj`` that declares a range (``skip_none``: a field that is
+    None, meaning "not given", passes)."""
     for f in fields(obj):
         rng = f.metadata.get("range")
-        if rng is not None:
+        if rng is not None and not (skip_none and getattr(obj, f.name) is None):
             check_value(getattr(obj, f.name), rng, f"{prefix}.{f.name}")
 
 

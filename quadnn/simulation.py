@@ -31,6 +31,7 @@ import torch
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import Run
 from quadnn.controllers import make_controller
+from quadnn.controllers.model import believed
 from quadnn.monitor import DivergenceMonitor
 from quadnn.native_loop import WINDOW, WindAhead, native_loop
 from quadnn.params import check_log_memory
@@ -116,8 +117,7 @@ class Flight:
         self.run, self.plant, self.seeds, sim = run, plant, list(seeds), run.sim
         self.B, self.dt = len(seeds), 1.0 / sim.rate
         self.n_steps = int(round(sim.duration * sim.rate))
-        C_T_prime, C_TQ = plant.plants[0].get(["C_T_prime", "C_TQ"])
-        v = run.vehicle
+        v, C_T_prime, C_TQ = believed(run.vehicle, run.controller.model)  # its own model, not the plant's
         alloc = Allocator(
             rotor_positions(v.d_h, v.d_v), C_T_prime, C_TQ, v.omega_min, v.omega_max, run.controller.allocation
         )
