@@ -108,7 +108,8 @@ def _period(name: str, networks=None) -> tuple[aot._Flat, list[torch.Tensor], li
     alloc = Allocator(rotor_positions(VEH.d_h, VEH.d_v), 1.37e-5, 0.0105, VEH.omega_min, VEH.omega_max)
     step = ControlStep(ctrl, alloc, 0.002, list(range(3, 3 + B)), "eager")
     R = rotvec_to_rotmat(0.3 * _r(B, 3))
-    y = torch.cat([0.2 * _r(B, 3) + torch.tensor([0, 0, -2.0]), _r(B, 3), R.flatten(-2), 0.5 * _r(B, 3)], -1)
+    rotors = 880.0 + 50.0 * _r(B, 4)  # omega_r, rad/s
+    y = torch.cat([0.2 * _r(B, 3) + torch.tensor([0, 0, -2.0]), _r(B, 3), R.flatten(-2), 0.5 * _r(B, 3), rotors], -1)
     assert y.shape[1] == layout.N_STATES
     args = (y, _r(B, 5, 3), rotvec_to_rotmat(_r(B, 3)), step.p, step.state)
     leaves, spec = tree.flatten(args)

@@ -38,11 +38,12 @@ def _step(name: str, backend: str, seeds, gains=None, networks=None, controller=
 
 
 def _states(B: int, k: int) -> torch.Tensor:
-    """Plausible plant states ``(B, 18)``: near the figure-eight, tilted, rotating."""
+    """Plausible plant states ``(B, 22)``: near the figure-eight, tilted, rotating, rotors near hover."""
     g = torch.Generator().manual_seed(100 + k)
     r = lambda *s: torch.randn(*s, generator=g, dtype=torch.float64)  # noqa: E731
     R = rotvec_to_rotmat(0.3 * r(B, 3))
-    return torch.cat([0.2 * r(B, 3) + torch.tensor([0, 0, -2.0]), r(B, 3), R.flatten(-2), 0.5 * r(B, 3)], -1)
+    rotors = 880.0 + 50.0 * r(B, 4)
+    return torch.cat([0.2 * r(B, 3) + torch.tensor([0, 0, -2.0]), r(B, 3), R.flatten(-2), 0.5 * r(B, 3), rotors], -1)
 
 
 def _assert_period_close(compiled: ControlStep, eager: ControlStep, out_c: tuple, out_e: tuple) -> None:

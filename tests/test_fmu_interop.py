@@ -342,8 +342,8 @@ for kind in (0, 1):  # Model Exchange, then Co-Simulation
         ("fmi2FreeFMUstate", (c, N)), ("fmi2SerializedFMUstateSize", (c, N, N)),
         ("fmi2SerializeFMUstate", (c, N, N, 0)), ("fmi2DeSerializeFMUstate", (c, N, 0, N)),
         ("fmi2NewDiscreteStates", (c, N)), ("fmi2CompletedIntegratorStep", (c, 0, N, N)),
-        ("fmi2SetContinuousStates", (c, N, 18)), ("fmi2GetDerivatives", (c, N, 18)),
-        ("fmi2GetContinuousStates", (c, N, 18)), ("fmi2GetNominalsOfContinuousStates", (c, N, 18)),
+        ("fmi2SetContinuousStates", (c, N, 22)), ("fmi2GetDerivatives", (c, N, 22)),
+        ("fmi2GetContinuousStates", (c, N, 22)), ("fmi2GetNominalsOfContinuousStates", (c, N, 22)),
         ("fmi2SetDebugLogging", (c, 1, 2, N)), ("fmi2DoStep", (N, ctypes.c_double(0), ctypes.c_double(0.01), 0)),
         ("fmi2GetReal", (N, N, 0, N)), ("fmi2Terminate", (N,)), ("fmi2Reset", (N,)),
     ]
