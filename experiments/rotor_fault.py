@@ -71,8 +71,8 @@ def main() -> None:
             if seed == first:
                 series[controller] = (ts, ts0)
     table = pd.DataFrame(rows)
-    write_atomic(table, out / "summary.parquet")
     table["fault_cost"] = table["rmse_after"] / table["rmse_after_no_fault"]
+    write_atomic(table, out / "summary.parquet")
     agg = table.groupby("controller", sort=False).agg(
         rmse_before=("rmse_before", "median"), rmse_after=("rmse_after", "median"),
         rmse_after_no_fault=("rmse_after_no_fault", "median"), fault_cost=("fault_cost", "median"),
