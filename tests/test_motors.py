@@ -13,8 +13,13 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
+from flights import make_run
 from quadnn import layout
+from quadnn.config import WindConf
+from quadnn.params import SimParams, Vehicle
 from quadnn.plant import Plant, PlantError
+from quadnn.simulation import fly
+from quadnn.trajectory import hover
 
 H = 0.002  # s, the control period the loop uses
 OMR = layout.OUT["omega_r"]
@@ -212,7 +217,7 @@ def test_libcosim_flies_the_lagged_fmu_through_a_mid_run_parameter_set(fmu_path)
     # libcosim (another importer): motor lag from the initial values, and a rotor fault set by its override
     # manipulator after 10 steps (fmi2SetReal of a tunable parameter between steps); fmpy with
     # Plant.set at the same step is the reference (same binary, same arithmetic)
-    cosim = pytest.importorskip("libcosimpy.CosimExecution")
+    cosim = pytest.importorskip("libcosimpy.CosimExecution")  # an optional dependency: imported here
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
@@ -245,3 +250,19 @@ def test_libcosim_flies_the_lagged_fmu_through_a_mid_run_parameter_set(fmu_path)
     got, ref = np.array(got), np.array(ref)
     assert abs(got[-1, W["Omega_1"]]) > 1e-2  # the fault on rotor 2 rolls the vehicle: not a trivial agreement
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
+
+
+def test_a_hover_with_lag_holds_and_the_log_keeps_states_and_commands_apart():
+    # the geometric controller hovering in a 4 m/s wind on the paper_motors vehicle (tau 0.05 s): it
+    # settles, and every logged row k+1 holds the rotor state that eq. motor's closed form gives from
+    # row k's state under row k's command (the command logged as omega_j, the state as omega_r_j)
+    tau = 0.05
+    run = make_run("geometric", trajectory=hover(), wind=WindConf(speed=4.0).model(),
+                   sim=SimParams(duration=6.0, transient=3.0), vehicle=Vehicle(tau_up=tau, tau_down=tau))  # fmt: skip
+    res = fly(run)
+    ts = res.timeseries
+    assert res.summary["status"].iloc[0] == "ok" and res.summary["max_ex"].iloc[0] < 0.05
+    wr, wc = ts[[f"omega_r_{j}" for j in "1234"]].to_numpy(), ts[[f"omega_{j}" for j in "1234"]].to_numpy()
+    predicted = wc[:-1] - (wc[:-1] - wr[:-1]) * math.exp(-H / tau)
+    np.testing.assert_allclose(wr[1:], predicted, rtol=1e-12)
+    assert np.abs(wc[:-1] - wr[:-1]).max() > 1.0  # the lag is visible: state and command differ

@@ -15,6 +15,7 @@ import pytest
 
 from flights import make_run
 from quadnn.config import GustConf, WindConf
+from quadnn.events import Event
 from quadnn.native_loop import WINDOW, NativeLoop, WindAhead
 from quadnn.params import SimParams, Vehicle
 from quadnn.plant import BatchPlant
@@ -245,8 +246,6 @@ def test_events_and_motor_lag_fly_bit_for_bit_in_the_native_loop():
     # a lagged vehicle with a rotor fault at 0.3 s and a payload at 0.5 s: the C loop's windows end at
     # each event's period, the event is set through the plant's public set, and the flight is the
     # Python loop's to the bit, every period still flown in C
-    from quadnn.events import Event
-
     sim = SimParams(duration=0.9, transient=0.2, backend="compiled", log_every=1, seed=5)
     events = [Event(t=0.3, set={"eta_3": 0.7}), Event(t=0.5, set={"m": 5.2, "J_33": 0.16})]
     run = make_run("adaptive", trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim,
