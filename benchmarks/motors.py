@@ -32,7 +32,7 @@ LAG = Vehicle(tau_up=0.05, tau_down=0.05)  # conf/vehicle/paper_motors.yaml
 
 
 def _paper_run(vehicle: Vehicle, duration: float):
-    sim = SimParams(duration=duration, transient=1.0, backend="compiled", log_every=1)
+    sim = SimParams(duration=duration, transient=min(1.0, duration / 2), backend="compiled", log_every=1)
     return build(Config(vehicle=vehicle, wind=WindConf(speed=8.0, turbulence="light", gust=GustConf()),
                         trajectory=TrajectoryConf("figure8", {"center": [0, 0, -2], "size": 2.0, "period": 10.0}),
                         sim=sim))  # fmt: skip
@@ -77,12 +77,26 @@ def main() -> None:
     args = ap.parse_args()
     torch.set_num_threads(1)
     one_vehicle(Vehicle(), 0.5)  # builds (or loads) the compiled artifact once
-    rows = [("one compiled vehicle, C loop, logged", *paired(lambda: one_vehicle(Vehicle(), args.duration),
-                                                            lambda: one_vehicle(LAG, args.duration), args.repeat))]
+    rows = [
+        (
+            "one compiled vehicle, C loop, logged",
+            *paired(
+                lambda: one_vehicle(Vehicle(), args.duration), lambda: one_vehicle(LAG, args.duration), args.repeat
+            ),
+        )
+    ]
     for n in map(int, args.batches.split(",")):
         steps = max(20, 200_000 // n)
-        rows.append((f"BatchPlant.step, {n} vehicles", *paired(lambda n=n, s=steps: batch_step(Vehicle(), n, s),
-                                                              lambda n=n, s=steps: batch_step(LAG, n, s), args.repeat)))
+        rows.append(
+            (
+                f"BatchPlant.step, {n} vehicles",
+                *paired(
+                    lambda n=n, s=steps: batch_step(Vehicle(), n, s),
+                    lambda n=n, s=steps: batch_step(LAG, n, s),
+                    args.repeat,
+                ),
+            )
+        )
     print(f"| case | instant us/veh-step | lag us/veh-step | lag / instant (min, median, max of {args.repeat} pairs) |")
     print("|---|---|---|---|")
     for name, a, b, r in rows:

@@ -251,9 +251,11 @@ void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_
     static const double ce[3] = {0.5, 0.5, 1.0};
     for (int j = 0; j < 4; j++) LANES guess[j][l] = NAN;
     lane wn[3][4]; /* rotor speeds at the stage times 0, h/2, h: the scalar motor model on each lane */
+    qw_motor_f mf;
+    qw_motor_factors(p, h, &mf);
     for (int j = 0; j < 4; j++) LANES {
         double n3[3];
-        qw_motor_nodes(p, st[QW_OMR + j][l], in[j][l], h, n3);
+        qw_motor_nodes(p, &mf, st[QW_OMR + j][l], in[j][l], n3);
         wn[0][j][l] = n3[0], wn[1][j][l] = n3[1], wn[2][j][l] = n3[2];
     }
     derivatives_lanes(p, st, in, wn[0], k[0], guess);

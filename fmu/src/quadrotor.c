@@ -150,8 +150,9 @@ double qw_motor_at(const qw_params *p, double w0, double cmd, double t) {
     if (e == 0.0) return c;
     const double tau = e > 0.0 ? p->tau_up : p->tau_down;
     const double sg = e > 0.0 ? 1.0 : -1.0, a = fabs(e);
-    if (tau == 0.0) { /* instant, or a ramp at the slew limit */
-        if (S == 0.0) return c;
+    if (tau == 0.0 && S == 0.0) return c; /* an instant rotor */
+    if (t <= 0.0) return w0;
+    if (tau == 0.0) { /* a ramp at the slew limit */
         const double rem = a - S * t;
         return rem > 0.0 ? c - sg * rem : c;
     }
@@ -160,7 +161,7 @@ double qw_motor_at(const qw_params *p, double w0, double cmd, double t) {
         if (t <= t1) return c - sg * (a - S * t);
         return c - sg * (S * tau) * exp(-(t - t1) / tau);
     }
-    return c - sg * a * exp(-t / tau);
+    return c - e * exp(-t / tau);
 }
 
 double qw_motor_rate(const qw_params *p, double w, double cmd) {
@@ -173,14 +174,31 @@ double qw_motor_rate(const qw_params *p, double w, double cmd) {
     return sg * ((S > 0.0 && r > S) ? S : r);
 }
 
-void qw_motor_nodes(const qw_params *p, double w0, double cmd, double h, double wn[3]) {
-    if (qw_motor_instant(p)) {
-        wn[0] = wn[1] = wn[2] = qw_motor_command(p, cmd);
+void qw_motor_factors(const qw_params *p, double h, qw_motor_f *f) {
+    f->h = h;
+    f->up[0] = p->tau_up > 0.0 ? exp(-0.5 * h / p->tau_up) : 0.0;
+    f->up[1] = p->tau_up > 0.0 ? exp(-h / p->tau_up) : 0.0;
+    f->down[0] = p->tau_down > 0.0 ? exp(-0.5 * h / p->tau_down) : 0.0;
+    f->down[1] = p->tau_down > 0.0 ? exp(-h / p->tau_down) : 0.0;
+}
+
+void qw_motor_nodes(const qw_params *p, const qw_motor_f *f, double w0, double cmd, double wn[3]) {
+    const double c = qw_motor_command(p, cmd), e = c - w0, S = p->omega_dot_max;
+    const double tau = e > 0.0 ? p->tau_up : p->tau_down;
+    if (e == 0.0 || (tau == 0.0 && S == 0.0)) { /* at the command, or an instant rotor */
+        wn[0] = wn[1] = wn[2] = c;
         return;
     }
-    wn[0] = qw_motor_at(p, w0, cmd, 0.0);
-    wn[1] = qw_motor_at(p, w0, cmd, 0.5 * h);
-    wn[2] = qw_motor_at(p, w0, cmd, h);
+    if (tau == 0.0 || (S > 0.0 && fabs(e) > S * tau)) { /* a ramp at the slew limit: the general form */
+        wn[0] = w0;
+        wn[1] = qw_motor_at(p, w0, cmd, 0.5 * f->h);
+        wn[2] = qw_motor_at(p, w0, cmd, f->h);
+        return;
+    }
+    const double *E = e > 0.0 ? f->up : f->down; /* c - sign(e) |e| exp(-t / tau) = c - e exp(-t / tau) */
+    wn[0] = w0;
+    wn[1] = c - e * E[0];
+    wn[2] = c - e * E[1];
 }
 
 /* qw_derivatives at the rotor speeds om[4], with per-rotor inflow starts guess[4] (in/out; NULL:
@@ -331,8 +349,10 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
 
     double guess[4] = {NAN, NAN, NAN, NAN}; /* inflow of the previous stage, per rotor */
     double wn[3][4], n3[3]; /* rotor speeds at the stage times 0, h/2, h (eq. motor, exact) */
+    qw_motor_f mf;
+    qw_motor_factors(p, h, &mf);
     for (int j = 0; j < 4; j++) {
-        qw_motor_nodes(p, st[QW_OMR + j], in[j], h, n3);
+        qw_motor_nodes(p, &mf, st[QW_OMR + j], in[j], n3);
         wn[0][j] = n3[0], wn[1][j] = n3[1], wn[2][j] = n3[2];
     }
     derivatives(p, st, in, wn[0], k[0], NULL, guess);

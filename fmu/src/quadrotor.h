@@ -61,16 +61,24 @@ typedef struct {
  * this closed form at the stage times of CF4; Model Exchange integrates the rate. */
 double qw_motor_command(const qw_params *p, double cmd);
 /* w(t) from w(0) = w0 under the held command cmd, for t >= 0 (t = 0: the speed just after the
- * command arrives, which differs from w0 only for an instant rotor). */
+ * command arrives: w0 itself, except for an instant rotor, which is at the clipped command). */
 double qw_motor_at(const qw_params *p, double w0, double cmd, double t);
 /* dw/dt at w under the command cmd (Model Exchange); 0 where the rotor is instant (its speed is the
  * command: qw_motor_at(p, w, cmd, 0)). */
 double qw_motor_rate(const qw_params *p, double w, double cmd);
 /* Whether every rotor is instant with no slew limit: the rotor speed is the clipped command. */
 int qw_motor_instant(const qw_params *p);
-/* The speeds a CF4 step of length h reads of one rotor from w0 under cmd: wn[0] at its start,
- * wn[1] at h/2 and wn[2] at its end (qw_step and the lane kernel, lane by lane). */
-void qw_motor_nodes(const qw_params *p, double w0, double cmd, double h, double wn[3]);
+/* exp(-h / (2 tau)) and exp(-h / tau) for each time constant (0 where tau = 0), computed once per
+ * step (qw_step) or per group of lanes (the lane kernel) rather than per rotor */
+typedef struct {
+    double h, up[2], down[2];
+} qw_motor_f;
+void qw_motor_factors(const qw_params *p, double h, qw_motor_f *f);
+
+/* The speeds a CF4 step of f->h reads of one rotor from w0 under cmd: wn[0] at its start, wn[1]
+ * at h/2 and wn[2] at its end: the closed form of qw_motor_at with the factors f (qw_step and the
+ * lane kernel, lane by lane, so they agree to the bit). */
+void qw_motor_nodes(const qw_params *p, const qw_motor_f *f, double w0, double cmd, double wn[3]);
 
 /* Fills the derived fields (solidity, disc area, rotor positions, hover closed form). */
 void qw_derive(qw_params *p);
