@@ -55,6 +55,7 @@ test-ray: .venv-ray/.installed
 bench: setup
 	$(PY) benchmarks/plant_step.py
 	$(PY) benchmarks/closed_loop.py
+	$(PY) benchmarks/motors.py
 
 sweep: setup
 	$(PY) experiments/fly.py -m experiment=paper_wind
