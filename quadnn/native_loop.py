@@ -214,8 +214,8 @@ def _why_not(flight: Flight) -> str:
     f, plant, cs = flight, flight.plant, flight.control
     return (
         "not the compiled backend" if cs.backend != "compiled"
-        else "an FMU without the batch extension" if plant._fn is None
-        else "plant threads" if len(plant._chunks) != 1
+        else "an FMU without the batch extension" if not plant.has_batch_step
+        else "plant threads" if plant.batch_call() is None
         else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2
         else "no artifact file" if cs.fn.path is None
         else ""
@@ -226,7 +226,7 @@ class NativeLoop:
     """The native loop of ``flight`` (compiled backend, the FMU's batch extension, one plant thread;
     a batch shares one reference).
 
-    The vehicles run as the control step's chunks (:attr:`quadnn.period.ControlStep._slices`),
+    The vehicles run as the control step's chunks (:attr:`quadnn.period.ControlStep.slices`),
     one artifact call each, in the artifact's layout (batch-last or batch-first): this loop
     stages each chunk's plant states, reference, rotor speeds and block in its own buffers.
     :meth:`fly` flies a window; the constructor binds the buffers and raises
@@ -243,7 +243,7 @@ class NativeLoop:
         f, cs, rec = flight, flight.control, flight.recorder
         self.flight, self.lib = f, library()
         last, n_col, zeros = cs.fn.batch_last, len(cs.columns), torch.zeros
-        self._slices = list(cs._slices)
+        self._slices = list(cs.slices)
         shape = (lambda r, n: (*r, n)) if last else (lambda r, n: (n, *r))
         args: list[list[torch.Tensor]] = []
         outputs: list[list[Any]] = []
@@ -253,9 +253,9 @@ class NativeLoop:
             n = s.stop - s.start
             staged = [zeros(shape(r, n), dtype=torch.float64) for r in ((layout.N_STATES,), (5, 3), (3, 3))]
             # the controller state in tensors of this loop's own, bound once (see _sync)
-            state = [t.clone(memory_format=torch.contiguous_format) for t in cs._chunks[c]]
-            cs._chunks[c] = list(state)
-            args.append([*staged, *cs._p_leaves, *state])
+            state = [t.clone(memory_format=torch.contiguous_format) for t in cs.chunk_states[c]]
+            cs.chunk_states[c] = list(state)
+            args.append([*staged, *cs.param_leaves, *state])
             self._blocks.append(np.zeros(shape((n_col,), n)))
             outputs.append([np.zeros(shape((4,), n)), self._blocks[-1], *state])
             self._state.append(state)
@@ -270,7 +270,7 @@ class NativeLoop:
         w.dt, w.B, w.batch_last = f.dt, f.B, int(last)
         w.start, w.size, w.n_col = self._starts.ctypes.data, self._sizes.ctypes.data, n_col
         w.n_states, w.r33 = layout.N_STATES, layout.OUTPUT_INDEX["R_33"]
-        w.deltas, w.n_deltas = rec._out_deltas.start, rec._out_deltas.stop - rec._out_deltas.start
+        w.deltas, w.n_deltas = rec.out_deltas.start, rec.out_deltas.stop - rec.out_deltas.start
         w.n_inputs, w.omega_in, w.vw_in = len(layout.INPUTS), layout.IN["omega"].start, layout.IN["vw"].start
         w.limit = f.monitor.limit
         w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
@@ -284,10 +284,9 @@ class NativeLoop:
         # cache), the FMU's own state functions taking the window back to its start when a period
         # in it is not the common case (then it is flown period by period)
         if self.chunk_by_chunk:
-            dll = f.plant._dll
-            w.get_state, w.set_state, w.free_state = (
-                ctypes.cast(getattr(dll, f"fmi2{n}FMUstate"), ctypes.c_void_p).value for n in ("Get", "Set", "Free")
-            )
+            call = f.plant.batch_call()
+            assert call is not None  # (checked by _why_not)
+            w.get_state, w.set_state, w.free_state = call.get_state, call.set_state, call.free_state
 
     @property
     def block(self) -> np.ndarray:
@@ -307,7 +306,7 @@ class NativeLoop:
 
     def _sync(self) -> None:
         """The controller state back into this loop's tensors where a Python step replaced them."""
-        for mine_c, chunk in zip(self._state, self.flight.control._chunks, strict=True):
+        for mine_c, chunk in zip(self._state, self.flight.control.chunk_states, strict=True):
             for i, (mine, cur) in enumerate(zip(mine_c, chunk, strict=True)):
                 if cur is not mine:
                     mine.copy_(cur)
@@ -316,7 +315,7 @@ class NativeLoop:
     def applies(self) -> bool:
         """Whether the next period may be flown natively: every vehicle flying, no plant change pending."""
         f = self.flight
-        return bool(f.monitor.alive.all()) and not f.active_stale and f.plant._all
+        return bool(f.monitor.alive.all()) and not f.active_stale and f.plant.all_active
 
     def fly(self, k0: int, n: int) -> tuple[int, int]:
         """Periods ``k0 ..`` (at most ``n``, within one window and one metrics chunk); returns
@@ -334,10 +333,9 @@ class NativeLoop:
         w = self._w
         w.k0, w.n, w.wind, w.xd, w.b1d = k0, n, vw.ctypes.data, xd.ctypes.data, b1d.ctypes.data
         w.out, w.n_outputs = plant.out.ctypes.data, plant.out.shape[1]
-        chunk = plant._chunks[0]
-        w.step = ctypes.cast(plant._fn, ctypes.c_void_p).value
-        w.comps, w.inputs, w.status = (ctypes.cast(chunk[i], ctypes.c_void_p).value for i in (0, 2, 4))
-        w.vr, w.n_vr = ctypes.addressof(plant._vr_step), plant._n_vr.value
+        call = plant.batch_call()
+        assert call is not None  # (checked by _why_not; every vehicle active: applies())
+        w.step, w.comps, w.inputs, w.status, w.vr, w.n_vr = call[:6]
         w.time = plant.time
         w.log = 0 if rec.log is None else rec.log.ctypes.data
         w.h, w.j = met.h.ctypes.data, met.j

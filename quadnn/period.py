@@ -132,15 +132,17 @@ class ControlStep:
         self._y_view = self._b1d_view = torch.empty(0)
         if backend == "compiled":
             leaves, self._spec = tree.flatten(self._state)
-            self._p_leaves, _ = tree.flatten(self.p)
+            # public for a loop that calls the artifact itself (quadnn.native_loop): the parameters'
+            # flat leaves, the vehicle slices of the chunks, and each chunk's state leaves
+            self.param_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
             # the state as the artifact takes it, kept from step to step: per chunk of vehicles
             # (one chunk of all of them batch-first), its flat leaves, the batched ones
             # (*r, len(chunk)) in a batch-last artifact (quadnn.batchlast)
-            self._state_last = self.fn.in_last[len(self._p_leaves) + 3 :]
-            self._slices = chunk_slices(self.B, CHUNK) if self.fn.batch_last else [slice(0, self.B)]
-            self._chunks = [
-                [to_last(t[s]) if b else t for t, b in zip(leaves, self._state_last, strict=True)] for s in self._slices
+            self._state_last = self.fn.in_last[len(self.param_leaves) + 3 :]
+            self.slices = chunk_slices(self.B, CHUNK) if self.fn.batch_last else [slice(0, self.B)]
+            self.chunk_states = [
+                [to_last(t[s]) if b else t for t, b in zip(leaves, self._state_last, strict=True)] for s in self.slices
             ]
 
     def _compiled(self, controller: Any) -> aot.FlatRunner:
@@ -174,7 +176,7 @@ class ControlStep:
         if self.backend == "eager":
             return self._state
         leaves = [
-            torch.cat([c[i] for c in self._chunks], -1).movedim(-1, 0) if b else self._chunks[0][i]
+            torch.cat([c[i] for c in self.chunk_states], -1).movedim(-1, 0) if b else self.chunk_states[0][i]
             for i, b in enumerate(self._state_last)
         ]
         return tree.unflatten(leaves, self._spec)
@@ -199,17 +201,17 @@ class ControlStep:
         # after them), xd, b1d, the parameters' leaves, the state's
         y, b1d = self._views(y, b1d)
         if not self.fn.batch_last:  # one call on the whole batch
-            omega, block, *self._chunks[0] = self.fn.run(
-                y.contiguous(), xd.contiguous(), b1d.contiguous(), *self._p_leaves, *self._chunks[0]
+            omega, block, *self.chunk_states[0] = self.fn.run(
+                y.contiguous(), xd.contiguous(), b1d.contiguous(), *self.param_leaves, *self.chunk_states[0]
             )
             return omega, block
         # outputs are returned as transposes, (B, 4) and (B, C) views of (4, B) and (C, B) rows:
         # no transposing copy, and a column of the block (what the metrics and the monitor read)
         # is a contiguous row. One chunk: the whole batch, unsliced (three slices cost ~5 % of a
         # 512-vehicle call on the hot path)
-        if len(self._slices) == 1:
-            omega, block, *self._chunks[0] = self.fn.run(
-                to_last(y), to_last(xd), to_last(b1d), *self._p_leaves, *self._chunks[0]
+        if len(self.slices) == 1:
+            omega, block, *self.chunk_states[0] = self.fn.run(
+                to_last(y), to_last(xd), to_last(b1d), *self.param_leaves, *self.chunk_states[0]
             )
             return omega.T, block.T
         # a reference shared by the batch (stride 0) is laid out once per chunk length, not per
@@ -217,11 +219,13 @@ class ControlStep:
         shared = xd.stride(0) == 0 and b1d.stride(0) == 0
         refs: dict[int, tuple[Tensor, Tensor]] = {}
         omegas, blocks = [], []
-        for k, s in enumerate(self._slices):
+        for k, s in enumerate(self.slices):
             key = s.stop - s.start if shared else k
             if key not in refs:
                 refs[key] = to_last(xd[s]), to_last(b1d[s])
-            omega, block, *self._chunks[k] = self.fn.run(to_last(y[s]), *refs[key], *self._p_leaves, *self._chunks[k])
+            omega, block, *self.chunk_states[k] = self.fn.run(
+                to_last(y[s]), *refs[key], *self.param_leaves, *self.chunk_states[k]
+            )
             omegas.append(omega)
             blocks.append(block)
         return torch.cat(omegas, -1).T, torch.cat(blocks, -1).T

@@ -20,7 +20,7 @@ import struct
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -471,6 +471,22 @@ def _batch_step(dll: Any) -> Any:
     return fn
 
 
+class BatchCall(NamedTuple):
+    """What a foreign loop needs to call the FMU binary's ``qw_batch_step`` on every vehicle itself
+    (quadnn.native_loop), as addresses: the function, the instances, the input and status arrays,
+    the value references to read back and their count, and the FMU-state functions."""
+
+    step: int
+    comps: int
+    inputs: int
+    status: int
+    vr: int
+    n_vr: int
+    get_state: int
+    set_state: int
+    free_state: int
+
+
 class BatchPlant:
     """``n`` Co-Simulation instances of the FMU, stepped together.
 
@@ -561,6 +577,31 @@ class BatchPlant:
         self._diagnostics = bool(on)
         self._vr_step = self._vr_out if on else self._vr_state
         self._n_vr = ctypes.c_size_t(len(self._vr_step))
+
+    @property
+    def all_active(self) -> bool:
+        """Whether every vehicle is stepped (none deactivated)."""
+        return self._all
+
+    @property
+    def has_batch_step(self) -> bool:
+        """Whether the FMU binary has the batch extension ``qw_batch_step`` (an FMI 2.0 package FMU)."""
+        return self._fn is not None
+
+    def batch_call(self) -> BatchCall | None:
+        """The batch step as a foreign loop calls it (:class:`BatchCall`), for the active vehicles in
+        one call; None without the extension or when threads split them into several calls."""
+        if self._fn is None or len(self._chunks) != 1:
+            return None
+        comps, _, inputs, _, status = self._chunks[0]
+
+        def address(x: Any) -> int:
+            return int(ctypes.cast(x, ctypes.c_void_p).value or 0)
+
+        get, set_, free = (address(getattr(self._dll, f"fmi2{n}FMUstate")) for n in ("Get", "Set", "Free"))
+        return BatchCall(step=address(self._fn), comps=address(comps), inputs=address(inputs), status=address(status),
+                         vr=ctypes.addressof(self._vr_step), n_vr=self._n_vr.value, get_state=get, set_state=set_,
+                         free_state=free)  # fmt: skip
 
     def _gather_outputs(self) -> None:
         for i, p in enumerate(self.plants):
@@ -696,6 +737,7 @@ class BatchPlant:
 __all__ = [
     "Plant",
     "BatchPlant",
+    "BatchCall",
     "PlantError",
     "default_fmu_path",
     "OUTPUT_NAMES",

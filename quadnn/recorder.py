@@ -62,7 +62,7 @@ class Recorder:
         d1, d2 = layout.OUT["Delta1"], layout.OUT["Delta2"]
         assert d1.stop == d2.start and s["Delta1"].stop == s["Delta2"].start, "Delta1, Delta2 side by side"
         self._vw = s["vw"]
-        self._deltas, self._out_deltas = slice(s["Delta1"].start, s["Delta2"].stop), slice(d1.start, d2.stop)
+        self._deltas, self.out_deltas = slice(s["Delta1"].start, s["Delta2"].stop), slice(d1.start, d2.stop)
 
     def record(self, k: int, t: float, out: np.ndarray, xd: np.ndarray, block: np.ndarray, vw: np.ndarray,
                logged: np.ndarray) -> None:  # fmt: skip
@@ -77,7 +77,7 @@ class Recorder:
         dst[:, self._ref] = xd[..., :2, :].reshape(*xd.shape[:-2], 6)
         dst[:, self._block] = block[:, : self.n_block]
         dst[:, self._vw] = vw
-        dst[:, self._deltas] = out[:, self._out_deltas]
+        dst[:, self._deltas] = out[:, self.out_deltas]
         if dst is self._row:
             last[logged] = self._row[logged]
 

@@ -121,3 +121,19 @@ def test_the_module_level_import_graph_of_quadnn_has_no_cycle():
     cycles = [c for m in sorted(graph) if (c := visit(m, []))]
     assert cycles == []
     assert graph["quadnn.config"] >= {"quadnn.params", "quadnn.plugins"}  # the walk sees real imports
+
+
+def _private_uses(source: str) -> list[str]:
+    """``obj._name`` attribute reads in ``source`` where ``obj`` is not ``self`` (another object's privates)."""
+    tree = ast.parse(source)
+    return sorted({f"{ast.unparse(n.value)}.{n.attr}" for n in ast.walk(tree) if isinstance(n, ast.Attribute)
+                   and n.attr.startswith("_") and not n.attr.startswith("__")
+                   and not (isinstance(n.value, ast.Name) and n.value.id in ("self", "cls"))})  # fmt: skip
+
+
+def test_the_native_loop_uses_public_interfaces_of_the_plant_the_control_step_and_the_recorder():
+    # issue 25: the C loop's Python side binds the plant through BatchPlant.batch_call() and the control
+    # step and recorder through their documented attributes, never their private ones
+    uses = _private_uses((PKG / "native_loop.py").read_text())
+    assert [u for u in uses if u.split(".")[0] in ("plant", "cs", "rec", "f", "flight")] == []
+    assert _private_uses("x = plant._fn\ny = self._w\n") == ["plant._fn"]  # the check has teeth

@@ -103,7 +103,7 @@ def test_a_chunked_batch_runs_like_the_eager_one(monkeypatch):
     monkeypatch.setattr(period, "CHUNK", 14)
     B, seeds = 40, range(7, 47)
     eager, compiled = _step("adaptive", "eager", seeds), _step("adaptive", "compiled", seeds)
-    assert compiled.fn.batch_last and [s.stop - s.start for s in compiled._slices] == [13, 13, 14]
+    assert compiled.fn.batch_last and [s.stop - s.start for s in compiled.slices] == [13, 13, 14]
     traj = figure8(center=(0, 0, -2), size=2.0, period=10.0)
     with torch.inference_mode():
         for k in range(4):
