@@ -29,6 +29,7 @@ import hashlib
 import inspect
 import json
 import os
+import platform
 import sys
 import time
 import warnings
@@ -52,7 +53,6 @@ def cache_dir() -> Path:
 def _vec_isa() -> str:
     """The CPU's vector instruction set as torch sees it (``AVX2``, ``AVX512``...): Inductor emits
     code for the build machine's ISA, so a cache shared by a heterogeneous cluster keys on it."""
-    import platform
 
     return f"{platform.machine()}-{torch.backends.cpu.get_cpu_capability()}"
 

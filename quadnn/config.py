@@ -10,23 +10,32 @@ what Hydra cannot (physical ranges, registry names, trajectory and wind argument
 from __future__ import annotations
 
 import dataclasses
+import inspect
+import json
 import math
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+from fmpy import read_model_description
+from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
-from quadnn import stability
+from quadnn import layout, stability
+from quadnn._layout_names import ARRAYS_3
 from quadnn.events import Event, EventSchedule, schedule
 from quadnn.flapping import check_flyable
+from quadnn.fmu.variables import VW_MAX
 from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimParams, Vehicle
+from quadnn.plant import default_fmu_path
 from quadnn.plugins import import_plugins
 from quadnn.ranges import check_fields, check_finite_tree, num
 from quadnn.stability import Assumptions
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
-from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind
+from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind, wind_window
 from quadnn.wind.dryden import SEVERITY_W20_KT
 
 TURBULENCE = ["none", *SEVERITY_W20_KT]
@@ -50,11 +59,6 @@ class PlantConf:
 
 def check_fmu(path: str, key: str) -> None:
     """Open ``path`` and check its model description against :mod:`quadnn.layout`; ConfigError naming ``key``."""
-    import zipfile
-
-    from fmpy import read_model_description
-
-    from quadnn import layout
 
     p = Path(path)
     if not p.is_file():
@@ -70,8 +74,6 @@ def check_fmu(path: str, key: str) -> None:
     names = {v.name for v in md.modelVariables}
     needed = [*layout.OUTPUTS, *layout.INPUTS, *Vehicle().fmu_params(), "dt_internal", "aero", "C_T_prime", "C_TQ"]
     if str(md.fmiVersion).startswith("3"):  # arrays: x, v, R, omega, ... hold the scalars quadnn names
-        from quadnn._layout_names import ARRAYS_3
-
         names |= {m for n in list(names) for m in ARRAYS_3.get(n, ())}
     missing = [n for n in needed if n not in names]
     if missing:
@@ -149,10 +151,6 @@ def _probe_wind(model: WindModel, dt: float, duration: float) -> None:
     the FMU's wind input bounds (``vw_i`` in [-VW_MAX, VW_MAX] m/s) is a ConfigError naming the
     time and the value, before anything flies. Recorded profiles are also checked whole when
     they are read (:class:`quadnn.wind.CSVProfile`)."""
-    import numpy as np
-
-    from quadnn.fmu.variables import VW_MAX
-    from quadnn.wind import wind_window
 
     try:
         sample = model.sampler(dt, [np.random.default_rng(0)])
@@ -188,8 +186,6 @@ class TrajectoryConf:
         try:
             traj = make_trajectory(self.name, **dict(self.params))
         except TypeError as exc:
-            import inspect
-
             allowed = list(inspect.signature(TRAJECTORIES[self.name]).parameters)
             raise ConfigError(f"trajectory.params for {self.name!r}: {exc}; allowed {allowed}") from None
         except Exception as exc:  # e.g. period = 0
@@ -242,7 +238,6 @@ def schema() -> DictConfig:
 
 def register() -> None:
     """Register ``config_schema`` with Hydra's ConfigStore (idempotent)."""
-    from hydra.core.config_store import ConfigStore
 
     ConfigStore.instance().store(name="config_schema", node=schema())
 
@@ -257,7 +252,6 @@ class PlantSpec:
 
     def path(self) -> Any:
         """The FMU file to fly: the given one, or the package's (built on demand)."""
-        from quadnn.plant import default_fmu_path
 
         return self.fmu or default_fmu_path(self.fmi)
 
@@ -335,7 +329,6 @@ def check_keys(node: DictConfig, prefix: str = "") -> None:
 def flatten(cfg: DictConfig | Config, prefix: str = "") -> dict[str, Any]:
     """The resolved config as flat ``a.b.c`` columns for the summary row; a list stays a list
     (a Parquet list column), its mappings as JSON text (e.g. ``wind.extra``)."""
-    import json
 
     node = OmegaConf.structured(cfg) if not isinstance(cfg, DictConfig) else cfg
     data = OmegaConf.to_container(node, resolve=True)

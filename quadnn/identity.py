@@ -19,6 +19,13 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import torch
+
+from quadnn.cache import sha256
+from quadnn.fmu import build
+from quadnn.plant import package_fmu_target
+from quadnn.plugins import digests
+
 if TYPE_CHECKING:
     from quadnn.config import PlantSpec, Run
 
@@ -32,8 +39,6 @@ def code_digest() -> str:
     h = hashlib.sha256()
     files = sorted(PACKAGE.rglob("*.py")) + sorted((PACKAGE / "csrc").glob("*.c"))
     try:
-        from quadnn.fmu import build
-
         files += [*build.SOURCES, build.HERE / "modelDescription.xml"]
     except ImportError:  # pragma: no cover - a package without its FMU sources
         pass
@@ -47,7 +52,6 @@ _FILE_DIGESTS: dict[tuple[str, int, int], str] = {}
 
 def file_digest(path: str | os.PathLike) -> str:
     """:func:`quadnn.cache.sha256` of a file, memoised per path, size and mtime."""
-    from quadnn.cache import sha256
 
     st = os.stat(path)
     key = (str(Path(path).resolve()), st.st_size, st.st_mtime_ns)
@@ -61,12 +65,9 @@ def fmu_identity(plant: PlantSpec) -> str:
     sources, compiler flags and compiler (:func:`quadnn.fmu.build.build_digest`), not the archive's
     bytes, so a rebuilt FMU (another cache, another node) is the same input; for any other FMU file
     (``plant.fmu``, ``$QUADNN_FMU``), the file's SHA-256."""
-    from quadnn.plant import package_fmu_target
 
     path = Path(plant.path())
     if path == package_fmu_target(plant.fmi):
-        from quadnn.fmu import build
-
         return f"build:fmi{plant.fmi}:{build.build_digest()}"
     return f"file:{file_digest(path)}"
 
@@ -79,9 +80,6 @@ def job_identity(config: dict[str, Any], run: Run) -> dict[str, str]:
     content of every data file the run read (``run.wind.data_files()``, :mod:`quadnn.datafiles`);
     torch's version and the CPU's vector ISA (what a compiled graph depends on).
     """
-    import torch
-
-    from quadnn.plugins import digests
 
     code, fmu_id = code_digest(), fmu_identity(run.plant)
     parts = {

@@ -12,7 +12,8 @@ import math
 from dataclasses import asdict, dataclass, field, is_dataclass, replace
 from typing import Any
 
-from quadnn.ranges import ConfigError, check_fields, check_names, num
+from quadnn.allocation import ALLOCATIONS
+from quadnn.ranges import ConfigError, check_fields, check_names, from_mapping, num
 
 __all__ = [
     "ConfigError",
@@ -132,7 +133,6 @@ def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
     allowed ones. Returns the validated dataclass.
     """
     from quadnn.nn.approximator import ARCHITECTURES
-    from quadnn.ranges import from_mapping
 
     if is_dataclass(spec) and not isinstance(spec, type):
         spec.validate(prefix)  # type: ignore[attr-defined]
@@ -205,7 +205,6 @@ class ControllerParams:
 
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
-        from quadnn.allocation import ALLOCATIONS
         from quadnn.controllers.acceleration import ACCELERATIONS
 
         for key, allowed in (("acceleration", ACCELERATIONS), ("allocation", ALLOCATIONS)):
@@ -218,7 +217,6 @@ class ControllerParams:
         """Validated, with ``options`` as the controller's ``Options`` dataclass (checked against
         ``sim``'s control period where the controller needs it); ConfigError naming the key."""
         from quadnn.controllers import CONTROLLERS
-        from quadnn.ranges import from_mapping
 
         self.validate(prefix)
         cls = CONTROLLERS[self.name].Options

@@ -31,9 +31,11 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave
 
-from quadnn import layout
+from quadnn import cache, layout
 from quadnn._layout_names import ARRAYS_3
+from quadnn.fmu import build as builder
 from quadnn.locking import locked
 
 #: Outputs read every step, in this order (``Plant.out``), and the inputs (quadnn.layout).
@@ -56,7 +58,6 @@ class PlantError(RuntimeError):
 
 def package_fmu_target(fmi: int = 2) -> Path:
     """Where the package's FMU (FMI 2.0 or 3.0) is built in the cache: ``<cache>/fmu/<source digest>/``."""
-    from quadnn.fmu import build as builder
 
     return builder.default_target() if fmi == 2 else builder.default_target().with_name(builder.FMU_NAME_3)
 
@@ -71,8 +72,6 @@ def default_fmu_path(fmi: int = 2) -> Path:
     """
     if os.environ.get("QUADNN_FMU") and fmi == 2:
         return Path(os.environ["QUADNN_FMU"])
-    from quadnn import cache
-    from quadnn.fmu import build as builder
 
     target = package_fmu_target(fmi)
     cache.private_dir(*target.parent.relative_to(cache.cache_root()).parts)  # refused unless private
@@ -90,7 +89,6 @@ def open_fmu(path: Path, unzip: bool = True) -> tuple[Any, str]:
     when ``unzip`` is false). An FMU in quadnn's cache is read through :func:`quadnn.cache.trusted`,
     so what is unpacked and loaded is the archive that matched its build record; an FMU given by
     the user is read as it is."""
-    from quadnn import cache
 
     inside = Path(os.path.abspath(path)).is_relative_to(Path(os.path.abspath(cache.cache_root())))
     with cache.trusted(path) if inside else contextlib.nullcontext(str(path)) as p:
@@ -364,7 +362,6 @@ class Plant3(Plant):
     ``omega``, ``vw``, ...), one ``fmi3GetFloat64``/``fmi3SetFloat64`` call per step each way."""
 
     def _instantiate(self, instance_name: str, template: Plant | None) -> None:
-        from fmpy.fmi3 import FMU3Slave
 
         md = self.model_description
         fmu = FMU3Slave(guid=md.guid, unzipDirectory=self.unzip_dir, modelIdentifier=md.coSimulation.modelIdentifier,

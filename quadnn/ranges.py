@@ -8,7 +8,7 @@ type or a value out of range fails with a :class:`ConfigError` naming the key an
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 
@@ -103,7 +103,6 @@ def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str 
     An unknown key fails naming the allowed ones (``what`` says whose keys they are, ``hint`` what
     to do instead); lists become tuples where the default is a tuple.
     """
-    from dataclasses import asdict
 
     d = dict(spec)
     allowed = [f.name for f in fields(cls)]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import os
+import shutil
 import subprocess
 import time
 import traceback
@@ -12,6 +13,8 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 from omegaconf import DictConfig
 
 from quadnn import columns
@@ -60,8 +63,6 @@ def write_atomic(df: pd.DataFrame, path: Path) -> Path:
     """Write ``df`` to ``path`` (Parquet) through a temporary name and a rename: readers see the old
     file or the new one, never half of one. Each field carries its unit and description as Parquet
     field metadata (:mod:`quadnn.columns`; read back with :func:`units`)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
 
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
@@ -89,7 +90,6 @@ def set_aside(out_dir: Path, why: str) -> Path | None:
     """Move every output of an earlier run of ``out_dir`` into ``out_dir/.previous/`` (replacing
     the set that was there) with a ``why.txt``, so that the directory never mixes two runs and a
     rerun that fails leaves the old results out of the tables but not lost; None if there was none."""
-    import shutil
 
     present = [out_dir / n for n in OUTPUTS if (out_dir / n).exists() or (out_dir / n).is_symlink()]
     if not present:
@@ -108,7 +108,6 @@ def set_aside(out_dir: Path, why: str) -> Path | None:
 def verify_outputs(out_dir: Path, row: dict[str, Any]) -> str | None:
     """Why the files of a job whose summary is ``row`` are not the complete set it says it wrote
     (a missing, empty, unreadable or inconsistent file, named), or None when they are."""
-    import pyarrow.parquet as pq
 
     outputs = row.get("outputs")
     if outputs is None or (isinstance(outputs, float) and outputs != outputs):
@@ -146,7 +145,6 @@ def _written(out_dir: Path) -> list[str]:
 def units(path: str | Path) -> dict[str, str]:
     """Column -> unit of a table quadnn wrote (from its Parquet field metadata); columns without
     a unit (ids, names, statuses) are absent."""
-    import pyarrow.parquet as pq
 
     schema = pq.read_schema(path)
     return {f.name: f.metadata[b"unit"].decode() for f in schema if f.metadata and b"unit" in f.metadata}

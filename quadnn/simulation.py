@@ -17,16 +17,19 @@ The parts: :class:`Flight` (one run on an open plant: setup and :meth:`Flight.st
 from __future__ import annotations
 
 import gc
+import multiprocessing as mp
 import os
 import sys
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import torch
+from tqdm import tqdm
 
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import Run
@@ -217,8 +220,6 @@ class Flight:
         wall0 = time.perf_counter()
         bar = None
         if progress:
-            from tqdm import tqdm
-
             bar = tqdm(total=self.n_steps, unit="step", mininterval=0.5, leave=False)
         tick = max(self.n_steps // 100, 1)
         loop = native_loop(self) if self.native else None
@@ -283,8 +284,6 @@ def _fly_in_processes(
     run: Run, workers: int, seeds: list[int], offsets: np.ndarray, native: bool = True
 ) -> FlightResult:
     """:func:`fly` with the batch split over ``workers`` spawned processes; results merged in vehicle order."""
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
 
     if run.trajectory(0.0)[0].dim() > 2:
         raise ValueError("workers > 1 needs an unbatched trajectory")

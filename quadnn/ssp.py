@@ -28,6 +28,7 @@ from quadnn import layout
 from quadnn._layout_names import UNITS
 from quadnn.conf import CONF_DIR
 from quadnn.params import Vehicle
+from quadnn.plant import default_fmu_path
 
 NS = (
     'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
@@ -92,7 +93,6 @@ def build_ssp(
 ) -> Path:
     """Write the SSP archive to ``out`` (atomically): ``fmu`` (default: the package's, built on
     demand), one SSV per preset (default: :func:`vehicle_presets`), the component bound to ``bind``."""
-    from quadnn.plant import default_fmu_path
 
     fmu = Path(fmu) if fmu is not None else default_fmu_path()
     presets = presets if presets is not None else vehicle_presets()

@@ -27,8 +27,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from hydra import compose, initialize_config_dir
 
-from quadnn.ranges import ConfigError, num
+from quadnn.conf import CONF_DIR
+from quadnn.ranges import ConfigError, check_fields, num
 
 
 @dataclass(frozen=True)
@@ -45,7 +47,6 @@ class Assumptions:
     override: bool = False  # fly even if eq. c10 or c20 is violated
 
     def validate(self, prefix: str = "stability") -> None:
-        from quadnn.ranges import check_fields
 
         check_fields(self, prefix)
         if not 0 <= self.psi1 < 1:
@@ -183,10 +184,8 @@ def table(rows: list[Row]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from hydra import compose, initialize_config_dir
 
     from quadnn import config as qconfig
-    from quadnn.conf import CONF_DIR
 
     qconfig.register()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):

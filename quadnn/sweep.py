@@ -11,7 +11,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import yaml
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.experimental.callback import Callback
+
+from quadnn.results import CorruptFileError, read_summary, verify_outputs, write_atomic
 
 log = logging.getLogger("quadnn")
 
@@ -50,8 +54,6 @@ def expected_jobs(sweep_dir: Path) -> list[list[str]] | None:
     sweeper = str(hydra_cfg.get("sweeper", {}).get("_target_", ""))
     if "BasicSweeper" not in sweeper:
         return None
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-    from hydra.core.override_parser.overrides_parser import OverridesParser
 
     overrides = list(hydra_cfg.get("overrides", {}).get("task", []))
     params = hydra_cfg.get("sweeper", {}).get("params") or {}
@@ -77,7 +79,6 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
             f"{sweep_dir} is not a sweep directory (no multirun.yaml and no job directories with a .hydra/ or a "
             "summary.parquet): give the directory a `quadnn-fly -m` run printed, e.g. multirun/paper_wind-1a2b3c4d"
         )
-    from quadnn.results import CorruptFileError, read_summary, verify_outputs
 
     frames, seen = [], set()
     for path in sorted(sweep_dir.glob("*/summary.parquet"), key=lambda p: _job_key(p.parent.name)):
@@ -104,8 +105,6 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
     results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
     results = _analyst_columns(uniform_columns(results), sweep_dir)
     if write:
-        from quadnn.results import write_atomic
-
         write_atomic(results, sweep_dir / "results.parquet")
     return results
 

@@ -18,8 +18,9 @@ from pathlib import Path
 
 import pandas as pd
 
+from quadnn.plots import rmse_vs_wind
 from quadnn.results import write_atomic
-from quadnn.sweep import aggregate, bad_jobs, collect, status_counts, table
+from quadnn.sweep import aggregate, bad_jobs, collect, markdown_by_wind, status_counts, table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -62,8 +63,6 @@ def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> None:
             print(agg.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
             write_atomic(agg, args.sweep_dir / "aggregate.parquet")
             if swept == "wind.speed":
-                from quadnn.plots import rmse_vs_wind
-
                 print(f"figure: {rmse_vs_wind(results, args.sweep_dir)}")
             break
     print(f"results: {args.sweep_dir / 'results.parquet'}")
@@ -72,8 +71,6 @@ def _summaries(results: pd.DataFrame, args: argparse.Namespace) -> None:
 def _compare(results: pd.DataFrame, out: Path, markdown: bool) -> None:
     """experiment=compare (variant x trajectory x wind) or ablation (variant x vehicle x wind): mean
     and spread over seeds, Markdown tables of the position and attitude errors, and the figure."""
-    from quadnn.plots import rmse_vs_wind
-    from quadnn.sweep import markdown_by_wind
 
     varying = [c for c in ("trajectory.name", "choice.vehicle") if c in results and results[c].nunique() > 1]
     panel = varying[0] if varying else "trajectory.name"

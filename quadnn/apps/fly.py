@@ -26,15 +26,18 @@ from pathlib import Path
 from typing import Any
 
 import hydra
+import torch
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from quadnn import config as qconfig
-from quadnn import results
+from quadnn import results, stability, sweep
 from quadnn.conf import CONF_DIR
+from quadnn.identity import job_identity
 from quadnn.params import ConfigError
 from quadnn.status import Status
+from quadnn.sweep import sweep_dir_for
 
 log = logging.getLogger("quadnn")
 
@@ -46,7 +49,6 @@ def main(cfg: DictConfig) -> float:
     summary of the same identity (:mod:`quadnn.identity`); otherwise flies it and replaces the
     old outputs. Returns the objective (position RMSE; inf unless ``ok``) for sweepers.
     """
-    import torch
 
     hc = HydraConfig.get()
     multirun = hc.mode == RunMode.MULTIRUN
@@ -60,7 +62,6 @@ def main(cfg: DictConfig) -> float:
         run, ident = _prepare(cfg)
     except Exception as exc:  # any error while building a job is that job's failed row
         return _failed(cfg, out, exc, multirun, meta)
-    from quadnn import stability
 
     log.info("%s", stability.summary(run))
     prev = _previous(out / "summary.parquet", ident["job_id"])
@@ -87,9 +88,6 @@ def main(cfg: DictConfig) -> float:
 
 def _prepare(cfg: DictConfig) -> tuple[qconfig.Run, dict[str, str]]:
     """The validated run and its identity (the FMU it will fly is built here if needed)."""
-    from omegaconf import OmegaConf
-
-    from quadnn.identity import job_identity
 
     run = qconfig.build(cfg)
     return run, job_identity(OmegaConf.to_container(cfg, resolve=True), run)  # type: ignore[arg-type]
@@ -135,7 +133,6 @@ def _with_sweep_dir(argv: list[str]) -> list[str]:
     """Give a multirun a resumable, collision-free directory unless the user set one."""
     if not any(a in ("-m", "--multirun") for a in argv) or any(a.startswith("hydra.sweep.dir=") for a in argv):
         return argv
-    from quadnn.sweep import sweep_dir_for
 
     overrides = [a for a in argv[1:] if not a.startswith("-")]
     return [*argv, f"hydra.sweep.dir={sweep_dir_for(overrides)}"]
@@ -147,7 +144,6 @@ def cli() -> None:
     A multirun exits 1 when any job is ``failed``, ``corrupt`` or ``missing`` after collection
     (``--allow-failed`` before the overrides: exit 0 all the same); ``diverged`` jobs are results.
     """
-    from quadnn import sweep
 
     qconfig.register()
     allow_failed = "--allow-failed" in sys.argv

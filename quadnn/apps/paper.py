@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
@@ -41,7 +42,6 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to both runs")
     args = ap.parse_args(argv)
-    import torch
 
     torch.set_num_threads(1)
     try:

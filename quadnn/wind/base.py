@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Mapping, Sequence
 from typing import Any, Protocol
 
@@ -95,7 +96,5 @@ def make_wind(spec: Mapping | Sequence[Mapping] | None) -> WindModel:
     try:
         return cls(**spec)
     except TypeError as exc:
-        import inspect
-
         allowed = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
         raise TypeError(f"wind kind {kind!r}: {exc}; allowed arguments: {allowed}") from None

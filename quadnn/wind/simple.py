@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from quadnn.datafiles import DEFAULT_LIMIT_MB, read_bytes
 from quadnn.wind.base import WindModel, WindSampler, register, with_window
@@ -128,9 +130,6 @@ class CSVProfile(WindModel):
     """
 
     def __init__(self, path: str, time_scale: float = 1.0, max_mb: float = DEFAULT_LIMIT_MB) -> None:
-        import io
-
-        import pandas as pd
 
         if not _finite("time_scale", time_scale) > 0:
             raise ValueError(f"time_scale = {time_scale!r}: must be > 0")
