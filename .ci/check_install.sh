@@ -19,4 +19,8 @@ test -f run/summary.parquet
 "$BIN/quadnn-paper" --quiet --out paper sim.duration=2 sim.transient=1 | tail -4
 test -f paper/summary.parquet && test -f paper/figures/comparison.png
 ls "$QUADNN_CACHE"/fmu/*/QuadrotorWind.fmu >/dev/null
+"$BIN/python" -c 'import quadnn.sensors, quadnn.events, quadnn.controllers.model'
+"$BIN/quadnn-fly" vehicle=paper_motors 'events=[{t: 0.5, set: {eta_3: 0.7}}]' sim.duration=1 sim.transient=0 \
+    figures=false hydra.run.dir=events | tail -1
+"$BIN/python" -m quadnn.ssp --out plant.ssp && test -s plant.ssp  # the presets composed from the package's conf
 echo "installed package: console scripts OK outside the checkout"
