@@ -23,26 +23,22 @@ import time
 import numpy as np
 import torch
 
-from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
-from quadnn.params import SimParams, Vehicle
+from quadnn.config import build, compose_config
+from quadnn.params import Vehicle
 from quadnn.plant import BatchPlant
 from quadnn.simulation import fly
 
-LAG = Vehicle(tau_up=0.05, tau_down=0.05)  # conf/vehicle/paper_motors.yaml
+LAG = Vehicle(tau_up=0.05, tau_down=0.05)  # conf/vehicle/paper_motors.yaml (tested equal below)
 
 
-def _paper_run(vehicle: Vehicle, duration: float):
-    sim = SimParams(duration=duration, transient=min(1.0, duration / 2), backend="compiled", log_every=1)
-    return build(Config(vehicle=vehicle, wind=WindConf(speed=8.0, turbulence="light", gust=GustConf()),
-                        trajectory=TrajectoryConf("figure8", {"center": [0, 0, -2], "size": 2.0, "period": 10.0}),
-                        sim=sim))  # fmt: skip
-
-
-def one_vehicle(vehicle: Vehicle, duration: float) -> float:
-    """us per control step of one compiled vehicle, native loop, time series logged."""
-    res = fly(_paper_run(vehicle, duration))
+def one_vehicle(preset: str, duration: float) -> float:
+    """us per control step of one compiled vehicle on the paper scenario (``vehicle=preset``), native
+    loop, time series logged."""
+    run = build(compose_config(["experiment=paper_scenario", f"vehicle={preset}", "sim.backend=compiled",
+                                f"sim.duration={duration}", f"sim.transient={min(1.0, duration / 2)}"]))  # fmt: skip
+    res = fly(run)
     assert res.summary["status"].iloc[0] == "ok"
-    return 1e6 * res.timing.total / (duration * 500)
+    return 1e6 * res.timing.total / (duration * run.sim.rate)
 
 
 def batch_step(vehicle: Vehicle, n: int, steps: int) -> float:

@@ -23,9 +23,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
-from quadnn.events import Event
-from quadnn.params import ControllerParams, SimParams, Vehicle
+from quadnn.config import build, compose_config
 from quadnn.results import write_atomic
 from quadnn.simulation import fly
 
@@ -33,15 +31,12 @@ T_FAULT = 10.0
 
 
 def run_of(controller: str, seed: int, duration: float, fault: bool = True):
-    return build(Config(
-        name=controller,
-        vehicle=Vehicle(tau_up=0.05, tau_down=0.05),  # conf/vehicle/paper_motors.yaml
-        controller=ControllerParams(name=controller),
-        wind=WindConf(speed=8.0, turbulence="light", gust=GustConf()),
-        trajectory=TrajectoryConf("figure8", {"center": [0, 0, -2], "size": 2.0, "period": 10.0}),
-        sim=SimParams(duration=duration, transient=5.0, seed=seed),
-        events=[Event(t=T_FAULT, set={"eta_3": 0.7})] if fault else [],
-    ))  # fmt: skip
+    """The paper scenario (``experiment=paper_scenario``) on the lagged vehicle, with the fault or without."""
+    return build(compose_config([
+        "experiment=paper_scenario", f"controller={controller}", f"name={controller}", "vehicle=paper_motors",
+        f"sim.duration={duration}", f"sim.seed={seed}",
+        *([f"events=[{{t: {T_FAULT}, set: {{eta_3: 0.7}}}}]"] if fault else []),
+    ]))  # fmt: skip
 
 
 def rmse(ts: pd.DataFrame, lo: float, hi: float) -> float:

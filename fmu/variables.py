@@ -443,6 +443,15 @@ _PHYSICS = [v.name for v in PARAMETERS if not v.name.startswith(("x0", "v0", "R0
 _INITIAL_STATE = {"x": "x0", "v": "v0", "R": "R0", "Omega": "Omega0"}
 
 
+def _initial_knowns(state: str) -> list[str]:
+    """What a state's initial value is set from: its start parameter (``x_1`` <- ``x0_1``); a rotor
+    speed starts at its command clipped to the ESC's range."""
+    if state.startswith("omega_r_"):
+        return [f"omega_{state[8:]}", "omega_min", "omega_max"]
+    base, _, i = state.partition("_")
+    return [f"{_INITIAL_STATE[base]}_{i}"]
+
+
 def initial_dependencies(v: Var) -> list[str]:
     """The knowns at initialisation (inputs, parameters with ``initial="exact"``) an initial unknown
     depends on: a state on its start parameter; the rest on what it depends on while running,
@@ -450,17 +459,7 @@ def initial_dependencies(v: Var) -> list[str]:
     if v.kind == "calculated":
         return _PHYSICS
     state_names = {s.name for s in STATES}
-    if v.name.startswith("omega_r_"):  # a rotor starts at its command, clipped to the ESC's range
-        return sorted([f"omega_{v.name[8:]}", "omega_min", "omega_max"])
-    deps = []
-    for d in run_dependencies(v):
-        if d.startswith("omega_r_"):
-            deps += [f"omega_{d[8:]}", "omega_min", "omega_max"]
-        elif d in state_names:
-            base, _, i = d.partition("_")
-            deps.append(f"{_INITIAL_STATE[base]}_{i}")
-        else:
-            deps.append(d)
+    deps = [k for d in run_dependencies(v) for k in (_initial_knowns(d) if d in state_names else [d])]
     kinematic = v.kind == "state" or (v.derivative_of or "").startswith(("x_", "R_"))
     return sorted(set(deps + ([] if kinematic or v.name == "inflow_failures" else _PHYSICS + ["aero"])))
 

@@ -21,11 +21,13 @@ from typing import Any
 
 import numpy as np
 from fmpy import read_model_description
+from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
 from quadnn import layout, stability
 from quadnn._layout_names import ARRAYS_3
+from quadnn.conf import CONF_DIR
 from quadnn.events import Event, EventSchedule, schedule
 from quadnn.flapping import check_flyable
 from quadnn.fmu.variables import VW_MAX
@@ -240,6 +242,14 @@ def register() -> None:
     """Register ``config_schema`` with Hydra's ConfigStore (idempotent)."""
 
     ConfigStore.instance().store(name="config_schema", node=schema())
+
+
+def compose_config(overrides: list[str] | tuple[str, ...] = ()) -> DictConfig:
+    """``conf/config.yaml`` with Hydra overrides, as the command line composes it (``experiment=...``,
+    ``vehicle=paper_motors``, ``sim.duration=5``), outside a Hydra app; :func:`build` validates it."""
+    register()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,6 @@ import zipfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from quadnn import config as qconfig
@@ -41,13 +40,11 @@ DEFAULT_PRESET = "paper"
 def vehicle_presets() -> dict[str, dict[str, float]]:
     """Preset name -> FMU parameter values: each ``conf/vehicle/<preset>.yaml`` composed as
     ``vehicle=<preset>`` is (its defaults list included: presets build on ``paper``)."""
-    qconfig.register()
     out = {}
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        for path in sorted(Path(CONF_DIR, "vehicle").glob("*.yaml")):
-            vehicle: Vehicle = OmegaConf.to_object(compose("config", overrides=[f"vehicle={path.stem}"]).vehicle)  # type: ignore[assignment]
-            vehicle.validate(f"conf/vehicle/{path.name}")
-            out[path.stem] = vehicle.fmu_params()
+    for path in sorted(Path(CONF_DIR, "vehicle").glob("*.yaml")):
+        vehicle: Vehicle = OmegaConf.to_object(qconfig.compose_config([f"vehicle={path.stem}"]).vehicle)  # type: ignore[assignment]
+        vehicle.validate(f"conf/vehicle/{path.name}")
+        out[path.stem] = vehicle.fmu_params()
     return out
 
 

@@ -27,9 +27,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from hydra import compose, initialize_config_dir
 
-from quadnn.conf import CONF_DIR
 from quadnn.ranges import ConfigError, check_fields, num
 
 
@@ -187,10 +185,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from quadnn import config as qconfig
 
-    qconfig.register()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose("config", overrides=list(argv if argv is not None else sys.argv[1:]))
-    run = qconfig.build(cfg)
+    run = qconfig.build(qconfig.compose_config(list(argv if argv is not None else sys.argv[1:])))
     why = applies(run)
     if why:
         print(f"not covered: {why}")

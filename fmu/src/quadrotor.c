@@ -141,10 +141,6 @@ double qw_motor_command(const qw_params *p, double cmd) {
     return cmd < p->omega_min ? p->omega_min : (cmd > p->omega_max ? p->omega_max : cmd);
 }
 
-int qw_motor_instant(const qw_params *p) {
-    return p->tau_up == 0.0 && p->tau_down == 0.0 && p->omega_dot_max == 0.0;
-}
-
 double qw_motor_at(const qw_params *p, double w0, double cmd, double t) {
     const double c = qw_motor_command(p, cmd), e = c - w0, S = p->omega_dot_max;
     if (e == 0.0) return c;

@@ -66,8 +66,6 @@ double qw_motor_at(const qw_params *p, double w0, double cmd, double t);
 /* dw/dt at w under the command cmd (Model Exchange); 0 where the rotor is instant (its speed is the
  * command: qw_motor_at(p, w, cmd, 0)). */
 double qw_motor_rate(const qw_params *p, double w, double cmd);
-/* Whether every rotor is instant with no slew limit: the rotor speed is the clipped command. */
-int qw_motor_instant(const qw_params *p);
 /* exp(-h / (2 tau)) and exp(-h / tau) for each time constant (0 where tau = 0), computed once per
  * step (qw_step) or per group of lanes (the lane kernel) rather than per rotor */
 typedef struct {

@@ -21,11 +21,9 @@ from pathlib import Path
 
 import pandas as pd
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
 from quadnn import config as qconfig
-from quadnn.conf import CONF_DIR
 from quadnn.params import ConfigError
 from quadnn.plots import comparison_figures
 from quadnn.results import run_flight, write_atomic
@@ -72,13 +70,11 @@ def main(argv: list[str] | None = None) -> int:
 
 def _compose(overrides: list[str]) -> dict[str, tuple[DictConfig, qconfig.Run]]:
     """The paper scenario for each controller, composed and validated (ConfigError if not)."""
-    qconfig.register()
     out = {}
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        for name in CONTROLLERS:
-            cfg = compose("config", overrides=["experiment=paper_scenario", f"controller={name}",
-                                               f"name=paper_{name}", *overrides])  # fmt: skip
-            out[name] = (cfg, qconfig.build(cfg))
+    for name in CONTROLLERS:
+        cfg = qconfig.compose_config(["experiment=paper_scenario", f"controller={name}", f"name=paper_{name}",
+                                      *overrides])  # fmt: skip
+        out[name] = (cfg, qconfig.build(cfg))
     return out
 
 
