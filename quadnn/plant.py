@@ -250,13 +250,14 @@ class Plant:
     def _initialise(self, t0: float) -> None:
         """Initialise with the rotors commanded at this vehicle's hover speed: a rotor starts at its
         command (docs/model.md section 9), so a vehicle with motor lag starts in trim."""
-        fmu = self._fmu
-        self._call(fmu.setupExperiment, startTime=t0)
-        self._call(fmu.enterInitializationMode)
-        hover = self._call(fmu.getReal, [self.variables["omega_hover"].valueReference])[0]
-        self._call(fmu.setReal, [self.variables[n].valueReference for n in layout.INPUTS[layout.IN["omega"]]],
-                   [hover] * 4)  # fmt: skip
-        self._call(fmu.exitInitializationMode)
+        self._enter_initialisation(t0)
+        hover = float(self.get(["omega_hover"])[0])
+        self._set_parameters(dict.fromkeys(layout.INPUTS[layout.IN["omega"]], hover))
+        self._call(self._fmu.exitInitializationMode)
+
+    def _enter_initialisation(self, t0: float) -> None:
+        self._call(self._fmu.setupExperiment, startTime=t0)
+        self._call(self._fmu.enterInitializationMode)
 
     def _read(self) -> np.ndarray:
         """All outputs into ``out`` (the FMU's values now)."""
@@ -418,12 +419,8 @@ class Plant3(Plant):
         self._set_parameters(values, current=True)
         return self._read()
 
-    def _initialise(self, t0: float) -> None:
-        fmu = self._fmu
-        self._call(fmu.enterInitializationMode, startTime=t0)
-        hover = self.get(["omega_hover"])[0]  # the rotors start at this vehicle's hover command (Plant)
-        self._call(fmu.setFloat64, [self.variables["omega"].valueReference], [hover] * 4)
-        self._call(fmu.exitInitializationMode)
+    def _enter_initialisation(self, t0: float) -> None:
+        self._call(self._fmu.enterInitializationMode, startTime=t0)
 
     def start_values(self, name: str) -> list[float]:
         """A variable's start values (one per member)."""

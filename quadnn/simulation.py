@@ -267,7 +267,7 @@ class Flight:
             "build_time": self.timing.build,
             "graph_sha256": self.control.graph_sha256,
             "real_time_factor": self.run.sim.duration / total if total > 0 else np.inf,
-            "events_applied": self.events.describe() if self.events else "[]",
+            "events_applied": self.events.describe(),  # "[]" without events
         })  # fmt: skip
 
 
