@@ -11,7 +11,10 @@ defaults:
   - wind: paper
   - trajectory: figure8
   - sim: default
+  - sensors: ideal        # conf/sensors/: what the vehicle measures with (ideal: nothing, the true state)
+  - estimator: truth      # conf/estimator/: truth | complementary | ekf
   - _self_
+  - sensing: null        # conf/sensing/: ideal | indoor | outdoor (sensors, estimator and delay together)
   - variant: null      # conf/variant/: a controller with its networks by one name (experiment=compare)
   - experiment: null   # presets in conf/experiment/, applied last
   - override hydra/launcher: local   # conf/hydra/launcher/: local (joblib), slurm (submitit)

@@ -28,6 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 from quadnn import layout, stability
 from quadnn._layout_names import ARRAYS_3
 from quadnn.conf import CONF_DIR
+from quadnn.estimators import EstimatorConf
 from quadnn.events import Event, EventSchedule, schedule
 from quadnn.flapping import check_flyable
 from quadnn.fmu.variables import VW_MAX
@@ -35,6 +36,8 @@ from quadnn.params import ConfigError, ControllerParams, NetworksParams, SimPara
 from quadnn.plant import default_fmu_path
 from quadnn.plugins import import_plugins
 from quadnn.ranges import check_fields, check_finite_tree, num
+from quadnn.sensing import IDEAL, SensingSpec
+from quadnn.sensors.suite import SensorsConf
 from quadnn.stability import Assumptions
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind, wind_window
@@ -74,7 +77,7 @@ def check_fmu(path: str, key: str) -> None:
     if md.coSimulation is None:
         raise ConfigError(f"{key} = {path!r}: the FMU has no Co-Simulation interface")
     names = {v.name for v in md.modelVariables}
-    needed = [*layout.OUTPUTS, *layout.INPUTS, *Vehicle().fmu_params(), "dt_internal", "aero", "C_T_prime", "C_TQ"]
+    needed = [*layout.READ, *layout.INPUTS, *Vehicle().fmu_params(), "dt_internal", "aero", "C_T_prime", "C_TQ"]
     if str(md.fmiVersion).startswith("3"):  # arrays: x, v, R, omega, ... hold the scalars quadnn names
         names |= {m for n in list(names) for m in ARRAYS_3.get(n, ())}
     missing = [n for n in needed if n not in names]
@@ -220,6 +223,8 @@ class Config:
     plugins: list[str] = field(default_factory=list)  # modules (or .py files) imported first: user registrations
     stability: Assumptions = field(default_factory=Assumptions)  # Prop. 2's given constants (quadnn.stability)
     events: list[Event] = field(default_factory=list)  # timed plant changes (quadnn.events): faults, payloads
+    sensors: SensorsConf = field(default_factory=SensorsConf)  # what the vehicle measures with (quadnn.sensors)
+    estimator: EstimatorConf = field(default_factory=EstimatorConf)  # the flight computer's (quadnn.estimators)
 
 
 def schema() -> DictConfig:
@@ -284,6 +289,7 @@ class Run:
     plant: PlantSpec
     stability: tuple = ()  # quadnn.stability rows for the built parts, computed once by build() (empty: not covered)
     events: EventSchedule = field(default_factory=EventSchedule)  # cfg.events on the period grid, validated
+    sensing: SensingSpec = IDEAL  # sensors, estimator and compute delay (quadnn.sensing), validated
 
     @property
     def name(self) -> str:
@@ -310,8 +316,10 @@ def build(cfg: DictConfig | Config) -> Run:
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
     events = schedule(c.events, c.sim.duration, c.sim.rate, params)
+    sensing = SensingSpec(c.sensors, c.estimator, c.sim.compute_delay, c.sim.rate, c.sim.dt_internal, c.vehicle.g)
+    sensing.check()
     run = Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi),
-              events=events)  # fmt: skip
+              events=events, sensing=sensing)  # fmt: skip
     c.stability.validate()
     if stability.applies(run) is None:  # the paper's conditions on c1, c2 (eqs. c10, c20), before anything flies
         run = dataclasses.replace(run, stability=tuple(stability.check(run, c.stability)))

@@ -12,11 +12,16 @@ from typing import Any
 
 from quadnn._layout_names import DIAGNOSTICS, INPUTS, STATES, UNITS
 
-#: one row of the plant's output array: the states, then the diagnostics
+#: the plant's outputs: the states, then the diagnostics
 OUTPUTS = STATES + DIAGNOSTICS
+#: the time derivatives the sensors read (local variables of the FMU, evaluated with the diagnostics):
+#: ``der(v)``, the acceleration of the centre of mass, and ``der(Omega)``; read after the outputs
+RATES = tuple(f"der({n}_{i})" for n in ("v", "Omega") for i in (1, 2, 3))
+#: one row of the plant's output array as the loop reads it: :data:`OUTPUTS`, then :data:`RATES`
+READ = OUTPUTS + RATES
 
-__all__ = ["STATES", "DIAGNOSTICS", "OUTPUTS", "INPUTS", "UNITS", "OUT", "IN", "OUTPUT_INDEX", "N_STATES", "STATE",
-           "groups", "state_parts", "group", "column", "set_inputs"]  # fmt: skip
+__all__ = ["STATES", "DIAGNOSTICS", "OUTPUTS", "RATES", "READ", "INPUTS", "UNITS", "OUT", "IN", "OUTPUT_INDEX",
+           "N_STATES", "STATE", "groups", "state_parts", "group", "column", "set_inputs"]  # fmt: skip
 
 
 def groups(names: tuple[str, ...]) -> dict[str, slice]:
@@ -30,11 +35,11 @@ def groups(names: tuple[str, ...]) -> dict[str, slice]:
     return out
 
 
-#: slices of a row of :data:`OUTPUTS` and of :data:`INPUTS` by vector name
-OUT = groups(OUTPUTS)
+#: slices of a row of :data:`READ` and of :data:`INPUTS` by vector name (``a``: der(v), ``dOmega``: der(Omega))
+OUT = {**groups(OUTPUTS), "a": slice(len(OUTPUTS), len(OUTPUTS) + 3), "dOmega": slice(len(OUTPUTS) + 3, len(READ))}
 IN = groups(INPUTS)
 #: position of each output by name
-OUTPUT_INDEX = {n: i for i, n in enumerate(OUTPUTS)}
+OUTPUT_INDEX = {n: i for i, n in enumerate(READ)}
 N_STATES = len(STATES)
 STATE = slice(0, N_STATES)  # OUTPUTS starts with the states
 

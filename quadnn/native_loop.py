@@ -214,6 +214,8 @@ def _why_not(flight: Flight) -> str:
     f, plant, cs = flight, flight.plant, flight.control
     return (
         "not the compiled backend" if cs.backend != "compiled"
+        else "sensors, an estimator or a compute delay (the native loop flies the ideal world only, so far)"
+        if f.sensing is not None
         else "an FMU without the batch extension" if not plant.has_batch_step
         else "plant threads" if plant.batch_call() is None
         else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2

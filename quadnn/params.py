@@ -250,6 +250,9 @@ class SimParams:
     start_on_trajectory: bool = True  # v(0) = xd'(0); false: start at rest at xd(0)
     x0_offset: tuple[float, float, float] = num((0.0, 0.0, 0.0), gt=-1e4, lt=1e4, length=3)  # m, start - xd(0)
     max_log_gb: float = num(4.0, gt=0)  # GB, the largest time series a run may allocate
+    #: s, from the measurements of period k to its command at the rotors (a multiple of the plant
+    #: step; quadnn.sensing)
+    compute_delay: float = num(0.0, ge=0, le=1.0)
 
     def validate(self, prefix: str = "sim") -> None:
         check_fields(self, prefix)

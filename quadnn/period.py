@@ -25,7 +25,12 @@ from torch import Tensor, nn
 from quadnn import aot, layout, tree
 from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
 from quadnn.batchlast import to_last
+from quadnn.estimators.protocol import Estimate
 from quadnn.params import BACKENDS
+from quadnn.sensing import Sensing
+from quadnn.sensors.protocol import Truth
+from quadnn.sensors.suite import measure_all
+from quadnn.so3 import matmul, rotmat_to_rotvec
 
 V3 = ("1", "2", "3")
 #: the block's columns every controller produces, in order; the controller's own
@@ -41,26 +46,81 @@ CORE_COLUMNS = (
 METRIC_COLUMNS = ["ex_norm", "eR_norm"]
 
 
-def block_columns(controller: Any) -> list[str]:
-    """Names of the columns of ``block`` for ``controller``."""
-    return CORE_COLUMNS + list(controller.log_columns()) + METRIC_COLUMNS
+def block_columns(controller: Any, sensing: Sensing | None = None) -> list[str]:
+    """Names of the columns of ``block`` for ``controller`` (and the sensing part, :func:`sensing_columns`)."""
+    extra = sensing_columns(sensing) if sensing is not None else []
+    return CORE_COLUMNS + list(controller.log_columns()) + extra + METRIC_COLUMNS
+
+
+#: the period's input with sensing: the states, der(v), der(Omega), then the sensors' noise
+SENSED = {
+    "a": slice(layout.N_STATES, layout.N_STATES + 3),
+    "dOmega": slice(layout.N_STATES + 3, layout.N_STATES + 6),
+    "noise": slice(layout.N_STATES + 6, None),
+}
+
+
+def input_columns(sensing: Sensing | None) -> int:
+    """Columns of the period's input ``y``: the states, then (sensing) the rates and the sensors' noise."""
+    return layout.N_STATES if sensing is None else SENSED["noise"].start + sensing.suite.n_noise
 
 
 class PeriodParams(NamedTuple):
     controller: Any  # the controller's parameters(dt) pytree
     allocation: AllocationParams
+    sensing: Any = ()  # (sensors' parameters, estimator's parameters); () in the ideal world
+
+
+class SensedState(NamedTuple):
+    """The period's state when sensors, an estimator or a compute delay are in the loop."""
+
+    sensors: tuple  # each sensor's state (the world's: sample-and-hold, latency buffers)
+    estimator: Any  # the estimator's state (the flight computer's)
+    queue: Tensor  # (B, hold, 4) rad/s, the commands not yet at the rotors, oldest first
+    controller: Any
+
+
+def sensing_columns(sensing: Sensing) -> list[str]:
+    """The block's columns of the sensing part: every sensor's measurement, then the estimate's error
+    against the truth (``est_ex`` m, ``est_ev`` m/s, ``est_eR`` rad: ``log(R^T R_hat)``), its bias
+    estimates and, for an estimator with a covariance, ``nees`` (the position, velocity and attitude
+    error's normalised estimation error squared, 9 degrees of freedom)."""
+    est = [f"est_{q}_{i}" for q in ("ex", "ev", "eR") for i in V3]
+    nees = ["nees"] if sensing.estimator.covariance else []
+    return [*sensing.suite.columns, *est, *(f"bg_hat_{i}" for i in V3), *(f"ba_hat_{i}" for i in V3), *nees]
 
 
 class Period(nn.Module):
     """The law of ``controller`` followed by the allocation; see the module docstring."""
 
-    def __init__(self, controller: Any, allocate_fn: Any = allocate_desaturating) -> None:
+    def __init__(
+        self, controller: Any, allocate_fn: Any = allocate_desaturating, sensing: Sensing | None = None
+    ) -> None:
         super().__init__()
-        self.controller, self.allocate = controller, allocate_fn
+        self.controller, self.allocate, self.sensing = controller, allocate_fn, sensing
         self.extra = tuple(controller.log_columns())
 
     def forward(self, y: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any) -> tuple[Tensor, Tensor, Any]:
+        if self.sensing is None:  # the ideal world: the controller reads the plant's state
+            return self._control(*layout.state_parts(y), xd, b1d, p, state, [])
+        s = self.sensing
         x, v, R, Omega = layout.state_parts(y)
+        truth = Truth(x, v, R, Omega, y[:, SENSED["a"]], y[:, SENSED["dOmega"]])
+        z, sensor_state = measure_all(s.sensors, truth, y[:, SENSED["noise"]], state.sensors, p.sensing[0])
+        est, est_state = s.estimator.estimate(z, truth, state.estimator, p.sensing[1])
+        extra = [*z.values(), *estimate_error(est, truth)]
+        omega, block, ctrl = self._control(est.x, est.v, est.R, est.Omega, xd, b1d, p, state.controller, extra)
+        # the command queue: what reaches the rotors this period (and, split, in its first part)
+        full = torch.cat([state.queue, omega[:, None]], 1)  # (B, hold + 1, 4), oldest first
+        late = full[:, full.shape[1] - 1 - s.q]  # the command of period k - q
+        applied = torch.cat([full[:, full.shape[1] - 2 - s.q], late], -1) if s.split > 0 else late
+        return applied, block, SensedState(sensor_state, est_state, full[:, 1:], ctrl)
+
+    def _control(
+        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any,
+        extra: list[Tensor],
+    ) -> tuple[Tensor, Tensor, Any]:  # fmt: skip
+        """The law on the state the flight computer has, the allocation, and the block."""
         out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
         omega, sat, yaw_lost, authority = self.allocate(out.f, out.M, p.allocation)
         if hasattr(self.controller, "on_allocation"):  # (optional in the protocol)
@@ -69,15 +129,27 @@ class Period(nn.Module):
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,
-                sat[:, None].to(y.dtype), yaw_lost[:, None], out.Delta1_bar, out.Delta2_bar, out.dDelta1_bar,
+                sat[:, None].to(x.dtype), yaw_lost[:, None], out.Delta1_bar, out.Delta2_bar, out.dDelta1_bar,
                 out.Rc.flatten(-2), out.Omega_c, out.dOmega_c,
                 *([torch.stack([out.extra[k] for k in self.extra], -1)] if self.extra else []),
+                *extra,
                 torch.linalg.vector_norm(out.ex, dim=-1, keepdim=True),
                 torch.linalg.vector_norm(out.eR, dim=-1, keepdim=True),
             ],
             dim=-1,
         )  # fmt: skip
         return omega, block, nxt
+
+
+def estimate_error(est: Estimate, truth: Truth) -> list[Tensor]:
+    """The estimate against the truth, as :func:`sensing_columns` names them: ``(B, 3)`` x 5 (and ``(B, 1)``)."""
+    ex, ev = est.x - truth.x, est.v - truth.v
+    eR = rotmat_to_rotvec(matmul(truth.R.transpose(-1, -2), est.R))  # R_hat = R Exp(eR)
+    out = [ex, ev, eR, est.b_gyro, est.b_accel]
+    if est.P.shape[-1] >= 9:  # the error state [dx, dv, dtheta] with R = R_hat Exp(dtheta): dtheta = -eR
+        e = torch.cat([-ex, -ev, -eR], -1)[..., None]
+        out.append((e * torch.linalg.solve(est.P[:, :9, :9], e)).sum((-1, -2))[:, None])
+    return out
 
 
 #: batches from this size run the batch-last artifact (quadnn.batchlast), smaller ones the
@@ -114,17 +186,31 @@ class ControlStep:
     """
 
     def __init__(
-        self, controller: Any, allocator: Allocator, dt: float, seeds: Sequence[int], backend: str = "eager"
-    ) -> None:
+        self, controller: Any, allocator: Allocator, dt: float, seeds: Sequence[int], backend: str = "eager",
+        sensing: Sensing | None = None,
+    ) -> None:  # fmt: skip
         if backend not in BACKENDS:
             raise ValueError(f"sim.backend = {backend!r}: allowed values are {list(BACKENDS)}")
         self.B = len(seeds)
-        self.p = PeriodParams(controller.parameters(dt), allocator.parameters())
-        self.columns = block_columns(controller)
-        self.module = Period(controller, allocator.fn)
+        self.sensing = sensing
+        self.n_y = input_columns(sensing)
+        self.columns = block_columns(controller, sensing)
+        self.module = Period(controller, allocator.fn, sensing)
         self.allocation = allocator.mode
         self.backend = backend
         self._state = controller.initial_state(seeds)  # (the eager backend's)
+        if sensing is None:
+            self.p = PeriodParams(controller.parameters(dt), allocator.parameters())
+        else:
+            self.p = PeriodParams(
+                controller.parameters(dt), allocator.parameters(),
+                (sensing.suite.parameters(), sensing.estimator.parameters()),
+            )  # fmt: skip
+            hover = torch.as_tensor(sensing.hover, dtype=torch.float64).expand(self.B, 4)
+            queue = hover[:, None, :].expand(self.B, sensing.hold, 4).contiguous()
+            self._state = SensedState(
+                sensing.suite.initial_state(self.B), sensing.estimator.initial_state(self.B), queue, self._state
+            )
         self.build_seconds = 0.0  # one-off compile time (0 when loaded from the cache)
         self.graph_sha256 = ""  # content hash of the compiled artifact (compiled backend)
         self._y_in: Tensor | None = None  # the inputs _views() last saw, and its views of them
@@ -151,13 +237,17 @@ class ControlStep:
         # the batch axis stays symbolic
         static = self.B == 1
         B = 1 if static else max(self.B, 2)
-        y = torch.zeros(B, layout.N_STATES, dtype=torch.float64)
+        y = torch.zeros(B, self.n_y, dtype=torch.float64)
         y[:, layout.OUT["R"]] = torch.eye(3, dtype=torch.float64).flatten()  # R = I
         state = tree.map_tensors(lambda s: s[:1].expand(B, *s.shape[1:]).contiguous(), self._state)
         b1d = torch.eye(3, dtype=torch.float64).expand(B, 3, 3).contiguous()  # as __call__ passes it
         example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), b1d)
         last = self.B >= BATCH_LAST_MIN
         structure = (controller.structure(), self.allocation, str(self._spec), last, "static" if static else "dynamic")
+        if self.sensing is not None:  # the sensors', estimator's and queue's structure and sources
+            s = self.sensing
+            structure += (tuple((type(x).__qualname__, x.n_noise, getattr(x, "every", 1), getattr(x, "delay", 0))
+                                for x in s.sensors), type(s.estimator).__qualname__, s.q, s.split)  # fmt: skip
         runner = aot.compiled(
             self.module,
             (*example, self.p, state),
@@ -171,8 +261,9 @@ class ControlStep:
         return runner
 
     @property
-    def state(self) -> Any:
-        """The controller's state (a pytree of ``(B, ...)`` tensors; compiled: the chunks joined, copies)."""
+    def full_state(self) -> Any:
+        """The period's state (a pytree of ``(B, ...)`` tensors; compiled: the chunks joined, copies):
+        the controller's, or with sensing a :class:`SensedState`."""
         if self.backend == "eager":
             return self._state
         leaves = [
@@ -181,12 +272,26 @@ class ControlStep:
         ]
         return tree.unflatten(leaves, self._spec)
 
+    @property
+    def state(self) -> Any:
+        """The controller's state (see :attr:`full_state`)."""
+        full = self.full_state
+        return full.controller if self.sensing is not None else full
+
+    def inputs(self, out: Tensor, noise: Tensor | None) -> Tensor:
+        """The period's input ``y`` from the plant's output rows ``out (B, len(layout.READ))``: its states,
+        and with sensing its rates and this period's sensor noise ``(B, n_noise)``."""
+        if self.sensing is None:
+            return out
+        parts = [out[:, layout.STATE], out[:, layout.OUT["a"]], out[:, layout.OUT["dOmega"]]]
+        return torch.cat(parts if noise is None else [*parts, noise], -1)
+
     def _views(self, y: Tensor, b1d: Tensor) -> tuple[Tensor, Tensor]:
         """``y``'s state columns and ``b1d`` expanded to the batch: views, kept while the caller
         passes the same tensors (the loop passes the plant's output buffer and a fixed heading
         every period; two view ops are ~4 us of a one-vehicle period's ~20)."""
         if y is not self._y_in:
-            self._y_in, self._y_view = y, y[:, layout.STATE]
+            self._y_in, self._y_view = y, y[:, : self.n_y]
         if b1d is not self._b1d_in:
             self._b1d_in, self._b1d_view = b1d, b1d.expand(self.B, 3, 3)
         return self._y_view, self._b1d_view

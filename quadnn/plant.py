@@ -41,7 +41,7 @@ from quadnn.locking import locked
 #: Outputs read every step, in this order (``Plant.out``), and the inputs (quadnn.layout).
 STATE_NAMES = layout.STATES
 DIAGNOSTIC_NAMES = layout.DIAGNOSTICS
-OUTPUT_NAMES = layout.OUTPUTS
+OUTPUT_NAMES = layout.READ  # the outputs and the rates the sensors read
 INPUT_NAMES = layout.INPUTS
 
 

@@ -31,6 +31,7 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
+from quadnn import layout
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.config import Run
 from quadnn.controllers import make_controller
@@ -124,12 +125,19 @@ class Flight:
         alloc = Allocator(
             rotor_positions(v.d_h, v.d_v), C_T_prime, C_TQ, v.omega_min, v.omega_max, run.controller.allocation
         )
-        self.control = ControlStep(make_controller(v, run.controller, run.networks), alloc, self.dt, seeds, sim.backend)
         xd0, _ = run.trajectory(0.0)
         x0 = np.broadcast_to(xd0[..., 0, :].numpy(), (self.B, 3)) + x0_offsets
         v0 = np.broadcast_to(xd0[..., 1, :].numpy(), (self.B, 3)) if sim.start_on_trajectory else None
         plant.reset(x0=x0, v0=v0)
-        plant.diagnostics = bool(sim.log_every)  # true Delta_1, Delta_2 are only needed for the time series
+        # the world's sensors and the flight computer's estimator and command queue (None: the ideal world);
+        # the queue starts at the speeds the plant's rotors start at (their hover command, quadnn.plant)
+        hover = torch.from_numpy(plant.out[:, layout.OUT["omega_r"]].copy())
+        self.sensing = None if run.sensing.ideal else run.sensing.start(seeds, hover)
+        self.control = ControlStep(
+            make_controller(v, run.controller, run.networks), alloc, self.dt, seeds, sim.backend, self.sensing
+        )
+        # true Delta_1, Delta_2 are only needed for the time series; the sensors read der(v), der(Omega)
+        plant.diagnostics = bool(sim.log_every) or self.sensing is not None
         self.sampler = run.wind.sampler(self.dt, [np.random.default_rng(s) for s in seeds])
         self.wind = WindAhead(self.sampler)  # (the native loop draws windows of it ahead)
         self.native = native  # fly one vehicle's windows in C where that applies (quadnn.native_loop)
@@ -152,7 +160,12 @@ class Flight:
         vw = self.wind(k, t)  # (B, 3), also at the last row, so every logged row has its wind
         c0 = time.perf_counter()
         xd, b1d = self.run.trajectory(t)
-        omega, block_t = self.control(self.y, xd, b1d)
+        if self.sensing is None:
+            omega, block_t = self.control(self.y, xd, b1d)
+        else:
+            noise = torch.from_numpy(self.sensing.suite.window(k, 1)[0])
+            self.sensing.suite.used(1)
+            omega, block_t = self.control(self.control.inputs(self.y, noise), xd, b1d)
         c1 = time.perf_counter()
         block = block_t.numpy()
         ex_n, eR_n = block[:, self.col["ex_norm"]], block[:, self.col["eR_norm"]]
@@ -176,7 +189,12 @@ class Flight:
             self.active_stale = False
         c3 = time.perf_counter()
         try:
-            plant.step(omega.numpy(), vw, self.dt)
+            if self.sensing is not None and self.sensing.split > 0:  # the delay ends inside the period
+                r = self.sensing.split
+                plant.step(omega[:, :4].numpy(), vw, r)
+                plant.step(omega[:, 4:].numpy(), vw, self.dt - r)
+            else:
+                plant.step(omega.numpy(), vw, self.dt)
         except PlantError as exc:
             self._plant_failed(exc, t, block)
         tm.plant += time.perf_counter() - c3

@@ -7,4 +7,5 @@ max_position_error: 10.0
 log_every: 1
 start_on_trajectory: true   # v(0) = xd'(0); false: start at rest at xd(0)
 x0_offset: [0.0, 0.0, 0.0]  # m, initial position minus xd(0)
+compute_delay: 0.0      # s, from the measurements of a period to its command at the rotors (multiple of the plant step)
 backend: eager          # eager (reference) | compiled (AOTInductor: ~1 min once, cached; with its loop in C ~100x faster for one vehicle)

@@ -25,13 +25,18 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
+import torch
+from torch import Tensor
 
-from quadnn.ranges import num
+from quadnn.ranges import check_fields, num
+from quadnn.sensors.protocol import SENSORS, Truth, sample_periods
+from quadnn.so3 import matvec
 
 
-@dataclass(frozen=True)
+@dataclass  # (not frozen: Hydra merges a preset into a null node of this type field by field)
 class ImuAxis:
     """One sensor's noise (the same on its three axes), in its own unit ``u`` (rad/s or m/s^2)."""
 
@@ -41,14 +46,14 @@ class ImuAxis:
     turn_on_bias_sigma: float = num(0.0, ge=0)  # u, standard deviation of the bias at switch-on
 
 
-@dataclass(frozen=True)
+@dataclass  # (not frozen: see ImuAxis)
 class ImuParams:
     """The IMU: gyroscope, accelerometer, sample rate and position on the airframe."""
 
     gyro: ImuAxis = field(default_factory=ImuAxis)
     accel: ImuAxis = field(default_factory=ImuAxis)
-    rate: float = num(500.0, gt=0)  # Hz
-    position: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, body frame, from the centre of mass
+    rate: float = num(500.0, gt=0)  # Hz, sample rate (divides the control rate)
+    position: tuple[float, float, float] = num((0.0, 0.0, 0.0), gt=-1, lt=1, length=3)  # m, body frame, from the CoM
 
 
 #: PX4 gazebo_imu_plugin defaults (ADIS16448): gyro 3.39e-4 rad/s/sqrt(Hz), 3.88e-5 rad/s^2/sqrt(Hz),
@@ -61,11 +66,16 @@ ADIS16448 = ImuParams(
 
 
 class _Noise:
-    """White noise plus a Gauss-Markov (or random-walk) bias plus a turn-on bias, for ``B`` vehicles."""
+    """White noise plus a Gauss-Markov (or random-walk) bias plus a turn-on bias, for ``B`` vehicles.
 
-    def __init__(self, axis: ImuAxis, dt: float, rngs: Sequence[np.random.Generator]) -> None:
+    The bias steps every ``dt`` s; the white noise has the standard deviation of one sample every
+    ``dt_sample`` s (the sensor's own period, >= ``dt`` when it is held between samples)."""
+
+    def __init__(
+        self, axis: ImuAxis, dt: float, rngs: Sequence[np.random.Generator], dt_sample: float | None = None
+    ) -> None:
         self.rngs = list(rngs)
-        self.sigma_white = axis.noise_density / math.sqrt(dt)
+        self.sigma_white = axis.noise_density / math.sqrt(dt if dt_sample is None else dt_sample)
         tau = axis.bias_correlation_time
         if math.isinf(tau):
             self.phi, self.sigma_bias = 1.0, axis.random_walk * math.sqrt(dt)
@@ -74,29 +84,97 @@ class _Noise:
             self.sigma_bias = axis.random_walk * math.sqrt(tau * (1.0 - self.phi**2) / 2.0)
         self.bias = np.array([axis.turn_on_bias_sigma * g.standard_normal(3) for g in self.rngs]).reshape(-1, 3)
 
-    def series(self, n: int) -> np.ndarray:
-        """The next ``n`` samples' noise and bias ``(n, B, 3)``; the bias steps after each sample.
-        Per vehicle and sample six normal draws (three white, three driving the bias), so ``n`` at once
+    def parts(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The next ``n`` steps' bias and white noise, ``(n, B, 3)`` each; the bias steps after each.
+        Per vehicle and step six normal draws (three white, three driving the bias), so ``n`` at once
         equals ``n`` calls of one, to the bit."""
         w = np.stack([g.standard_normal((n, 6)) for g in self.rngs], axis=1)  # (n, B, 6)
-        out = np.empty((n, len(self.rngs), 3))
+        bias = np.empty((n, len(self.rngs), 3))
         for k in range(n):
-            out[k] = self.bias + self.sigma_white * w[k, :, :3]
+            bias[k] = self.bias
             self.bias = self.phi * self.bias + self.sigma_bias * w[k, :, 3:]
-        return out
+        return bias, self.sigma_white * w[..., :3]
 
-    def sample(self) -> np.ndarray:
-        """One sample's noise and bias ``(B, 3)``."""
-        return self.series(1)[0]
+    def series(self, n: int) -> np.ndarray:
+        """Bias plus white noise of the next ``n`` steps, ``(n, B, 3)``."""
+        bias, white = self.parts(n)
+        return bias + white
+
+
+def specific_force(t: Truth, r: Tensor, g: Tensor) -> Tensor:
+    """Noise-free specific force at the IMU ``(B, 3)`` m/s^2, body frame: ``R^T (a - g e3) + dOmega x r
+    + Omega x (Omega x r)`` with ``r (3,)`` m the IMU's position (body) and ``g`` m/s^2."""
+    f = t.a - torch.stack([torch.zeros_like(g), torch.zeros_like(g), g]).expand_as(t.a)
+    fb = matvec(t.R.transpose(-1, -2), f)
+    rr = r.expand_as(t.Omega)
+    return fb + torch.linalg.cross(t.dOmega, rr) + torch.linalg.cross(t.Omega, torch.linalg.cross(t.Omega, rr))
+
+
+class ImuState(NamedTuple):
+    held: Tensor  # (B, 6): the last sample, gyro then accel, held between samples
+
+
+class ImuParamsT(NamedTuple):
+    r: Tensor  # (3,) m
+    g: Tensor  # m/s^2
+
+
+@SENSORS.register("imu")
+class ImuSensor:
+    """The IMU as a sensor of the loop (:class:`~quadnn.sensors.protocol.Sensor`): columns
+    ``gyro_1..3`` (rad/s) and ``accel_1..3`` (m/s^2), sampled every ``1 / params.rate`` s and held.
+    Noise row per period: gyro bias, gyro white, accel bias, accel white (3 each), then 1 where a
+    sample is taken (13 columns); the bias processes step every control period."""
+
+    Params = ImuParams
+    name = "imu"
+    columns = ("gyro_1", "gyro_2", "gyro_3", "accel_1", "accel_2", "accel_3")
+    n_noise = 13
+
+    def __init__(self, params: ImuParams, control_rate: float, g: float = 9.81, key: str = "sensors.imu") -> None:
+        check_fields(params, key)
+        check_fields(params.gyro, f"{key}.gyro")
+        check_fields(params.accel, f"{key}.accel")
+        self.params, self.g, self.rate, self.key = params, g, params.rate, key
+        self.control_rate = control_rate
+        self.every = sample_periods(params.rate, control_rate, f"{key}.rate")
+        self._k = 0
+
+    def start(self, rngs: Sequence[np.random.Generator]) -> None:
+        dt = 1.0 / self.control_rate
+        self._gyro = _Noise(self.params.gyro, dt, rngs, dt * self.every)
+        self._accel = _Noise(self.params.accel, dt, rngs, dt * self.every)
+        self._k = 0
+
+    def noise(self, n: int) -> np.ndarray:
+        bg, wg = self._gyro.parts(n)
+        ba, wa = self._accel.parts(n)
+        fresh = ((self._k + np.arange(n)) % self.every == 0).astype(float)
+        self._k += n
+        return np.concatenate([bg, wg, ba, wa, np.broadcast_to(fresh[:, None, None], (n, bg.shape[1], 1))], -1)
+
+    def parameters(self) -> ImuParamsT:
+        return ImuParamsT(
+            torch.tensor(self.params.position, dtype=torch.float64), torch.tensor(self.g, dtype=torch.float64)
+        )
+
+    def initial_state(self, batch: int) -> ImuState:
+        return ImuState(torch.zeros(batch, 6, dtype=torch.float64))
+
+    def measure(self, truth: Truth, noise: Tensor, state: ImuState, p: ImuParamsT) -> tuple[Tensor, ImuState]:
+        gyro = truth.Omega + noise[:, 0:3] + noise[:, 3:6]
+        accel = specific_force(truth, p.r, p.g) + noise[:, 6:9] + noise[:, 9:12]
+        z = torch.where(noise[:, 12:13] > 0, torch.cat([gyro, accel], -1), state.held)
+        return z, ImuState(z)
 
 
 class Imu:
-    """An IMU on ``B`` vehicles sampled every ``1 / params.rate`` s; ``rngs`` one generator per vehicle."""
+    """An IMU on ``B`` vehicles sampled every ``1 / params.rate`` s, outside a flight (noise
+    studies, tests); ``rngs`` one generator per vehicle. The loop flies :class:`ImuSensor`."""
 
     def __init__(self, params: ImuParams, rngs: Sequence[np.random.Generator], g: float = 9.81) -> None:
         dt = 1.0 / params.rate
         self.params, self.g = params, g
-        self.r = np.asarray(params.position, float)
         # each vehicle's generator feeds the gyroscope first, then the accelerometer, sample by sample
         self._gyro = _Noise(params.gyro, dt, rngs)
         self._accel = _Noise(params.accel, dt, rngs)
@@ -113,16 +191,15 @@ class Imu:
         return self._gyro.bias.copy(), self._accel.bias.copy()
 
     def specific_force(self, a: np.ndarray, R: np.ndarray, Omega: np.ndarray, dOmega: np.ndarray) -> np.ndarray:
-        """Noise-free specific force at the IMU ``(B, 3)`` m/s^2, body frame, from the inertial
-        acceleration ``a (B, 3)``, attitude ``R (B, 3, 3)``, body rate and its derivative ``(B, 3)``."""
-        f = a.copy()
-        f[:, 2] -= self.g  # a - g e3 (e3 down)
-        fb = np.einsum("bji,bj->bi", R, f)  # R^T (a - g e3)
-        r = np.broadcast_to(self.r, Omega.shape)
-        return fb + np.cross(dOmega, r) + np.cross(Omega, np.cross(Omega, r))
+        """:func:`specific_force` on numpy arrays: ``a (B, 3)``, ``R (B, 3, 3)``, ``Omega``, ``dOmega (B, 3)``."""
+        T = torch.from_numpy
+        truth = Truth(T(a * 0), T(a * 0), T(np.asarray(R, float)), T(np.asarray(Omega, float)), T(np.asarray(a, float)),
+                      T(np.asarray(dOmega, float)))  # fmt: skip
+        r = torch.tensor(self.params.position, dtype=torch.float64)
+        return specific_force(truth, r, torch.tensor(self.g, dtype=torch.float64)).numpy()
 
     def measure(
         self, a: np.ndarray, R: np.ndarray, Omega: np.ndarray, dOmega: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """One sample: ``(gyro (B, 3) rad/s, accel (B, 3) m/s^2)``, each the truth plus bias and noise."""
-        return Omega + self._gyro.sample(), self.specific_force(a, R, Omega, dOmega) + self._accel.sample()
+        return Omega + self._gyro.series(1)[0], self.specific_force(a, R, Omega, dOmega) + self._accel.series(1)[0]

@@ -1,0 +1,3 @@
+# The flight computer reads the true state (quadnn.estimators.truth).
+name: truth
+options: {}

@@ -1,0 +1,176 @@
+"""An error-state extended Kalman filter on SO(3) x R^9 with gyro and accelerometer biases.
+
+Nominal state ``x, v, R, b_g, b_a``; error state ``[dx, dv, dtheta, db_g, db_a]`` (15) with the
+true attitude ``R = R_hat Exp(dtheta)`` (body-frame error, as Sola's "Quaternion kinematics for
+the error-state Kalman filter", 2017, section 6, and PX4's EKF2 in spirit). Per period ``dt``,
+from the last period's IMU sample (gyro ``w``, specific force ``s``)::
+
+    w' = w - b_g,  s' = s - b_a,  a = R_hat s' + g e3
+    x <- x + v dt + a dt^2 / 2,  v <- v + a dt,  R_hat <- R_hat Exp(w' dt),  b <- phi b
+    P <- F P F^T + Q,   F = I + A dt,   A = [[0, I, 0, 0, 0], [0, 0, -R_hat hat(s'), 0, -R_hat],
+                                             [0, 0, -hat(w'), -I, 0], [0, 0, 0, -I/tau_g, 0], [0, 0, 0, 0, -I/tau_a]]
+    Q = diag(0, sigma_a^2 dt, sigma_g^2 dt, sigma_bg^2 dt, sigma_ba^2 dt)   (the IMU's densities)
+
+A fix ``z = [x, v, h]`` (``h = R^T e1``) that arrives is compared with the estimate of the period
+it was sampled in (kept ``L`` periods): residual ``z - [x, v, R_hat^T e1]`` with ``H = [[I, 0, 0,
+0, 0], [0, I, 0, 0, 0], [0, 0, hat(R_hat^T e1), 0, 0]]`` (``Exp(-dtheta) h ~ h + h x dtheta``);
+Joseph-form update; the correction is injected and moved to now as in the complementary filter
+(``dx + L dt dv``); the covariance is the current one (an approximation for ``L > 0``; without
+latency the filter is consistent, tests/test_estimators.py: NEES in the chi-square band).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import torch
+from torch import Tensor
+
+from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, started, where_fresh
+from quadnn.estimators.protocol import ESTIMATORS, Estimate
+from quadnn.ranges import check_fields, num
+from quadnn.sensors.imu import ImuAxis
+from quadnn.sensors.protocol import Sensor, Truth
+from quadnn.so3 import hat, matmul, matvec, rotvec_to_rotmat
+
+N = 15
+
+
+@dataclass(frozen=True)
+class EkfOptions:
+    """The initial uncertainty (the filter starts on the truth, biases at zero)."""
+
+    sigma_x0: float = num(0.01, gt=0, le=100.0)  # m
+    sigma_v0: float = num(0.01, gt=0, le=100.0)  # m/s
+    sigma_theta0: float = num(0.01, gt=0, le=3.0)  # rad
+    #: rad/s and m/s^2; null: the IMU's turn-on bias sigma (floored at 1e-4: a bias it may learn)
+    sigma_bg0: float | None = None
+    sigma_ba0: float | None = None
+
+
+class EkfParams(NamedTuple):
+    dt: Tensor
+    g: Tensor
+    Q: Tensor  # (15,) per-period process noise variances
+    phi: Tensor  # (15,) the bias decay per period on the bias entries, 1 elsewhere (only 9: are used)
+    Rm: Tensor  # (9,) fix variances [x, v, h]
+    P0: Tensor  # (15,) initial variances
+    lag: Tensor  # s, the fix's latency
+
+
+class EkfState(NamedTuple):
+    started: Tensor  # (B, 1)
+    x: Tensor
+    v: Tensor
+    R: Tensor
+    bg: Tensor
+    ba: Tensor
+    P: Tensor  # (B, 15, 15)
+    imu: Tensor  # (B, 6), last period's sample
+    history: Tensor  # (B, L, 9): [x, v, R_hat^T e1] of the last L periods
+
+
+def _phi(axis: ImuAxis, dt: float) -> float:
+    tau = axis.bias_correlation_time
+    return 1.0 if math.isinf(tau) else math.exp(-dt / tau)
+
+
+@ESTIMATORS.register("ekf")
+class ErrorStateEkf:
+    """See the module docstring; needs the sensors ``imu`` and ``fix``."""
+
+    Options = EkfOptions
+    name = "ekf"
+    covariance = True  # whether Estimate.P holds the error covariance (the nees column)
+    needs = ("imu", "fix")
+
+    def __init__(self, options: EkfOptions, sensors: Sequence[Sensor], dt: float, g: float = 9.81) -> None:
+        check_fields(options, "estimator.options", skip_none=True)
+        self.imu, self.fix = imu_and_fix(self.name, sensors)
+        self.options, self.dt, self.g = options, dt, g
+
+    def parameters(self) -> EkfParams:
+        o, ip, fp, dt = self.options, self.imu.params, self.fix.params, self.dt
+        gy, ac = ip.gyro, ip.accel
+        q = [0.0] * 3 + [ac.noise_density**2 * dt] * 3 + [gy.noise_density**2 * dt] * 3
+        q += [gy.random_walk**2 * dt] * 3 + [ac.random_walk**2 * dt] * 3
+        phi = [1.0] * 9 + [_phi(gy, dt)] * 3 + [_phi(ac, dt)] * 3
+        rm = [fp.position_sigma**2] * 3 + [fp.velocity_sigma**2] * 3 + [fp.heading_sigma**2] * 3
+        sbg = o.sigma_bg0 if o.sigma_bg0 is not None else max(gy.turn_on_bias_sigma, 1e-4)
+        sba = o.sigma_ba0 if o.sigma_ba0 is not None else max(ac.turn_on_bias_sigma, 1e-4)
+        p0 = [o.sigma_x0**2] * 3 + [o.sigma_v0**2] * 3 + [o.sigma_theta0**2] * 3 + [sbg**2] * 3 + [sba**2] * 3
+        T = lambda x: torch.tensor(x, dtype=torch.float64)  # noqa: E731
+        return EkfParams(T(dt), T(self.g), T(q), T(phi), T([r + VAR_FLOOR for r in rm]), T(p0), T(self.fix.delay * dt))
+
+    def initial_state(self, batch: int) -> EkfState:
+        z = torch.zeros(batch, 3, dtype=torch.float64)
+        eye = torch.eye(3, dtype=torch.float64).expand(batch, 3, 3).contiguous()
+        return EkfState(torch.zeros(batch, 1, dtype=torch.float64), z, z.clone(), eye, z.clone(), z.clone(),
+                        torch.zeros(batch, N, N, dtype=torch.float64), torch.zeros(batch, 6, dtype=torch.float64),
+                        torch.zeros(batch, self.fix.delay, 9, dtype=torch.float64))  # fmt: skip
+
+    def estimate(self, z: dict[str, Tensor], truth: Truth, s: EkfState, p: EkfParams) -> tuple[Estimate, EkfState]:
+        imu, fix = z["imu"], z["fix"]
+        B = imu.shape[0]
+        run = s.started
+        x, v = started(run, s.x, truth.x), started(run, s.v, truth.v)
+        R = started(run, s.R, truth.R)
+        P = started(run, s.P, torch.diag_embed(p.P0).expand(B, N, N))
+        dt = p.dt
+        # propagate with the last period's sample (nothing in period 0)
+        w, sf = s.imu[:, :3] - s.bg, s.imu[:, 3:] - s.ba
+        a = matvec(R, sf)
+        a = torch.cat([a[:, :2], a[:, 2:] + p.g], -1)
+        A = torch.zeros(B, N, N, dtype=x.dtype)
+        eye3 = torch.eye(3, dtype=x.dtype).expand(B, 3, 3)
+        A[:, 0:3, 3:6] = eye3
+        A[:, 3:6, 6:9] = -matmul(R, hat(sf))
+        A[:, 3:6, 12:15] = -R
+        A[:, 6:9, 6:9] = -hat(w)
+        A[:, 6:9, 9:12] = -eye3
+        F = torch.eye(N, dtype=x.dtype) + A * dt
+        F = F * torch.cat([torch.ones(9, dtype=x.dtype), p.phi[9:]])[None, :, None]  # bias decay rows
+        P_pred = F @ P @ F.transpose(-1, -2) + torch.diag(p.Q)
+        P = torch.where(run[..., None] > 0, P_pred, P)
+        x = x + run * (v * dt + 0.5 * a * dt * dt)
+        v = v + run * a * dt
+        R = matmul(R, rotvec_to_rotmat(run * w * dt))
+        bg = s.bg * torch.where(run > 0, p.phi[9:12], torch.ones_like(p.phi[9:12]))
+        ba = s.ba * torch.where(run > 0, p.phi[12:15], torch.ones_like(p.phi[12:15]))
+        # correct with a fix that arrived, against the estimate of when it was sampled
+        now = torch.cat([x, v, R[..., 0, :]], -1)  # R_hat^T e1 is the first row of R_hat
+        then = delayed(s.history, now)
+        h_hat = then[:, 6:9]
+        h = fix[:, 6:9] / torch.linalg.vector_norm(fix[:, 6:9], dim=-1, keepdim=True).clamp_min(1e-9)
+        r = torch.cat([fix[:, 0:6] - then[:, 0:6], h - h_hat], -1)  # (B, 9)
+        H = torch.zeros(B, 9, N, dtype=x.dtype)
+        H[:, 0:3, 0:3] = eye3
+        H[:, 3:6, 3:6] = eye3
+        H[:, 6:9, 6:9] = hat(h_hat)
+        HP = H @ P  # (B, 9, 15)
+        S = HP @ H.transpose(-1, -2) + torch.diag(p.Rm)
+        K = torch.linalg.solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
+        d = matvec(K, r)
+        IKH = torch.eye(N, dtype=x.dtype) - K @ H
+        P_new = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(p.Rm) @ K.transpose(-1, -2)
+        fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
+        P = where_fresh(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
+        d = fresh * d
+        dx, dv = d[:, 0:3], d[:, 3:6]
+        x = x + dx + p.lag * dv
+        v = v + dv
+        R = matmul(R, rotvec_to_rotmat(d[:, 6:9]))
+        bg, ba = bg + d[:, 9:12], ba + d[:, 12:15]
+        L = s.history.shape[1]
+        age = torch.arange(L, dtype=x.dtype)[None, :, None] * dt
+        corr = torch.cat(
+            [dx[:, None] + age * dv[:, None], dv[:, None].expand(-1, L, 3), torch.zeros(B, L, 3, dtype=x.dtype)], -1
+        )
+        history = push(s.history + corr, torch.cat([x, v, R[..., 0, :]], -1))
+        nxt = EkfState(torch.ones_like(run), x, v, R, bg, ba, P, imu, history)
+        a_now = matvec(R, imu[:, 3:] - ba)
+        a_now = torch.cat([a_now[:, :2], a_now[:, 2:] + p.g], -1)
+        return Estimate(x, v, R, imu[:, :3] - bg, a_now, bg, ba, P), nxt

@@ -1,0 +1,174 @@
+"""The seam between the world and the flight computer (quadnn/sensing.py): sensors, estimators and
+compute delay in the closed loop, against the ideal world, closed forms and the chi-square band."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from quadnn.config import build, compose_config
+from quadnn.params import ConfigError
+from quadnn.plant import BatchPlant
+from quadnn.simulation import Flight
+
+#: noise off, every fix at the control rate without latency (the sensors' structure, no randomness)
+QUIET = [
+    *(f"sensors.imu.{s}.{k}=0" for s in ("gyro", "accel")
+      for k in ("noise_density", "random_walk", "turn_on_bias_sigma")),
+    "sensors.fix.rate=500", "sensors.fix.latency=0", "sensors.fix.position_sigma=0", "sensors.fix.velocity_sigma=0",
+    "sensors.fix.heading_sigma=0",
+]  # fmt: skip
+HOVER = ["trajectory=hover", "wind=none", "sim.transient=0"]
+
+
+def _run(*overrides: str):
+    return build(compose_config(list(overrides)))
+
+
+def _fly(run, seeds=(0,)):
+    with BatchPlant(len(seeds), fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        return Flight(run, plant, list(seeds), np.zeros((len(seeds), 3)), native=False).fly()
+
+
+def test_the_default_is_the_ideal_world_and_unused_sensors_change_nothing():
+    # the default config has no sensor, the truth estimator and no delay: the control period is the
+    # one of before (no sensing part at all); sensors on the vehicle that the truth estimator does not
+    # read (their noise from streams of their own) leave every column of the flight as it was, bit for bit
+    base_run = _run("sim.duration=0.4", "sim.transient=0", "wind=gusty")
+    assert base_run.sensing.ideal
+    base = _fly(base_run).timeseries
+    sensed = _fly(_run("sim.duration=0.4", "sim.transient=0", "wind=gusty", "sensors=mocap")).timeseries
+    assert {"gyro_1", "fix_x_1", "est_ex_1"} <= set(sensed.columns)
+    for c in base.columns:
+        np.testing.assert_array_equal(sensed[c].to_numpy(), base[c].to_numpy(), err_msg=c)
+    assert np.abs(sensed[["est_ex_1", "est_eR_2"]].to_numpy()).max() == 0.0  # the truth's error is zero
+
+
+@pytest.mark.parametrize("estimator", ["ekf", "complementary"])
+def test_with_noise_off_every_estimator_converges_to_the_truth(estimator):
+    # noise-free fixes every period pull the estimate onto the truth (the EKF's measurement variance is
+    # the 1e-12 floor: errors of order 1e-6 at most); the complementary filter's attitude converges with
+    # its time constant 1/(k_P k_a) = 2 s at hover (the accelerometer is gravity there): after 4 s
+    ts = _fly(_run(*HOVER, "sim.duration=5", "sensors=mocap", f"estimator={estimator}", *QUIET)).timeseries
+    late = ts[ts["t"] >= 4.0]
+    assert np.abs(late[[f"est_ex_{i}" for i in "123"]].to_numpy()).max() < 1e-5  # m
+    assert np.abs(late[[f"est_ev_{i}" for i in "123"]].to_numpy()).max() < 1e-4  # m/s
+    assert np.abs(late[[f"est_eR_{i}" for i in "123"]].to_numpy()).max() < (1e-5 if estimator == "ekf" else 1e-3)
+
+
+def test_the_compute_delay_holds_each_command_back_by_whole_periods_exactly():
+    # instant rotors (the paper vehicle): a rotor's speed at t_{k+1} is the command it held over the
+    # period, so with a delay of q periods omega_r(t_{k+1}) = omega(t_{k-q}), to the bit; before the
+    # first command arrives the rotors hold their start (hover) speed
+    for q in (1, 3):
+        ts = _fly(_run(*HOVER, "sim.duration=0.1", f"sim.compute_delay={q * 0.002}", "wind=gusty")).timeseries
+        rotor = ts[[f"omega_r_{j}" for j in "1234"]].to_numpy()
+        cmd = ts[[f"omega_{j}" for j in "1234"]].to_numpy()
+        np.testing.assert_array_equal(rotor[q + 1 :], cmd[: len(cmd) - q - 1])
+        np.testing.assert_array_equal(rotor[1 : q + 1], np.broadcast_to(rotor[0], (q, 4)))
+
+
+def test_a_delay_inside_the_period_splits_the_plant_step():
+    # 1 ms of delay at 500 Hz with a 1 ms plant step: the rotors end each period on its own command
+    # (instant rotors), having flown its first half on the previous one; the flight lies between no
+    # delay and a whole period of it
+    common = [*HOVER, "sim.duration=0.2", "sim.dt_internal=0.001", "wind=gusty"]
+    runs = {d: _fly(_run(*common, f"sim.compute_delay={d}")).timeseries for d in (0.0, 0.001, 0.002)}
+    half = runs[0.001]
+    np.testing.assert_array_equal(
+        half[[f"omega_r_{j}" for j in "1234"]].to_numpy()[1:], half[[f"omega_{j}" for j in "1234"]].to_numpy()[:-1]
+    )
+    e = {d: np.abs(r["ex_2"].to_numpy()[-1]) for d, r in runs.items()}
+    assert e[0.0] != e[0.001] != e[0.002]
+
+
+def test_a_vehicle_measures_and_flies_the_same_in_a_batch_as_alone():
+    # its noise is its own stream, bit for bit; its flight equal to round-off (batched linear algebra of
+    # 1 and of 2 vehicles rounds differently: 1e-9 relative seen, 1e-6 allowed over 0.3 s)
+    run = _run("sim.duration=0.3", "sim.transient=0", "wind=turbulent", "sensing=outdoor")
+    np.testing.assert_array_equal(
+        run.sensing.start([3, 5]).suite.window(0, 150)[:, 1], run.sensing.start([5]).suite.window(0, 150)[:, 0]
+    )
+    alone = _fly(run, (5,)).timeseries
+    batch = _fly(run, (3, 5)).timeseries
+    two = batch[batch["vehicle"] == 1].reset_index(drop=True)
+    num = [c for c in alone.columns if c != "vehicle" and alone[c].dtype.kind == "f"]
+    assert len(num) > 100
+    np.testing.assert_allclose(two[num].to_numpy(), alone[num].to_numpy(), rtol=1e-6, atol=1e-9)
+
+
+def test_the_ekf_is_consistent_over_seeds():
+    # NEES of the 9 navigation error states (position, velocity, attitude) over N seeds at hover: the
+    # sum over seeds is chi-square with 9 N degrees of freedom if the filter's covariance is its error's;
+    # at each of 5 times its mean must lie in the two-sided 95 % band (Bar-Shalom, Li & Kirubarajan
+    # 2001, section 5.4). Latency 0 (the compensation is approximate with latency, quadnn/estimators/ekf.py)
+    N = 24
+    run = _run(*HOVER, "sim.duration=6", "sensors=mocap", "estimator=ekf", "sensors.fix.latency=0")
+    ts = _fly(run, tuple(range(N))).timeseries
+    lo, hi = stats.chi2.ppf([0.025, 0.975], 9 * N) / N
+    inside = 0
+    for t in (2.0, 3.0, 4.0, 5.0, 6.0):
+        m = ts.loc[np.isclose(ts["t"], t), "nees"].mean()
+        inside += lo <= m <= hi
+    assert inside >= 4, (lo, hi)  # one of five may fall out at the 95 % level (P(>= 2 out) ~ 2 %)
+
+
+def test_the_ekf_learns_the_gyro_bias_and_the_vertical_accelerometer_bias():
+    # the true biases are the IMU's noise stream, redrawn from the same seed (an independent path:
+    # quadnn.sensors.suite.Suite outside the loop); turn-on biases of 0.5 deg/s and 20 mg, per vehicle
+    seeds = (0, 1, 2, 3)
+    run = _run(*HOVER, "sim.duration=20", "sensing=indoor")
+    ts = _fly(run, seeds).timeseries
+    suite = run.sensing.start(list(seeds)).suite
+    noise = suite.window(0, int(20 * 500) + 1)[-1]  # (B, n_noise) at t = 20 s: gyro bias 0:3, accel bias 6:9
+    last = ts[np.isclose(ts["t"], 20.0)].sort_values("vehicle")
+    bg_err = last[[f"bg_hat_{i}" for i in "123"]].to_numpy() - noise[:, 0:3]
+    ba_err = last["ba_hat_3"].to_numpy() - noise[:, 8]
+    assert np.abs(noise[:, 0:3]).max() > 3e-3  # biases a filter must learn (turn-on sigma 8.7e-3 rad/s)
+    assert np.abs(bg_err).max() < 1e-3  # rad/s: within 12 % of the turn-on sigma
+    # the vertical accelerometer bias is learnt more slowly (through the velocity fixes): after 20 s each
+    # vehicle within a quarter of the turn-on sigma (measured 0.006-0.031 m/s^2 over these seeds)
+    assert np.abs(ba_err).max() < 0.05  # m/s^2
+
+
+def test_the_complementary_filters_hover_attitude_error_is_what_its_gain_and_the_noise_predict():
+    # white noise only (no bias, noise-free fixes): linearised, roll and pitch errors obey
+    # d' = -k d + n_g + k n_a/g with k = k_P k_a, so the stationary variance per axis is
+    # sigma_g^2/(2k) + k sigma_a^2/(2 g^2) (quadnn/estimators/complementary.py). Over 16 s after a 4 s
+    # start, at 500 Hz, the RMS over 8 vehicles has a statistical spread of a few % (correlation time
+    # 1/k = 2 s: ~64 independent samples); 25 % allows for the hover's own small accelerations
+    sg, sa, kP, ka, g = 3.3937e-4, 4.0e-3, 1.0, 0.5, 9.81
+    quiet_bias = [f"sensors.imu.{s}.{k}=0" for s in ("gyro", "accel") for k in ("random_walk", "turn_on_bias_sigma")]
+    fixes = ["sensors.fix.position_sigma=0", "sensors.fix.velocity_sigma=0", "sensors.fix.heading_sigma=0"]
+    run = _run(*HOVER, "sim.duration=20", "sensors=mocap", "estimator=complementary", *quiet_bias, *fixes,
+               "sensors.fix.latency=0")  # fmt: skip
+    ts = _fly(run, tuple(range(8))).timeseries
+    late = ts[ts["t"] >= 4.0]
+    rms = math.sqrt(np.mean(late[["est_eR_1", "est_eR_2"]].to_numpy() ** 2))
+    k = kP * ka
+    predicted = math.sqrt(sg**2 / (2 * k) + k * sa**2 / (2 * g**2))
+    assert 0.75 * predicted < rms < 1.25 * predicted, (rms, predicted)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "key"),
+    [
+        (["sim.compute_delay=0.003"], "sim.compute_delay"),
+        (["sensors=mocap", "sensors.fix.rate=300"], "sensors.fix.rate"),
+        (["sensors=mocap", "sensors.fix.rate=1000"], "sensors.fix.rate"),
+        (["sensors=mocap", "sensors.imu.rate=200"], "sensors.imu.rate"),
+        (["sensors=mocap", "sensors.fix.latency=0.003"], "sensors.fix.latency"),
+        (["sensors=mocap", "sensors.imu.gyro.noise_density=-1"], "sensors.imu.gyro.noise_density"),
+        (["sensors=mocap", "sensors.fix.dropout=1.0"], "sensors.fix.dropout"),
+        (["estimator=ekf"], "estimator.name"),
+        (["sensors=mocap", "estimator=kalman"], "estimator"),
+        (["sensors=mocap", "estimator=ekf", "+estimator.options.gain=2"], "estimator.options.gain"),
+    ],
+)
+def test_bad_sensing_is_refused_before_flight_naming_the_key(overrides, key):
+    with pytest.raises((ConfigError, Exception)) as exc:
+        _run(*overrides)
+    assert key in str(exc.value), str(exc.value)
