@@ -136,7 +136,8 @@ class _Window(ctypes.Structure):
         ("eR_norm", I), ("saturated", I), ("log", P), ("log_every", I), ("n_log_cols", I), ("log_t", I),
         ("log_state", I), ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I),
         ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
-        ("get_state", P), ("set_state", P), ("free_state", P),
+        ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
+        ("n_noise", I),
     ]  # fmt: skip
 
 
@@ -214,8 +215,10 @@ def _why_not(flight: Flight) -> str:
     f, plant, cs = flight, flight.plant, flight.control
     return (
         "not the compiled backend" if cs.backend != "compiled"
-        else "sensors, an estimator or a compute delay (the native loop flies the ideal world only, so far)"
-        if f.sensing is not None
+        else "a compute delay that ends inside a control period (two plant steps per period)"
+        if f.sensing is not None and f.sensing.split > 0
+        else f"the {f.sensing.estimator.name} estimator (its artifact is not yet callable from loop1.c)"
+        if f.sensing is not None and not getattr(f.sensing.estimator, "native", True)
         else "an FMU without the batch extension" if not plant.has_batch_step
         else "plant threads" if plant.batch_call() is None
         else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2
@@ -253,7 +256,7 @@ class NativeLoop:
         self._blocks: list[np.ndarray] = []
         for c, s in enumerate(self._slices):
             n = s.stop - s.start
-            staged = [zeros(shape(r, n), dtype=torch.float64) for r in ((layout.N_STATES,), (5, 3), (3, 3))]
+            staged = [zeros(shape(r, n), dtype=torch.float64) for r in ((cs.n_y,), (5, 3), (3, 3))]
             # the controller state in tensors of this loop's own, bound once (see _sync)
             state = [t.clone(memory_format=torch.contiguous_format) for t in cs.chunk_states[c]]
             cs.chunk_states[c] = list(state)
@@ -275,13 +278,18 @@ class NativeLoop:
         w.deltas, w.n_deltas = rec.out_deltas.start, rec.out_deltas.stop - rec.out_deltas.start
         w.n_inputs, w.omega_in, w.vw_in = len(layout.INPUTS), layout.IN["omega"].start, layout.IN["vw"].start
         w.limit = f.monitor.limit
+        if f.sensing is not None:  # the rates and the sensor noise after the states (quadnn.period.SENSED)
+            w.rates, w.n_rates, w.n_noise = layout.OUT["a"].start, 6, f.sensing.suite.n_noise
+            assert layout.OUT["dOmega"].start == w.rates + 3
         w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
         seg = rec.seg
         w.log_every, w.n_log_cols, w.n_block = max(rec.log_every, 1), len(rec.columns), rec.n_block
         w.log_t, w.log_state, w.log_ref = seg["t"].start, seg["state"].start, seg["reference"].start
         w.log_block, w.log_vw, w.log_deltas = seg["block"].start, seg["vw"].start, seg["Delta1"].start
         # periods per window: the window's wind, (n, B, 3), within ~6 MB
-        self.window = int(min(WINDOW, max(1, (1 << 18) // f.B)))
+        # (and the sensor noise, n_noise columns a period, as much again at most)
+        per_period = f.B * max(1, -(-f.sensing.suite.n_noise // 3)) if f.sensing is not None else f.B
+        self.window = int(min(WINDOW, max(1, (1 << 18) // per_period)))
         # more than one chunk: each flies the whole window before the next (its state stays in the
         # cache), the FMU's own state functions taking the window back to its start when a period
         # in it is not the common case (then it is flown period by period)
@@ -333,6 +341,9 @@ class NativeLoop:
         b1d = np.ascontiguousarray(np.broadcast_to(b1d, (n, *b1d.shape[-2:])).reshape(n, 9))
         vw = f.wind.window(k0, f.dt, n)
         w = self._w
+        if f.sensing is not None:
+            noise = f.sensing.suite.window(k0, n)
+            w.noise = noise.ctypes.data if noise.size else 0
         w.k0, w.n, w.wind, w.xd, w.b1d = k0, n, vw.ctypes.data, xd.ctypes.data, b1d.ctypes.data
         w.out, w.n_outputs = plant.out.ctypes.data, plant.out.shape[1]
         call = plant.batch_call()
@@ -349,6 +360,8 @@ class NativeLoop:
         plant.time, met.j = w.time, int(w.j)
         flown = done + (why == 2)  # periods logged and counted
         f.wind.used(flown)
+        if f.sensing is not None:
+            f.sensing.suite.used(flown)
         if flown:
             rec.last_k = k0 + flown - 1
         if met.j == len(met.h):

@@ -25,6 +25,7 @@ from torch import Tensor, nn
 from quadnn import aot, layout, tree
 from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
 from quadnn.batchlast import to_last
+from quadnn.estimators.common import spd_solve
 from quadnn.estimators.protocol import Estimate
 from quadnn.params import BACKENDS
 from quadnn.sensing import Sensing
@@ -148,7 +149,7 @@ def estimate_error(est: Estimate, truth: Truth) -> list[Tensor]:
     out = [ex, ev, eR, est.b_gyro, est.b_accel]
     if est.P.shape[-1] >= 9:  # the error state [dx, dv, dtheta] with R = R_hat Exp(dtheta): dtheta = -eR
         e = torch.cat([-ex, -ev, -eR], -1)[..., None]
-        out.append((e * torch.linalg.solve(est.P[:, :9, :9], e)).sum((-1, -2))[:, None])
+        out.append((e * spd_solve(est.P[:, :9, :9], e)).sum((-1, -2))[:, None])
     return out
 
 

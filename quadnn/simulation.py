@@ -269,12 +269,13 @@ class Flight:
         series = self.recorder.timeseries(self.B)
         if series is not None and self.events:  # the parameters in force per row (one column per name set)
             series = series.assign(**self.events.columns(series["t"].to_numpy(), self.run.plant.params))
-        return FlightResult(series, self.summary(), self.timing)
+        return FlightResult(series, self.summary(series), self.timing)
 
-    def summary(self) -> pd.DataFrame:
-        """One row per vehicle: status, reason, end time, metrics, timing."""
+    def summary(self, series: pd.DataFrame | None = None) -> pd.DataFrame:
+        """One row per vehicle: status, reason, end time, metrics, timing; with sensing, the estimate's
+        error after the transient from the time series ``series`` (NaN without one)."""
         mon, total = self.monitor, self.timing.total
-        return pd.DataFrame({
+        table = pd.DataFrame({
             "vehicle": np.arange(self.B),
             "seed": self.seeds,
             "status": mon.status.astype(str),
@@ -287,6 +288,24 @@ class Flight:
             "real_time_factor": self.run.sim.duration / total if total > 0 else np.inf,
             "events_applied": self.events.describe(),  # "[]" without events
         })  # fmt: skip
+        return table if self.sensing is None else table.assign(**self._estimate_metrics(series))
+
+    def _estimate_metrics(self, series: pd.DataFrame | None) -> dict[str, np.ndarray]:
+        """Per vehicle after the transient: RMS of the estimate's position (m) and attitude (rad) error,
+        and the mean NEES (for an estimator with a covariance)."""
+        cols = {k: np.full(self.B, np.nan) for k in ("est_rmse_x", "est_rmse_R", "est_nees_mean")}
+        if series is None:
+            return cols
+        after = series[series["t"] >= self.run.sim.transient]
+        groups = after.groupby("vehicle")
+        ex = after[[f"est_ex_{i}" for i in "123"]].pow(2).sum(1).groupby(after["vehicle"]).mean() ** 0.5
+        eR = after[[f"est_eR_{i}" for i in "123"]].pow(2).sum(1).groupby(after["vehicle"]).mean() ** 0.5
+        cols["est_rmse_x"][ex.index.to_numpy()] = ex.to_numpy()
+        cols["est_rmse_R"][eR.index.to_numpy()] = eR.to_numpy()
+        if "nees" in after:
+            nees = groups["nees"].mean()
+            cols["est_nees_mean"][nees.index.to_numpy()] = nees.to_numpy()
+        return cols
 
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")

@@ -172,3 +172,113 @@ def test_bad_sensing_is_refused_before_flight_naming_the_key(overrides, key):
     with pytest.raises((ConfigError, Exception)) as exc:
         _run(*overrides)
     assert key in str(exc.value), str(exc.value)
+
+
+# A user's sensor: a barometer (altitude, m up) with white noise, held at its own rate; registered in
+# one file named by plugins=[...] and put on the vehicle with sensors.extra.
+BARO_PLUGIN = """
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import torch
+
+from quadnn.ranges import check_fields, num
+from quadnn.sensors.protocol import SENSORS, sample_periods
+
+
+@dataclass
+class BaroParams:
+    rate: float = num(50.0, gt=0)  # Hz
+    sigma: float = num(0.1, ge=0)  # m
+
+
+class BaroState(NamedTuple):
+    held: torch.Tensor  # (B, 1)
+
+
+@SENSORS.register("baro")
+class Baro:
+    Params = BaroParams
+    name = "baro"
+    columns = ("baro_alt",)
+    n_noise = 2
+
+    def __init__(self, params, control_rate, g=9.81, key="sensors.extra"):
+        check_fields(params, key)
+        self.params, self.rate = params, params.rate
+        self.every = sample_periods(params.rate, control_rate, f"{key}.rate")
+
+    def start(self, rngs):
+        self.rngs, self.k = list(rngs), 0
+
+    def noise(self, n):
+        w = np.stack([g.standard_normal(n) for g in self.rngs], axis=1) * self.params.sigma
+        fresh = ((self.k + np.arange(n)) % self.every == 0).astype(float)
+        self.k += n
+        return np.stack([w, np.broadcast_to(fresh[:, None], w.shape)], -1)
+
+    def parameters(self):
+        return ()
+
+    def initial_state(self, batch):
+        return BaroState(torch.zeros(batch, 1, dtype=torch.float64))
+
+    def measure(self, truth, noise, state, p):
+        alt = -truth.x[:, 2:3] + noise[:, 0:1]  # e3 down: altitude is -x_3
+        held = torch.where(noise[:, 1:2] > 0, alt, state.held)
+        return held, BaroState(held)
+"""
+
+
+def test_a_sensor_registered_outside_quadnn_measures_in_the_loop(tmp_path):
+    # noise off: the barometer reads -x_3 of its last sample, held for 10 periods at 50 Hz (exact);
+    # with noise its error has the configured standard deviation (1000 samples: 5 % is 2.2 sigma)
+    f = tmp_path / "baro.py"
+    f.write_text(BARO_PLUGIN)
+    quiet = _fly(_run(*HOVER, "sim.duration=0.5", f"plugins=[{f}]", "sensors.extra=[{kind: baro, sigma: 0.0}]"))
+    ts = quiet.timeseries
+    k = np.arange(len(ts))
+    np.testing.assert_array_equal(ts["baro_alt"].to_numpy(), -ts["x_3"].to_numpy()[k - k % 10])
+    noisy = _fly(_run(*HOVER, "sim.duration=20", f"plugins=[{f}]", "sensors.extra=[{kind: baro, sigma: 0.2}]"))
+    ts = noisy.timeseries
+    samples = ts.iloc[::10]
+    err = samples["baro_alt"].to_numpy() + samples["x_3"].to_numpy()
+    assert abs(err.std() / 0.2 - 1) < 0.05
+    with pytest.raises(ConfigError, match=r"sensors\.extra\[0\]\.kind = 'sonar'"):
+        _run(f"plugins=[{f}]", "sensors.extra=[{kind: sonar}]")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sensing", ["indoor", "outdoor"])
+@pytest.mark.parametrize("variant", ["geometric", "geometric_integral", "adaptive_mlp", "l1"])
+def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sensing, variant):
+    # the paper's wind-rejection scenario (figure eight, 8 m/s with turbulence: experiment=paper_wind) for
+    # 10 s; the estimator's position error stays inside its bound: RMS under 3 mm indoors (motion capture
+    # at 0.5 mm) and 3 cm outdoors (RTK at 2 cm, 10 Hz, 100 ms), attitude under 0.01 rad
+    run = _run("experiment=paper_wind", f"variant={variant}", f"sensing={sensing}", "sim.duration=10",
+               "sim.transient=2")  # fmt: skip
+    res = _fly(run)
+    s = res.summary.iloc[0]
+    assert s["status"] == "ok", s["reason"]
+    ts = res.timeseries[res.timeseries["t"] >= 2.0]
+    ex = np.sqrt((ts[[f"est_ex_{i}" for i in "123"]].to_numpy() ** 2).sum(1).mean())
+    assert s["est_rmse_x"] == pytest.approx(ex, rel=1e-12)  # the summary's, from the same rows
+    assert s["est_rmse_x"] < (0.003 if sensing == "indoor" else 0.03), s["est_rmse_x"]
+    assert s["est_rmse_R"] < 0.01, s["est_rmse_R"]
+    assert s["rmse_ex"] < 0.5, s["rmse_ex"]  # m: it tracks (the ideal world's is ~0.1)
+
+
+@pytest.mark.slow
+def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit():
+    # compiled backend, one vehicle: the C loop (noise windows staged beside the states) against the
+    # Python loop, every column equal; the complementary filter on motion capture with 2 ms of delay
+    run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", "sensors=mocap", "estimator=complementary",
+               "sim.compute_delay=0.004", "sim.backend=compiled")  # fmt: skip
+    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        py = Flight(run, plant, [0], np.zeros((1, 3)), native=False).fly()
+    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        c = Flight(run, plant, [0], np.zeros((1, 3)), native=True).fly()
+    assert c.timing.native_steps == 500
+    num = [k for k in py.timeseries.columns if py.timeseries[k].dtype.kind == "f"]
+    np.testing.assert_array_equal(c.timeseries[num].to_numpy(), py.timeseries[num].to_numpy())

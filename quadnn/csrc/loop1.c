@@ -114,6 +114,12 @@ typedef struct {
     /* chunk by chunk through the window (more than one chunk): the FMU's state functions, to
        go back to the window's start when a period there is not the common case; NULL: never */
     state_fn get_state, set_state, free_state;
+    /* sensing (quadnn.sensing; n_rates = n_noise = 0 in the ideal world): the model's y is the
+       states, then n_rates outputs from column `rates` (der(v), der(Omega)), then the period's
+       sensor noise row of vehicle b, noise[(i B + b) n_noise ..] */
+    int64_t rates, n_rates;
+    const double *noise; /* (n, B, n_noise) */
+    int64_t n_noise;
 } qn_window;
 
 static void fail(char *err, size_t n, const char *what, const char *detail) {
@@ -319,13 +325,18 @@ static inline size_t at(const qn_window *w, int64_t size, int64_t r, int64_t r_n
     return (size_t)(w->batch_last ? r * size + b : b * r_n + r);
 }
 
-/* The model's y, xd, b1d of chunk c from the plant outputs and the shared reference. */
-static void stage_inputs(qn_model *m, const qn_window *w, size_t c, const double *xd, const double *b1d) {
+/* The model's y, xd, b1d of chunk c in period i of the window from the plant outputs, the sensor
+   noise and the shared reference. */
+static void stage_inputs(qn_model *m, const qn_window *w, size_t c, int64_t i, const double *xd, const double *b1d) {
     const int64_t s0 = w->start[c], sz = w->size[c];
+    const int64_t ns = w->n_states, nr = w->n_rates, ny = ns + nr + w->n_noise;
     double *y = m->src[c * m->n_in], *x = m->src[c * m->n_in + 1], *b = m->src[c * m->n_in + 2];
     for (int64_t v = 0; v < sz; v++) {
         const double *o = w->out + (s0 + v) * w->n_outputs;
-        for (int64_t r = 0; r < w->n_states; r++) y[at(w, sz, r, w->n_states, v)] = o[r];
+        const double *z = w->n_noise ? w->noise + (i * w->B + s0 + v) * w->n_noise : NULL;
+        for (int64_t r = 0; r < ns; r++) y[at(w, sz, r, ny, v)] = o[r];
+        for (int64_t r = 0; r < nr; r++) y[at(w, sz, ns + r, ny, v)] = o[w->rates + r];
+        for (int64_t r = 0; r < w->n_noise; r++) y[at(w, sz, ns + nr + r, ny, v)] = z[r];
         for (int64_t r = 0; r < 15; r++) x[at(w, sz, r, 15, v)] = xd[r];
         for (int64_t r = 0; r < 9; r++) b[at(w, sz, r, 9, v)] = b1d[r];
     }
@@ -446,7 +457,7 @@ static int fly_chunks(qn_model *m, qn_window *w) {
             const double t = (double)k * w->dt;
             const double *vw = w->wind + 3 * w->B * i, *xd = w->xd + 15 * i;
             const double c0 = now();
-            stage_inputs(m, w, c, xd, w->b1d + 9 * i);
+            stage_inputs(m, w, c, i, xd, w->b1d + 9 * i);
             if (model_run(m, c, 0)) {
                 release(m);
                 return -1;
@@ -511,7 +522,7 @@ int64_t qn_fly(qn_model *m, qn_window *w) {
         int fine = finite(xd, 15) && finite(vw, 3 * w->B);
         /* chunk by chunk while its outputs are in the cache: run, test, log, stage the plant */
         for (size_t c = 0; c < m->n_chunks && fine; c++) {
-            stage_inputs(m, w, c, xd, w->b1d + 9 * i);
+            stage_inputs(m, w, c, i, xd, w->b1d + 9 * i);
             if (model_run(m, c, 0)) {
                 release(m);
                 w->why = -1;

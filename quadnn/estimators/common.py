@@ -55,3 +55,33 @@ def push(history: Tensor, now: Tensor) -> Tensor:
 def delayed(history: Tensor, now: Tensor) -> Tensor:
     """The value ``L`` periods ago (the oldest in ``history``), or ``now`` without latency."""
     return history[:, 0] if history.shape[1] else now
+
+
+def spd_solve(A: Tensor, b: Tensor) -> Tensor:
+    """``A^-1 b`` for symmetric positive definite ``A (B, n, n)`` and ``b (B, n, k)``, by Cholesky
+    factorisation and two triangular solves written in elementwise ops: ``torch.linalg`` would put an
+    op without a C shim into the compiled graph (its native loop calls the artifact without torch's
+    proxy executor). ``n`` is small (9 here): the loops unroll when traced. Eager (not compiling),
+    ``torch.linalg.solve`` does the same in one call (equal to round-off, ~1e-16 relative)."""
+    if not torch.compiler.is_compiling():
+        return torch.linalg.solve(A, b)
+    n = A.shape[-1]
+    L: list[list[Tensor]] = [[] for _ in range(n)]  # L[i][j], j <= i: (B,)
+    for j in range(n):
+        d = A[:, j, j] - sum((L[j][k] * L[j][k] for k in range(j)), torch.zeros_like(A[:, 0, 0]))
+        ljj = torch.sqrt(d)
+        for i in range(j, n):
+            if i == j:
+                L[j].append(ljj)
+            else:
+                s = A[:, i, j] - sum((L[i][k] * L[j][k] for k in range(j)), torch.zeros_like(A[:, 0, 0]))
+                L[i].append(s / ljj)
+    y: list[Tensor] = []  # L y = b
+    for i in range(n):
+        acc = b[:, i] - sum((L[i][k][:, None] * y[k] for k in range(i)), torch.zeros_like(b[:, 0]))
+        y.append(acc / L[i][i][:, None])
+    x: list[Tensor] = [torch.zeros_like(b[:, 0])] * n  # L^T x = y
+    for i in reversed(range(n)):
+        acc = y[i] - sum((L[k][i][:, None] * x[k] for k in range(i + 1, n)), torch.zeros_like(b[:, 0]))
+        x[i] = acc / L[i][i][:, None]
+    return torch.stack(x, 1)

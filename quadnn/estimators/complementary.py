@@ -132,7 +132,13 @@ class ComplementaryFilter:
         then = delayed(s.history, torch.cat([x, v], -1))
         nu_x, nu_v = fix[:, 0:3] - then[:, :3], fix[:, 3:6] - then[:, 3:]
         S = P + torch.diag(torch.stack([p.r_x, p.r_v]))
-        K = P @ torch.linalg.inv(S)  # (B, 2, 2); H = I on each axis
+        # (B, 2, 2); H = I on each axis. S^-1 in closed form (no linalg op: its error checks are a side
+        # effect the compiled graph would have to carry)
+        det = S[:, 0, 0] * S[:, 1, 1] - S[:, 0, 1] * S[:, 1, 0]
+        S_inv = (
+            torch.stack([S[:, 1, 1], -S[:, 0, 1], -S[:, 1, 0], S[:, 0, 0]], -1).reshape(-1, 2, 2) / det[:, None, None]
+        )
+        K = P @ S_inv
         dx = K[:, 0, 0, None] * nu_x + K[:, 0, 1, None] * nu_v
         dv = K[:, 1, 0, None] * nu_x + K[:, 1, 1, None] * nu_v
         fresh = fix[:, 9:10]
@@ -146,7 +152,7 @@ class ComplementaryFilter:
         fix_hist = torch.cat([dx[:, None] + age * dv[:, None], dv[:, None].expand(-1, L, 3)], -1)
         history = push(s.history + fresh[:, None] * fix_hist, torch.cat([x, v], -1))
         one = torch.ones_like(s.started)
-        nxt = ComplementaryState(one, R, b, x, v, P, imu, history)
+        nxt = ComplementaryState(one, R, b, x, v, P, imu.clone(), history)  # (own buffer: a sensor state too)
         a_now = matvec(R, imu[:, 3:])
         a_now = torch.cat([a_now[:, :2], a_now[:, 2:] + p.g], -1)
         zero = torch.zeros_like(b)

@@ -29,7 +29,7 @@ from typing import NamedTuple
 import torch
 from torch import Tensor
 
-from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, started, where_fresh
+from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, spd_solve, started, where_fresh
 from quadnn.estimators.protocol import ESTIMATORS, Estimate
 from quadnn.ranges import check_fields, num
 from quadnn.sensors.imu import ImuAxis
@@ -84,6 +84,9 @@ class ErrorStateEkf:
 
     Options = EkfOptions
     name = "ekf"
+    #: the native loop (quadnn.native_loop) refuses it: its compiled period crashed when loop1.c
+    #: called it through AOTInductor's C interface (the Python loop runs the same artifact; open)
+    native = False
     covariance = True  # whether Estimate.P holds the error covariance (the nees column)
     needs = ("imu", "fix")
 
@@ -152,7 +155,7 @@ class ErrorStateEkf:
         H[:, 6:9, 6:9] = hat(h_hat)
         HP = H @ P  # (B, 9, 15)
         S = HP @ H.transpose(-1, -2) + torch.diag(p.Rm)
-        K = torch.linalg.solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
+        K = spd_solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
         d = matvec(K, r)
         IKH = torch.eye(N, dtype=x.dtype) - K @ H
         P_new = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(p.Rm) @ K.transpose(-1, -2)
@@ -170,7 +173,9 @@ class ErrorStateEkf:
             [dx[:, None] + age * dv[:, None], dv[:, None].expand(-1, L, 3), torch.zeros(B, L, 3, dtype=x.dtype)], -1
         )
         history = push(s.history + corr, torch.cat([x, v, R[..., 0, :]], -1))
-        nxt = EkfState(torch.ones_like(run), x, v, R, bg, ba, P, imu, history)
+        nxt = EkfState(
+            torch.ones_like(run), x, v, R, bg, ba, P, imu.clone(), history
+        )  # (a copy: imu is a sensor state too)
         a_now = matvec(R, imu[:, 3:] - ba)
         a_now = torch.cat([a_now[:, :2], a_now[:, 2:] + p.g], -1)
         return Estimate(x, v, R, imu[:, :3] - bg, a_now, bg, ba, P), nxt
