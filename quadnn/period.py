@@ -244,7 +244,8 @@ class ControlStep:
         b1d = torch.eye(3, dtype=torch.float64).expand(B, 3, 3).contiguous()  # as __call__ passes it
         example = (y, torch.zeros(B, 5, 3, dtype=torch.float64), b1d)
         last = self.B >= BATCH_LAST_MIN
-        structure = (controller.structure(), self.allocation, str(self._spec), last, "static" if static else "dynamic")
+        structure: tuple = (controller.structure(), self.allocation, str(self._spec), last,
+                            "static" if static else "dynamic")  # fmt: skip
         if self.sensing is not None:  # the sensors', estimator's and queue's structure and sources
             s = self.sensing
             structure += (tuple((type(x).__qualname__, x.n_noise, getattr(x, "every", 1), getattr(x, "delay", 0))

@@ -55,8 +55,7 @@ class FixSensor:
 
     Params = FixParams
     name = "fix"
-    columns = (*(f"fix_x_{i}" for i in "123"), *(f"fix_v_{i}" for i in "123"), *(f"fix_h_{i}" for i in "123"),
-               "fix_fresh")  # fmt: skip
+    columns: tuple[str, ...] = (*(f"fix_{q}_{i}" for q in "xvh" for i in "123"), "fix_fresh")
     n_noise = 10
 
     def __init__(self, params: FixParams, control_rate: float, g: float = 9.81, key: str = "sensors.fix") -> None:

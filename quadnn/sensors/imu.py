@@ -128,7 +128,7 @@ class ImuSensor:
 
     Params = ImuParams
     name = "imu"
-    columns = ("gyro_1", "gyro_2", "gyro_3", "accel_1", "accel_2", "accel_3")
+    columns: tuple[str, ...] = ("gyro_1", "gyro_2", "gyro_3", "accel_1", "accel_2", "accel_3")
     n_noise = 13
 
     def __init__(self, params: ImuParams, control_rate: float, g: float = 9.81, key: str = "sensors.imu") -> None:
