@@ -316,7 +316,8 @@ def build(cfg: DictConfig | Config) -> Run:
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
     events = schedule(c.events, c.sim.duration, c.sim.rate, params)
-    sensing = SensingSpec(c.sensors, c.estimator, c.sim.compute_delay, c.sim.rate, c.sim.dt_internal, c.vehicle.g)
+    sensing = SensingSpec(c.sensors, c.estimator, c.sim.compute_delay, c.sim.rate, c.sim.dt_internal, c.vehicle.g,
+                          c.controller.acceleration == "accelerometer")  # fmt: skip
     sensing.check()
     run = Run(c, c.vehicle, controller, networks, c.sim, trajectory, wind, PlantSpec(c.plant.fmu, params, c.plant.fmi),
               events=events, sensing=sensing)  # fmt: skip

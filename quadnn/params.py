@@ -194,7 +194,7 @@ class ControllerParams:
 
     name: str = "adaptive"  # registry name, quadnn.controllers
     delta_rate: bool = True  # d Delta_bar_1/dt in dA, ddA (docs/model.md section 3); false: neglected
-    acceleration: str = "measured"  # dv in dA, ddA: measured over the last period | model (eq. E1 with Delta1_bar)
+    acceleration: str = "measured"  # dv in dA, ddA: measured (velocity difference) | accelerometer | model (eq. E1)
     allocation: str = "desaturate"  # desaturate (give up yaw, then roll/pitch; keep thrust) | clip (per rotor)
     gains: GeometricGains = field(default_factory=GeometricGains)
     options: Any = field(default_factory=dict)  # the controller's own keys (conf/controller/<name>.yaml)

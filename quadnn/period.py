@@ -110,7 +110,10 @@ class Period(nn.Module):
         z, sensor_state = measure_all(s.sensors, truth, y[:, SENSED["noise"]], state.sensors, p.sensing[0])
         est, est_state = s.estimator.estimate(z, truth, state.estimator, p.sensing[1])
         extra = [*z.values(), *estimate_error(est, truth)]
-        omega, block, ctrl = self._control(est.x, est.v, est.R, est.Omega, xd, b1d, p, state.controller, extra)
+        ctrl = state.controller
+        if getattr(self.controller, "acceleration", None) == "accelerometer":  # dv from the estimate's a
+            ctrl = self.controller.with_acceleration(ctrl, est.a)
+        omega, block, ctrl = self._control(est.x, est.v, est.R, est.Omega, xd, b1d, p, ctrl, extra)
         # the command queue: what reaches the rotors this period (and, split, in its first part)
         full = torch.cat([state.queue, omega[:, None]], 1)  # (B, hold + 1, 4), oldest first
         late = full[:, full.shape[1] - 1 - s.q]  # the command of period k - q

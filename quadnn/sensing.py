@@ -41,6 +41,8 @@ class SensingSpec:
     rate: float = 500.0  # Hz, the control rate
     dt_internal: float = 0.002  # s, the plant step
     g: float = 9.81
+    #: the controller reads the estimate's acceleration (controller.acceleration = accelerometer)
+    accelerometer: bool = False
 
     @property
     def ideal(self) -> bool:
@@ -48,7 +50,7 @@ class SensingSpec:
             not self.sensors.imu
             and not self.sensors.fix
             and not self.sensors.extra
-            and (self.estimator.name == "truth" and self.compute_delay == 0)
+            and (self.estimator.name == "truth" and self.compute_delay == 0 and not self.accelerometer)
         )
 
     def plant_step(self) -> float:

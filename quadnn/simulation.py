@@ -298,8 +298,8 @@ class Flight:
             return cols
         after = series[series["t"] >= self.run.sim.transient]
         groups = after.groupby("vehicle")
-        ex = after[[f"est_ex_{i}" for i in "123"]].pow(2).sum(1).groupby(after["vehicle"]).mean() ** 0.5
-        eR = after[[f"est_eR_{i}" for i in "123"]].pow(2).sum(1).groupby(after["vehicle"]).mean() ** 0.5
+        ex = after[[f"est_ex_{i}" for i in "123"]].pow(2).sum(axis=1).groupby(after["vehicle"]).mean() ** 0.5
+        eR = after[[f"est_eR_{i}" for i in "123"]].pow(2).sum(axis=1).groupby(after["vehicle"]).mean() ** 0.5
         cols["est_rmse_x"][ex.index.to_numpy()] = ex.to_numpy()
         cols["est_rmse_R"][eR.index.to_numpy()] = eR.to_numpy()
         if "nees" in after:

@@ -13,6 +13,7 @@ import pytest
 
 from flights import make_run
 from quadnn.config import GustConf, WindConf
+from quadnn.consistency import columns, domega_c_error, omega_c_error, rate_of_Rc, relative_rms
 from quadnn.params import SimParams
 from quadnn.simulation import fly
 from quadnn.trajectory import figure8, hover
@@ -41,32 +42,6 @@ def paper_flight() -> pd.DataFrame:
     return fly(make_run("adaptive", trajectory=eight, wind=wind, sim=sim)).timeseries
 
 
-def _cols(ts: pd.DataFrame, name: str) -> np.ndarray:
-    return ts[[f"{name}_{i}" for i in AX]].to_numpy()
-
-
-def rate_of_Rc(ts: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
-    """``t`` and the body rate of the logged ``R_c`` by central differences,
-    ``vee(R_c^T dR_c/dt)``, at the interior rows (truncation O(dt^2 |d^3 R_c|), dt = 2 ms)."""
-    t = ts.t.to_numpy()
-    Rc = ts[[f"Rc_{i}{j}" for i in AX for j in AX]].to_numpy().reshape(-1, 3, 3)
-    dRc = (Rc[2:] - Rc[:-2]) / (t[2:] - t[:-2])[:, None, None]
-    S = np.einsum("nji,njk->nik", Rc[1:-1], dRc)
-    return t[1:-1], 0.5 * np.stack([S[:, 2, 1] - S[:, 1, 2], S[:, 0, 2] - S[:, 2, 0], S[:, 1, 0] - S[:, 0, 1]], 1)
-
-
-def relative_rms(est: np.ndarray, true: np.ndarray) -> float:
-    """``RMS(est - true) / RMS(true)`` over rows, the 2-norm over the axes."""
-    return float(np.sqrt(((est - true) ** 2).sum(1).mean() / (true**2).sum(1).mean()))
-
-
-def omega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
-    """Relative RMS of the analytic ``Omega_c`` against the rate of the logged ``R_c``, after ``after`` s."""
-    t, fd = rate_of_Rc(ts)
-    keep = t >= after
-    return relative_rms(_cols(ts, "Omega_c")[1:-1][keep], fd[keep])
-
-
 @pytest.mark.slow
 def test_omega_c_is_the_rate_of_R_c_at_hover_in_wind(hover_40s):
     # measured acceleration in dA, ddA (quadnn/controllers/acceleration.py): relative RMS 0.0013
@@ -88,14 +63,6 @@ def test_omega_c_is_the_rate_of_R_c_on_the_paper_scenario(paper_flight):
     # turbulence changes the disturbance within a period; the measured one lags by dt/2
     # (measured: 0.023)
     assert omega_c_error(paper_flight) < 0.05
-
-
-def domega_c_error(ts: pd.DataFrame, after: float = 0.1) -> float:
-    """Relative RMS of the analytic ``dOmega_c`` against central differences of the logged ``Omega_c``."""
-    t, W = ts.t.to_numpy(), _cols(ts, "Omega_c")
-    fd = (W[2:] - W[:-2]) / (t[2:] - t[:-2])[:, None]
-    keep = t[1:-1] >= after
-    return relative_rms(_cols(ts, "dOmega_c")[1:-1][keep], fd[keep])
 
 
 @pytest.mark.slow
@@ -120,11 +87,11 @@ def test_both_estimates_converge_to_the_true_disturbances_at_hover(hover_40s):
     # last 10 s of 40 s: Delta1_bar within 5 % where |Delta1| > 0.5 N (measured 1.9 %, 2.0 %);
     # Delta2_bar with Delta2's sign and within 25 % where |Delta2| > 0.005 N m (measured -2.5 %)
     last = hover_40s[hover_40s.t >= 30.0]
-    true1, est1 = _cols(last, "Delta1").mean(0), _cols(last, "Delta1_bar").mean(0)
+    true1, est1 = columns(last, "Delta1").mean(0), columns(last, "Delta1_bar").mean(0)
     big1 = np.abs(true1) > 0.5
     assert big1.sum() == 2  # drag along the wind (e1) and the thrust change (e3): the test has content
     np.testing.assert_allclose(est1[big1], true1[big1], rtol=0.05)
-    true2, est2 = _cols(last, "Delta2").mean(0), _cols(last, "Delta2_bar").mean(0)
+    true2, est2 = columns(last, "Delta2").mean(0), columns(last, "Delta2_bar").mean(0)
     big2 = np.abs(true2) > 0.005
     assert big2.sum() == 1  # the pitch moment of the rotors' flapping in the wind (+0.020 N m)
     assert np.all(np.sign(est2[big2]) == np.sign(true2[big2]))
@@ -136,5 +103,5 @@ def test_both_estimates_track_the_disturbances_on_the_paper_scenario(paper_fligh
     # RMS(Delta_bar - Delta) below RMS(Delta) after the 5 s transient, for both networks
     # (measured: 0.49 position, 0.60 attitude)
     ts = paper_flight[paper_flight.t >= 5.0]
-    assert relative_rms(_cols(ts, "Delta1_bar"), _cols(ts, "Delta1")) < 0.6
-    assert relative_rms(_cols(ts, "Delta2_bar"), _cols(ts, "Delta2")) < 1.0
+    assert relative_rms(columns(ts, "Delta1_bar"), columns(ts, "Delta1")) < 0.6
+    assert relative_rms(columns(ts, "Delta2_bar"), columns(ts, "Delta2")) < 1.0

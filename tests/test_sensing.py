@@ -282,3 +282,20 @@ def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit():
     assert c.timing.native_steps == 500
     num = [k for k in py.timeseries.columns if py.timeseries[k].dtype.kind == "f"]
     np.testing.assert_array_equal(c.timeseries[num].to_numpy(), py.timeseries[num].to_numpy())
+
+
+def test_the_accelerometer_mode_measures_the_true_disturbance():
+    # acceleration = accelerometer with the truth estimator reads the FMU's der(v) at t_k, the rotors still
+    # on the last command: Delta1_m = m g e3 - f_prev R e3 - m der(v) is then the FMU's own true Delta_1
+    # (U'_e - U_e, evaluated at the same point; instant rotors at the allocated speeds) to round-off,
+    # where the velocity difference lags by dt/2 (quadnn/controllers/acceleration.py)
+    run = _run("sim.duration=0.5", "sim.transient=0", "wind=gusty", "controller=geometric",
+               "controller.acceleration=accelerometer")  # fmt: skip
+    assert not run.sensing.ideal
+    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        flight = Flight(run, plant, [0], np.zeros((1, 3)), native=False)
+        ts = flight.fly().timeseries
+        D = flight.control.state.D.numpy()[0]  # the disturbance measured in the last period
+    true = ts[[f"Delta1_{i}" for i in "123"]].to_numpy()[-1]
+    assert np.abs(true).max() > 1.0  # N: a disturbance worth measuring (8 m/s of gusty wind)
+    np.testing.assert_allclose(D, true, rtol=0, atol=1e-9)

@@ -22,7 +22,16 @@ the moment command. That is a loop through the allocation: on the 0.7x-mass vehi
 under the adaptive one (issue 11 item 7, 5 seeds). A flight stack knows its mixer's output; so
 does this controller. ``A`` itself keeps the
 estimate ``Delta1_bar``: only the derivatives, which must describe the actual closed loop, use
-the measurement. In the first period there is none and the model is used. ``ddA`` takes the
+the measurement. In the first period there is none and the model is used.
+
+``acceleration = "accelerometer"`` takes ``dv`` from the flight computer's estimate of the inertial
+acceleration (the rotated, bias-corrected accelerometer: :mod:`quadnn.estimators`; with the
+``truth`` estimator the FMU's ``der(v)``) instead of differencing the velocity::
+
+    Delta1_m = m g e3 - f_prev R e3 - m a_hat
+
+sampled at ``t_k`` with the rotors still on the last command (no ``dt/2`` lag); the period writes
+``a_hat`` into :attr:`Previous.a` before the law runs (:func:`with_acceleration`). ``ddA`` takes the
 rate of ``Delta1_m`` (difference quotient, low-passed: :data:`RATE_FILTER`) and
 ``d^2 Delta1_bar/dt^2`` (difference quotient of the estimate's rates, low-passed the same way:
 :func:`estimate_second_rate`). Measured against finite
@@ -36,7 +45,7 @@ from typing import NamedTuple
 import torch
 from torch import Tensor
 
-ACCELERATIONS = ("measured", "model")
+ACCELERATIONS = ("measured", "model", "accelerometer")
 #: s, time constant of the first-order low-pass on the measured disturbance's rate (the jerk in
 #: ddA). Unfiltered, that rate is a second difference of v at the control period, and under
 #: rotor saturation it closes a loop with a gain of order 1/dt (measured when the commanded
@@ -68,20 +77,26 @@ class Previous(NamedTuple):
     dD1: Tensor  # (B, 3) N/s, the rate of Delta1_bar then
     ddD1: Tensor  # (B, 3) N/s^2, its second rate then, low-passed (estimate_second_rate)
     valid: Tensor  # (B, 1): periods flown so far, counted to 2
+    a: Tensor  # (B, 3) m/s^2, the acceleration the flight computer measured at t_k ("accelerometer"; else unused)
 
 
 def initial(batch: int) -> Previous:
     z = torch.zeros(batch, 3, dtype=torch.float64)
     z1 = torch.zeros(batch, 1, dtype=torch.float64)
-    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z.clone(), z.clone(), z1.clone())
+    return Previous(z, z1, z.clone(), z.clone(), z.clone(), z.clone(), z.clone(), z1.clone(), z.clone())
 
 
 def measured_disturbance(
-    prev: Previous, v: Tensor, R: Tensor, m: Tensor, g: Tensor, dt: Tensor, model: Tensor
-) -> Measured:
+    prev: Previous, v: Tensor, R: Tensor, m: Tensor, g: Tensor, dt: Tensor, model: Tensor,
+    accelerometer: bool = False,
+) -> Measured:  # fmt: skip
     """``Delta1_m (B, 3)`` N from the last period (formula above; ``model`` where there was none)
-    and its rate, N/s: the difference quotient of the last two, low-passed (zero until there are two)."""
-    D = -0.5 * prev.f * (prev.Re3 + R[..., 2]) - m * (v - prev.v) / dt
+    and its rate, N/s: the difference quotient of the last two, low-passed (zero until there are two).
+    ``accelerometer``: from ``prev.a``, the measured acceleration, rather than the velocity's change."""
+    if accelerometer:
+        D = -prev.f * R[..., 2] - m * prev.a
+    else:
+        D = -0.5 * prev.f * (prev.Re3 + R[..., 2]) - m * (v - prev.v) / dt
     D = torch.cat([D[..., :2], D[..., 2:] + m * g], -1)
     D = torch.where(prev.valid > 0, D, model)
     alpha = -torch.expm1(-dt / RATE_FILTER)
@@ -107,10 +122,15 @@ def advance(prev: Previous, v: Tensor, f: Tensor, R: Tensor, meas: Measured, dD1
     measurement ``meas``, ``Delta1_bar``'s rate and its second rate as ``ddA`` took it
     (:func:`estimate_second_rate`; copies: the inputs may be views of a buffer the plant overwrites)."""
     valid = (prev.valid + 1).clamp_max(2.0)
-    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, ddD1, valid)
+    return Previous(v.clone(), f.unsqueeze(-1), R[..., 2].clone(), meas.D, meas.dD, dD1, ddD1, valid, prev.a)
 
 
 def delivered(prev: Previous, thrust: Tensor) -> Previous:
     """``prev`` with the collective thrust the allocation delivered, ``thrust (B,)`` N, in place of
     the commanded one: the measurement of the next period subtracts what the rotors were given."""
     return prev._replace(f=thrust.unsqueeze(-1))
+
+
+def with_acceleration(prev: Previous, a: Tensor) -> Previous:
+    """``prev`` with the acceleration ``a (B, 3)`` m/s^2 the flight computer measured this period."""
+    return prev._replace(a=a)

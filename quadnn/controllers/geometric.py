@@ -175,13 +175,13 @@ class GeometricController:
 
     def acceleration_state(self, batch: int) -> Any:
         """The measured acceleration's state for ``batch`` vehicles (``()`` for the model's)."""
-        return accel.initial(batch) if self.acceleration == "measured" else ()
+        return accel.initial(batch) if self.acceleration != "model" else ()
 
     def measured(self, prev: Any, v: Tensor, R: Tensor, p: GeometricParams, model: Tensor) -> accel.Measured | None:
         """``measured`` for :func:`geometric_control`, or None (the model's acceleration)."""
-        if self.acceleration != "measured":
+        if self.acceleration == "model":
             return None
-        return accel.measured_disturbance(prev, v, R, p.m, p.g, p.dt, model)
+        return accel.measured_disturbance(prev, v, R, p.m, p.g, p.dt, model, self.acceleration == "accelerometer")
 
     def measure(self, prev: Any, v: Tensor, out: ControlOutput, R: Tensor, measured: Any) -> Any:
         """The acceleration state for the next period (``measured``: what :meth:`measured` gave)."""
@@ -202,11 +202,21 @@ class GeometricController:
     def delivered(self, nxt: Any, thrust: Tensor) -> Any:
         """``nxt`` with the allocated ``thrust (B,)`` in its measured acceleration's state: the
         state itself (this class) or its ``accel`` field (the controllers built on this one)."""
-        if self.acceleration != "measured":
-            return nxt
-        if isinstance(nxt, accel.Previous):
-            return accel.delivered(nxt, thrust)
-        return nxt._replace(accel=accel.delivered(nxt.accel, thrust))
+        return self._in_acceleration_state(nxt, lambda prev: accel.delivered(prev, thrust))
+
+    def with_acceleration(self, state: Any, a: Tensor) -> Any:
+        """``state`` with the acceleration ``a (B, 3)`` m/s^2 the flight computer measured this period
+        (``acceleration = "accelerometer"``; the period calls it before :meth:`law`)."""
+        return self._in_acceleration_state(state, lambda prev: accel.with_acceleration(prev, a))
+
+    def _in_acceleration_state(self, state: Any, fn: Any) -> Any:
+        """``state`` with ``fn`` applied to its measured acceleration's state: the state itself (this
+        class) or its ``accel`` field (the controllers built on this one); unchanged for the model's."""
+        if self.acceleration == "model":
+            return state
+        if isinstance(state, accel.Previous):
+            return fn(state)
+        return state._replace(accel=fn(state.accel))
 
     def law(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: Any, p: Any

@@ -117,65 +117,74 @@ class ErrorStateEkf:
 
     def estimate(self, z: dict[str, Tensor], truth: Truth, s: EkfState, p: EkfParams) -> tuple[Estimate, EkfState]:
         imu, fix = z["imu"], z["fix"]
-        B = imu.shape[0]
-        run = s.started
-        x, v = started(run, s.x, truth.x), started(run, s.v, truth.v)
-        R = started(run, s.R, truth.R)
+        B, run = imu.shape[0], s.started
+        # period 0: start on the truth; then propagate with the last period's sample and correct
+        x, v, R = started(run, s.x, truth.x), started(run, s.v, truth.v), started(run, s.R, truth.R)
         P = started(run, s.P, torch.diag_embed(p.P0).expand(B, N, N))
-        dt = p.dt
-        # propagate with the last period's sample (nothing in period 0)
-        w, sf = s.imu[:, :3] - s.bg, s.imu[:, 3:] - s.ba
-        a = matvec(R, sf)
-        a = torch.cat([a[:, :2], a[:, 2:] + p.g], -1)
-        A = torch.zeros(B, N, N, dtype=x.dtype)
-        eye3 = torch.eye(3, dtype=x.dtype).expand(B, 3, 3)
-        A[:, 0:3, 3:6] = eye3
-        A[:, 3:6, 6:9] = -matmul(R, hat(sf))
-        A[:, 3:6, 12:15] = -R
-        A[:, 6:9, 6:9] = -hat(w)
-        A[:, 6:9, 9:12] = -eye3
-        F = torch.eye(N, dtype=x.dtype) + A * dt
-        F = F * torch.cat([torch.ones(9, dtype=x.dtype), p.phi[9:]])[None, :, None]  # bias decay rows
-        P_pred = F @ P @ F.transpose(-1, -2) + torch.diag(p.Q)
-        P = torch.where(run[..., None] > 0, P_pred, P)
-        x = x + run * (v * dt + 0.5 * a * dt * dt)
-        v = v + run * a * dt
-        R = matmul(R, rotvec_to_rotmat(run * w * dt))
-        bg = s.bg * torch.where(run > 0, p.phi[9:12], torch.ones_like(p.phi[9:12]))
-        ba = s.ba * torch.where(run > 0, p.phi[12:15], torch.ones_like(p.phi[12:15]))
-        # correct with a fix that arrived, against the estimate of when it was sampled
-        now = torch.cat([x, v, R[..., 0, :]], -1)  # R_hat^T e1 is the first row of R_hat
-        then = delayed(s.history, now)
-        h_hat = then[:, 6:9]
-        h = fix[:, 6:9] / torch.linalg.vector_norm(fix[:, 6:9], dim=-1, keepdim=True).clamp_min(1e-9)
-        r = torch.cat([fix[:, 0:6] - then[:, 0:6], h - h_hat], -1)  # (B, 9)
-        H = torch.zeros(B, 9, N, dtype=x.dtype)
-        H[:, 0:3, 0:3] = eye3
-        H[:, 3:6, 3:6] = eye3
-        H[:, 6:9, 6:9] = hat(h_hat)
-        HP = H @ P  # (B, 9, 15)
-        S = HP @ H.transpose(-1, -2) + torch.diag(p.Rm)
-        K = spd_solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
-        d = matvec(K, r)
-        IKH = torch.eye(N, dtype=x.dtype) - K @ H
-        P_new = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(p.Rm) @ K.transpose(-1, -2)
-        fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
-        P = where_fresh(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
-        d = fresh * d
+        x, v, R, bg, ba, P = _propagate(s, x, v, R, P, p)
+        x, v, R, bg, ba, P, d = _correct(s.history, fix, x, v, R, bg, ba, P, p)
         dx, dv = d[:, 0:3], d[:, 3:6]
-        x = x + dx + p.lag * dv
-        v = v + dv
-        R = matmul(R, rotvec_to_rotmat(d[:, 6:9]))
-        bg, ba = bg + d[:, 9:12], ba + d[:, 12:15]
         L = s.history.shape[1]
-        age = torch.arange(L, dtype=x.dtype)[None, :, None] * dt
-        corr = torch.cat(
-            [dx[:, None] + age * dv[:, None], dv[:, None].expand(-1, L, 3), torch.zeros(B, L, 3, dtype=x.dtype)], -1
-        )
+        age = torch.arange(L, dtype=x.dtype)[None, :, None] * p.dt  # the kept estimates' times after the sample
+        zero = torch.zeros(B, L, 3, dtype=x.dtype)
+        corr = torch.cat([dx[:, None] + age * dv[:, None], dv[:, None].expand(-1, L, 3), zero], -1)
         history = push(s.history + corr, torch.cat([x, v, R[..., 0, :]], -1))
-        nxt = EkfState(
-            torch.ones_like(run), x, v, R, bg, ba, P, imu.clone(), history
-        )  # (a copy: imu is a sensor state too)
+        nxt = EkfState(torch.ones_like(run), x, v, R, bg, ba, P, imu.clone(), history)  # (a copy: a sensor state too)
         a_now = matvec(R, imu[:, 3:] - ba)
         a_now = torch.cat([a_now[:, :2], a_now[:, 2:] + p.g], -1)
         return Estimate(x, v, R, imu[:, :3] - bg, a_now, bg, ba, P), nxt
+
+
+def _propagate(
+    s: EkfState, x: Tensor, v: Tensor, R: Tensor, P: Tensor, p: EkfParams
+) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
+    """The nominal state and the covariance one period on, from the last period's IMU sample (none
+    in period 0: ``s.started`` is 0 there)."""
+    B, run, dt = x.shape[0], s.started, p.dt
+    w, sf = s.imu[:, :3] - s.bg, s.imu[:, 3:] - s.ba
+    a = matvec(R, sf)
+    a = torch.cat([a[:, :2], a[:, 2:] + p.g], -1)
+    A = torch.zeros(B, N, N, dtype=x.dtype)
+    eye3 = torch.eye(3, dtype=x.dtype).expand(B, 3, 3)
+    A[:, 0:3, 3:6] = eye3
+    A[:, 3:6, 6:9] = -matmul(R, hat(sf))
+    A[:, 3:6, 12:15] = -R
+    A[:, 6:9, 6:9] = -hat(w)
+    A[:, 6:9, 9:12] = -eye3
+    F = (torch.eye(N, dtype=x.dtype) + A * dt) * p.phi[None, :, None]  # the bias rows decay by phi
+    P = torch.where(run[..., None] > 0, F @ P @ F.transpose(-1, -2) + torch.diag(p.Q), P)
+    x = x + run * (v * dt + 0.5 * a * dt * dt)
+    v = v + run * a * dt
+    R = matmul(R, rotvec_to_rotmat(run * w * dt))
+    bg = s.bg * torch.where(run > 0, p.phi[9:12], torch.ones_like(p.phi[9:12]))
+    ba = s.ba * torch.where(run > 0, p.phi[12:15], torch.ones_like(p.phi[12:15]))
+    return x, v, R, bg, ba, P
+
+
+def _correct(
+    history: Tensor, fix: Tensor, x: Tensor, v: Tensor, R: Tensor, bg: Tensor, ba: Tensor, P: Tensor, p: EkfParams
+) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
+    """The update by a fix that arrived (``fix (B, 10)``, its ``fresh`` flag last), against the
+    estimate of when it was sampled (``history``); also returns the injected correction ``d (B, 15)``."""
+    B = x.shape[0]
+    then = delayed(history, torch.cat([x, v, R[..., 0, :]], -1))  # R_hat^T e1 is the first row of R_hat
+    h_hat = then[:, 6:9]
+    h = fix[:, 6:9] / torch.linalg.vector_norm(fix[:, 6:9], dim=-1, keepdim=True).clamp_min(1e-9)
+    r = torch.cat([fix[:, 0:6] - then[:, 0:6], h - h_hat], -1)  # (B, 9)
+    H = torch.zeros(B, 9, N, dtype=x.dtype)
+    eye3 = torch.eye(3, dtype=x.dtype).expand(B, 3, 3)
+    H[:, 0:3, 0:3] = eye3
+    H[:, 3:6, 3:6] = eye3
+    H[:, 6:9, 6:9] = hat(h_hat)
+    HP = H @ P  # (B, 9, 15)
+    S = HP @ H.transpose(-1, -2) + torch.diag(p.Rm)
+    K = spd_solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
+    IKH = torch.eye(N, dtype=x.dtype) - K @ H
+    P_new = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(p.Rm) @ K.transpose(-1, -2)
+    fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
+    P = where_fresh(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
+    d = fresh * matvec(K, r)
+    x = x + d[:, 0:3] + p.lag * d[:, 3:6]
+    v = v + d[:, 3:6]
+    R = matmul(R, rotvec_to_rotmat(d[:, 6:9]))
+    return x, v, R, bg + d[:, 9:12], ba + d[:, 12:15], P, d
