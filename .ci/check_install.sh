@@ -19,7 +19,9 @@ test -f run/summary.parquet
 "$BIN/quadnn-paper" --quiet --out paper sim.duration=2 sim.transient=1 | tail -4
 test -f paper/summary.parquet && test -f paper/figures/comparison.png
 ls "$QUADNN_CACHE"/fmu/*/QuadrotorWind.fmu >/dev/null
-"$BIN/python" -c 'import quadnn.sensors, quadnn.events, quadnn.controllers.model'
+"$BIN/python" -c 'import quadnn.sensors, quadnn.estimators, quadnn.sensing, quadnn.events, quadnn.controllers.model'
+# the sensing presets come from the package's conf (sensors/, estimator/, sensing/ groups)
+"$BIN/quadnn-fly" sensing=outdoor sim.duration=0.5 sim.transient=0 figures=false hydra.run.dir=sensing | tail -1
 "$BIN/quadnn-fly" vehicle=paper_motors 'events=[{t: 0.5, set: {eta_3: 0.7}}]' sim.duration=1 sim.transient=0 \
     figures=false hydra.run.dir=events | tail -1
 "$BIN/python" -m quadnn.ssp --out plant.ssp && test -s plant.ssp  # the presets composed from the package's conf
