@@ -100,6 +100,7 @@ def test_a_vehicle_measures_and_flies_the_same_in_a_batch_as_alone():
     np.testing.assert_allclose(two[num].to_numpy(), alone[num].to_numpy(), rtol=1e-6, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_the_ekf_is_consistent_over_seeds():
     # NEES of the 9 navigation error states (position, velocity, attitude) over N seeds at hover: the
     # sum over seeds is chi-square with 9 N degrees of freedom if the filter's covariance is its error's;
@@ -116,6 +117,7 @@ def test_the_ekf_is_consistent_over_seeds():
     assert inside >= 4, (lo, hi)  # one of five may fall out at the 95 % level (P(>= 2 out) ~ 2 %)
 
 
+@pytest.mark.slow
 def test_the_ekf_learns_the_gyro_bias_and_the_vertical_accelerometer_bias():
     # the true biases are the IMU's noise stream, redrawn from the same seed (an independent path:
     # quadnn.sensors.suite.Suite outside the loop); turn-on biases of 0.5 deg/s and 20 mg, per vehicle
@@ -134,6 +136,7 @@ def test_the_ekf_learns_the_gyro_bias_and_the_vertical_accelerometer_bias():
     assert np.abs(ba_err).max() < 0.05  # m/s^2
 
 
+@pytest.mark.slow
 def test_the_complementary_filters_hover_attitude_error_is_what_its_gain_and_the_noise_predict():
     # white noise only (no bias, noise-free fixes): linearised, roll and pitch errors obey
     # d' = -k d + n_g + k n_a/g with k = k_P k_a, so the stationary variance per axis is
