@@ -56,6 +56,7 @@ bench: setup
 	$(PY) benchmarks/plant_step.py
 	$(PY) benchmarks/closed_loop.py
 	$(PY) benchmarks/motors.py
+	$(PY) benchmarks/sensing.py
 
 sweep: setup
 	$(PY) experiments/fly.py -m experiment=paper_wind
