@@ -101,7 +101,8 @@ def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str 
     ``cls`` whose values fill the keys not given; None: ``cls``'s defaults), then validated.
 
     An unknown key fails naming the allowed ones (``what`` says whose keys they are, ``hint`` what
-    to do instead); lists become tuples where the default is a tuple.
+    to do instead); lists become tuples where the default is a tuple. Validated by its ``validate(prefix)``,
+    or without one by :func:`check_fields`.
     """
 
     d = dict(spec)
@@ -116,7 +117,8 @@ def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str 
         obj = cls(**{**defaults, **d})
     except TypeError as exc:
         raise ConfigError(f"{prefix}: {exc}") from None
-    obj.validate(prefix)
+    validate = getattr(obj, "validate", None)  # (a plain parameter dataclass: its fields' ranges)
+    validate(prefix) if validate is not None else check_fields(obj, prefix)
     return obj
 
 

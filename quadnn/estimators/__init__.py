@@ -8,12 +8,12 @@ configured (ConfigError naming the key, before flight).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 from quadnn.estimators import complementary, ekf, truth
 from quadnn.estimators.protocol import ESTIMATORS, Estimate, Estimator
-from quadnn.ranges import ConfigError
+from quadnn.ranges import ConfigError, from_mapping
 from quadnn.sensors.protocol import Sensor
 
 
@@ -28,15 +28,7 @@ class EstimatorConf:
         if self.name not in ESTIMATORS:
             raise ConfigError(f"estimator.name = {self.name!r}: allowed {sorted(ESTIMATORS)}")
         cls = ESTIMATORS[self.name]
-        allowed = [f.name for f in fields(cls.Options)]
-        opts = dict(self.options)
-        unknown = [k for k in opts if k not in allowed]
-        if unknown:
-            raise ConfigError(f"estimator.options.{unknown[0]}: no such option of {self.name!r}; allowed {allowed}")
-        try:
-            options = cls.Options(**opts)
-        except (TypeError, ValueError) as exc:
-            raise ConfigError(f"estimator.options: {exc}") from None
+        options = from_mapping(cls.Options, self.options, "estimator.options", what=f"the {self.name!r} estimator")
         have = {s.name for s in sensors}
         missing = [n for n in cls.needs if n not in have]
         if missing:

@@ -15,13 +15,13 @@ sensor changes neither the wind nor the other sensors' noise.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from torch import Tensor
 
-from quadnn.ranges import ConfigError
+from quadnn.ranges import ConfigError, from_mapping
 from quadnn.sensors.fix import FixParams, FixSensor
 from quadnn.sensors.imu import ImuParams, ImuSensor
 from quadnn.sensors.protocol import SENSORS, Sensor, Truth
@@ -54,14 +54,7 @@ class SensorsConf:
             if kind not in SENSORS:
                 raise ConfigError(f"{key}.kind = {kind!r}: allowed {sorted(SENSORS)}")
             cls = SENSORS[kind]
-            allowed = [f.name for f in fields(cls.Params)]
-            unknown = [k for k in spec if k not in allowed]
-            if unknown:
-                raise ConfigError(f"{key}: no such key {unknown[0]!r} for kind {kind!r}; allowed {allowed}")
-            try:
-                params = cls.Params(**spec)
-            except (TypeError, ValueError) as exc:
-                raise ConfigError(f"{key}: {exc}") from None
+            params = from_mapping(cls.Params, spec, key, what=f"the {kind!r} sensor")
             out.append(cls(params, control_rate, g, key))
         names = [s.name for s in out]
         if len(set(names)) != len(names):
