@@ -72,12 +72,14 @@ def main() -> None:
     ap.add_argument("--batches", default="1000,10000")
     args = ap.parse_args()
     torch.set_num_threads(1)
-    one_vehicle(Vehicle(), 0.5)  # builds (or loads) the compiled artifact once
+    one_vehicle("paper", 0.5)  # builds (or loads) the compiled artifact once
     rows = [
         (
             "one compiled vehicle, C loop, logged",
             *paired(
-                lambda: one_vehicle(Vehicle(), args.duration), lambda: one_vehicle(LAG, args.duration), args.repeat
+                lambda: one_vehicle("paper", args.duration),
+                lambda: one_vehicle("paper_motors", args.duration),
+                args.repeat,
             ),
         )
     ]
