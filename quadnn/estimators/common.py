@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 import torch
 from torch import Tensor
@@ -33,16 +32,11 @@ def imu_and_fix(name: str, sensors: Sequence[Sensor]) -> tuple[ImuSensor, FixSen
     return imu, fix
 
 
-def started(flag: Tensor, estimate: Tensor, truth: Tensor) -> Tensor:
-    """``estimate`` where the filter has started (``flag (B, 1)`` > 0), else the truth (period 0)."""
-    f = flag.reshape(flag.shape[0], *([1] * (estimate.dim() - 1)))
-    return torch.where(f > 0, estimate, truth)
-
-
-def where_fresh(fresh: Tensor, new: Any, old: Any) -> Any:
-    """``new`` where a fix arrived (``fresh (B, 1)``), else ``old``, for a tensor of any rank."""
-    f = fresh.reshape(fresh.shape[0], *([1] * (new.dim() - 1)))
-    return torch.where(f > 0, new, old)
+def select(flag: Tensor, a: Tensor, b: Tensor) -> Tensor:
+    """``a`` for the vehicles whose ``flag (B, 1)`` is > 0 (the filter has started, a fix arrived), else
+    ``b``, for tensors ``(B, ...)`` of any rank."""
+    f = flag.reshape(flag.shape[0], *([1] * (a.dim() - 1)))
+    return torch.where(f > 0, a, b)
 
 
 def push(history: Tensor, now: Tensor) -> Tensor:

@@ -31,7 +31,7 @@ from typing import NamedTuple
 import torch
 from torch import Tensor
 
-from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, started, where_fresh
+from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, select
 from quadnn.estimators.protocol import ESTIMATORS, Estimate
 from quadnn.ranges import check_fields, num
 from quadnn.sensors.protocol import Sensor, Truth
@@ -107,8 +107,8 @@ class ComplementaryFilter:
     ) -> tuple[Estimate, ComplementaryState]:
         imu, fix = z["imu"], z["fix"]
         # period 0: start on the truth, bias zero, and propagate nothing (no previous sample)
-        R = started(s.started, s.R, truth.R)
-        x, v = started(s.started, s.x, truth.x), started(s.started, s.v, truth.v)
+        R = select(s.started, s.R, truth.R)
+        x, v = select(s.started, s.x, truth.x), select(s.started, s.v, truth.v)
         run = s.started  # (B, 1): 1 from period 1 on
         w, sf = s.imu[:, :3], s.imu[:, 3:]
         # attitude: Mahony's explicit complementary filter with the last period's sample
@@ -144,7 +144,7 @@ class ComplementaryFilter:
         fresh = fix[:, 9:10]
         I_K = torch.eye(2, dtype=P.dtype) - K
         P_new = I_K @ P @ I_K.transpose(-1, -2) + K @ torch.diag(torch.stack([p.r_x, p.r_v])) @ K.transpose(-1, -2)
-        P = where_fresh(fresh, P_new, P)
+        P = select(fresh, P_new, P)
         x = x + fresh * (dx + p.lag * dv)
         v = v + fresh * dv
         L = s.history.shape[1]

@@ -29,7 +29,7 @@ from typing import NamedTuple
 import torch
 from torch import Tensor
 
-from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, spd_solve, started, where_fresh
+from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, select, spd_solve
 from quadnn.estimators.protocol import ESTIMATORS, Estimate
 from quadnn.ranges import check_fields, num
 from quadnn.sensors.imu import ImuAxis
@@ -119,8 +119,8 @@ class ErrorStateEkf:
         imu, fix = z["imu"], z["fix"]
         B, run = imu.shape[0], s.started
         # period 0: start on the truth; then propagate with the last period's sample and correct
-        x, v, R = started(run, s.x, truth.x), started(run, s.v, truth.v), started(run, s.R, truth.R)
-        P = started(run, s.P, torch.diag_embed(p.P0).expand(B, N, N))
+        x, v, R = select(run, s.x, truth.x), select(run, s.v, truth.v), select(run, s.R, truth.R)
+        P = select(run, s.P, torch.diag_embed(p.P0).expand(B, N, N))
         x, v, R, bg, ba, P = _propagate(s, x, v, R, P, p)
         x, v, R, bg, ba, P, d = _correct(s.history, fix, x, v, R, bg, ba, P, p)
         dx, dv = d[:, 0:3], d[:, 3:6]
@@ -182,7 +182,7 @@ def _correct(
     IKH = torch.eye(N, dtype=x.dtype) - K @ H
     P_new = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(p.Rm) @ K.transpose(-1, -2)
     fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
-    P = where_fresh(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
+    P = select(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
     d = fresh * matvec(K, r)
     x = x + d[:, 0:3] + p.lag * d[:, 3:6]
     v = v + d[:, 3:6]
