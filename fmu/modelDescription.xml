@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="QuadrotorWind"
-  guid="{d48c58e6-5ec0-57c1-b365-b5340207d7ed}"
+  guid="{41be48f2-5451-5e87-8389-315df79e4b9b}"
   description="Quadrotor on SE(3) with a blade-element wind model (Bisheban and Lee)"
   generationTool="quadnn fmu/variables.py"
   variableNamingConvention="flat"
@@ -99,106 +99,106 @@
     <!-- 48 --><ScalarVariable name="omega_2" valueReference="47" description="commanded speed of rotor 2 (&gt;= 0; starts at hover for the default vehicle)" causality="input" variability="continuous"><Real unit="rad/s" start="880.7605152935089" min="0.0" max="10000.0" nominal="1000.0"/></ScalarVariable>
     <!-- 49 --><ScalarVariable name="omega_3" valueReference="48" description="commanded speed of rotor 3 (&gt;= 0; starts at hover for the default vehicle)" causality="input" variability="continuous"><Real unit="rad/s" start="880.7605152935089" min="0.0" max="10000.0" nominal="1000.0"/></ScalarVariable>
     <!-- 50 --><ScalarVariable name="omega_4" valueReference="49" description="commanded speed of rotor 4 (&gt;= 0; starts at hover for the default vehicle)" causality="input" variability="continuous"><Real unit="rad/s" start="880.7605152935089" min="0.0" max="10000.0" nominal="1000.0"/></ScalarVariable>
-    <!-- 51 --><ScalarVariable name="vw_1" valueReference="50" description="wind velocity (inertial), component 1" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
-    <!-- 52 --><ScalarVariable name="vw_2" valueReference="51" description="wind velocity (inertial), component 2" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
-    <!-- 53 --><ScalarVariable name="vw_3" valueReference="52" description="wind velocity (inertial), component 3" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
-    <!-- 54 --><ScalarVariable name="x_1" valueReference="53" description="position of the centre of mass (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="m"/></ScalarVariable>
-    <!-- 55 --><ScalarVariable name="x_2" valueReference="54" description="position of the centre of mass (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="m"/></ScalarVariable>
-    <!-- 56 --><ScalarVariable name="x_3" valueReference="55" description="position of the centre of mass (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="m"/></ScalarVariable>
-    <!-- 57 --><ScalarVariable name="v_1" valueReference="56" description="velocity (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="m/s"/></ScalarVariable>
-    <!-- 58 --><ScalarVariable name="v_2" valueReference="57" description="velocity (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="m/s"/></ScalarVariable>
-    <!-- 59 --><ScalarVariable name="v_3" valueReference="58" description="velocity (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="m/s"/></ScalarVariable>
-    <!-- 60 --><ScalarVariable name="R_11" valueReference="59" description="attitude, entry 11 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 61 --><ScalarVariable name="R_12" valueReference="60" description="attitude, entry 12 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 62 --><ScalarVariable name="R_13" valueReference="61" description="attitude, entry 13 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 63 --><ScalarVariable name="R_21" valueReference="62" description="attitude, entry 21 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 64 --><ScalarVariable name="R_22" valueReference="63" description="attitude, entry 22 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 65 --><ScalarVariable name="R_23" valueReference="64" description="attitude, entry 23 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 66 --><ScalarVariable name="R_31" valueReference="65" description="attitude, entry 31 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 67 --><ScalarVariable name="R_32" valueReference="66" description="attitude, entry 32 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 68 --><ScalarVariable name="R_33" valueReference="67" description="attitude, entry 33 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 69 --><ScalarVariable name="Omega_1" valueReference="68" description="body angular velocity, component 1" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 70 --><ScalarVariable name="Omega_2" valueReference="69" description="body angular velocity, component 2" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 71 --><ScalarVariable name="Omega_3" valueReference="70" description="body angular velocity, component 3" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 72 --><ScalarVariable name="omega_r_1" valueReference="71" description="speed of rotor 1 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 73 --><ScalarVariable name="omega_r_2" valueReference="72" description="speed of rotor 2 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 74 --><ScalarVariable name="omega_r_3" valueReference="73" description="speed of rotor 3 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 75 --><ScalarVariable name="omega_r_4" valueReference="74" description="speed of rotor 4 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 76 --><ScalarVariable name="der(x_1)" valueReference="75" description="time derivative of x_1" causality="local" variability="continuous" initial="calculated"><Real unit="m/s" derivative="54"/></ScalarVariable>
-    <!-- 77 --><ScalarVariable name="der(x_2)" valueReference="76" description="time derivative of x_2" causality="local" variability="continuous" initial="calculated"><Real unit="m/s" derivative="55"/></ScalarVariable>
-    <!-- 78 --><ScalarVariable name="der(x_3)" valueReference="77" description="time derivative of x_3" causality="local" variability="continuous" initial="calculated"><Real unit="m/s" derivative="56"/></ScalarVariable>
-    <!-- 79 --><ScalarVariable name="der(v_1)" valueReference="78" description="time derivative of v_1" causality="local" variability="continuous" initial="calculated"><Real unit="m/s2" derivative="57"/></ScalarVariable>
-    <!-- 80 --><ScalarVariable name="der(v_2)" valueReference="79" description="time derivative of v_2" causality="local" variability="continuous" initial="calculated"><Real unit="m/s2" derivative="58"/></ScalarVariable>
-    <!-- 81 --><ScalarVariable name="der(v_3)" valueReference="80" description="time derivative of v_3" causality="local" variability="continuous" initial="calculated"><Real unit="m/s2" derivative="59"/></ScalarVariable>
-    <!-- 82 --><ScalarVariable name="der(R_11)" valueReference="81" description="time derivative of R_11" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="60"/></ScalarVariable>
-    <!-- 83 --><ScalarVariable name="der(R_12)" valueReference="82" description="time derivative of R_12" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="61"/></ScalarVariable>
-    <!-- 84 --><ScalarVariable name="der(R_13)" valueReference="83" description="time derivative of R_13" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="62"/></ScalarVariable>
-    <!-- 85 --><ScalarVariable name="der(R_21)" valueReference="84" description="time derivative of R_21" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="63"/></ScalarVariable>
-    <!-- 86 --><ScalarVariable name="der(R_22)" valueReference="85" description="time derivative of R_22" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="64"/></ScalarVariable>
-    <!-- 87 --><ScalarVariable name="der(R_23)" valueReference="86" description="time derivative of R_23" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="65"/></ScalarVariable>
-    <!-- 88 --><ScalarVariable name="der(R_31)" valueReference="87" description="time derivative of R_31" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="66"/></ScalarVariable>
-    <!-- 89 --><ScalarVariable name="der(R_32)" valueReference="88" description="time derivative of R_32" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="67"/></ScalarVariable>
-    <!-- 90 --><ScalarVariable name="der(R_33)" valueReference="89" description="time derivative of R_33" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="68"/></ScalarVariable>
-    <!-- 91 --><ScalarVariable name="der(Omega_1)" valueReference="90" description="time derivative of Omega_1" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="69"/></ScalarVariable>
-    <!-- 92 --><ScalarVariable name="der(Omega_2)" valueReference="91" description="time derivative of Omega_2" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="70"/></ScalarVariable>
-    <!-- 93 --><ScalarVariable name="der(Omega_3)" valueReference="92" description="time derivative of Omega_3" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="71"/></ScalarVariable>
-    <!-- 94 --><ScalarVariable name="der(omega_r_1)" valueReference="93" description="time derivative of omega_r_1" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="72"/></ScalarVariable>
-    <!-- 95 --><ScalarVariable name="der(omega_r_2)" valueReference="94" description="time derivative of omega_r_2" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="73"/></ScalarVariable>
-    <!-- 96 --><ScalarVariable name="der(omega_r_3)" valueReference="95" description="time derivative of omega_r_3" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="74"/></ScalarVariable>
-    <!-- 97 --><ScalarVariable name="der(omega_r_4)" valueReference="96" description="time derivative of omega_r_4" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="75"/></ScalarVariable>
-    <!-- 98 --><ScalarVariable name="T_1" valueReference="97" description="thrust of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 99 --><ScalarVariable name="T_2" valueReference="98" description="thrust of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 100 --><ScalarVariable name="T_3" valueReference="99" description="thrust of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 101 --><ScalarVariable name="T_4" valueReference="100" description="thrust of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 102 --><ScalarVariable name="Q_1" valueReference="101" description="reaction torque of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 103 --><ScalarVariable name="Q_2" valueReference="102" description="reaction torque of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 104 --><ScalarVariable name="Q_3" valueReference="103" description="reaction torque of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 105 --><ScalarVariable name="Q_4" valueReference="104" description="reaction torque of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 106 --><ScalarVariable name="C_T_1" valueReference="105" description="thrust coefficient of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 107 --><ScalarVariable name="C_T_2" valueReference="106" description="thrust coefficient of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 108 --><ScalarVariable name="C_T_3" valueReference="107" description="thrust coefficient of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 109 --><ScalarVariable name="C_T_4" valueReference="108" description="thrust coefficient of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 110 --><ScalarVariable name="lambda_1" valueReference="109" description="induced inflow ratio of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 111 --><ScalarVariable name="lambda_2" valueReference="110" description="induced inflow ratio of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 112 --><ScalarVariable name="lambda_3" valueReference="111" description="induced inflow ratio of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 113 --><ScalarVariable name="lambda_4" valueReference="112" description="induced inflow ratio of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 114 --><ScalarVariable name="alpha_1" valueReference="113" description="blade flapping angle of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
-    <!-- 115 --><ScalarVariable name="alpha_2" valueReference="114" description="blade flapping angle of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
-    <!-- 116 --><ScalarVariable name="alpha_3" valueReference="115" description="blade flapping angle of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
-    <!-- 117 --><ScalarVariable name="alpha_4" valueReference="116" description="blade flapping angle of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
-    <!-- 118 --><ScalarVariable name="F_1" valueReference="117" description="total external force U_e (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 119 --><ScalarVariable name="F_2" valueReference="118" description="total external force U_e (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 120 --><ScalarVariable name="F_3" valueReference="119" description="total external force U_e (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 121 --><ScalarVariable name="M_1" valueReference="120" description="total external moment M_e (body), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 122 --><ScalarVariable name="M_2" valueReference="121" description="total external moment M_e (body), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 123 --><ScalarVariable name="M_3" valueReference="122" description="total external moment M_e (body), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 124 --><ScalarVariable name="Delta1_1" valueReference="123" description="true disturbance U'_e - U_e (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 125 --><ScalarVariable name="Delta1_2" valueReference="124" description="true disturbance U'_e - U_e (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 126 --><ScalarVariable name="Delta1_3" valueReference="125" description="true disturbance U'_e - U_e (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
-    <!-- 127 --><ScalarVariable name="Delta2_1" valueReference="126" description="true disturbance M'_e - M_e (body), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 128 --><ScalarVariable name="Delta2_2" valueReference="127" description="true disturbance M'_e - M_e (body), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 129 --><ScalarVariable name="Delta2_3" valueReference="128" description="true disturbance M'_e - M_e (body), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
-    <!-- 130 --><ScalarVariable name="inflow_residual" valueReference="129" description="largest scaled residual of the inflow solve" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
-    <!-- 131 --><ScalarVariable name="C_T_prime" valueReference="130" description="controller thrust constant C'_T from the hover closed form" causality="calculatedParameter" variability="fixed" initial="calculated"><Real unit="N.s2/rad2"/></ScalarVariable>
-    <!-- 132 --><ScalarVariable name="C_TQ" valueReference="131" description="controller torque-to-thrust ratio from the hover closed form" causality="calculatedParameter" variability="fixed" initial="calculated"><Real unit="m"/></ScalarVariable>
-    <!-- 133 --><ScalarVariable name="omega_hover" valueReference="132" description="rotor speed for hover in still air, m g = 4 C'_T w^2; computed from the parameters on every parameter change (readable from instantiation on, for the defaults the inputs' start value)" causality="calculatedParameter" variability="fixed" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 134 --><ScalarVariable name="inflow_failures" valueReference="0" description="inflow solves that hit the iteration cap so far" causality="output" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
-    <!-- 135 --><ScalarVariable name="aero" valueReference="0" description="blade-element wind model on; off: the plant equals the controller model" causality="parameter" variability="fixed" initial="exact"><Boolean start="true"/></ScalarVariable>
+    <!-- 51 --><ScalarVariable name="vw_1" valueReference="50" description="wind velocity at the centre of mass (inertial), component 1" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 52 --><ScalarVariable name="vw_2" valueReference="51" description="wind velocity at the centre of mass (inertial), component 2" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 53 --><ScalarVariable name="vw_3" valueReference="52" description="wind velocity at the centre of mass (inertial), component 3" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 54 --><ScalarVariable name="dvw_11" valueReference="53" description="wind at rotor 1's hub minus vw (inertial), component 1; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 55 --><ScalarVariable name="dvw_12" valueReference="54" description="wind at rotor 1's hub minus vw (inertial), component 2; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 56 --><ScalarVariable name="dvw_13" valueReference="55" description="wind at rotor 1's hub minus vw (inertial), component 3; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 57 --><ScalarVariable name="dvw_21" valueReference="56" description="wind at rotor 2's hub minus vw (inertial), component 1; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 58 --><ScalarVariable name="dvw_22" valueReference="57" description="wind at rotor 2's hub minus vw (inertial), component 2; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 59 --><ScalarVariable name="dvw_23" valueReference="58" description="wind at rotor 2's hub minus vw (inertial), component 3; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 60 --><ScalarVariable name="dvw_31" valueReference="59" description="wind at rotor 3's hub minus vw (inertial), component 1; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 61 --><ScalarVariable name="dvw_32" valueReference="60" description="wind at rotor 3's hub minus vw (inertial), component 2; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 62 --><ScalarVariable name="dvw_33" valueReference="61" description="wind at rotor 3's hub minus vw (inertial), component 3; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 63 --><ScalarVariable name="dvw_41" valueReference="62" description="wind at rotor 4's hub minus vw (inertial), component 1; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 64 --><ScalarVariable name="dvw_42" valueReference="63" description="wind at rotor 4's hub minus vw (inertial), component 2; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 65 --><ScalarVariable name="dvw_43" valueReference="64" description="wind at rotor 4's hub minus vw (inertial), component 3; 0: uniform wind" causality="input" variability="continuous"><Real unit="m/s" start="0.0" min="-200.0" max="200.0"/></ScalarVariable>
+    <!-- 66 --><ScalarVariable name="x_1" valueReference="65" description="position of the centre of mass (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="m"/></ScalarVariable>
+    <!-- 67 --><ScalarVariable name="x_2" valueReference="66" description="position of the centre of mass (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="m"/></ScalarVariable>
+    <!-- 68 --><ScalarVariable name="x_3" valueReference="67" description="position of the centre of mass (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="m"/></ScalarVariable>
+    <!-- 69 --><ScalarVariable name="v_1" valueReference="68" description="velocity (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="m/s"/></ScalarVariable>
+    <!-- 70 --><ScalarVariable name="v_2" valueReference="69" description="velocity (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="m/s"/></ScalarVariable>
+    <!-- 71 --><ScalarVariable name="v_3" valueReference="70" description="velocity (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="m/s"/></ScalarVariable>
+    <!-- 72 --><ScalarVariable name="R_11" valueReference="71" description="attitude, entry 11 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 73 --><ScalarVariable name="R_12" valueReference="72" description="attitude, entry 12 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 74 --><ScalarVariable name="R_13" valueReference="73" description="attitude, entry 13 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 75 --><ScalarVariable name="R_21" valueReference="74" description="attitude, entry 21 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 76 --><ScalarVariable name="R_22" valueReference="75" description="attitude, entry 22 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 77 --><ScalarVariable name="R_23" valueReference="76" description="attitude, entry 23 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 78 --><ScalarVariable name="R_31" valueReference="77" description="attitude, entry 31 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 79 --><ScalarVariable name="R_32" valueReference="78" description="attitude, entry 32 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 80 --><ScalarVariable name="R_33" valueReference="79" description="attitude, entry 33 (body to inertial)" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 81 --><ScalarVariable name="Omega_1" valueReference="80" description="body angular velocity, component 1" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 82 --><ScalarVariable name="Omega_2" valueReference="81" description="body angular velocity, component 2" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 83 --><ScalarVariable name="Omega_3" valueReference="82" description="body angular velocity, component 3" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 84 --><ScalarVariable name="omega_r_1" valueReference="83" description="speed of rotor 1 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 85 --><ScalarVariable name="omega_r_2" valueReference="84" description="speed of rotor 2 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 86 --><ScalarVariable name="omega_r_3" valueReference="85" description="speed of rotor 3 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 87 --><ScalarVariable name="omega_r_4" valueReference="86" description="speed of rotor 4 (starts at its clipped command)" causality="output" variability="continuous" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 88 --><ScalarVariable name="der(x_1)" valueReference="87" description="time derivative of x_1" causality="local" variability="continuous" initial="calculated"><Real unit="m/s" derivative="66"/></ScalarVariable>
+    <!-- 89 --><ScalarVariable name="der(x_2)" valueReference="88" description="time derivative of x_2" causality="local" variability="continuous" initial="calculated"><Real unit="m/s" derivative="67"/></ScalarVariable>
+    <!-- 90 --><ScalarVariable name="der(x_3)" valueReference="89" description="time derivative of x_3" causality="local" variability="continuous" initial="calculated"><Real unit="m/s" derivative="68"/></ScalarVariable>
+    <!-- 91 --><ScalarVariable name="der(v_1)" valueReference="90" description="time derivative of v_1" causality="local" variability="continuous" initial="calculated"><Real unit="m/s2" derivative="69"/></ScalarVariable>
+    <!-- 92 --><ScalarVariable name="der(v_2)" valueReference="91" description="time derivative of v_2" causality="local" variability="continuous" initial="calculated"><Real unit="m/s2" derivative="70"/></ScalarVariable>
+    <!-- 93 --><ScalarVariable name="der(v_3)" valueReference="92" description="time derivative of v_3" causality="local" variability="continuous" initial="calculated"><Real unit="m/s2" derivative="71"/></ScalarVariable>
+    <!-- 94 --><ScalarVariable name="der(R_11)" valueReference="93" description="time derivative of R_11" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="72"/></ScalarVariable>
+    <!-- 95 --><ScalarVariable name="der(R_12)" valueReference="94" description="time derivative of R_12" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="73"/></ScalarVariable>
+    <!-- 96 --><ScalarVariable name="der(R_13)" valueReference="95" description="time derivative of R_13" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="74"/></ScalarVariable>
+    <!-- 97 --><ScalarVariable name="der(R_21)" valueReference="96" description="time derivative of R_21" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="75"/></ScalarVariable>
+    <!-- 98 --><ScalarVariable name="der(R_22)" valueReference="97" description="time derivative of R_22" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="76"/></ScalarVariable>
+    <!-- 99 --><ScalarVariable name="der(R_23)" valueReference="98" description="time derivative of R_23" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="77"/></ScalarVariable>
+    <!-- 100 --><ScalarVariable name="der(R_31)" valueReference="99" description="time derivative of R_31" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="78"/></ScalarVariable>
+    <!-- 101 --><ScalarVariable name="der(R_32)" valueReference="100" description="time derivative of R_32" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="79"/></ScalarVariable>
+    <!-- 102 --><ScalarVariable name="der(R_33)" valueReference="101" description="time derivative of R_33" causality="local" variability="continuous" initial="calculated"><Real unit="1/s" derivative="80"/></ScalarVariable>
+    <!-- 103 --><ScalarVariable name="der(Omega_1)" valueReference="102" description="time derivative of Omega_1" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="81"/></ScalarVariable>
+    <!-- 104 --><ScalarVariable name="der(Omega_2)" valueReference="103" description="time derivative of Omega_2" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="82"/></ScalarVariable>
+    <!-- 105 --><ScalarVariable name="der(Omega_3)" valueReference="104" description="time derivative of Omega_3" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="83"/></ScalarVariable>
+    <!-- 106 --><ScalarVariable name="der(omega_r_1)" valueReference="105" description="time derivative of omega_r_1" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="84"/></ScalarVariable>
+    <!-- 107 --><ScalarVariable name="der(omega_r_2)" valueReference="106" description="time derivative of omega_r_2" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="85"/></ScalarVariable>
+    <!-- 108 --><ScalarVariable name="der(omega_r_3)" valueReference="107" description="time derivative of omega_r_3" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="86"/></ScalarVariable>
+    <!-- 109 --><ScalarVariable name="der(omega_r_4)" valueReference="108" description="time derivative of omega_r_4" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="87"/></ScalarVariable>
+    <!-- 110 --><ScalarVariable name="T_1" valueReference="109" description="thrust of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 111 --><ScalarVariable name="T_2" valueReference="110" description="thrust of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 112 --><ScalarVariable name="T_3" valueReference="111" description="thrust of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 113 --><ScalarVariable name="T_4" valueReference="112" description="thrust of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 114 --><ScalarVariable name="Q_1" valueReference="113" description="reaction torque of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 115 --><ScalarVariable name="Q_2" valueReference="114" description="reaction torque of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 116 --><ScalarVariable name="Q_3" valueReference="115" description="reaction torque of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 117 --><ScalarVariable name="Q_4" valueReference="116" description="reaction torque of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 118 --><ScalarVariable name="C_T_1" valueReference="117" description="thrust coefficient of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 119 --><ScalarVariable name="C_T_2" valueReference="118" description="thrust coefficient of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 120 --><ScalarVariable name="C_T_3" valueReference="119" description="thrust coefficient of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 121 --><ScalarVariable name="C_T_4" valueReference="120" description="thrust coefficient of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 122 --><ScalarVariable name="lambda_1" valueReference="121" description="induced inflow ratio of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 123 --><ScalarVariable name="lambda_2" valueReference="122" description="induced inflow ratio of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 124 --><ScalarVariable name="lambda_3" valueReference="123" description="induced inflow ratio of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 125 --><ScalarVariable name="lambda_4" valueReference="124" description="induced inflow ratio of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 126 --><ScalarVariable name="alpha_1" valueReference="125" description="blade flapping angle of rotor 1" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
+    <!-- 127 --><ScalarVariable name="alpha_2" valueReference="126" description="blade flapping angle of rotor 2" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
+    <!-- 128 --><ScalarVariable name="alpha_3" valueReference="127" description="blade flapping angle of rotor 3" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
+    <!-- 129 --><ScalarVariable name="alpha_4" valueReference="128" description="blade flapping angle of rotor 4" causality="output" variability="continuous" initial="calculated"><Real unit="rad"/></ScalarVariable>
+    <!-- 130 --><ScalarVariable name="F_1" valueReference="129" description="total external force U_e (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 131 --><ScalarVariable name="F_2" valueReference="130" description="total external force U_e (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 132 --><ScalarVariable name="F_3" valueReference="131" description="total external force U_e (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 133 --><ScalarVariable name="M_1" valueReference="132" description="total external moment M_e (body), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 134 --><ScalarVariable name="M_2" valueReference="133" description="total external moment M_e (body), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 135 --><ScalarVariable name="M_3" valueReference="134" description="total external moment M_e (body), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 136 --><ScalarVariable name="Delta1_1" valueReference="135" description="true disturbance U'_e - U_e (inertial), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 137 --><ScalarVariable name="Delta1_2" valueReference="136" description="true disturbance U'_e - U_e (inertial), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 138 --><ScalarVariable name="Delta1_3" valueReference="137" description="true disturbance U'_e - U_e (inertial), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N"/></ScalarVariable>
+    <!-- 139 --><ScalarVariable name="Delta2_1" valueReference="138" description="true disturbance M'_e - M_e (body), component 1" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 140 --><ScalarVariable name="Delta2_2" valueReference="139" description="true disturbance M'_e - M_e (body), component 2" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 141 --><ScalarVariable name="Delta2_3" valueReference="140" description="true disturbance M'_e - M_e (body), component 3" causality="output" variability="continuous" initial="calculated"><Real unit="N.m"/></ScalarVariable>
+    <!-- 142 --><ScalarVariable name="inflow_residual" valueReference="141" description="largest scaled residual of the inflow solve" causality="output" variability="continuous" initial="calculated"><Real unit="1"/></ScalarVariable>
+    <!-- 143 --><ScalarVariable name="C_T_prime" valueReference="142" description="controller thrust constant C'_T from the hover closed form" causality="calculatedParameter" variability="fixed" initial="calculated"><Real unit="N.s2/rad2"/></ScalarVariable>
+    <!-- 144 --><ScalarVariable name="C_TQ" valueReference="143" description="controller torque-to-thrust ratio from the hover closed form" causality="calculatedParameter" variability="fixed" initial="calculated"><Real unit="m"/></ScalarVariable>
+    <!-- 145 --><ScalarVariable name="omega_hover" valueReference="144" description="rotor speed for hover in still air, m g = 4 C'_T w^2; computed from the parameters on every parameter change (readable from instantiation on, for the defaults the inputs' start value)" causality="calculatedParameter" variability="fixed" initial="calculated"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 146 --><ScalarVariable name="inflow_failures" valueReference="0" description="inflow solves that hit the iteration cap so far" causality="output" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
+    <!-- 147 --><ScalarVariable name="aero" valueReference="0" description="blade-element wind model on; off: the plant equals the controller model" causality="parameter" variability="fixed" initial="exact"><Boolean start="true"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="54" dependencies="54"/>
-      <Unknown index="55" dependencies="55"/>
-      <Unknown index="56" dependencies="56"/>
-      <Unknown index="57" dependencies="57"/>
-      <Unknown index="58" dependencies="58"/>
-      <Unknown index="59" dependencies="59"/>
-      <Unknown index="60" dependencies="60"/>
-      <Unknown index="61" dependencies="61"/>
-      <Unknown index="62" dependencies="62"/>
-      <Unknown index="63" dependencies="63"/>
-      <Unknown index="64" dependencies="64"/>
-      <Unknown index="65" dependencies="65"/>
       <Unknown index="66" dependencies="66"/>
       <Unknown index="67" dependencies="67"/>
       <Unknown index="68" dependencies="68"/>
@@ -209,147 +209,159 @@
       <Unknown index="73" dependencies="73"/>
       <Unknown index="74" dependencies="74"/>
       <Unknown index="75" dependencies="75"/>
-      <Unknown index="98" dependencies="47 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="99" dependencies="48 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 73"/>
-      <Unknown index="100" dependencies="49 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 74"/>
-      <Unknown index="101" dependencies="50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 75"/>
-      <Unknown index="102" dependencies="47 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="103" dependencies="48 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 73"/>
-      <Unknown index="104" dependencies="49 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 74"/>
-      <Unknown index="105" dependencies="50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 75"/>
-      <Unknown index="106" dependencies="47 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="107" dependencies="48 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 73"/>
-      <Unknown index="108" dependencies="49 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 74"/>
-      <Unknown index="109" dependencies="50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 75"/>
-      <Unknown index="110" dependencies="47 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="111" dependencies="48 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 73"/>
-      <Unknown index="112" dependencies="49 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 74"/>
-      <Unknown index="113" dependencies="50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 75"/>
-      <Unknown index="114" dependencies="47 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="115" dependencies="48 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 73"/>
-      <Unknown index="116" dependencies="49 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 74"/>
-      <Unknown index="117" dependencies="50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 75"/>
-      <Unknown index="118" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="119" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="120" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="121" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="122" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="123" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="124" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="125" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="126" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="127" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="128" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="129" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="130" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="134" dependencies=""/>
+      <Unknown index="76" dependencies="76"/>
+      <Unknown index="77" dependencies="77"/>
+      <Unknown index="78" dependencies="78"/>
+      <Unknown index="79" dependencies="79"/>
+      <Unknown index="80" dependencies="80"/>
+      <Unknown index="81" dependencies="81"/>
+      <Unknown index="82" dependencies="82"/>
+      <Unknown index="83" dependencies="83"/>
+      <Unknown index="84" dependencies="84"/>
+      <Unknown index="85" dependencies="85"/>
+      <Unknown index="86" dependencies="86"/>
+      <Unknown index="87" dependencies="87"/>
+      <Unknown index="110" dependencies="47 51 52 53 54 55 56 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84"/>
+      <Unknown index="111" dependencies="48 51 52 53 57 58 59 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 85"/>
+      <Unknown index="112" dependencies="49 51 52 53 60 61 62 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 86"/>
+      <Unknown index="113" dependencies="50 51 52 53 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 87"/>
+      <Unknown index="114" dependencies="47 51 52 53 54 55 56 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84"/>
+      <Unknown index="115" dependencies="48 51 52 53 57 58 59 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 85"/>
+      <Unknown index="116" dependencies="49 51 52 53 60 61 62 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 86"/>
+      <Unknown index="117" dependencies="50 51 52 53 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 87"/>
+      <Unknown index="118" dependencies="47 51 52 53 54 55 56 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84"/>
+      <Unknown index="119" dependencies="48 51 52 53 57 58 59 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 85"/>
+      <Unknown index="120" dependencies="49 51 52 53 60 61 62 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 86"/>
+      <Unknown index="121" dependencies="50 51 52 53 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 87"/>
+      <Unknown index="122" dependencies="47 51 52 53 54 55 56 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84"/>
+      <Unknown index="123" dependencies="48 51 52 53 57 58 59 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 85"/>
+      <Unknown index="124" dependencies="49 51 52 53 60 61 62 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 86"/>
+      <Unknown index="125" dependencies="50 51 52 53 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 87"/>
+      <Unknown index="126" dependencies="47 51 52 53 54 55 56 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84"/>
+      <Unknown index="127" dependencies="48 51 52 53 57 58 59 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 85"/>
+      <Unknown index="128" dependencies="49 51 52 53 60 61 62 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 86"/>
+      <Unknown index="129" dependencies="50 51 52 53 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 87"/>
+      <Unknown index="130" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="131" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="132" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="133" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="134" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="135" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="136" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="137" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="138" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="139" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="140" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="141" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="142" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="146" dependencies=""/>
     </Outputs>
     <Derivatives>
-      <Unknown index="76" dependencies="57"/>
-      <Unknown index="77" dependencies="58"/>
-      <Unknown index="78" dependencies="59"/>
-      <Unknown index="79" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="80" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="81" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="82" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="83" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="84" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="85" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="86" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="87" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="88" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="89" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="90" dependencies="60 61 62 63 64 65 66 67 68 69 70 71"/>
-      <Unknown index="91" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="92" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="93" dependencies="47 48 49 50 51 52 53 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75"/>
-      <Unknown index="94" dependencies="47 72"/>
-      <Unknown index="95" dependencies="48 73"/>
-      <Unknown index="96" dependencies="49 74"/>
-      <Unknown index="97" dependencies="50 75"/>
+      <Unknown index="88" dependencies="69"/>
+      <Unknown index="89" dependencies="70"/>
+      <Unknown index="90" dependencies="71"/>
+      <Unknown index="91" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="92" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="93" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="94" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="95" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="96" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="97" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="98" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="99" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="100" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="101" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="102" dependencies="72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="103" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="104" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="105" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87"/>
+      <Unknown index="106" dependencies="47 84"/>
+      <Unknown index="107" dependencies="48 85"/>
+      <Unknown index="108" dependencies="49 86"/>
+      <Unknown index="109" dependencies="50 87"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="54" dependencies="29"/>
-      <Unknown index="55" dependencies="30"/>
-      <Unknown index="56" dependencies="31"/>
-      <Unknown index="57" dependencies="32"/>
-      <Unknown index="58" dependencies="33"/>
-      <Unknown index="59" dependencies="34"/>
-      <Unknown index="60" dependencies="35"/>
-      <Unknown index="61" dependencies="36"/>
-      <Unknown index="62" dependencies="37"/>
-      <Unknown index="63" dependencies="38"/>
-      <Unknown index="64" dependencies="39"/>
-      <Unknown index="65" dependencies="40"/>
-      <Unknown index="66" dependencies="41"/>
-      <Unknown index="67" dependencies="42"/>
-      <Unknown index="68" dependencies="43"/>
-      <Unknown index="69" dependencies="44"/>
-      <Unknown index="70" dependencies="45"/>
-      <Unknown index="71" dependencies="46"/>
-      <Unknown index="72" dependencies="23 24 47"/>
-      <Unknown index="73" dependencies="23 24 48"/>
-      <Unknown index="74" dependencies="23 24 49"/>
-      <Unknown index="75" dependencies="23 24 50"/>
-      <Unknown index="76" dependencies="32"/>
-      <Unknown index="77" dependencies="33"/>
-      <Unknown index="78" dependencies="34"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="82" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="83" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="84" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="85" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="86" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="87" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="88" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="89" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="90" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 47 135"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 48 135"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 49 135"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 50 135"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 135"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 135"/>
-      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 135"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 135"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 135"/>
-      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 135"/>
-      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 135"/>
-      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 135"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 135"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 135"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 135"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 135"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 135"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 135"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 135"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 135"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 135"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 135"/>
-      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 135"/>
-      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 135"/>
-      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 135"/>
-      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28"/>
-      <Unknown index="134" dependencies=""/>
+      <Unknown index="66" dependencies="29"/>
+      <Unknown index="67" dependencies="30"/>
+      <Unknown index="68" dependencies="31"/>
+      <Unknown index="69" dependencies="32"/>
+      <Unknown index="70" dependencies="33"/>
+      <Unknown index="71" dependencies="34"/>
+      <Unknown index="72" dependencies="35"/>
+      <Unknown index="73" dependencies="36"/>
+      <Unknown index="74" dependencies="37"/>
+      <Unknown index="75" dependencies="38"/>
+      <Unknown index="76" dependencies="39"/>
+      <Unknown index="77" dependencies="40"/>
+      <Unknown index="78" dependencies="41"/>
+      <Unknown index="79" dependencies="42"/>
+      <Unknown index="80" dependencies="43"/>
+      <Unknown index="81" dependencies="44"/>
+      <Unknown index="82" dependencies="45"/>
+      <Unknown index="83" dependencies="46"/>
+      <Unknown index="84" dependencies="23 24 47"/>
+      <Unknown index="85" dependencies="23 24 48"/>
+      <Unknown index="86" dependencies="23 24 49"/>
+      <Unknown index="87" dependencies="23 24 50"/>
+      <Unknown index="88" dependencies="32"/>
+      <Unknown index="89" dependencies="33"/>
+      <Unknown index="90" dependencies="34"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="94" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="95" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="96" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="97" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="98" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="99" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="100" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="101" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="102" dependencies="35 36 37 38 39 40 41 42 43 44 45 46"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 47 147"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 48 147"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 49 147"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 50 147"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 54 55 56 147"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 57 58 59 147"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 60 61 62 147"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 63 64 65 147"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 54 55 56 147"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 57 58 59 147"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 60 61 62 147"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 63 64 65 147"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 54 55 56 147"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 57 58 59 147"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 60 61 62 147"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 63 64 65 147"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 54 55 56 147"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 57 58 59 147"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 60 61 62 147"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 63 64 65 147"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 51 52 53 54 55 56 147"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 51 52 53 57 58 59 147"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 49 51 52 53 60 61 62 147"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 50 51 52 53 63 64 65 147"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 147"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28"/>
+      <Unknown index="144" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28"/>
+      <Unknown index="145" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 20 21 22 23 24 25 26 27 28"/>
+      <Unknown index="146" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -200,7 +200,22 @@ INPUTS: list[Var] = [
     ],
     *[
         replace(v, min=-VW_MAX, max=VW_MAX)
-        for v in _vec("vw", "input", "m/s", "wind velocity (inertial)", start=[0.0] * 3)
+        for v in _vec("vw", "input", "m/s", "wind velocity at the centre of mass (inertial)", start=[0.0] * 3)
+    ],
+    # a wind field over the airframe (docs/model.md section 11): the wind at rotor j's hub minus vw,
+    # dvw_ji its component i; all zero (the start) is a uniform field, the model of vw alone to the bit
+    *[
+        Var(
+            f"dvw_{j}{i}",
+            "input",
+            "m/s",
+            f"wind at rotor {j}'s hub minus vw (inertial), component {i}; 0: uniform wind",
+            0.0,
+            min=-VW_MAX,
+            max=VW_MAX,
+        )
+        for j in (1, 2, 3, 4)
+        for i in (1, 2, 3)
     ],
 ]
 
@@ -413,6 +428,14 @@ _ROTORS = [v.name for v in STATES if v.name.startswith("omega_r")] + _COMMANDS
 _AERO = _V + _R_NAMES + _OMEGA + _VW
 
 
+def _hub(j: str) -> list[str]:
+    """The hub-wind offsets of rotor ``j`` (``"1"`` .. ``"4"``): its own aerodynamics read them."""
+    return [f"dvw_{j}{i}" for i in "123"]
+
+
+_HUBS = [n for j in "1234" for n in _hub(j)]
+
+
 def run_dependencies(v: Var) -> list[str]:
     """The knowns (inputs, states) an output or a derivative depends on directly (FMI 2.0 2.2.8).
 
@@ -431,11 +454,11 @@ def run_dependencies(v: Var) -> list[str]:
             return _R_NAMES + _OMEGA  # eq. EC3 and its SO(3)-stabilising term (all of R)
         if s.startswith("omega_r_"):
             return [s, "omega_" + s[8:]]  # eq. motor: the rotor's own speed and command
-        return _AERO + _ROTORS  # eqs. EC2, EC4
-    for j in "1234":  # one rotor's own outputs read its own speed only
+        return _AERO + _HUBS + _ROTORS  # eqs. EC2, EC4
+    for j in "1234":  # one rotor's own outputs read its own speed and its own hub's air only
         if v.name in (f"T_{j}", f"Q_{j}", f"C_T_{j}", f"lambda_{j}", f"alpha_{j}"):
-            return _AERO + [f"omega_r_{j}", f"omega_{j}"]
-    return _AERO + _ROTORS  # F, M, Delta1, Delta2, inflow_residual
+            return _AERO + _hub(j) + [f"omega_r_{j}", f"omega_{j}"]
+    return _AERO + _HUBS + _ROTORS  # F, M, Delta1, Delta2, inflow_residual
 
 
 _PHYSICS = [v.name for v in PARAMETERS if not v.name.startswith(("x0", "v0", "R0", "Omega0", "dt_internal",
@@ -547,8 +570,8 @@ def py_names() -> str:
 
 # ---------------------------------------------------------------- FMI 3.0 (QuadrotorWind3.fmu)
 #: scalar families that become one FMI 3.0 array variable (the rest stay scalars)
-ARRAY_BASES = {"x", "v", "R", "Omega", "omega", "omega_r", "eta", "vw", "x0", "v0", "R0", "Omega0", "J", "T", "Q",
-               "C_T", "lambda", "alpha", "F", "M", "Delta1", "Delta2"}  # fmt: skip
+ARRAY_BASES = {"x", "v", "R", "Omega", "omega", "omega_r", "eta", "vw", "dvw", "x0", "v0", "R0", "Omega0", "J", "T",
+               "Q", "C_T", "lambda", "alpha", "F", "M", "Delta1", "Delta2"}  # fmt: skip
 MODEL_IDENTIFIER_3 = MODEL_IDENTIFIER + "3"
 
 
@@ -579,7 +602,13 @@ def variables3() -> list[Var3]:
             groups.setdefault(_base(v.name), []).append(v)
         for name, members in groups.items():
             square = name in ("R", "R0", "der(R)")
-            dims = (3, 3) if square else ((len(members),) if len(members) > 1 or name != members[0].name else ())
+            dims = (
+                (3, 3)
+                if square
+                else (4, 3)
+                if name == "dvw"
+                else ((len(members),) if len(members) > 1 or name != members[0].name else ())
+            )
             out.append(Var3(name, typ, tuple(members), dims))
         if typ == "Float64":
             out.append(Var3("time", "Float64", (), ()))

@@ -27,6 +27,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from quadnn import layout, stability
 from quadnn._layout_names import ARRAYS_3
+from quadnn.allocation import rotor_positions
 from quadnn.conf import CONF_DIR
 from quadnn.estimators import EstimatorConf
 from quadnn.events import Event, EventSchedule, schedule
@@ -42,6 +43,7 @@ from quadnn.stability import Assumptions
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind, wind_window
 from quadnn.wind.dryden import SEVERITY_W20_KT
+from quadnn.wind.field import check_field
 
 TURBULENCE = ["none", *SEVERITY_W20_KT]
 
@@ -158,7 +160,7 @@ def _probe_wind(model: WindModel, dt: float, duration: float) -> None:
     they are read (:class:`quadnn.wind.CSVProfile`)."""
 
     try:
-        sample = model.sampler(dt, [np.random.default_rng(0)])
+        sample, _ = model.realise(dt, [np.random.default_rng(0)])  # the uniform part (fields: _probe_field)
         k_max = min(max(int(round(duration / dt)), 1), PROBE_PERIODS)
         for k0 in range(0, k_max + 1, 4096):
             ts = np.arange(k0, min(k0 + 4096, k_max + 1)) * dt
@@ -174,6 +176,32 @@ def _probe_wind(model: WindModel, dt: float, duration: float) -> None:
         raise
     except Exception as exc:
         raise ConfigError(f"wind: {exc}") from None
+
+
+#: reference times a wind field is probed at, over the flight
+FIELD_PROBES = 201
+
+
+def _probe_field(model: WindModel, dt: float, duration: float, trajectory: Callable, vehicle: Vehicle) -> None:
+    """A wind field (``uniform = False`` parts, :mod:`quadnn.wind.field`) evaluated for one vehicle
+    (seed 0) on the reference's airframe points (level attitude) at :data:`FIELD_PROBES` times: a
+    value that is misshapen, non-finite (a tabulated field's grid the reference leaves) or outside
+    the FMU's wind bound is a ConfigError naming the time, the point and the value, before anything
+    flies."""
+    if model.uniform:
+        return
+    try:
+        _, field = model.realise(dt, [np.random.default_rng(0)])
+        assert field is not None
+        hubs = rotor_positions(vehicle.d_h, vehicle.d_v).numpy()
+        for t in np.unique(np.round(np.linspace(0.0, duration, FIELD_PROBES) / dt)) * dt:
+            x = np.asarray(trajectory(float(t))[0][..., 0, :], dtype=float).reshape(-1, 3)[:1]  # (1, 3)
+            points = np.concatenate([x[:, None], x[:, None] + hubs[None]], axis=1)  # (1, 5, 3), R = I
+            w = check_field(field, float(t), points)
+            if not (np.abs(w) <= VW_MAX).all():
+                raise ValueError(f"wind field at t = {t:g} s is {w[0].tolist()} m/s (outside +-{VW_MAX:g} m/s)")
+    except Exception as exc:
+        raise ConfigError(f"wind: {type(exc).__name__}: {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -314,6 +342,7 @@ def build(cfg: DictConfig | Config) -> Run:
     c.plant.validate()
     trajectory = c.trajectory.build(c.sim.duration)
     wind = c.wind.model(1.0 / c.sim.rate, c.sim.duration)
+    _probe_field(wind, 1.0 / c.sim.rate, c.sim.duration, trajectory, c.vehicle)
     params = {**c.vehicle.fmu_params(), "dt_internal": c.sim.dt_internal, "aero": c.plant.aero}
     events = schedule(c.events, c.sim.duration, c.sim.rate, params)
     sensing = SensingSpec(c.sensors, c.estimator, c.sim.compute_delay, c.sim.rate, c.sim.dt_internal, c.vehicle.g,

@@ -63,7 +63,11 @@ def column(y: Any, name: str) -> Any:
     return y[..., OUTPUT_INDEX[name]]
 
 
-def set_inputs(u: Any, omega: Any, vw: Any) -> None:
-    """Write rotor speeds ``(*b, 4)`` and wind ``(*b, 3)`` into rows of :data:`INPUTS`, in place."""
+def set_inputs(u: Any, omega: Any, vw: Any, dvw: Any = None) -> None:
+    """Write rotor speeds ``(*b, 4)``, the centre's wind ``(*b, 3)`` and, for a wind field, the
+    hubs' offsets from it ``dvw (*b, 12)`` (rotor-major) into rows of :data:`INPUTS`, in place;
+    ``dvw = None`` leaves the offsets as they are (zero unless a field set them)."""
     u[..., IN["omega"]] = omega
     u[..., IN["vw"]] = vw
+    if dvw is not None:
+        u[..., IN["dvw"]] = dvw

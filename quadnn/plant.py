@@ -290,12 +290,15 @@ class Plant:
             pass
 
     # ------------------------------------------------------------------ simulation
-    def step(self, omega: Sequence[float], vw: Sequence[float], h: float) -> np.ndarray:
-        """Hold rotor speeds ``omega`` (4,) rad/s and wind ``vw`` (3,) m/s for ``h`` s.
+    def step(
+        self, omega: Sequence[float], vw: Sequence[float], h: float, dvw: Sequence[float] | None = None
+    ) -> np.ndarray:
+        """Hold rotor speeds ``omega`` (4,) rad/s and wind ``vw`` (3,) m/s (and the hubs' offsets
+        ``dvw`` (12,) m/s of a wind field, :func:`quadnn.layout.set_inputs`) for ``h`` s.
 
         Returns ``out`` (len(OUTPUT_NAMES),), overwritten by the next call.
         """
-        layout.set_inputs(self.inputs, omega, vw)
+        layout.set_inputs(self.inputs, omega, vw, dvw)
         c = self._comp
         self._check(self._set_real(c, self._vr_in, len(self._vr_in), self._in_ptr), "fmi2SetReal")
         self._check(self._do_step(c, self.time, h, 1), "fmi2DoStep")
@@ -303,9 +306,9 @@ class Plant:
         self.time += h
         return self.out
 
-    def evaluate(self, omega: Sequence[float], vw: Sequence[float]) -> np.ndarray:
+    def evaluate(self, omega: Sequence[float], vw: Sequence[float], dvw: Sequence[float] | None = None) -> np.ndarray:
         """Set the inputs and read the outputs at the current state, without advancing time."""
-        layout.set_inputs(self.inputs, omega, vw)
+        layout.set_inputs(self.inputs, omega, vw, dvw)
         self._check(self._set_real(self._comp, self._vr_in, len(self._vr_in), self._in_ptr), "fmi2SetReal")
         self._check(self._get_real(self._comp, self._vr_out, len(self._vr_out), self._out_ptr), "fmi2GetReal")
         return self.out
@@ -426,8 +429,10 @@ class Plant3(Plant):
         """A variable's start values (one per member)."""
         return [float(x) for x in str(self.variables[name].start).split()]
 
-    def step(self, omega: Sequence[float], vw: Sequence[float], h: float) -> np.ndarray:
-        layout.set_inputs(self.inputs, omega, vw)
+    def step(
+        self, omega: Sequence[float], vw: Sequence[float], h: float, dvw: Sequence[float] | None = None
+    ) -> np.ndarray:
+        layout.set_inputs(self.inputs, omega, vw, dvw)
         self._check(self._set3(self._comp, self._vr_in, len(self._vr_in), self._in_ptr, self._n_in), "fmi3SetFloat64")
         try:
             self._fmu.doStep(self.time, h)
@@ -436,8 +441,8 @@ class Plant3(Plant):
         self.time += h
         return self._read()
 
-    def evaluate(self, omega: Sequence[float], vw: Sequence[float]) -> np.ndarray:
-        layout.set_inputs(self.inputs, omega, vw)
+    def evaluate(self, omega: Sequence[float], vw: Sequence[float], dvw: Sequence[float] | None = None) -> np.ndarray:
+        layout.set_inputs(self.inputs, omega, vw, dvw)
         self._check(self._set3(self._comp, self._vr_in, len(self._vr_in), self._in_ptr, self._n_in), "fmi3SetFloat64")
         return self._read()
 
@@ -675,21 +680,24 @@ class BatchPlant:
         t, dt = ctypes.c_double(self.time), ctypes.c_double(h)
         return self._fn(comps, k, inp, t, dt, self._vr_step, self._n_vr, out, self._n_out, status)
 
-    def step(self, omega: np.ndarray, vw: np.ndarray, h: float) -> np.ndarray:
-        """Hold ``omega (n, 4)`` and ``vw (n, 3)`` for ``h`` s on the active vehicles; returns ``out``.
+    def step(self, omega: np.ndarray, vw: np.ndarray, h: float, dvw: np.ndarray | None = None) -> np.ndarray:
+        """Hold ``omega (n, 4)`` and ``vw (n, 3)`` (and a wind field's hub offsets ``dvw (n, 12)``)
+        for ``h`` s on the active vehicles; returns ``out``.
 
         Raises :class:`PlantError` naming the failing vehicles; their outputs are left as they were.
         """
         if self._all:
-            layout.set_inputs(self.inputs, omega, vw)
+            layout.set_inputs(self.inputs, omega, vw, dvw)
         else:
-            layout.set_inputs(self._in_c, omega[self.active], vw[self.active])
+            sub = None if dvw is None else dvw[self.active]
+            layout.set_inputs(self._in_c, omega[self.active], vw[self.active], sub)
         if self._fn is None:  # an FMU without the extension: one FMI call per instance
             worst, self._status[:] = 0, 0
             for j, i in enumerate(self.active):
                 u = self._in_c[j]
                 try:
-                    self._out_c[j] = self.plants[i].step(u[layout.IN["omega"]], u[layout.IN["vw"]], h)
+                    inp = (u[layout.IN[name]] for name in ("omega", "vw"))
+                    self._out_c[j] = self.plants[i].step(*inp, h, u[layout.IN["dvw"]])
                 except PlantError:
                     worst, self._status[j] = 3, 3
         elif len(self._chunks) == 1:

@@ -42,6 +42,7 @@ from quadnn.params import check_log_memory
 from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
 from quadnn.recorder import Recorder
+from quadnn.wind.field import airframe_points, plant_wind
 
 
 @dataclass
@@ -138,8 +139,11 @@ class Flight:
         )
         # true Delta_1, Delta_2 are only needed for the time series; the sensors read der(v), der(Omega)
         plant.diagnostics = bool(sim.log_every) or self.sensing is not None
-        self.sampler = run.wind.sampler(self.dt, [np.random.default_rng(s) for s in seeds])
+        # the uniform part of the wind, drawn ahead, and a field over space evaluated per period at the
+        # centre and the true vehicle's rotor hubs (quadnn.wind.field; None: the wind is uniform)
+        self.sampler, self.field = run.wind.realise(self.dt, [np.random.default_rng(s) for s in seeds])
         self.wind = WindAhead(self.sampler)  # (the native loop draws windows of it ahead)
+        self.hubs = rotor_positions(run.vehicle.d_h, run.vehicle.d_v).numpy()
         self.native = native  # fly one vehicle's windows in C where that applies (quadnn.native_loop)
         self.y = torch.from_numpy(plant.out)  # shares memory with the plant's output buffer
         self.recorder = Recorder(
@@ -158,6 +162,9 @@ class Flight:
         t, plant, mon, rec, tm = k * self.dt, self.plant, self.monitor, self.recorder, self.timing
         self._apply_events(k)
         vw = self.wind(k, t)  # (B, 3), also at the last row, so every logged row has its wind
+        dvw = None
+        if self.field is not None:
+            vw, dvw = self._field_wind(t, vw)
         c0 = time.perf_counter()
         xd, b1d = self.run.trajectory(t)
         if self.sensing is None:
@@ -191,15 +198,27 @@ class Flight:
         try:
             if self.sensing is not None and self.sensing.split > 0:  # the delay ends inside the period
                 r = self.sensing.split
-                plant.step(omega[:, :4].numpy(), vw, r)
-                plant.step(omega[:, 4:].numpy(), vw, self.dt - r)
+                plant.step(omega[:, :4].numpy(), vw, r, dvw)
+                plant.step(omega[:, 4:].numpy(), vw, self.dt - r, dvw)
             else:
-                plant.step(omega.numpy(), vw, self.dt)
+                plant.step(omega.numpy(), vw, self.dt, dvw)
         except PlantError as exc:
             self._plant_failed(exc, t, block)
         tm.plant += time.perf_counter() - c3
         tm.steps += 1
         return True
+
+    def _field_wind(self, t: float, vw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The plant's wind inputs in a field: the uniform part ``vw (B, 3)`` plus the field at each
+        vehicle's centre, and the hubs' offsets ``(B, 12)``. A vehicle whose field is undefined or
+        non-finite anywhere on its airframe gets a NaN wind: the monitor stops it (failed)."""
+        w = np.asarray(self.field(t, airframe_points(self.plant.out, self.hubs)), dtype=float)
+        centre, dvw = plant_wind(w)
+        total = vw + centre
+        bad = ~np.isfinite(dvw).all(-1)
+        if bad.any():
+            total[bad], dvw[bad] = np.nan, 0.0
+        return total, dvw
 
     def _apply_events(self, k: int) -> None:
         """The events that act from period ``k`` (quadnn.events), once, on the vehicles still flying,

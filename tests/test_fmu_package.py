@@ -86,7 +86,8 @@ def test_variables_have_units_descriptions_and_the_right_causality(fmu_path):
     for name in ["tau_up", "tau_down", "omega_dot_max", "omega_min", "omega_max"] + [f"eta_{j}" for j in "1234"]:
         assert by_name[name].variability == "tunable", name
     inputs = [v.name for v in md.modelVariables if v.causality == "input"]
-    assert inputs == ["omega_1", "omega_2", "omega_3", "omega_4", "vw_1", "vw_2", "vw_3"]
+    hubs = [f"dvw_{j}{i}" for j in "1234" for i in "123"]  # the field over the airframe (docs/model.md section 11)
+    assert inputs == ["omega_1", "omega_2", "omega_3", "omega_4", "vw_1", "vw_2", "vw_3", *hubs]
     outputs = {v.name for v in md.modelVariables if v.causality == "output"}
     for stem, n in [
         ("x", 3),

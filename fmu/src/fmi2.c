@@ -792,15 +792,15 @@ static void step_group(Instance **g, const size_t *idx, int k, long n, double t,
     }
 }
 
-/* Steps n Co-Simulation instances of this model in one call: for each instance, set the 7
- * inputs (omega_1..4, vw_1..3) from inputs[7 i..], do one step of h from t, and read nout Reals
+/* Steps n Co-Simulation instances of this model in one call: for each instance, set the QW_NU
+ * inputs (omega_1..4, vw_1..3, dvw_11..43) from inputs[QW_NU i..], do one step of h from t, and read nout Reals
  * into outputs[stride i..] (reading states only skips the diagnostics evaluation). Used by
  * quadnn.plant.BatchPlant to fly many vehicles with one foreign call per control step; any FMI
  * importer can ignore it. Consecutive instances with the same parameters are stepped QW_LANES
  * at a time by the lane kernel (bit for bit fmi2DoStep; the diagnostics are evaluated when read,
  * not after every step); status[i] receives each instance's worst fmi2Status; the return value
  * is the worst over all. */
-/* Whether fmi2SetReal would accept the 7 inputs u of c in one call without logging it (a stepping
+/* Whether fmi2SetReal would accept the QW_NU inputs u of c in one call without logging it (a stepping
  * Co-Simulation instance, every value_fine); the batch step then stores them itself and leaves
  * every other case, with its message, to fmi2SetReal. */
 static int inputs_fine(const Instance *c, const fmi2ValueReference *vr, const double *u) {
@@ -826,8 +826,10 @@ static int read_plain(const Instance *c, int plain, const fmi2ValueReference *vr
 int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t, double h,
                   const fmi2ValueReference *vr_out, size_t nout, double *outputs, size_t stride,
                   int *status) {
-    static const fmi2ValueReference vr_in[QW_NU] = {VR_omega_1, VR_omega_2, VR_omega_3, VR_omega_4,
-                                                   VR_vw_1, VR_vw_2, VR_vw_3};
+    /* the inputs are consecutive value references, in the order of qw_step's in[] */
+    _Static_assert(VR_dvw_43 == VR_omega_1 + QW_NU - 1, "inputs out of order");
+    fmi2ValueReference vr_in[QW_NU];
+    for (int j = 0; j < QW_NU; j++) vr_in[j] = VR_omega_1 + j;
     Instance *g[QW_LANES];
     size_t idx[QW_LANES];
     int k = 0;

@@ -224,7 +224,24 @@ INLINE void derivatives_lanes(const qw_params *p, lane st[QW_NX], lane in[QW_NU]
         LANES Fb[i][l] = 0.0;
         LANES Mb[i][l] = 0.0;
     }
-    for (int j = 0; j < 4; j++) rotor_lanes(p, j, ub, W, om[j], guess[j], Fb, Mb);
+    mask field; /* per lane, as quadrotor.c: some hub offset nonzero */
+    LANES field[l] = 0;
+    for (int i = QW_HUB; i < QW_NU; i++) LANES field[l] |= in[i][l] != 0.0;
+    int any = 0;
+    LANES any |= field[l];
+    for (int j = 0; j < 4; j++) {
+        if (!any) {
+            rotor_lanes(p, j, ub, W, om[j], guess[j], Fb, Mb);
+            continue;
+        }
+        lane ubj[3], *dw = in + QW_HUB + 3 * j;
+        for (int i = 0; i < 3; i++)
+            LANES {
+                const double d = R[i][l] * dw[0][l] + R[3 + i][l] * dw[1][l] + R[6 + i][l] * dw[2][l];
+                ubj[i][l] = field[l] ? ub[i][l] + d : ub[i][l];
+            }
+        rotor_lanes(p, j, ubj, W, om[j], guess[j], Fb, Mb);
+    }
     const double e3[3] = {0.0, 0.0, 1.0};
     LANES {
         const double nrel = sqrt(rel[0][l] * rel[0][l] + rel[1][l] * rel[1][l] + rel[2][l] * rel[2][l]);

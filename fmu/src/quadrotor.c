@@ -209,9 +209,17 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
     double res_max = 0.0;
     int fails = 0;
     mat_t_vec(R, rel, ub);
+    int field = 0; /* a wind field with a gradient: some hub's air differs from the centre's */
+    for (int i = QW_HUB; i < QW_NU; i++) field |= in[i] != 0.0;
 
     for (int j = 0; j < 4; j++) {
         const double *rj = p->r[j];
+        double ubj[3] = {ub[0], ub[1], ub[2]}; /* R^T (v_w,j - v): the air at rotor j's hub, body frame */
+        if (field) {
+            double dub[3];
+            mat_t_vec(R, in + QW_HUB + 3 * j, dub);
+            for (int i = 0; i < 3; i++) ubj[i] = ub[i] + dub[i];
+        }
         const double sgn = (j % 2 == 0) ? 1.0 : -1.0; /* (-1)^(j+1) for rotor j+1 */
         const double om = om4[j], eta = p->eta[j];
         double T, Q, CT, lam, alpha, dj[3], flap[3] = {0, 0, 0}, tmp[3];
@@ -233,7 +241,7 @@ static void derivatives(const qw_params *p, const double st[QW_NX], const double
         } else {
             double wxr[3], u[3];
             cross(W, rj, wxr);
-            for (int i = 0; i < 3; i++) u[i] = ub[i] - wxr[i]; /* eq. vrel, corrected sign */
+            for (int i = 0; i < 3; i++) u[i] = ubj[i] - wxr[i]; /* eq. vrel, corrected sign, at hub j */
             const double uh = sqrt(u[0] * u[0] + u[1] * u[1]); /* m/s-sized: no overflow guard needed */
             const double V = om * p->rp;
             double fade = 1.0; /* low tip speed: see V_TIP_LOW */

@@ -6,14 +6,17 @@
  *
  * State layout st[22]: x[0..2], v[3..5], R[6..14] row-major, Omega[15..17], rotor speeds
  * omega_r[18..21] (rad/s).
- * Input layout  in[7]: commanded rotor speeds omega_1..4 (rad/s), v_w (m/s, inertial).
+ * Input layout  in[19]: commanded rotor speeds omega_1..4 (rad/s), v_w (m/s, inertial) at the centre
+ * of mass, then dv_w,j (m/s, inertial) for j = 1..4: the wind at rotor j's hub minus v_w (all zero:
+ * a uniform field, and the model is the uniform-wind model to the bit; docs/model.md section 11).
  */
 #ifndef QUADROTOR_H
 #define QUADROTOR_H
 
 #define QW_NX 22
 #define QW_OMR 18 /* first rotor-speed state */
-#define QW_NU 7
+#define QW_NU 19
+#define QW_HUB 7 /* first hub-wind offset input: in[QW_HUB + 3 j + i] */
 
 /* no fused multiply-add whatever the importer's flags (GNU modes contract by default, and the lane
  * kernel's AVX2/AVX-512 clones have FMA): qw_step and its lane kernel (lanes.c) round alike, so

@@ -58,87 +58,99 @@ enum {
     VR_vw_1 = 50,
     VR_vw_2 = 51,
     VR_vw_3 = 52,
-    VR_x_1 = 53,
-    VR_x_2 = 54,
-    VR_x_3 = 55,
-    VR_v_1 = 56,
-    VR_v_2 = 57,
-    VR_v_3 = 58,
-    VR_R_11 = 59,
-    VR_R_12 = 60,
-    VR_R_13 = 61,
-    VR_R_21 = 62,
-    VR_R_22 = 63,
-    VR_R_23 = 64,
-    VR_R_31 = 65,
-    VR_R_32 = 66,
-    VR_R_33 = 67,
-    VR_Omega_1 = 68,
-    VR_Omega_2 = 69,
-    VR_Omega_3 = 70,
-    VR_omega_r_1 = 71,
-    VR_omega_r_2 = 72,
-    VR_omega_r_3 = 73,
-    VR_omega_r_4 = 74,
-    VR_der_x_1 = 75,
-    VR_der_x_2 = 76,
-    VR_der_x_3 = 77,
-    VR_der_v_1 = 78,
-    VR_der_v_2 = 79,
-    VR_der_v_3 = 80,
-    VR_der_R_11 = 81,
-    VR_der_R_12 = 82,
-    VR_der_R_13 = 83,
-    VR_der_R_21 = 84,
-    VR_der_R_22 = 85,
-    VR_der_R_23 = 86,
-    VR_der_R_31 = 87,
-    VR_der_R_32 = 88,
-    VR_der_R_33 = 89,
-    VR_der_Omega_1 = 90,
-    VR_der_Omega_2 = 91,
-    VR_der_Omega_3 = 92,
-    VR_der_omega_r_1 = 93,
-    VR_der_omega_r_2 = 94,
-    VR_der_omega_r_3 = 95,
-    VR_der_omega_r_4 = 96,
-    VR_T_1 = 97,
-    VR_T_2 = 98,
-    VR_T_3 = 99,
-    VR_T_4 = 100,
-    VR_Q_1 = 101,
-    VR_Q_2 = 102,
-    VR_Q_3 = 103,
-    VR_Q_4 = 104,
-    VR_C_T_1 = 105,
-    VR_C_T_2 = 106,
-    VR_C_T_3 = 107,
-    VR_C_T_4 = 108,
-    VR_lambda_1 = 109,
-    VR_lambda_2 = 110,
-    VR_lambda_3 = 111,
-    VR_lambda_4 = 112,
-    VR_alpha_1 = 113,
-    VR_alpha_2 = 114,
-    VR_alpha_3 = 115,
-    VR_alpha_4 = 116,
-    VR_F_1 = 117,
-    VR_F_2 = 118,
-    VR_F_3 = 119,
-    VR_M_1 = 120,
-    VR_M_2 = 121,
-    VR_M_3 = 122,
-    VR_Delta1_1 = 123,
-    VR_Delta1_2 = 124,
-    VR_Delta1_3 = 125,
-    VR_Delta2_1 = 126,
-    VR_Delta2_2 = 127,
-    VR_Delta2_3 = 128,
-    VR_inflow_residual = 129,
-    VR_C_T_prime = 130,
-    VR_C_TQ = 131,
-    VR_omega_hover = 132,
-    QW_N_REAL = 133
+    VR_dvw_11 = 53,
+    VR_dvw_12 = 54,
+    VR_dvw_13 = 55,
+    VR_dvw_21 = 56,
+    VR_dvw_22 = 57,
+    VR_dvw_23 = 58,
+    VR_dvw_31 = 59,
+    VR_dvw_32 = 60,
+    VR_dvw_33 = 61,
+    VR_dvw_41 = 62,
+    VR_dvw_42 = 63,
+    VR_dvw_43 = 64,
+    VR_x_1 = 65,
+    VR_x_2 = 66,
+    VR_x_3 = 67,
+    VR_v_1 = 68,
+    VR_v_2 = 69,
+    VR_v_3 = 70,
+    VR_R_11 = 71,
+    VR_R_12 = 72,
+    VR_R_13 = 73,
+    VR_R_21 = 74,
+    VR_R_22 = 75,
+    VR_R_23 = 76,
+    VR_R_31 = 77,
+    VR_R_32 = 78,
+    VR_R_33 = 79,
+    VR_Omega_1 = 80,
+    VR_Omega_2 = 81,
+    VR_Omega_3 = 82,
+    VR_omega_r_1 = 83,
+    VR_omega_r_2 = 84,
+    VR_omega_r_3 = 85,
+    VR_omega_r_4 = 86,
+    VR_der_x_1 = 87,
+    VR_der_x_2 = 88,
+    VR_der_x_3 = 89,
+    VR_der_v_1 = 90,
+    VR_der_v_2 = 91,
+    VR_der_v_3 = 92,
+    VR_der_R_11 = 93,
+    VR_der_R_12 = 94,
+    VR_der_R_13 = 95,
+    VR_der_R_21 = 96,
+    VR_der_R_22 = 97,
+    VR_der_R_23 = 98,
+    VR_der_R_31 = 99,
+    VR_der_R_32 = 100,
+    VR_der_R_33 = 101,
+    VR_der_Omega_1 = 102,
+    VR_der_Omega_2 = 103,
+    VR_der_Omega_3 = 104,
+    VR_der_omega_r_1 = 105,
+    VR_der_omega_r_2 = 106,
+    VR_der_omega_r_3 = 107,
+    VR_der_omega_r_4 = 108,
+    VR_T_1 = 109,
+    VR_T_2 = 110,
+    VR_T_3 = 111,
+    VR_T_4 = 112,
+    VR_Q_1 = 113,
+    VR_Q_2 = 114,
+    VR_Q_3 = 115,
+    VR_Q_4 = 116,
+    VR_C_T_1 = 117,
+    VR_C_T_2 = 118,
+    VR_C_T_3 = 119,
+    VR_C_T_4 = 120,
+    VR_lambda_1 = 121,
+    VR_lambda_2 = 122,
+    VR_lambda_3 = 123,
+    VR_lambda_4 = 124,
+    VR_alpha_1 = 125,
+    VR_alpha_2 = 126,
+    VR_alpha_3 = 127,
+    VR_alpha_4 = 128,
+    VR_F_1 = 129,
+    VR_F_2 = 130,
+    VR_F_3 = 131,
+    VR_M_1 = 132,
+    VR_M_2 = 133,
+    VR_M_3 = 134,
+    VR_Delta1_1 = 135,
+    VR_Delta1_2 = 136,
+    VR_Delta1_3 = 137,
+    VR_Delta2_1 = 138,
+    VR_Delta2_2 = 139,
+    VR_Delta2_3 = 140,
+    VR_inflow_residual = 141,
+    VR_C_T_prime = 142,
+    VR_C_TQ = 143,
+    VR_omega_hover = 144,
+    QW_N_REAL = 145
 };
 
 #define VRI_inflow_failures 0
@@ -146,7 +158,7 @@ enum {
 #define VRB_aero 0
 #define QW_N_BOOLEAN 1
 
-#define QW_GUID "{d48c58e6-5ec0-57c1-b365-b5340207d7ed}"
+#define QW_GUID "{41be48f2-5451-5e87-8389-315df79e4b9b}"
 enum { QW_PARAM = 0, QW_INPUT, QW_STATE, QW_DERIVATIVE, QW_OUTPUT, QW_CALCULATED };
 static const double qw_real_start[QW_N_REAL] = {
     4.34, /* m */
@@ -202,6 +214,18 @@ static const double qw_real_start[QW_N_REAL] = {
     0.0, /* vw_1 */
     0.0, /* vw_2 */
     0.0, /* vw_3 */
+    0.0, /* dvw_11 */
+    0.0, /* dvw_12 */
+    0.0, /* dvw_13 */
+    0.0, /* dvw_21 */
+    0.0, /* dvw_22 */
+    0.0, /* dvw_23 */
+    0.0, /* dvw_31 */
+    0.0, /* dvw_32 */
+    0.0, /* dvw_33 */
+    0.0, /* dvw_41 */
+    0.0, /* dvw_42 */
+    0.0, /* dvw_43 */
     0.0, /* x_1 */
     0.0, /* x_2 */
     0.0, /* x_3 */
@@ -337,6 +361,18 @@ static const char *const qw_real_name[QW_N_REAL] = {
     "vw_1",
     "vw_2",
     "vw_3",
+    "dvw_11",
+    "dvw_12",
+    "dvw_13",
+    "dvw_21",
+    "dvw_22",
+    "dvw_23",
+    "dvw_31",
+    "dvw_32",
+    "dvw_33",
+    "dvw_41",
+    "dvw_42",
+    "dvw_43",
     "x_1",
     "x_2",
     "x_3",
@@ -472,6 +508,18 @@ static const unsigned char qw_real_kind[QW_N_REAL] = {
     1, /* vw_1 */
     1, /* vw_2 */
     1, /* vw_3 */
+    1, /* dvw_11 */
+    1, /* dvw_12 */
+    1, /* dvw_13 */
+    1, /* dvw_21 */
+    1, /* dvw_22 */
+    1, /* dvw_23 */
+    1, /* dvw_31 */
+    1, /* dvw_32 */
+    1, /* dvw_33 */
+    1, /* dvw_41 */
+    1, /* dvw_42 */
+    1, /* dvw_43 */
     2, /* x_1 */
     2, /* x_2 */
     2, /* x_3 */
@@ -607,6 +655,18 @@ static const double qw_real_min[QW_N_REAL] = {
     -200.0, /* vw_1 */
     -200.0, /* vw_2 */
     -200.0, /* vw_3 */
+    -200.0, /* dvw_11 */
+    -200.0, /* dvw_12 */
+    -200.0, /* dvw_13 */
+    -200.0, /* dvw_21 */
+    -200.0, /* dvw_22 */
+    -200.0, /* dvw_23 */
+    -200.0, /* dvw_31 */
+    -200.0, /* dvw_32 */
+    -200.0, /* dvw_33 */
+    -200.0, /* dvw_41 */
+    -200.0, /* dvw_42 */
+    -200.0, /* dvw_43 */
     -HUGE_VAL, /* x_1 */
     -HUGE_VAL, /* x_2 */
     -HUGE_VAL, /* x_3 */
@@ -742,6 +802,18 @@ static const double qw_real_max[QW_N_REAL] = {
     200.0, /* vw_1 */
     200.0, /* vw_2 */
     200.0, /* vw_3 */
+    200.0, /* dvw_11 */
+    200.0, /* dvw_12 */
+    200.0, /* dvw_13 */
+    200.0, /* dvw_21 */
+    200.0, /* dvw_22 */
+    200.0, /* dvw_23 */
+    200.0, /* dvw_31 */
+    200.0, /* dvw_32 */
+    200.0, /* dvw_33 */
+    200.0, /* dvw_41 */
+    200.0, /* dvw_42 */
+    200.0, /* dvw_43 */
     HUGE_VAL, /* x_1 */
     HUGE_VAL, /* x_2 */
     HUGE_VAL, /* x_3 */
@@ -824,10 +896,10 @@ static const double qw_real_max[QW_N_REAL] = {
     HUGE_VAL, /* omega_hover */
 };
 static const unsigned char qw_real_positive[QW_N_REAL] = {
-    1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+    1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
 };
 static const unsigned char qw_real_tunable[QW_N_REAL] = {
-    1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+    1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
 };
 static const char *const qw_integer_name[QW_N_INTEGER] = {
     "inflow_failures",

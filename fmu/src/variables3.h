@@ -3,9 +3,9 @@
 #define QW_VARIABLES3_H
 
 enum { QW3_FLOAT64 = 0, QW3_INT32, QW3_BOOLEAN, QW3_TIME };
-#define QW3_N_VARIABLES 55
+#define QW3_N_VARIABLES 56
 #define QW3_NX 22
-#define QW3_VR_TIME 52
+#define QW3_VR_TIME 53
 
 static const unsigned char qw3_type[QW3_N_VARIABLES] = {
     QW3_FLOAT64, /* m */
@@ -37,6 +37,7 @@ static const unsigned char qw3_type[QW3_N_VARIABLES] = {
     QW3_FLOAT64, /* Omega0 */
     QW3_FLOAT64, /* omega */
     QW3_FLOAT64, /* vw */
+    QW3_FLOAT64, /* dvw */
     QW3_FLOAT64, /* x */
     QW3_FLOAT64, /* v */
     QW3_FLOAT64, /* R */
@@ -94,29 +95,30 @@ static const unsigned qw3_first[QW3_N_VARIABLES] = {
     43, /* Omega0 */
     46, /* omega */
     50, /* vw */
-    53, /* x */
-    56, /* v */
-    59, /* R */
-    68, /* Omega */
-    71, /* omega_r */
-    75, /* der(x) */
-    78, /* der(v) */
-    81, /* der(R) */
-    90, /* der(Omega) */
-    93, /* der(omega_r) */
-    97, /* T */
-    101, /* Q */
-    105, /* C_T */
-    109, /* lambda */
-    113, /* alpha */
-    117, /* F */
-    120, /* M */
-    123, /* Delta1 */
-    126, /* Delta2 */
-    129, /* inflow_residual */
-    130, /* C_T_prime */
-    131, /* C_TQ */
-    132, /* omega_hover */
+    53, /* dvw */
+    65, /* x */
+    68, /* v */
+    71, /* R */
+    80, /* Omega */
+    83, /* omega_r */
+    87, /* der(x) */
+    90, /* der(v) */
+    93, /* der(R) */
+    102, /* der(Omega) */
+    105, /* der(omega_r) */
+    109, /* T */
+    113, /* Q */
+    117, /* C_T */
+    121, /* lambda */
+    125, /* alpha */
+    129, /* F */
+    132, /* M */
+    135, /* Delta1 */
+    138, /* Delta2 */
+    141, /* inflow_residual */
+    142, /* C_T_prime */
+    143, /* C_TQ */
+    144, /* omega_hover */
     0, /* time */
     0, /* inflow_failures */
     0, /* aero */
@@ -151,6 +153,7 @@ static const unsigned qw3_count[QW3_N_VARIABLES] = {
     3, /* Omega0 */
     4, /* omega */
     3, /* vw */
+    12, /* dvw */
     3, /* x */
     3, /* v */
     9, /* R */

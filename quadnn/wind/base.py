@@ -19,6 +19,20 @@ class WindSampler(Protocol):  # noqa: D101
         """Wind at grid time ``t`` (called with ``t = 0, dt, 2 dt, ...``), ``(batch, 3)`` m/s."""
 
 
+class FieldSampler(Protocol):  # noqa: D101
+    def __call__(self, t: float, points: np.ndarray) -> np.ndarray:
+        """Wind at grid time ``t`` at ``points`` ``(batch, P, 3)`` m (inertial, vehicle ``b``'s points
+        in row ``b``): ``(batch, P, 3)`` m/s. Called once per control period, times increasing."""
+
+
+def calm(batch: int) -> WindSampler:
+    """A sampler of zero wind for ``batch`` vehicles (with its window)."""
+    zero = np.zeros((batch, 3))
+    sample = with_window(lambda t: zero, lambda ts: np.zeros((len(ts), batch, 3)))
+    sample.calm = True  # (a sum leaves it out)
+    return sample
+
+
 def wind_window(sampler: WindSampler, ts: np.ndarray) -> np.ndarray:
     """The sampler's next ``len(ts)`` samples, at the grid times ``ts``: ``(n, batch, 3)``.
 
@@ -39,9 +53,28 @@ def with_window(sample: Any, window: Any) -> Any:
 
 
 class WindModel:
+    """A wind model: uniform (a function of time, :meth:`sampler`) or a field over space
+    (``uniform = False``, :meth:`field`; :mod:`quadnn.wind.field`)."""
+
+    #: the same wind everywhere at a time: the plant's centre wind only, drawn ahead in windows
+    uniform: bool = True
+
     def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
         """Start one realisation per vehicle; vehicle ``i`` draws only from ``rngs[i]``."""
         raise NotImplementedError
+
+    def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
+        """Start one realisation of the field per vehicle (``uniform = False`` models); a uniform
+        model's field is its sampler's wind at every point."""
+        sample = self.sampler(dt, rngs)
+        return lambda t, points: np.broadcast_to(np.asarray(sample(t))[:, None, :], points.shape).copy()
+
+    def realise(self, dt: float, rngs: Sequence[np.random.Generator]) -> tuple[WindSampler, FieldSampler | None]:
+        """The uniform part (drawn ahead) and the spatial part (``None``: there is none) of one
+        realisation per vehicle; the wind at a point is their sum."""
+        if self.uniform:
+            return self.sampler(dt, rngs), None
+        return calm(len(rngs)), self.field(dt, rngs)
 
     def data_files(self) -> dict[str, str]:
         """Path -> SHA-256 of every data file the model read (:mod:`quadnn.datafiles`); a model
@@ -61,10 +94,41 @@ class Sum(WindModel):
     def data_files(self) -> dict[str, str]:
         return {k: v for p in self.parts for k, v in p.data_files().items()}
 
-    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
-        children = [r.spawn(len(self.parts)) for r in rngs]  # (vehicle, part)
-        samplers = [p.sampler(dt, [c[j] for c in children]) for j, p in enumerate(self.parts)]
+    @property
+    def uniform(self) -> bool:  # type: ignore[override]
+        return all(p.uniform for p in self.parts)
 
+    def sampler(self, dt: float, rngs: Sequence[np.random.Generator]) -> WindSampler:
+        uniform, field = self.realise(dt, rngs)
+        if field is not None:
+            raise TypeError("a sum with a wind field has no time-only sampler: use realise()")
+        return uniform
+
+    def realise(self, dt: float, rngs: Sequence[np.random.Generator]) -> tuple[WindSampler, FieldSampler | None]:
+        """Each part from its own child generator, ``spawn`` in the order of the parts (so that the
+        uniform parts draw what they drew before fields existed); uniform parts summed into the
+        sampler, fields into the field."""
+        children = [r.spawn(len(self.parts)) for r in rngs]  # (vehicle, part)
+        starts = [p.realise(dt, [c[j] for c in children]) for j, p in enumerate(self.parts)]
+        samplers = [u for u, _ in starts if not getattr(u, "calm", False)] or [calm(len(rngs))]
+        fields = [f for _, f in starts if f is not None]
+        return self._sum(samplers), (self._sum_fields(fields) if fields else None)
+
+    @staticmethod
+    def _sum_fields(fields: list[FieldSampler]) -> FieldSampler:
+        if len(fields) == 1:
+            return fields[0]
+
+        def at(t: float, points: np.ndarray) -> np.ndarray:
+            out = np.array(fields[0](t, points), dtype=float)
+            for f in fields[1:]:
+                out += f(t, points)
+            return out
+
+        return at
+
+    @staticmethod
+    def _sum(samplers: list[WindSampler]) -> WindSampler:
         def sample(t: float) -> np.ndarray:
             out = samplers[0](t).copy()
             for s in samplers[1:]:

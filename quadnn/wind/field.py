@@ -1,0 +1,66 @@
+"""Wind as a field over space: the base of spatial models and where the plant meets them.
+
+A spatial model (``uniform = False``) gives the wind at any points, ``w(t, x)``; once per control
+period the loop evaluates it at each vehicle's centre of mass and its four rotor hubs,
+``x + R r_j`` (:func:`airframe_points`), and feeds the plant the centre's wind (``vw``) and each
+hub's difference from it (``dvw_j``, :func:`plant_wind`); docs/model.md section 11.
+
+Why the hubs' winds and not the centre's wind and its gradient: the FMU's rotors then meet the
+field exactly where they are, whatever its shape (a gust front or a tabulated field sharper than
+the airframe is not linearised), a user's field needs no gradient, and the inputs' default (zero
+offsets) is the uniform field, so an importer that sets ``vw`` alone flies as before. The points
+are taken at the period's start and held over it, as the wind always was: within a 2 ms period a
+hub moves by ``|v| dt`` (2 cm at 10 m/s), far below the scales of the fields here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from quadnn import layout
+from quadnn.wind.base import FieldSampler, WindModel
+
+#: points per vehicle: the centre of mass, then the hubs of rotors 1..4
+N_POINTS = 5
+
+
+class SpatialField(WindModel):
+    """A field ``w(t, x)``: subclass, implement :meth:`velocity` (deterministic fields) or
+    :meth:`field` (fields with a random realisation per vehicle), ``@register("name")``."""
+
+    uniform = False
+
+    def velocity(self, t: float, points: np.ndarray) -> np.ndarray:
+        """Wind ``(..., 3)`` m/s at time ``t`` s at ``points (..., 3)`` m (inertial, e3 down)."""
+        raise NotImplementedError
+
+    def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
+        return self.velocity
+
+
+def airframe_points(out: np.ndarray, rotors: np.ndarray) -> np.ndarray:
+    """Each vehicle's centre and rotor hubs, inertial: ``(B, 5, 3)`` m from plant outputs
+    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m."""
+    x, _, R, _ = layout.state_parts(out)
+    hubs = x[:, None, :] + np.einsum("bij,pj->bpi", R, rotors)
+    return np.concatenate([x[:, None, :], hubs], axis=1)
+
+
+def plant_wind(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The plant's wind inputs from the field at :func:`airframe_points` ``w (B, 5, 3)`` m/s: the
+    centre's ``vw (B, 3)`` and the hubs' offsets ``dvw (B, 12)`` (rotor-major, ``dvw_ji``)."""
+    return w[:, 0], (w[:, 1:] - w[:, :1]).reshape(len(w), 12)
+
+
+def check_field(sample: FieldSampler, t: float, points: np.ndarray) -> np.ndarray:
+    """``sample(t, points)`` as a float array, or a ValueError naming what is wrong with it
+    (shape, finiteness): a plug-in field's bugs stop before flight (quadnn.config probes it)."""
+    w = np.asarray(sample(t, points), dtype=float)
+    if w.shape != points.shape:
+        raise ValueError(f"the wind field gives shape {w.shape} at points of shape {points.shape} (need the same)")
+    if not np.isfinite(w).all():
+        b, p = np.argwhere(~np.isfinite(w).all(-1))[0]
+        raise ValueError(f"the wind field is {w[b, p].tolist()} m/s at t = {t:g} s, x = {points[b, p].tolist()} m")
+    return w

@@ -1,0 +1,102 @@
+"""Frozen turbulence: a random, homogeneous, isotropic velocity field carried by the air.
+
+Taylor's hypothesis: the turbulence is frozen in the air mass, which moves with ``advection`` m/s
+(set it to the mean wind), so a vehicle meets ``u(x - advection t)``: the spectrum along its path
+through the air is the field's spatial spectrum, and the rotors, at different points, meet
+different air: the rotational components (MIL-F-8785C's ``p_g, q_g, r_g``) are the field's own
+gradient across the airframe, not a separate model.
+
+The field is a sum of ``modes`` random Fourier modes (Kraichnan 1970; the randomised spectral
+method of Majda & Kramer 1999, section 2):
+
+    u(y) = sum_m a_m cos(k_m . y + phi_m),   |a_m|^2 = 6 sigma^2 / modes,  a_m . k_m = 0,
+
+with the wave vectors' magnitudes drawn from the energy spectrum ``E(k)``, their directions uniform
+on the sphere, ``a_m`` uniform in the plane normal to ``k_m`` (divergence-free) and ``phi_m``
+uniform: the ensemble has exactly the isotropic spectrum tensor of ``E`` and variance ``sigma^2``
+per component, for any number of modes (more modes: each realisation closer to Gaussian).
+
+Spectra, with ``kappa = k l``: ``E ~ kappa^4 / (1 + kappa^2)^p``:
+
+- ``dryden``: ``p = 3``, ``l = L``: the longitudinal correlation along a line is ``exp(-r / L)``,
+  Dryden's (MIL-F-8785C 3.7.2.2), and the transverse spectra are Dryden's second-order forms;
+- ``von_karman``: ``p = 17/6``, ``l = 1.339 L`` (the von Karman spectrum, MIL-F-8785C 3.7.2.1),
+  so that ``L`` is the longitudinal integral scale.
+
+Sampling ``|k|``: with ``y = kappa^2``, ``y / (1 + y)`` is Beta(5/2, p - 5/2) distributed (the
+spectrum above in that variable), so ``kappa = sqrt(X / (1 - X))``, ``X ~ Beta``. Isotropy is a
+choice: MIL-F-8785C's low-altitude forms give different ``sigma`` and ``L`` per axis, which no
+single divergence-free field has; ``wind.turbulence`` (``quadnn.wind.dryden``) keeps those, in time.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from quadnn.wind.base import FieldSampler, register
+from quadnn.wind.field import SpatialField
+
+#: ``p`` of the energy spectrum and ``l / L`` per spectrum (module docstring)
+SPECTRA = {"dryden": (3.0, 1.0), "von_karman": (17.0 / 6.0, 1.339)}
+
+
+def _number(name: str, v: float, low: float) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or not v > low:
+        raise ValueError(f"{name} = {v!r}: must be a finite number > {low:g}")
+    return float(v)
+
+
+@register("frozen_turbulence")
+class FrozenTurbulence(SpatialField):
+    """Isotropic turbulence of ``sigma`` m/s per component and longitudinal integral scale
+    ``length`` m, spectrum ``dryden`` or ``von_karman``, ``modes`` Fourier modes per vehicle,
+    frozen in air moving at ``advection`` m/s (inertial)."""
+
+    def __init__(
+        self,
+        sigma: float = 1.0,
+        length: float = 10.0,
+        spectrum: str = "von_karman",
+        modes: int = 64,
+        advection: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> None:
+        if spectrum not in SPECTRA:
+            raise ValueError(f"frozen_turbulence spectrum = {spectrum!r}: allowed {sorted(SPECTRA)}")
+        if isinstance(modes, bool) or not isinstance(modes, int) or not 1 <= modes <= 4096:
+            raise ValueError(f"frozen_turbulence modes = {modes!r}: must be an integer in [1, 4096]")
+        a = np.asarray(advection, dtype=float)
+        if a.shape != (3,) or not np.isfinite(a).all():
+            raise ValueError(f"frozen_turbulence advection = {advection!r}: need a finite 3-vector (m/s)")
+        self.sigma = _number("frozen_turbulence sigma", sigma, 0.0)
+        self.length = _number("frozen_turbulence length", length, 0.0)
+        self.spectrum, self.modes, self.advection = spectrum, modes, a
+
+    def draw(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One realisation: wave vectors ``k (M, 3)`` 1/m, amplitudes ``a (M, 3)`` m/s, phases ``(M,)``."""
+        p, ratio = SPECTRA[self.spectrum]
+        M = self.modes
+        x = rng.beta(2.5, p - 2.5, M)
+        kappa = np.sqrt(x / (1.0 - x))
+        n = rng.standard_normal((M, 3))
+        n /= np.linalg.norm(n, axis=1, keepdims=True)  # uniform on the sphere
+        k = (kappa / (ratio * self.length))[:, None] * n
+        e1 = np.cross(n, rng.standard_normal((M, 3)))  # a direction normal to k ...
+        e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+        e2 = np.cross(n, e1)
+        angle = rng.uniform(0.0, 2.0 * np.pi, M)  # ... uniform in that plane
+        a = math.sqrt(6.0 / M) * self.sigma * (np.cos(angle)[:, None] * e1 + np.sin(angle)[:, None] * e2)
+        phi = rng.uniform(0.0, 2.0 * np.pi, M)
+        return k, a, phi
+
+    def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
+        k, a, phi = (np.stack(z) for z in zip(*(self.draw(r) for r in rngs), strict=True))  # (B, M, ...)
+
+        def at(t: float, points: np.ndarray) -> np.ndarray:
+            y = points - self.advection * t  # where in the air mass, (B, P, 3)
+            theta = np.einsum("bpi,bmi->bpm", y, k) + phi[:, None, :]
+            return np.einsum("bpm,bmi->bpi", np.cos(theta), a)
+
+        return at
