@@ -84,11 +84,15 @@ def inflow(p: Params, mux: float, muz: float) -> tuple[float, float]:
     return ct(lam), lam
 
 
-def forces(p: Params, x, v, R, Omega, omega, vw, aero: bool = True):
-    """Full model eqs. Uewind, Mewind: returns (U_e inertial, M_e body, per-rotor dict)."""
+def forces(p: Params, x, v, R, Omega, omega, vw, aero: bool = True, hub_wind=None):
+    """Full model eqs. Uewind, Mewind: returns (U_e inertial, M_e body, per-rotor dict).
+
+    ``hub_wind (4, 3)``: the wind at each rotor's hub (inertial; default ``vw`` at all four): rotor
+    ``j``'s airspeed is taken in its own air, the body drag in the centre's ``vw``."""
     Fb = np.zeros(3)
     M = np.zeros(3)
     rows = []
+    hubs = np.broadcast_to(vw, (4, 3)) if hub_wind is None else np.asarray(hub_wind)
     for j, r in enumerate(p.rotors):
         sgn = (-1.0) ** j  # (-1)^(j+1) with j counted from 1
         if not aero:
@@ -99,7 +103,7 @@ def forces(p: Params, x, v, R, Omega, omega, vw, aero: bool = True):
             ct, lam = p.hover()
             alpha = 0.0
         else:
-            u = R.T @ (vw - v) - np.cross(Omega, r)  # eq. vrel (docs/model.md section 2)
+            u = R.T @ (hubs[j] - v) - np.cross(Omega, r)  # eq. vrel (docs/model.md section 2), at hub j
             uh = np.hypot(u[0], u[1])
             V = omega[j] * p.rp
             mux, muz = uh / V, u[2] / V

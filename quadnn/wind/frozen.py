@@ -24,7 +24,13 @@ Spectra, with ``kappa = k l``: ``E ~ kappa^4 / (1 + kappa^2)^p``:
   so that ``L`` is the longitudinal integral scale.
 
 Sampling ``|k|``: with ``y = kappa^2``, ``y / (1 + y)`` is Beta(5/2, p - 5/2) distributed (the
-spectrum above in that variable), so ``kappa = sqrt(X / (1 - X))``, ``X ~ Beta``. Isotropy is a
+spectrum above in that variable), so ``kappa = sqrt(X / (1 - X))``, ``X ~ Beta``, drawn by the
+inverse of its CDF. The spectrum is cut at the wavelength ``min_wavelength`` (default 0.05 m, a
+third of the rotor radius: smaller eddies average out over a disc, and the von Karman tail would
+otherwise draw wavelengths far below any physical or numerical scale); the variance stays
+``sigma^2`` (the cut spectrum is renormalised), the cut removes
+``1 - I(x_max; 5/2, p - 5/2)`` of the energy (at ``L = 10`` m: 1.0 % for von Karman, 0.14 % for
+Dryden). Isotropy is a
 choice: MIL-F-8785C's low-altitude forms give different ``sigma`` and ``L`` per axis, which no
 single divergence-free field has; ``wind.turbulence`` (``quadnn.wind.dryden``) keeps those, in time.
 """
@@ -35,6 +41,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.special import betainc, betaincinv
 
 from quadnn.wind.base import FieldSampler, register
 from quadnn.wind.field import SpatialField
@@ -53,7 +60,7 @@ def _number(name: str, v: float, low: float) -> float:
 class FrozenTurbulence(SpatialField):
     """Isotropic turbulence of ``sigma`` m/s per component and longitudinal integral scale
     ``length`` m, spectrum ``dryden`` or ``von_karman``, ``modes`` Fourier modes per vehicle,
-    frozen in air moving at ``advection`` m/s (inertial)."""
+    frozen in air moving at ``advection`` m/s (inertial), no eddies below ``min_wavelength`` m."""
 
     def __init__(
         self,
@@ -62,6 +69,7 @@ class FrozenTurbulence(SpatialField):
         spectrum: str = "von_karman",
         modes: int = 64,
         advection: Sequence[float] = (0.0, 0.0, 0.0),
+        min_wavelength: float = 0.05,
     ) -> None:
         if spectrum not in SPECTRA:
             raise ValueError(f"frozen_turbulence spectrum = {spectrum!r}: allowed {sorted(SPECTRA)}")
@@ -73,12 +81,17 @@ class FrozenTurbulence(SpatialField):
         self.sigma = _number("frozen_turbulence sigma", sigma, 0.0)
         self.length = _number("frozen_turbulence length", length, 0.0)
         self.spectrum, self.modes, self.advection = spectrum, modes, a
+        self.min_wavelength = _number("frozen_turbulence min_wavelength", min_wavelength, 0.0)
+        p, ratio = SPECTRA[spectrum]
+        kappa_max = 2.0 * math.pi * ratio * self.length / self.min_wavelength
+        self._x_max = kappa_max**2 / (1.0 + kappa_max**2)  # the cut, in the Beta variable
+        self._cdf_max = float(betainc(2.5, p - 2.5, self._x_max))
 
     def draw(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One realisation: wave vectors ``k (M, 3)`` 1/m, amplitudes ``a (M, 3)`` m/s, phases ``(M,)``."""
         p, ratio = SPECTRA[self.spectrum]
         M = self.modes
-        x = rng.beta(2.5, p - 2.5, M)
+        x = betaincinv(2.5, p - 2.5, rng.uniform(0.0, self._cdf_max, M))  # Beta, cut at x_max
         kappa = np.sqrt(x / (1.0 - x))
         n = rng.standard_normal((M, 3))
         n /= np.linalg.norm(n, axis=1, keepdims=True)  # uniform on the sphere
