@@ -57,6 +57,7 @@ bench: setup
 	$(PY) benchmarks/closed_loop.py
 	$(PY) benchmarks/motors.py
 	$(PY) benchmarks/sensing.py
+	$(PY) benchmarks/wind_field.py
 
 sweep: setup
 	$(PY) experiments/fly.py -m experiment=paper_wind

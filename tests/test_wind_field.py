@@ -310,3 +310,34 @@ def test_a_plugin_field_that_is_misshapen_or_non_finite_fails_before_flight(cls,
     WIND_MODELS.register("test_bad_field", replace=True)(cls)
     with pytest.raises(ConfigError, match=f"wind.*{message}"):
         build(compose_config(["wind.extra=[{kind: test_bad_field}]", "sim.duration=1", "sim.transient=0"]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", ["geometric", "geometric_integral", "adaptive", "l1"])
+def test_every_controller_flies_through_the_shear_layer_and_the_gust_front(controller):
+    # experiment=shear_layer (climbing through the log profile) and experiment=gust_front (the
+    # figure eight met at 8 s by the front), shortened; bound: 0.15 m after the transient, ~1.7x the
+    # worst measured (geometric, 0.087 m; python experiments/wind_field.py --duration 12)
+    for scenario, duration in (("shear_layer", 8.0), ("gust_front", 11.0)):
+        run = build(compose_config([f"experiment={scenario}", f"controller={controller}",
+                                    f"sim.duration={duration}", "sim.transient=2"]))  # fmt: skip
+        s = fly(run, 1).summary.iloc[0]
+        assert s["status"] == "ok", (scenario, s["reason"])
+        assert s["rmse_ex"] < 0.15, (scenario, s["rmse_ex"])
+
+
+@pytest.mark.slow
+def test_the_field_over_the_airframe_changes_the_disturbance_moment_the_network_must_learn():
+    # the same gust-front flight with every rotor in the centre's air (CentreOnly): the true Delta_2
+    # (roll, pitch) differs by the hubs' differences; measured 0.0188 vs 0.0131 N m RMS over 2-12 s
+    # (python experiments/wind_field.py --duration 12): the field adds > 25 %
+    from quadnn.wind.field import CentreOnly
+
+    run = build(compose_config(["experiment=gust_front", "controller=geometric", "sim.duration=11",
+                                "sim.transient=2"]))  # fmt: skip
+    rms = []
+    for wind in (run.wind, CentreOnly(run.wind)):
+        ts = fly(dataclasses.replace(run, wind=wind), 1).timeseries
+        after = ts[(ts["t"] >= 7.0)]  # the front reaches the path at ~7.7 s
+        rms.append(np.sqrt((after[["Delta2_1", "Delta2_2"]].to_numpy() ** 2).sum(1).mean()))
+    assert rms[0] > 1.25 * rms[1], rms

@@ -40,6 +40,27 @@ class SpatialField(WindModel):
         return self.velocity
 
 
+class CentreOnly(SpatialField):
+    """``model`` with every point in the wind at the vehicle's centre: the same flight with the
+    field's variation over the airframe removed (an ablation: what the hubs' differences add).
+    Draws what ``model`` draws, from the same generators."""
+
+    def __init__(self, model: WindModel) -> None:
+        self.model = model
+
+    def data_files(self) -> dict[str, str]:
+        return self.model.data_files()
+
+    def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
+        uniform, field = self.model.realise(dt, rngs)
+
+        def at(t: float, points: np.ndarray) -> np.ndarray:
+            w = field(t, points)[:, :1] if field is not None else 0.0
+            return np.broadcast_to(w + np.asarray(uniform(t))[:, None, :], points.shape).copy()
+
+        return at
+
+
 def airframe_points(out: np.ndarray, rotors: np.ndarray) -> np.ndarray:
     """Each vehicle's centre and rotor hubs, inertial: ``(B, 5, 3)`` m from plant outputs
     ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m."""
