@@ -15,7 +15,9 @@ the flight goes on in Python. A window of several chunks is flown chunk by chunk
 :attr:`NativeLoop.chunk_by_chunk`).
 
 The reference and the wind of a window are computed before it, in one vectorised call where the
-model offers one (:func:`quadnn.trajectory.reference_window`, :class:`WindAhead`).
+model offers one (:func:`quadnn.trajectory.reference_window`, :class:`WindAhead`). A wind field over
+the airframe depends on where the vehicles are: the C loop calls back into Python once per period
+and chunk for it (:meth:`NativeLoop._field_rows`, ~10 us a call beside the field's own cost).
 
 The C source is compiled on first use with the system's gcc into the per-user cache
 (``<cache>/native``), recorded and checked like every other artifact there.
@@ -40,6 +42,7 @@ from quadnn import cache, layout
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
 from quadnn.wind import wind_window
+from quadnn.wind.field import airframe_points, plant_wind
 
 if TYPE_CHECKING:
     from quadnn.simulation import Flight
@@ -137,8 +140,12 @@ class _Window(ctypes.Structure):
         ("log_state", I), ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I),
         ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
         ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
-        ("n_noise", I),
+        ("n_noise", I), ("field", P), ("field_out", P), ("vw_total", P), ("dvw_in", I),
     ]  # fmt: skip
+
+
+#: ``field_fn`` of loop1.c: ``(k, s0, n) -> 0`` (done) or nonzero (failed)
+FIELD_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_int64, ctypes.c_int64, ctypes.c_int64)
 
 
 class WindAhead:
@@ -219,8 +226,6 @@ def _why_not(flight: Flight) -> str:
         if f.sensing is not None and f.sensing.split > 0
         else f"the {f.sensing.estimator.name} estimator (its artifact is not yet callable from loop1.c)"
         if f.sensing is not None and not getattr(f.sensing.estimator, "native", True)
-        else "a wind field over the airframe (evaluated per period in Python, quadnn.wind.field)"
-        if f.field is not None
         else "an FMU without the batch extension" if not plant.has_batch_step
         else "plant threads" if plant.batch_call() is None
         else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2
@@ -299,6 +304,29 @@ class NativeLoop:
             call = f.plant.batch_call()
             assert call is not None  # (checked by _why_not)
             w.get_state, w.set_state, w.free_state = call.get_state, call.set_state, call.free_state
+        if f.field is not None:  # a wind field: evaluated per chunk and period by a callback into numpy/torch
+            self._field_out, self._vw_total = np.zeros((f.B, 15)), np.zeros((f.B, 3))
+            self._field_fn = FIELD_FN(self._field_rows)  # kept: the C side holds its address
+            self._field_error: BaseException | None = None
+            w.field = ctypes.cast(self._field_fn, ctypes.c_void_p).value
+            w.field_out, w.vw_total = self._field_out.ctypes.data, self._vw_total.ctypes.data
+            w.dvw_in = layout.IN["dvw"].start
+
+    def _field_rows(self, k: int, s0: int, n: int) -> int:
+        """loop1.c's field callback: the field rows of vehicles ``s0 .. s0 + n - 1`` at period ``k``
+        (the centre's wind, the hubs' offsets: :func:`quadnn.wind.field.plant_wind`), from the
+        plant's outputs as the C loop left them. An exception is kept and raised by :meth:`fly`."""
+        try:
+            f, rows = self.flight, slice(s0, s0 + n)
+            w = np.asarray(f.field(k * f.dt, airframe_points(f.plant.out[rows], f.hubs), rows), dtype=float)
+            if w.shape != (n, 5, 3):
+                raise ValueError(f"the wind field gives shape {w.shape} for {n} vehicles (need ({n}, 5, 3))")
+            centre, dvw = plant_wind(w)
+            self._field_out[rows, :3], self._field_out[rows, 3:] = centre, dvw
+            return 0
+        except BaseException as exc:  # noqa: BLE001 (raised again in fly: never across the C frames)
+            self._field_error = exc
+            return 1
 
     @property
     def block(self) -> np.ndarray:
@@ -356,6 +384,8 @@ class NativeLoop:
         w.h, w.j = met.h.ctypes.data, met.j
         w.t_ctrl = w.t_log = w.t_plant = 0.0
         code = self.lib.qn_fly(self._m, ctypes.byref(w))
+        if f.field is not None and self._field_error is not None:
+            raise self._field_error
         if code < 0:
             raise RuntimeError(f"native loop: {self.lib.qn_model_error(self._m).decode()}")
         done, why = int(w.done), int(w.why)

@@ -30,6 +30,7 @@ def test_fmpy_validates_the_fmi3_fmu_and_it_has_arrays(fmu3):
     dims = {v.name: [int(d.start) for d in v.dimensions] for v in md.modelVariables}
     assert dims["x"] == [3] and dims["R"] == [3, 3] and dims["Omega"] == [3] and dims["omega"] == [4]
     assert dims["der(R)"] == [3, 3] and dims["m"] == []
+    assert dims["dvw"] == [4, 3]  # the hubs' wind offsets (docs/model.md section 11): rotor by row
     assert md.guid == read_model_description(str(default_fmu_path(2))).guid  # one variable table, one token
 
 
@@ -69,6 +70,11 @@ def test_plant3_sets_parameters_and_snapshots_like_plant(fmu3):
         for _ in range(50):
             a, b = p2.step(omega, wind, 0.01), p3.step(omega, wind, 0.01)
         np.testing.assert_array_equal(b, a)
+        dvw = np.linspace(-1.5, 2.0, 12)  # each rotor in its own air: the same through the (4, 3) array
+        for _ in range(10):
+            a, b = p2.step(omega, wind, 0.01, dvw), p3.step(omega, wind, 0.01, dvw)
+        np.testing.assert_array_equal(b, a)
+        assert not np.array_equal(p2.step(omega, wind, 0.01, 0 * dvw), p3.step(omega, wind, 0.01, dvw))
         snap = p3.snapshot()
         first = p3.step([880.0] * 4, [0.0, 0.0, 0.0], 0.01).copy()
         p3.restore(snap)

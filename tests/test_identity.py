@@ -190,7 +190,7 @@ def _blob_with(blob: bytes, vr: int, value: float) -> bytes:
     [
         (0, -1.0, "m = -1 must be > 0"),  # VR_m = 0 (fmu/src/variables.h)
         (0, float("nan"), "m = nan is not finite"),
-        (59, 5.0, r"R_11..R_33 is not a rotation \(\|\|R\^T R - I\|\| = 24"),  # VR_R_11 = 59; (25 - 1)
+        (71, 5.0, r"R_11..R_33 is not a rotation \(\|\|R\^T R - I\|\| = 24"),  # VR_R_11 = 71; (25 - 1)
         (18, 1e300, r"max_substeps = 1e\+300 is outside \[1, 1e\+12\]"),  # VR_max_substeps = 18
     ],
 )

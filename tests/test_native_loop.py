@@ -67,6 +67,28 @@ def test_the_native_loop_flies_bit_for_bit_as_the_python_loop(controller, B, log
         assert nat.summary.rmse_ex.nunique() == B
 
 
+#: the paper wind plus fields over the airframe: shear, a gust front passing at 0.4 s, frozen turbulence
+FIELDS = dataclasses.replace(PAPER_WIND, extra=[
+    {"kind": "shear", "u_ref": 4.0, "h_origin": 2.0},
+    {"kind": "gust_front", "amplitude": [-3.0, 0.0, -1.0], "speed": 8.0, "start": 0.4, "length": 1.0},
+    {"kind": "frozen_turbulence", "sigma": 1.0, "length": 5.0, "modes": 16, "advection": [8.0, 0.0, 0.0]},
+])  # fmt: skip
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("B", [1, 600])  # one vehicle; two chunks, each through a window before the next
+def test_a_wind_field_flies_natively_bit_for_bit_as_the_python_loop(B):
+    # the C loop asks the field for each chunk's rows by a callback (quadnn.native_loop._field_rows)
+    sim = SimParams(duration=0.9, transient=0.2, backend="compiled", log_every=1, seed=5)
+    run = make_run("adaptive", trajectory=figure8(), wind=FIELDS.model(), sim=sim)
+    ref, nat = _fly(run, native=False, B=B), _fly(run, native=True, B=B)
+    assert ref.timing.native_steps == 0 and nat.timing.native_steps == 450
+    _assert_same(ref, nat)
+    assert (nat.summary.status == "ok").all()
+    uniform = _fly(dataclasses.replace(run, wind=PAPER_WIND.model()), native=True, B=min(B, 2))
+    assert not np.array_equal(uniform.timeseries["vw_1"], ref.timeseries["vw_1"][: len(uniform.timeseries)])
+
+
 @pytest.mark.slow
 def test_a_divergence_is_handed_to_the_python_checks_and_kept_as_they_keep_it():
     # the falling vehicle of test_closed_loop (omega_max too small for its weight): the native loop

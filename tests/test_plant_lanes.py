@@ -19,12 +19,15 @@ B = 11  # one full group of eight and a partial group of three (padded lanes)
 NS = len(STATE_NAMES)
 
 
-def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002, far: bool = False) -> float:
+def _fly(
+    params: list[dict], fmu_path, steps: int = 40, h: float = 0.002, far: bool = False, field: bool = False
+) -> float:
     """Largest relative state difference, BatchPlant (lanes) vs one Plant per vehicle, over ``steps``
     steps of random rotor speeds and wind from random tumbling states. ``far``: vehicle 5 spins at
     ~970 rad/s (rotation angles |h W / 2| ~ 0.97 rad per step) and vehicle 6 flies at 250 m/s into
     200 m/s of wind (the FMU's bound; flapping angles C_alpha u_h ~ 0.9 rad): sin and cos beyond
-    the polynomial's pi/4, from libm."""
+    the polynomial's pi/4, from libm. ``field``: random hub-wind offsets on every vehicle but 3 and 9
+    (a group mixing lanes in a field and lanes in uniform wind)."""
     rng = np.random.default_rng(7)
     x0, v0, W0 = rng.normal(size=(B, 3)), 3 * rng.normal(size=(B, 3)), 2 * rng.normal(size=(B, 3))
     if far:
@@ -49,9 +52,12 @@ def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002, far: b
             vw[2] = 0.0  # still air
             if far:
                 vw[6] = [200.0, 0.0, 20.0]
-            out = bp.step(om, vw, h)
+            dvw = 1.5 * rng.normal(size=(B, 12)) if field else None
+            if field:
+                dvw[[3, 9]] = 0.0
+            out = bp.step(om, vw, h, dvw)
             for i, p in enumerate(ref):
-                o = p.step(om[i], vw[i], h)[:NS]
+                o = p.step(om[i], vw[i], h, None if dvw is None else dvw[i])[:NS]
                 worst = max(worst, float((np.abs(out[i, :NS] - o) / np.maximum(1.0, np.abs(o))).max()))
     for p in ref:
         p.close()
@@ -60,6 +66,11 @@ def _fly(params: list[dict], fmu_path, steps: int = 40, h: float = 0.002, far: b
 
 def test_lanes_equal_the_per_instance_step(fmu_path):
     assert _fly([{}] * B, fmu_path) <= 1e-12
+
+
+def test_lanes_in_a_wind_field_equal_the_per_instance_step(fmu_path):
+    # each rotor in its own air (dvw, docs/model.md section 11), lanes with and without it in one group
+    assert _fly([{}] * B, fmu_path, field=True) == 0.0
 
 
 def test_lanes_with_mixed_parameters_and_substeps(fmu_path):

@@ -144,7 +144,9 @@ def test_frozen_dryden_turbulence_has_its_variance_and_exponential_correlation_a
     # g(r) = f + r f'/2 = (1 - r/(2L)) exp(-r/L) (isotropy, Batchelor 1953 eq. 3.4.16); tolerance 0.06
     # = 3 standard errors of a correlation over 4000 realisations (<= 1.5 / sqrt(4000))
     L = 8.0
-    model = FrozenTurbulence(sigma=1.5, length=L, spectrum="dryden", modes=64, advection=[5.0, 0.0, 0.0])
+    model = FrozenTurbulence(
+        sigma=1.5, length=L, spectrum="dryden", modes=64, advection=[5.0, 0.0, 0.0], min_wavelength=0.05
+    )  # (the spectrum nearly whole: 0.03 % of its energy cut)
     lags = np.array([0.5, 1.0, 2.0]) * L
     rho, var = _correlations(model, lags)
     np.testing.assert_allclose(var, 1.0, atol=0.07)
@@ -156,7 +158,9 @@ def test_frozen_von_karman_turbulence_has_the_longitudinal_integral_scale():
     # von Karman: f(r) = 2^(2/3) / Gamma(1/3) (r/l)^(1/3) K_1/3(r/l), l = 1.339 L (MIL-F-8785C
     # 3.7.2.1), whose integral from 0 to infinity is L; checked pointwise (0.06: 3 standard errors)
     L = 8.0
-    model = FrozenTurbulence(sigma=1.0, length=L, spectrum="von_karman", modes=64, advection=[5.0, 0.0, 0.0])
+    model = FrozenTurbulence(
+        sigma=1.0, length=L, spectrum="von_karman", modes=64, advection=[5.0, 0.0, 0.0], min_wavelength=0.05
+    )  # (1.1 % of the energy cut)
     lags = np.array([0.25, 0.5, 1.0, 2.0]) * L
     rho, var = _correlations(model, lags)
     ell = 1.339 * L
@@ -169,16 +173,21 @@ def test_frozen_von_karman_turbulence_has_the_longitudinal_integral_scale():
 
 
 def test_frozen_turbulence_is_divergence_free_and_the_same_vehicle_by_vehicle():
-    model = FrozenTurbulence(sigma=2.0, length=5.0, modes=32)
-    field = model.field(0.01, [np.random.default_rng(s) for s in (7, 8, 9)])
-    alone = model.field(0.01, [np.random.default_rng(8)])
-    pts = np.random.default_rng(0).normal(size=(3, 5, 3))
-    np.testing.assert_array_equal(field(0.3, pts)[1], alone(0.3, pts[1:2])[0])  # batch-independent
+    # the same wind for a vehicle alone, in a batch, and in any chunk of it (the C loop asks by chunk)
+    for modes in (32, 37):
+        model = FrozenTurbulence(sigma=2.0, length=5.0, modes=modes)
+        field = model.field(0.01, [np.random.default_rng(s) for s in range(7, 607)])
+        alone = model.field(0.01, [np.random.default_rng(8)])
+        pts = np.random.default_rng(0).normal(size=(600, 5, 3)) + [150.0, 0.0, 0.0]
+        everyone = field(0.3, pts)
+        np.testing.assert_array_equal(everyone[1], alone(0.3, pts[1:2])[0])
+        for rows in (slice(0, 1), slice(1, 4), slice(300, 600), slice(7, 519)):
+            np.testing.assert_array_equal(field(0.3, pts[rows], rows), everyone[rows])
     # div u = -sum_m (a_m . k_m) sin(...): zero because each amplitude is normal to its wave vector
     k, a, _ = model.draw(np.random.default_rng(1))
     np.testing.assert_allclose((a * k).sum(-1), 0.0, atol=1e-12)
-    np.testing.assert_allclose((a**2).sum(-1), 6 * 2.0**2 / 32, rtol=1e-12)  # |a_m|^2 = 6 sigma^2 / M
-    assert (2 * np.pi / np.linalg.norm(k, axis=1)).min() >= 0.05 * (1 - 1e-12)  # the cut at min_wavelength
+    np.testing.assert_allclose((a**2).sum(-1), 6 * 2.0**2 / model.modes, rtol=1e-12)  # |a_m|^2 = 6 sigma^2 / M
+    assert (2 * np.pi / np.linalg.norm(k, axis=1)).min() >= 0.3 * (1 - 1e-12)  # the cut at min_wavelength
 
 
 # ---------------------------------------------------------------- tabulated fields
@@ -222,6 +231,26 @@ def test_a_tabulated_field_reproduces_an_analytic_field_written_to_a_file(tmp_pa
     assert np.isfinite(outside[0]).all() and np.isnan(outside[1]).all()  # undefined beyond the grid
     clamped = TabulatedField(str(path), outside="clamp").velocity(1.0, np.array([[7.0, 0.0, 0.0]]))
     np.testing.assert_allclose(clamped[0], np.stack(_analytic(1.0, 0.0, 0.0, 6.0)), atol=1e-12)
+
+
+def test_the_netcdf_file_content_is_in_the_job_identity_and_the_reference_must_stay_on_its_grid(tmp_path):
+    from omegaconf import OmegaConf
+
+    from quadnn.identity import job_identity
+
+    z, y, x = np.linspace(-3, 1, 5), np.linspace(-3, 3, 7), np.linspace(-3, 3, 7)
+    Z, Y, X = np.meshgrid(z, y, x, indexing="ij")
+    path = tmp_path / "field.nc"
+    over = [f"wind.extra=[{{kind: netcdf, path: {path}}}]", "trajectory=hover", "sim.duration=1", "sim.transient=0"]
+    ids = []
+    for scale in (1.0, 1.5):
+        _write_nc(path, None, z, y, x, scale * (1 + 0 * X), 0 * X, 0 * X)
+        cfg = compose_config(over)
+        ids.append(job_identity(OmegaConf.to_container(cfg, resolve=True), build(cfg))["job_id"])
+    assert ids[0] != ids[1]  # same config, other file content: another job
+    # the figure eight leaves the 3 m grid
+    with pytest.raises(ConfigError, match="wind.*non-finite.*outside a tabulated field"):
+        build(compose_config([*over[:1], "trajectory=figure8", "trajectory.params.size=5", "sim.duration=10"]))
 
 
 def test_a_steady_height_up_file_is_read_in_the_inertial_frame(tmp_path):

@@ -5,4 +5,4 @@ direction: 0.0
 turbulence: none
 gust: null
 extra:
-  - {kind: frozen_turbulence, sigma: 1.5, length: 10.0, spectrum: von_karman, modes: 64, advection: [6.0, 0.0, 0.0]}
+  - {kind: frozen_turbulence, sigma: 1.5, length: 10.0, spectrum: von_karman, modes: 32, advection: [6.0, 0.0, 0.0]}

@@ -44,6 +44,7 @@ typedef int32_t (*shape_fn)(Handle, int64_t **);
 typedef int32_t (*del_tensor_fn)(Handle);
 typedef int32_t (*code_fn)(void);
 typedef int (*state_fn)(void *, void **);
+typedef int (*field_fn)(int64_t, int64_t, int64_t);
 typedef int (*batch_step_fn)(void **, size_t, const double *, double, double, const unsigned *, size_t, double *,
                              size_t, int *);
 
@@ -120,6 +121,13 @@ typedef struct {
     int64_t rates, n_rates;
     const double *noise; /* (n, B, n_noise) */
     int64_t n_noise;
+    /* a wind field over the airframe (quadnn.wind.field; NULL: none): field(k, s0, n) writes the field
+       rows of vehicles s0 .. s0 + n - 1 at period k into field_out (B, 15): the wind at the centre
+       (added to the window's wind, into vw_total (B, 3)), then the hubs' offsets dvw (into the plant
+       inputs from column dvw_in); nonzero: the callback failed (an error) */
+    field_fn field;
+    double *field_out, *vw_total;
+    int64_t dvw_in;
 } qn_window;
 
 static void fail(char *err, size_t n, const char *what, const char *detail) {
@@ -383,7 +391,7 @@ static void record(qn_model *m, qn_window *w, size_t c, int64_t k, double t, con
     }
 }
 
-/* Rotor speeds and wind into the plant's inputs, the vehicles of chunk c. */
+/* Rotor speeds and wind (and a field's hub offsets) into the plant's inputs, the vehicles of chunk c. */
 static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
     const int64_t s0 = w->start[c], sz = w->size[c];
     const double *om = m->dst[c * m->n_out];
@@ -391,7 +399,20 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
         double *u = w->inputs + (s0 + v) * w->n_inputs;
         for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, r, 4, v)];
         memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
+        if (w->field) memcpy(u + w->dvw_in, w->field_out + 15 * (s0 + v) + 3, 12 * sizeof(double));
     }
+}
+
+/* The field of chunk c at period k (Flight._field_wind): vw_total = the window's wind vw plus the
+   field at each centre; 0: done, 1: a non-finite value (the period is left to the Python step, which
+   stops those vehicles), -1: the callback failed. */
+static int field_chunk(qn_window *w, size_t c, int64_t k, const double *vw) {
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    if (w->field(k, s0, sz)) return -1;
+    if (!finite(w->field_out + 15 * s0, 15 * sz)) return 1;
+    for (int64_t b = s0; b < s0 + sz; b++)
+        for (int r = 0; r < 3; r++) w->vw_total[3 * b + r] = vw[3 * b + r] + w->field_out[15 * b + r];
+    return 0;
 }
 
 /* The window's start kept (qn_fly_chunks); 0 on success. */
@@ -470,13 +491,20 @@ static int fly_chunks(qn_model *m, qn_window *w) {
                 release(m);
                 return 1;
             }
+            const int f = w->field ? field_chunk(w, c, k, vw) : 0;
+            if (f) {
+                release(m);
+                if (f < 0) fail(m->error, sizeof m->error, "the wind field's callback failed", NULL);
+                return f;
+            }
+            const double *vwc = w->field ? w->vw_total : vw;
             for (size_t o = 2; o < m->n_out; o++) take_out(m, c, o);
             m->holding = 0;
             const int64_t j = w->j;
             w->j = j + i; /* row j + i of the metrics for period k */
-            record(m, w, c, k, t, vw, xd);
+            record(m, w, c, k, t, vwc, xd);
             w->j = j;
-            stage_plant(m, w, c, vw);
+            stage_plant(m, w, c, vwc);
             const double c2 = now();
             for (int64_t v = s0; v < s0 + sz; v++) w->status[v] = 0;
             const int worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt, w->vr,
@@ -533,9 +561,20 @@ int64_t qn_fly(qn_model *m, qn_window *w) {
             const double c1 = now();
             t_ctrl += c1 - c0;
             fine = chunk_fine(m, w, c);
+            if (fine && w->field) {
+                const int f = field_chunk(w, c, k, vw);
+                if (f < 0) {
+                    release(m);
+                    fail(m->error, sizeof m->error, "the wind field's callback failed", NULL);
+                    w->why = -1;
+                    return -1;
+                }
+                fine = f == 0;
+            }
             if (fine) {
-                record(m, w, c, k, t, vw, xd);
-                stage_plant(m, w, c, vw);
+                const double *vwc = w->field ? w->vw_total : vw;
+                record(m, w, c, k, t, vwc, xd);
+                stage_plant(m, w, c, vwc);
             }
             c0 = now();
             t_log += c0 - c1;

@@ -20,9 +20,10 @@ class WindSampler(Protocol):  # noqa: D101
 
 
 class FieldSampler(Protocol):  # noqa: D101
-    def __call__(self, t: float, points: np.ndarray) -> np.ndarray:
-        """Wind at grid time ``t`` at ``points`` ``(batch, P, 3)`` m (inertial, vehicle ``b``'s points
-        in row ``b``): ``(batch, P, 3)`` m/s. Called once per control period, times increasing."""
+    def __call__(self, t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
+        """Wind at grid time ``t`` at ``points (n, P, 3)`` m (inertial) of the vehicles ``rows`` of the
+        batch (``None``: all, ``n = batch``), row by row: ``(n, P, 3)`` m/s. A pure function of its
+        arguments: the C loop asks for chunks of vehicles, and not in time order across chunks."""
 
 
 def calm(batch: int) -> WindSampler:
@@ -64,10 +65,16 @@ class WindModel:
         raise NotImplementedError
 
     def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
-        """Start one realisation of the field per vehicle (``uniform = False`` models); a uniform
-        model's field is its sampler's wind at every point."""
+        """Start one realisation of the field per vehicle (``uniform = False`` models). A uniform
+        model's field is its sampler's wind at every point (for evaluating it as a field; the loop
+        draws uniform models ahead instead: a sampler is a stream, one call per period)."""
         sample = self.sampler(dt, rngs)
-        return lambda t, points: np.broadcast_to(np.asarray(sample(t))[:, None, :], points.shape).copy()
+
+        def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
+            w = np.asarray(sample(t))[slice(None) if rows is None else rows]
+            return np.broadcast_to(w[:, None, :], points.shape).copy()
+
+        return at
 
     def realise(self, dt: float, rngs: Sequence[np.random.Generator]) -> tuple[WindSampler, FieldSampler | None]:
         """The uniform part (drawn ahead) and the spatial part (``None``: there is none) of one
@@ -119,10 +126,10 @@ class Sum(WindModel):
         if len(fields) == 1:
             return fields[0]
 
-        def at(t: float, points: np.ndarray) -> np.ndarray:
-            out = np.array(fields[0](t, points), dtype=float)
+        def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
+            out = np.array(fields[0](t, points, rows), dtype=float)
             for f in fields[1:]:
-                out += f(t, points)
+                out += f(t, points, rows)
             return out
 
         return at

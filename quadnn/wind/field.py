@@ -20,7 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from quadnn import layout
-from quadnn.wind.base import FieldSampler, WindModel
+from quadnn.wind.base import FieldSampler, WindModel, WindSampler
 
 #: points per vehicle: the centre of mass, then the hubs of rotors 1..4
 N_POINTS = 5
@@ -37,28 +37,31 @@ class SpatialField(WindModel):
         raise NotImplementedError
 
     def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
-        return self.velocity
+        return lambda t, points, rows=None: self.velocity(t, points)
 
 
-class CentreOnly(SpatialField):
+class CentreOnly(WindModel):
     """``model`` with every point in the wind at the vehicle's centre: the same flight with the
     field's variation over the airframe removed (an ablation: what the hubs' differences add).
     Draws what ``model`` draws, from the same generators."""
 
     def __init__(self, model: WindModel) -> None:
         self.model = model
+        self.uniform = model.uniform
 
     def data_files(self) -> dict[str, str]:
         return self.model.data_files()
 
-    def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
+    def realise(self, dt: float, rngs: Sequence[np.random.Generator]) -> tuple[WindSampler, FieldSampler | None]:
         uniform, field = self.model.realise(dt, rngs)
+        if field is None:
+            return uniform, None
+        inner = field
 
-        def at(t: float, points: np.ndarray) -> np.ndarray:
-            w = field(t, points)[:, :1] if field is not None else 0.0
-            return np.broadcast_to(w + np.asarray(uniform(t))[:, None, :], points.shape).copy()
+        def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
+            return np.broadcast_to(inner(t, points, rows)[:, :1], points.shape).copy()
 
-        return at
+        return uniform, at
 
 
 def airframe_points(out: np.ndarray, rotors: np.ndarray) -> np.ndarray:
@@ -83,5 +86,8 @@ def check_field(sample: FieldSampler, t: float, points: np.ndarray) -> np.ndarra
         raise ValueError(f"the wind field gives shape {w.shape} at points of shape {points.shape} (need the same)")
     if not np.isfinite(w).all():
         b, p = np.argwhere(~np.isfinite(w).all(-1))[0]
-        raise ValueError(f"the wind field is {w[b, p].tolist()} m/s at t = {t:g} s, x = {points[b, p].tolist()} m")
+        raise ValueError(
+            f"the wind field is non-finite ({w[b, p].tolist()} m/s) at t = {t:g} s, x = {points[b, p].tolist()} m"
+            " (outside a tabulated field's grid?)"
+        )
     return w

@@ -25,12 +25,11 @@ Spectra, with ``kappa = k l``: ``E ~ kappa^4 / (1 + kappa^2)^p``:
 
 Sampling ``|k|``: with ``y = kappa^2``, ``y / (1 + y)`` is Beta(5/2, p - 5/2) distributed (the
 spectrum above in that variable), so ``kappa = sqrt(X / (1 - X))``, ``X ~ Beta``, drawn by the
-inverse of its CDF. The spectrum is cut at the wavelength ``min_wavelength`` (default 0.05 m, a
-third of the rotor radius: smaller eddies average out over a disc, and the von Karman tail would
-otherwise draw wavelengths far below any physical or numerical scale); the variance stays
-``sigma^2`` (the cut spectrum is renormalised), the cut removes
-``1 - I(x_max; 5/2, p - 5/2)`` of the energy (at ``L = 10`` m: 1.0 % for von Karman, 0.14 % for
-Dryden). Isotropy is a
+inverse of its CDF. The spectrum is cut at the wavelength ``min_wavelength`` (default 0.3 m, about a
+rotor's diameter: the FMU takes the air at a hub as the whole disc's, and eddies smaller than a
+disc would average out over it rather than reach its thrust). The variance stays ``sigma^2`` (the
+cut spectrum is renormalised); the cut holds ``1 - I(x_max; 5/2, p - 5/2)`` of the energy (at
+``L = 10`` m: 3.4 % for von Karman, 0.8 % for Dryden; 1.2 % and 0.2 % at 50 m). Isotropy is a
 choice: MIL-F-8785C's low-altitude forms give different ``sigma`` and ``L`` per axis, which no
 single divergence-free field has; ``wind.turbulence`` (``quadnn.wind.dryden``) keeps those, in time.
 """
@@ -41,6 +40,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+import torch
 from scipy.special import betainc, betaincinv
 
 from quadnn.wind.base import FieldSampler, register
@@ -67,9 +67,9 @@ class FrozenTurbulence(SpatialField):
         sigma: float = 1.0,
         length: float = 10.0,
         spectrum: str = "von_karman",
-        modes: int = 64,
+        modes: int = 32,
         advection: Sequence[float] = (0.0, 0.0, 0.0),
-        min_wavelength: float = 0.05,
+        min_wavelength: float = 0.3,
     ) -> None:
         if spectrum not in SPECTRA:
             raise ValueError(f"frozen_turbulence spectrum = {spectrum!r}: allowed {sorted(SPECTRA)}")
@@ -105,11 +105,25 @@ class FrozenTurbulence(SpatialField):
         return k, a, phi
 
     def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
-        k, a, phi = (np.stack(z) for z in zip(*(self.draw(r) for r in rngs), strict=True))  # (B, M, ...)
+        # per vehicle: k (B, 3, 1, M) by component, a (B, 1, 3, M), phi (B, 1, M); in torch (a vectorised
+        # cos, ~5x numpy's) with elementwise products and a sum over the modes, never a batched matmul,
+        # whose rounding depends on the batch: each vehicle's wind is the same in any batch or chunk
+        k, a, phi = (torch.from_numpy(np.stack(z)) for z in zip(*(self.draw(r) for r in rngs), strict=True))
+        k = k.permute(0, 2, 1).unsqueeze(2).contiguous()
+        k32, a32 = k.float(), a.transpose(1, 2).unsqueeze(1).float().contiguous()
+        phi = phi.unsqueeze(1)
 
-        def at(t: float, points: np.ndarray) -> np.ndarray:
-            y = points - self.advection * t  # where in the air mass, (B, P, 3)
-            theta = np.einsum("bpi,bmi->bpm", y, k) + phi[:, None, :]
-            return np.einsum("bpm,bmi->bpi", np.cos(theta), a)
+        def phase(y: torch.Tensor, kr: torch.Tensor) -> torch.Tensor:  # y (n, P, 3) -> k . y, (n, P, M)
+            return y[..., 0:1] * kr[:, 0] + y[..., 1:2] * kr[:, 1] + y[..., 2:3] * kr[:, 2]
+
+        def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
+            r = slice(None) if rows is None else rows
+            y = torch.from_numpy(np.ascontiguousarray(points - self.advection * t))  # in the air mass, (n, P, 3)
+            # the phase at the first point in float64, reduced mod 2 pi (far along the path it is 1e4 rad
+            # and more); each point's offset from it (|k . dy| <= k_max x the airframe), the cosines
+            # and their sum in float32: 2x faster, the wind to ~1e-6 of sigma (um/s)
+            base = phase(y[:, :1], k[r]).add_(phi[r]).remainder_(2.0 * math.pi).float()  # (n, 1, M)
+            theta = phase((y - y[:, :1]).float(), k32[r]).add_(base)  # (n, P, M)
+            return (theta.cos_().unsqueeze(2) * a32[r]).sum(-1).double().numpy()  # (n, P, 3)
 
         return at
