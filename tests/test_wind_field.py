@@ -146,7 +146,7 @@ def test_frozen_dryden_turbulence_has_its_variance_and_exponential_correlation_a
     L = 8.0
     model = FrozenTurbulence(
         sigma=1.5, length=L, spectrum="dryden", modes=64, advection=[5.0, 0.0, 0.0], min_wavelength=0.05
-    )  # (the spectrum nearly whole: 0.03 % of its energy cut)
+    )  # (0.17 % of the energy cut)
     lags = np.array([0.5, 1.0, 2.0]) * L
     rho, var = _correlations(model, lags)
     np.testing.assert_allclose(var, 1.0, atol=0.07)
@@ -160,7 +160,7 @@ def test_frozen_von_karman_turbulence_has_the_longitudinal_integral_scale():
     L = 8.0
     model = FrozenTurbulence(
         sigma=1.0, length=L, spectrum="von_karman", modes=64, advection=[5.0, 0.0, 0.0], min_wavelength=0.05
-    )  # (1.1 % of the energy cut)
+    )  # (1.2 % of the energy cut)
     lags = np.array([0.25, 0.5, 1.0, 2.0]) * L
     rho, var = _correlations(model, lags)
     ell = 1.339 * L
