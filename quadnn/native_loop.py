@@ -42,7 +42,7 @@ from quadnn import cache, layout
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
 from quadnn.wind import wind_window
-from quadnn.wind.field import airframe_points, plant_wind
+from quadnn.wind.field import N_POINTS
 
 if TYPE_CHECKING:
     from quadnn.simulation import Flight
@@ -140,7 +140,8 @@ class _Window(ctypes.Structure):
         ("log_state", I), ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I),
         ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
         ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
-        ("n_noise", I), ("field", P), ("field_out", P), ("vw_total", P), ("dvw_in", I),
+        ("n_noise", I), ("field", P), ("hubs", P), ("field_pts", P), ("field_w", P), ("vw_total", P),
+        ("dvw_in", I),
     ]  # fmt: skip
 
 
@@ -305,24 +306,25 @@ class NativeLoop:
             assert call is not None  # (checked by _why_not)
             w.get_state, w.set_state, w.free_state = call.get_state, call.set_state, call.free_state
         if f.field is not None:  # a wind field: evaluated per chunk and period by a callback into numpy/torch
-            self._field_out, self._vw_total = np.zeros((f.B, 15)), np.zeros((f.B, 3))
+            self._hubs = np.ascontiguousarray(f.hubs, dtype=float)
+            self._pts, self._fw = np.zeros((f.B, N_POINTS, 3)), np.zeros((f.B, N_POINTS, 3))
+            self._vw_total = np.zeros((f.B, 3))
             self._field_fn = FIELD_FN(self._field_rows)  # kept: the C side holds its address
             self._field_error: BaseException | None = None
             w.field = ctypes.cast(self._field_fn, ctypes.c_void_p).value
-            w.field_out, w.vw_total = self._field_out.ctypes.data, self._vw_total.ctypes.data
-            w.dvw_in = layout.IN["dvw"].start
+            w.hubs, w.field_pts, w.field_w = self._hubs.ctypes.data, self._pts.ctypes.data, self._fw.ctypes.data
+            w.vw_total, w.dvw_in = self._vw_total.ctypes.data, layout.IN["dvw"].start
 
     def _field_rows(self, k: int, s0: int, n: int) -> int:
-        """loop1.c's field callback: the field rows of vehicles ``s0 .. s0 + n - 1`` at period ``k``
-        (the centre's wind, the hubs' offsets: :func:`quadnn.wind.field.plant_wind`), from the
-        plant's outputs as the C loop left them. An exception is kept and raised by :meth:`fly`."""
+        """loop1.c's field callback: the field at the airframe points loop1.c wrote for vehicles
+        ``s0 .. s0 + n - 1`` at period ``k`` (:func:`quadnn.wind.field.airframe_points`, the same
+        operations), into the buffer it reads. An exception is kept and raised by :meth:`fly`."""
         try:
             f, rows = self.flight, slice(s0, s0 + n)
-            w = np.asarray(f.field(k * f.dt, airframe_points(f.plant.out[rows], f.hubs), rows), dtype=float)
-            if w.shape != (n, 5, 3):
+            w = np.asarray(f.field(k * f.dt, self._pts[rows], rows), dtype=float)
+            if w.shape != (n, N_POINTS, 3):
                 raise ValueError(f"the wind field gives shape {w.shape} for {n} vehicles (need ({n}, 5, 3))")
-            centre, dvw = plant_wind(w)
-            self._field_out[rows, :3], self._field_out[rows, 3:] = centre, dvw
+            self._fw[rows] = w
             return 0
         except BaseException as exc:  # noqa: BLE001 (raised again in fly: never across the C frames)
             self._field_error = exc

@@ -121,12 +121,14 @@ typedef struct {
     int64_t rates, n_rates;
     const double *noise; /* (n, B, n_noise) */
     int64_t n_noise;
-    /* a wind field over the airframe (quadnn.wind.field; NULL: none): field(k, s0, n) writes the field
-       rows of vehicles s0 .. s0 + n - 1 at period k into field_out (B, 15): the wind at the centre
-       (added to the window's wind, into vw_total (B, 3)), then the hubs' offsets dvw (into the plant
-       inputs from column dvw_in); nonzero: the callback failed (an error) */
+    /* a wind field over the airframe (quadnn.wind.field; NULL: none): for vehicles s0 .. s0 + n - 1
+       at period k, their airframe points (centre, then the hubs x + R r_j, r_j = hubs (4, 3) body)
+       go into field_pts (B, 5, 3), and field(k, s0, n) writes the field there into field_w
+       (B, 5, 3); the centre's is added to the window's wind (vw_total (B, 3)), the hubs' offsets
+       from it go into the plant inputs from column dvw_in; nonzero: the callback failed */
     field_fn field;
-    double *field_out, *vw_total;
+    const double *hubs;
+    double *field_pts, *field_w, *vw_total;
     int64_t dvw_in;
 } qn_window;
 
@@ -399,7 +401,10 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
         double *u = w->inputs + (s0 + v) * w->n_inputs;
         for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, r, 4, v)];
         memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
-        if (w->field) memcpy(u + w->dvw_in, w->field_out + 15 * (s0 + v) + 3, 12 * sizeof(double));
+        if (w->field) { /* quadnn.wind.field.plant_wind */
+            const double *fw = w->field_w + 15 * (s0 + v);
+            for (int r = 0; r < 12; r++) u[w->dvw_in + r] = fw[3 + r] - fw[r % 3];
+        }
     }
 }
 
@@ -408,10 +413,21 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
    stops those vehicles), -1: the callback failed. */
 static int field_chunk(qn_window *w, size_t c, int64_t k, const double *vw) {
     const int64_t s0 = w->start[c], sz = w->size[c];
+    for (int64_t b = s0; b < s0 + sz; b++) { /* quadnn.wind.field.airframe_points, operation by operation */
+        const double *o = w->out + b * w->n_outputs, *R = o + 6;
+        double *p = w->field_pts + 15 * b;
+        for (int i = 0; i < 3; i++) {
+            p[i] = o[i];
+            for (int j = 0; j < 4; j++) {
+                const double *r = w->hubs + 3 * j;
+                p[3 * (j + 1) + i] = o[i] + (R[3 * i] * r[0] + R[3 * i + 1] * r[1] + R[3 * i + 2] * r[2]);
+            }
+        }
+    }
     if (w->field(k, s0, sz)) return -1;
-    if (!finite(w->field_out + 15 * s0, 15 * sz)) return 1;
+    if (!finite(w->field_w + 15 * s0, 15 * sz)) return 1;
     for (int64_t b = s0; b < s0 + sz; b++)
-        for (int r = 0; r < 3; r++) w->vw_total[3 * b + r] = vw[3 * b + r] + w->field_out[15 * b + r];
+        for (int r = 0; r < 3; r++) w->vw_total[3 * b + r] = vw[3 * b + r] + w->field_w[15 * b + r];
     return 0;
 }
 

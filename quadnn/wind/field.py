@@ -66,9 +66,12 @@ class CentreOnly(WindModel):
 
 def airframe_points(out: np.ndarray, rotors: np.ndarray) -> np.ndarray:
     """Each vehicle's centre and rotor hubs, inertial: ``(B, 5, 3)`` m from plant outputs
-    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m."""
+    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m. Elementwise, in the order
+    of loop1.c's ``field_chunk`` (``x_i + ((R_i1 r_1 + R_i2 r_2) + R_i3 r_3)``), which must agree to the bit."""
     x, _, R, _ = layout.state_parts(out)
-    hubs = x[:, None, :] + np.einsum("bij,pj->bpi", R, rotors)
+    r = np.asarray(rotors, dtype=float)[None, :, None, :]  # (1, 4, 1, 3)
+    R = R[:, None, :, :]  # (B, 1, 3, 3)
+    hubs = x[:, None, :] + (R[..., 0] * r[..., 0] + R[..., 1] * r[..., 1] + R[..., 2] * r[..., 2])
     return np.concatenate([x[:, None, :], hubs], axis=1)
 
 

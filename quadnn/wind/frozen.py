@@ -113,8 +113,10 @@ class FrozenTurbulence(SpatialField):
         k32, a32 = k.float(), a.transpose(1, 2).unsqueeze(1).float().contiguous()
         phi = phi.unsqueeze(1)
 
-        def phase(y: torch.Tensor, kr: torch.Tensor) -> torch.Tensor:  # y (n, P, 3) -> k . y, (n, P, M)
-            return y[..., 0:1] * kr[:, 0] + y[..., 1:2] * kr[:, 1] + y[..., 2:3] * kr[:, 2]
+        def phase(start: torch.Tensor, y: torch.Tensor, kr: torch.Tensor) -> torch.Tensor:
+            """``start + k . y`` for ``y (n, P, 3)``: ``(n, P, M)``, by fused multiply-adds of torch's."""
+            out = torch.addcmul(start, y[..., 0:1], kr[:, 0])
+            return out.addcmul_(y[..., 1:2], kr[:, 1]).addcmul_(y[..., 2:3], kr[:, 2])
 
         def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
             r = slice(None) if rows is None else rows
@@ -122,8 +124,8 @@ class FrozenTurbulence(SpatialField):
             # the phase at the first point in float64, reduced mod 2 pi (far along the path it is 1e4 rad
             # and more); each point's offset from it (|k . dy| <= k_max x the airframe), the cosines
             # and their sum in float32: 2x faster, the wind to ~1e-6 of sigma (um/s)
-            base = phase(y[:, :1], k[r]).add_(phi[r]).remainder_(2.0 * math.pi).float()  # (n, 1, M)
-            theta = phase((y - y[:, :1]).float(), k32[r]).add_(base)  # (n, P, M)
+            base = phase(phi[r], y[:, :1], k[r]).remainder_(2.0 * math.pi).float()  # (n, 1, M)
+            theta = phase(base, (y - y[:, :1]).float(), k32[r])  # (n, P, M)
             return (theta.cos_().unsqueeze(2) * a32[r]).sum(-1).double().numpy()  # (n, P, 3)
 
         return at
