@@ -321,6 +321,7 @@ class NativeLoop:
         operations), into the buffer it reads. An exception is kept and raised by :meth:`fly`."""
         try:
             f, rows = self.flight, slice(s0, s0 + n)
+            assert f.field is not None
             w = np.asarray(f.field(k * f.dt, self._pts[rows], rows), dtype=float)
             if w.shape != (n, N_POINTS, 3):
                 raise ValueError(f"the wind field gives shape {w.shape} for {n} vehicles (need ({n}, 5, 3))")

@@ -696,8 +696,8 @@ class BatchPlant:
             for j, i in enumerate(self.active):
                 u = self._in_c[j]
                 try:
-                    inp = (u[layout.IN[name]] for name in ("omega", "vw"))
-                    self._out_c[j] = self.plants[i].step(*inp, h, u[layout.IN["dvw"]])
+                    omega_j, vw_j, dvw_j = (u[layout.IN[name]] for name in ("omega", "vw", "dvw"))
+                    self._out_c[j] = self.plants[i].step(omega_j, vw_j, h, dvw_j)
                 except PlantError:
                     worst, self._status[j] = 3, 3
         elif len(self._chunks) == 1:

@@ -212,6 +212,7 @@ class Flight:
         """The plant's wind inputs in a field: the uniform part ``vw (B, 3)`` plus the field at each
         vehicle's centre, and the hubs' offsets ``(B, 12)``. A vehicle whose field is undefined or
         non-finite anywhere on its airframe gets a NaN wind: the monitor stops it (failed)."""
+        assert self.field is not None
         w = np.asarray(self.field(t, airframe_points(self.plant.out, self.hubs)), dtype=float)
         centre, dvw = plant_wind(w)
         total = vw + centre

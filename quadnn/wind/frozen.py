@@ -89,26 +89,32 @@ class FrozenTurbulence(SpatialField):
 
     def draw(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One realisation: wave vectors ``k (M, 3)`` 1/m, amplitudes ``a (M, 3)`` m/s, phases ``(M,)``."""
+        k, a, phi = self.draw_all([rng])
+        return k[0], a[0], phi[0]
+
+    def draw_all(self, rngs: Sequence[np.random.Generator]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One realisation per generator, ``(B, M, 3), (B, M, 3), (B, M)``: each generator's numbers
+        drawn in turn, the transforms applied to all at once (elementwise: the same as one by one)."""
         p, ratio = SPECTRA[self.spectrum]
-        M = self.modes
-        x = betaincinv(2.5, p - 2.5, rng.uniform(0.0, self._cdf_max, M))  # Beta, cut at x_max
+        M, two_pi = self.modes, 2.0 * np.pi
+        raw = [(r.uniform(0.0, self._cdf_max, M), r.standard_normal((M, 3)), r.standard_normal((M, 3)),
+                r.uniform(0.0, two_pi, M), r.uniform(0.0, two_pi, M)) for r in rngs]  # fmt: skip
+        u, n, m, angle, phi = (np.stack(z) for z in zip(*raw, strict=True))
+        x = betaincinv(2.5, p - 2.5, u)  # Beta, cut at x_max
         kappa = np.sqrt(x / (1.0 - x))
-        n = rng.standard_normal((M, 3))
-        n /= np.linalg.norm(n, axis=1, keepdims=True)  # uniform on the sphere
-        k = (kappa / (ratio * self.length))[:, None] * n
-        e1 = np.cross(n, rng.standard_normal((M, 3)))  # a direction normal to k ...
-        e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+        n /= np.linalg.norm(n, axis=-1, keepdims=True)  # uniform on the sphere
+        k = (kappa / (ratio * self.length))[..., None] * n
+        e1 = np.cross(n, m)  # a direction normal to k, then the amplitude uniform in that plane
+        e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
         e2 = np.cross(n, e1)
-        angle = rng.uniform(0.0, 2.0 * np.pi, M)  # ... uniform in that plane
-        a = math.sqrt(6.0 / M) * self.sigma * (np.cos(angle)[:, None] * e1 + np.sin(angle)[:, None] * e2)
-        phi = rng.uniform(0.0, 2.0 * np.pi, M)
+        a = math.sqrt(6.0 / M) * self.sigma * (np.cos(angle)[..., None] * e1 + np.sin(angle)[..., None] * e2)
         return k, a, phi
 
     def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
         # per vehicle: k (B, 3, 1, M) by component, a (B, 1, 3, M), phi (B, 1, M); in torch (a vectorised
         # cos, ~5x numpy's) with elementwise products and a sum over the modes, never a batched matmul,
         # whose rounding depends on the batch: each vehicle's wind is the same in any batch or chunk
-        k, a, phi = (torch.from_numpy(np.stack(z)) for z in zip(*(self.draw(r) for r in rngs), strict=True))
+        k, a, phi = (torch.from_numpy(z) for z in self.draw_all(rngs))
         k = k.permute(0, 2, 1).unsqueeze(2).contiguous()
         k32, a32 = k.float(), a.transpose(1, 2).unsqueeze(1).float().contiguous()
         phi = phi.unsqueeze(1)

@@ -67,7 +67,7 @@ class TabulatedField(SpatialField):
             raise ValueError(f"netcdf z_up = {z_up!r}: must be true or false")
         if not (isinstance(time_offset, int | float) and math.isfinite(time_offset)):
             raise ValueError(f"netcdf time_offset = {time_offset!r} s: must be a finite number")
-        names = {"t": "time", "z": "z", "y": "y", "x": "x", **dict(coords or {})}
+        names: dict[str, str | None] = {"t": "time", "z": "z", "y": "y", "x": "x", **dict(coords or {})}
         unknown = set(names) - set(AXES)
         if unknown:
             raise ValueError(f"netcdf coords: unknown keys {sorted(unknown)}; allowed {list(AXES)}")
@@ -86,17 +86,18 @@ class TabulatedField(SpatialField):
             ds.set_auto_mask(False)
             steady = names["t"] is None or names["t"] not in ds.variables
             axes = AXES[1:] if steady else AXES
+            coord = {a: str(names[a]) for a in axes}
             for a in axes:
-                if names[a] not in ds.variables:
+                if coord[a] not in ds.variables:
                     have = sorted(ds.variables)
-                    raise ValueError(f"{where}: missing coordinate {a!r} (variable {names[a]!r}); have {have}")
-            self.grid = [_axis(names[a], ds.variables[names[a]][:], where) for a in axes]
+                    raise ValueError(f"{where}: missing coordinate {a!r} (variable {coord[a]!r}); have {have}")
+            self.grid = [_axis(coord[a], ds.variables[coord[a]][:], where) for a in axes]
             data = []
             for v in variables:
                 if v not in ds.variables:
                     raise ValueError(f"{where}: missing wind variable {v!r}; have {sorted(ds.variables)}")
                 var = ds.variables[v]
-                want = tuple(names[a] for a in axes)
+                want = tuple(coord[a] for a in axes)
                 if tuple(var.dimensions) != want:
                     raise ValueError(f"{where}: variable {v!r} has dimensions {var.dimensions}, need {want}")
                 data.append(np.asarray(var[:], dtype=float))
