@@ -305,15 +305,20 @@ class NativeLoop:
             call = f.plant.batch_call()
             assert call is not None  # (checked by _why_not)
             w.get_state, w.set_state, w.free_state = call.get_state, call.set_state, call.free_state
-        if f.field is not None:  # a wind field: evaluated per chunk and period by a callback into numpy/torch
-            self._hubs = np.ascontiguousarray(f.hubs, dtype=float)
-            self._pts, self._fw = np.zeros((f.B, N_POINTS, 3)), np.zeros((f.B, N_POINTS, 3))
-            self._vw_total = np.zeros((f.B, 3))
-            self._field_fn = FIELD_FN(self._field_rows)  # kept: the C side holds its address
-            self._field_error: BaseException | None = None
-            w.field = ctypes.cast(self._field_fn, ctypes.c_void_p).value
-            w.hubs, w.field_pts, w.field_w = self._hubs.ctypes.data, self._pts.ctypes.data, self._fw.ctypes.data
-            w.vw_total, w.dvw_in = self._vw_total.ctypes.data, layout.IN["dvw"].start
+        if f.field is not None:
+            self._bind_field(w)
+
+    def _bind_field(self, w: _Window) -> None:
+        """A wind field: evaluated per chunk and period by a callback into numpy/torch (:meth:`_field_rows`)."""
+        f = self.flight
+        self._hubs = np.ascontiguousarray(f.hubs, dtype=float)
+        self._pts, self._fw = np.zeros((f.B, N_POINTS, 3)), np.zeros((f.B, N_POINTS, 3))
+        self._vw_total = np.zeros((f.B, 3))
+        self._field_fn = FIELD_FN(self._field_rows)  # kept: the C side holds its address
+        self._field_error: BaseException | None = None
+        w.field = ctypes.cast(self._field_fn, ctypes.c_void_p).value
+        w.hubs, w.field_pts, w.field_w = self._hubs.ctypes.data, self._pts.ctypes.data, self._fw.ctypes.data
+        w.vw_total, w.dvw_in = self._vw_total.ctypes.data, layout.IN["dvw"].start
 
     def _field_rows(self, k: int, s0: int, n: int) -> int:
         """loop1.c's field callback: the field at the airframe points loop1.c wrote for vehicles

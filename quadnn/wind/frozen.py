@@ -119,19 +119,19 @@ class FrozenTurbulence(SpatialField):
         k32, a32 = k.float(), a.transpose(1, 2).unsqueeze(1).float().contiguous()
         phi = phi.unsqueeze(1)
 
-        def phase(start: torch.Tensor, y: torch.Tensor, kr: torch.Tensor) -> torch.Tensor:
-            """``start + k . y`` for ``y (n, P, 3)``: ``(n, P, M)``, by fused multiply-adds of torch's."""
-            out = torch.addcmul(start, y[..., 0:1], kr[:, 0])
-            return out.addcmul_(y[..., 1:2], kr[:, 1]).addcmul_(y[..., 2:3], kr[:, 2])
+        def phase(start: torch.Tensor, air: torch.Tensor, kr: torch.Tensor) -> torch.Tensor:
+            """``start + k . air`` for positions ``air (n, P, 3)``: ``(n, P, M)``, by torch's fused multiply-adds."""
+            out = torch.addcmul(start, air[..., 0:1], kr[:, 0])
+            return out.addcmul_(air[..., 1:2], kr[:, 1]).addcmul_(air[..., 2:3], kr[:, 2])
 
         def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
             r = slice(None) if rows is None else rows
-            y = torch.from_numpy(np.ascontiguousarray(points - self.advection * t))  # in the air mass, (n, P, 3)
+            air = torch.from_numpy(np.ascontiguousarray(points - self.advection * t))  # in the air mass, (n, P, 3)
             # the phase at the first point in float64, reduced mod 2 pi (far along the path it is 1e4 rad
             # and more); each point's offset from it (|k . dy| <= k_max x the airframe), the cosines
             # and their sum in float32: 2x faster, the wind to ~1e-6 of sigma (um/s)
-            base = phase(phi[r], y[:, :1], k[r]).remainder_(2.0 * math.pi).float()  # (n, 1, M)
-            theta = phase(base, (y - y[:, :1]).float(), k32[r])  # (n, P, M)
+            base = phase(phi[r], air[:, :1], k[r]).remainder_(2.0 * math.pi).float()  # (n, 1, M)
+            theta = phase(base, (air - air[:, :1]).float(), k32[r])  # (n, P, M)
             return (theta.cos_().unsqueeze(2) * a32[r]).sum(-1).double().numpy()  # (n, P, 3)
 
         return at

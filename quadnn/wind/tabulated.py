@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -83,24 +84,7 @@ class TabulatedField(SpatialField):
         except (OSError, ValueError) as exc:
             raise ValueError(f"{where}: not a readable NetCDF file ({exc})") from None
         with ds:
-            ds.set_auto_mask(False)
-            steady = names["t"] is None or names["t"] not in ds.variables
-            axes = AXES[1:] if steady else AXES
-            coord = {a: str(names[a]) for a in axes}
-            for a in axes:
-                if coord[a] not in ds.variables:
-                    have = sorted(ds.variables)
-                    raise ValueError(f"{where}: missing coordinate {a!r} (variable {coord[a]!r}); have {have}")
-            self.grid = [_axis(coord[a], ds.variables[coord[a]][:], where) for a in axes]
-            data = []
-            for v in variables:
-                if v not in ds.variables:
-                    raise ValueError(f"{where}: missing wind variable {v!r}; have {sorted(ds.variables)}")
-                var = ds.variables[v]
-                want = tuple(coord[a] for a in axes)
-                if tuple(var.dimensions) != want:
-                    raise ValueError(f"{where}: variable {v!r} has dimensions {var.dimensions}, need {want}")
-                data.append(np.asarray(var[:], dtype=float))
+            steady, data = self._read(ds, names, variables, where)
         values = np.stack(data, axis=-1)  # (t?, z, y, x, 3)
         if not np.isfinite(values).all():
             raise ValueError(f"{where}: the wind variables hold non-finite values (fill values?)")
@@ -110,6 +94,28 @@ class TabulatedField(SpatialField):
             values = np.flip(values, axis=values.ndim - 4)
         self.values = np.ascontiguousarray(values)
         self.steady, self.outside, self.time_offset = steady, outside, float(time_offset)
+
+    def _read(self, ds: Any, names: dict[str, str | None], variables: Sequence[str], where: str) -> tuple[bool, list]:
+        """The grid (into ``self.grid``) and the three components from an open dataset, checked."""
+        ds.set_auto_mask(False)
+        steady = names["t"] is None or names["t"] not in ds.variables
+        axes = AXES[1:] if steady else AXES
+        coord = {a: str(names[a]) for a in axes}
+        for a in axes:
+            if coord[a] not in ds.variables:
+                have = sorted(ds.variables)
+                raise ValueError(f"{where}: missing coordinate {a!r} (variable {coord[a]!r}); have {have}")
+        self.grid = [_axis(coord[a], ds.variables[coord[a]][:], where) for a in axes]
+        data = []
+        for v in variables:
+            if v not in ds.variables:
+                raise ValueError(f"{where}: missing wind variable {v!r}; have {sorted(ds.variables)}")
+            var = ds.variables[v]
+            want = tuple(coord[a] for a in axes)
+            if tuple(var.dimensions) != want:
+                raise ValueError(f"{where}: variable {v!r} has dimensions {var.dimensions}, need {want}")
+            data.append(np.asarray(var[:], dtype=float))
+        return steady, data
 
     def data_files(self) -> dict[str, str]:
         return {str(self.path.resolve()): self.sha256}
