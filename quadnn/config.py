@@ -42,6 +42,7 @@ from quadnn.sensors.suite import SensorsConf
 from quadnn.stability import Assumptions
 from quadnn.trajectory import TRAJECTORIES, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind, wind_window
+from quadnn.wind.base import realise
 from quadnn.wind.dryden import SEVERITY_W20_KT
 from quadnn.wind.field import check_field
 
@@ -160,7 +161,7 @@ def _probe_wind(model: WindModel, dt: float, duration: float) -> None:
     they are read (:class:`quadnn.wind.CSVProfile`)."""
 
     try:
-        sample, _ = model.realise(dt, [np.random.default_rng(0)])  # the uniform part (fields: _probe_field)
+        sample, _ = realise(model, dt, [np.random.default_rng(0)])  # the uniform part (fields: _probe_field)
         k_max = min(max(int(round(duration / dt)), 1), PROBE_PERIODS)
         for k0 in range(0, k_max + 1, 4096):
             ts = np.arange(k0, min(k0 + 4096, k_max + 1)) * dt
@@ -188,10 +189,10 @@ def _probe_field(model: WindModel, dt: float, duration: float, trajectory: Calla
     value that is misshapen, non-finite (a tabulated field's grid the reference leaves) or outside
     the FMU's wind bound is a ConfigError naming the time, the point and the value, before anything
     flies."""
-    if model.uniform:
+    if getattr(model, "uniform", True):
         return
     try:
-        _, field = model.realise(dt, [np.random.default_rng(0)])
+        _, field = realise(model, dt, [np.random.default_rng(0)])
         assert field is not None
         hubs = rotor_positions(vehicle.d_h, vehicle.d_v).numpy()
         for t in np.unique(np.round(np.linspace(0.0, duration, FIELD_PROBES) / dt)) * dt:

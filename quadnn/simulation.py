@@ -42,6 +42,7 @@ from quadnn.params import check_log_memory
 from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
 from quadnn.recorder import Recorder
+from quadnn.wind.base import realise
 from quadnn.wind.field import airframe_points, plant_wind
 
 
@@ -141,7 +142,7 @@ class Flight:
         plant.diagnostics = bool(sim.log_every) or self.sensing is not None
         # the uniform part of the wind, drawn ahead, and a field over space evaluated per period at the
         # centre and the true vehicle's rotor hubs (quadnn.wind.field; None: the wind is uniform)
-        self.sampler, self.field = run.wind.realise(self.dt, [np.random.default_rng(s) for s in seeds])
+        self.sampler, self.field = realise(run.wind, self.dt, [np.random.default_rng(s) for s in seeds])
         self.wind = WindAhead(self.sampler)  # (the native loop draws windows of it ahead)
         self.hubs = rotor_positions(run.vehicle.d_h, run.vehicle.d_v).numpy()
         self.native = native  # fly one vehicle's windows in C where that applies (quadnn.native_loop)

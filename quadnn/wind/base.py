@@ -151,6 +151,16 @@ class Sum(WindModel):
         return with_window(sample, window)
 
 
+def realise(
+    model: WindModel, dt: float, rngs: Sequence[np.random.Generator]
+) -> tuple[WindSampler, FieldSampler | None]:
+    """``model.realise(dt, rngs)``; a model written before fields (an object with a ``sampler``
+    alone, not a :class:`WindModel`) is uniform: its sampler, no field."""
+    if isinstance(model, WindModel) or hasattr(model, "realise"):
+        return model.realise(dt, rngs)
+    return model.sampler(dt, rngs), None
+
+
 def make_wind(spec: Mapping | Sequence[Mapping] | None) -> WindModel:
     """Build from a config: ``{"kind": "constant", "velocity": [5, 0, 0]}``, or a list of such (summed).
 

@@ -20,7 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from quadnn import layout
-from quadnn.wind.base import FieldSampler, WindModel, WindSampler
+from quadnn.wind.base import FieldSampler, WindModel, WindSampler, realise
 
 #: points per vehicle: the centre of mass, then the hubs of rotors 1..4
 N_POINTS = 5
@@ -47,13 +47,13 @@ class CentreOnly(WindModel):
 
     def __init__(self, model: WindModel) -> None:
         self.model = model
-        self.uniform = model.uniform
+        self.uniform = getattr(model, "uniform", True)
 
     def data_files(self) -> dict[str, str]:
         return self.model.data_files()
 
     def realise(self, dt: float, rngs: Sequence[np.random.Generator]) -> tuple[WindSampler, FieldSampler | None]:
-        uniform, field = self.model.realise(dt, rngs)
+        uniform, field = realise(self.model, dt, rngs)
         if field is None:
             return uniform, None
         inner = field
