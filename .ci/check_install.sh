@@ -24,5 +24,8 @@ ls "$QUADNN_CACHE"/fmu/*/QuadrotorWind.fmu >/dev/null
 "$BIN/quadnn-fly" sensing=outdoor sim.duration=0.5 sim.transient=0 figures=false hydra.run.dir=sensing | tail -1
 "$BIN/quadnn-fly" vehicle=paper_motors 'events=[{t: 0.5, set: {eta_3: 0.7}}]' sim.duration=1 sim.transient=0 \
     figures=false hydra.run.dir=events | tail -1
+# a wind field over the airframe (conf/wind/front.yaml, its front at the vehicle within the flight)
+"$BIN/quadnn-fly" experiment=gust_front wind.extra.0.start=0.2 sim.duration=0.5 sim.transient=0 \
+    figures=false hydra.run.dir=field | tail -1
 "$BIN/python" -m quadnn.ssp --out plant.ssp && test -s plant.ssp  # the presets composed from the package's conf
 echo "installed package: console scripts OK outside the checkout"
