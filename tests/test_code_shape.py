@@ -53,14 +53,14 @@ def test_the_numeric_slice_check_has_teeth():
 
 def test_the_project_stands_on_its_own_without_the_design_notes_beside_it():
     # a clone has no ../shared/: every reference to the model goes to docs/model.md, which has the
-    # sections that code and tests cite ("docs/model.md section N", N = 1..8)
+    # sections that code and tests cite ("docs/model.md section N", N = 1..11)
     root = PKG.parent
     files = [p for ext in ("py", "c", "h", "md", "yaml") for d in ("quadnn", "fmu", "tests", "conf", "experiments",
              "benchmarks", "docs") for p in (root / d).rglob(f"*.{ext}")] + [root / "README.md"]  # fmt: skip
     outside = [str(p.relative_to(root)) for p in files if "shared/" + "DESIGN" in p.read_text(errors="replace")]
     assert outside == []
     model = (root / "docs" / "model.md").read_text()
-    cited = {int(n) for p in files for n in re.findall(r"docs/model\.md section (\d)", p.read_text())}
+    cited = {int(n) for p in files for n in re.findall(r"docs/model\.md section (\d+)", p.read_text())}
     assert cited and all(f"\n## {n}. " in model for n in cited)
 
 
