@@ -65,16 +65,9 @@ class WindModel:
         raise NotImplementedError
 
     def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
-        """Start one realisation of the field per vehicle (``uniform = False`` models). A uniform
-        model's field is its sampler's wind at every point (for evaluating it as a field; the loop
-        draws uniform models ahead instead: a sampler is a stream, one call per period)."""
-        sample = self.sampler(dt, rngs)
-
-        def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
-            w = np.asarray(sample(t))[slice(None) if rows is None else rows]
-            return np.broadcast_to(w[:, None, :], points.shape).copy()
-
-        return at
+        """Start one realisation of the field per vehicle (``uniform = False`` models; a uniform
+        model has its :meth:`sampler` instead, drawn ahead by the loop)."""
+        raise NotImplementedError(f"{type(self).__name__} is uniform: it has a sampler, not a field")
 
     def realise(self, dt: float, rngs: Sequence[np.random.Generator]) -> tuple[WindSampler, FieldSampler | None]:
         """The uniform part (drawn ahead) and the spatial part (``None``: there is none) of one

@@ -15,6 +15,7 @@ hub moves by ``|v| dt`` (2 cm at 10 m/s), far below the scales of the fields her
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -24,6 +25,23 @@ from quadnn.wind.base import FieldSampler, WindModel, WindSampler, realise
 
 #: points per vehicle: the centre of mass, then the hubs of rotors 1..4
 N_POINTS = 5
+
+
+def number(name: str, v: float, above: float | None = None) -> float:
+    """``v`` as a float, or a ValueError naming ``name``: not a finite number, or not ``> above``."""
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ValueError(f"{name} = {v!r}: must be a finite number")
+    if above is not None and not v > above:
+        raise ValueError(f"{name} = {v!r}: must be > {above:g}")
+    return float(v)
+
+
+def vector(name: str, v: Sequence[float]) -> np.ndarray:
+    """``v`` as a finite 3-vector, or a ValueError naming ``name``."""
+    a = np.asarray(v, dtype=float)
+    if a.shape != (3,) or not np.isfinite(a).all():
+        raise ValueError(f"{name} = {v!r}: need a finite 3-vector")
+    return a
 
 
 class SpatialField(WindModel):

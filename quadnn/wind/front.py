@@ -17,28 +17,12 @@ length ``length`` m (MIL-F-8785C's ``d_m``).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
 
 from quadnn.wind.base import register
-from quadnn.wind.field import SpatialField
-
-
-def _vector(name: str, v: Sequence[float]) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    if a.shape != (3,) or not np.isfinite(a).all():
-        raise ValueError(f"{name} = {v!r}: need a finite 3-vector")
-    return a
-
-
-def _number(name: str, v: float, low: float | None = None) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        raise ValueError(f"{name} = {v!r}: must be a finite number")
-    if low is not None and not v > low:
-        raise ValueError(f"{name} = {v!r}: must be > {low:g}")
-    return float(v)
+from quadnn.wind.field import SpatialField, number, vector
 
 
 @register("gust_front")
@@ -56,18 +40,18 @@ class GustFront(SpatialField):
         pulse: bool = False,
         hold: float = 0.0,
     ) -> None:
-        self.amplitude = _vector("gust_front amplitude", amplitude)
-        self.speed = _number("gust_front speed", speed, 0.0)  # zero: a front that never arrives
-        n = _vector("gust_front travel", travel)
+        self.amplitude = vector("gust_front amplitude", amplitude)
+        self.speed = number("gust_front speed", speed, 0.0)  # zero: a front that never arrives
+        n = vector("gust_front travel", travel)
         if not np.linalg.norm(n) > 0:
             raise ValueError(f"gust_front travel = {travel!r}: must be a nonzero direction")
         self.travel = n / np.linalg.norm(n)
-        self.start = _number("gust_front start", start)
-        self.length = _number("gust_front length", length, 0.0)
+        self.start = number("gust_front start", start)
+        self.length = number("gust_front length", length, 0.0)
         if not isinstance(pulse, bool):
             raise ValueError(f"gust_front pulse = {pulse!r}: must be true or false")
         self.pulse = pulse
-        self.hold = _number("gust_front hold", hold)
+        self.hold = number("gust_front hold", hold)
         if self.hold < 0:
             raise ValueError(f"gust_front hold = {hold!r} m: must be >= 0")
 

@@ -44,16 +44,10 @@ import torch
 from scipy.special import betainc, betaincinv
 
 from quadnn.wind.base import FieldSampler, register
-from quadnn.wind.field import SpatialField
+from quadnn.wind.field import SpatialField, number, vector
 
 #: ``p`` of the energy spectrum and ``l / L`` per spectrum (module docstring)
 SPECTRA = {"dryden": (3.0, 1.0), "von_karman": (17.0 / 6.0, 1.339)}
-
-
-def _number(name: str, v: float, low: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or not v > low:
-        raise ValueError(f"{name} = {v!r}: must be a finite number > {low:g}")
-    return float(v)
 
 
 @register("frozen_turbulence")
@@ -75,13 +69,11 @@ class FrozenTurbulence(SpatialField):
             raise ValueError(f"frozen_turbulence spectrum = {spectrum!r}: allowed {sorted(SPECTRA)}")
         if isinstance(modes, bool) or not isinstance(modes, int) or not 1 <= modes <= 4096:
             raise ValueError(f"frozen_turbulence modes = {modes!r}: must be an integer in [1, 4096]")
-        a = np.asarray(advection, dtype=float)
-        if a.shape != (3,) or not np.isfinite(a).all():
-            raise ValueError(f"frozen_turbulence advection = {advection!r}: need a finite 3-vector (m/s)")
-        self.sigma = _number("frozen_turbulence sigma", sigma, 0.0)
-        self.length = _number("frozen_turbulence length", length, 0.0)
+        a = vector("frozen_turbulence advection", advection)  # m/s
+        self.sigma = number("frozen_turbulence sigma", sigma, 0.0)
+        self.length = number("frozen_turbulence length", length, 0.0)
         self.spectrum, self.modes, self.advection = spectrum, modes, a
-        self.min_wavelength = _number("frozen_turbulence min_wavelength", min_wavelength, 0.0)
+        self.min_wavelength = number("frozen_turbulence min_wavelength", min_wavelength, 0.0)
         p, ratio = SPECTRA[spectrum]
         kappa_max = 2.0 * math.pi * ratio * self.length / self.min_wavelength
         self._x_max = kappa_max**2 / (1.0 + kappa_max**2)  # the cut, in the Beta variable

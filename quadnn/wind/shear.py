@@ -21,16 +21,10 @@ import math
 import numpy as np
 
 from quadnn.wind.base import register
-from quadnn.wind.field import SpatialField
+from quadnn.wind.field import SpatialField, number
 
 FT = 0.3048  # m
 PROFILES = ("log", "power")
-
-
-def _positive(name: str, v: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
-    return float(v)
 
 
 @register("shear")
@@ -53,8 +47,8 @@ class Shear(SpatialField):
         if isinstance(u_ref, bool) or not isinstance(u_ref, int | float) or not abs(u_ref) <= 100:
             raise ValueError(f"shear u_ref = {u_ref!r} m/s: must be a finite number in [-100, 100]")
         self.u_ref, self.profile = float(u_ref), profile
-        self.h_ref, self.z0 = _positive("shear h_ref", h_ref), _positive("shear z0", z0)
-        self.exponent = _positive("shear exponent", exponent)
+        self.h_ref, self.z0 = number("shear h_ref", h_ref, 0.0), number("shear z0", z0, 0.0)
+        self.exponent = number("shear exponent", exponent, 0.0)
         if profile == "log" and not self.h_ref > self.z0:
             raise ValueError(f"shear h_ref = {h_ref!r} m: must be above z0 = {z0!r} m")
         if not (isinstance(h_origin, int | float) and math.isfinite(h_origin)):
