@@ -13,15 +13,13 @@ against time, seed 0). The README's table and docs/rotor_fault.png come from thi
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from scan import seeded_run_args
 
 from quadnn.config import build, compose_config
 from quadnn.results import write_atomic
@@ -46,23 +44,17 @@ def rmse(ts: pd.DataFrame, lo: float, hi: float) -> float:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default="results/rotor_fault")
-    ap.add_argument("--duration", type=float, default=25.0)
-    ap.add_argument("--seeds", default="0,1,2")
-    args = ap.parse_args()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out, duration, seeds = seeded_run_args("results/rotor_fault")
     rows, series = [], {}
-    first = int(args.seeds.split(",")[0])
+    first = seeds[0]
     for controller in ("geometric", "adaptive"):
-        for seed in map(int, args.seeds.split(",")):
-            faulty = fly(run_of(controller, seed, args.duration), progress=True)
-            healthy = fly(run_of(controller, seed, args.duration, fault=False), progress=True)
+        for seed in seeds:
+            faulty = fly(run_of(controller, seed, duration), progress=True)
+            healthy = fly(run_of(controller, seed, duration, fault=False), progress=True)
             ts, ts0 = faulty.timeseries, healthy.timeseries
             rows.append({"controller": controller, "seed": seed, "status": faulty.summary["status"].iloc[0],
-                         "rmse_before": rmse(ts, 5.0, T_FAULT), "rmse_after": rmse(ts, T_FAULT, args.duration),
-                         "rmse_after_no_fault": rmse(ts0, T_FAULT, args.duration)})  # fmt: skip
+                         "rmse_before": rmse(ts, 5.0, T_FAULT), "rmse_after": rmse(ts, T_FAULT, duration),
+                         "rmse_after_no_fault": rmse(ts0, T_FAULT, duration)})  # fmt: skip
             if seed == first:
                 series[controller] = (ts, ts0)
     table = pd.DataFrame(rows)

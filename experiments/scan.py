@@ -1,4 +1,5 @@
-"""One row of the scan tables of docs/choices.md (gain_scan.py, option_scan.py).
+"""One row of the scan tables of docs/choices.md (gain_scan.py, option_scan.py), and the command
+line the realism experiments share (sensing.py, rotor_fault.py, wind_field.py).
 
 The paper scenario (figure-eight, light turbulence, cross gust, 25 s), compiled backend, three
 turbulence seeds flown as one batch per cell: the mean position RMSE after 5 s at 4, 8 and 12 m/s,
@@ -10,6 +11,7 @@ from __future__ import annotations
 import argparse
 import itertools
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
@@ -27,6 +29,19 @@ def gain_grid(doc: str, gamma_w: str, kappa: str) -> Iterator[tuple[float, float
     ap.add_argument("--kappa", default=kappa)
     args = ap.parse_args()
     return itertools.product(map(float, args.gamma_w.split(",")), map(float, args.kappa.split(",")))
+
+
+def seeded_run_args(out: str) -> tuple[Path, float, list[int]]:
+    """``--out`` (created; default ``out``), ``--duration`` s (25) and ``--seeds`` (``0,1,2``) of an
+    experiment script: ``(out, duration, seeds)``."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default=out)
+    ap.add_argument("--duration", type=float, default=25.0)
+    ap.add_argument("--seeds", default="0,1,2")
+    args = ap.parse_args()
+    path = Path(args.out)
+    path.mkdir(parents=True, exist_ok=True)
+    return path, args.duration, [int(s) for s in args.seeds.split(",")]
 
 
 def header(label: str) -> str:

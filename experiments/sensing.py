@@ -15,7 +15,6 @@ docs/sensing.png come from this command.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import matplotlib
@@ -24,6 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from scan import seeded_run_args
 
 from quadnn.config import build, compose_config
 from quadnn.results import write_atomic
@@ -67,18 +67,11 @@ def figure(ts: pd.DataFrame, path: Path) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default="results/sensing")
-    ap.add_argument("--duration", type=float, default=25.0)
-    ap.add_argument("--seeds", default="0,1,2")
-    args = ap.parse_args()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    seeds = [int(s) for s in args.seeds.split(",")]
+    out, duration, seeds = seeded_run_args("results/sensing")
     rows = []
     for sensing in PRESETS:
         for controller in CONTROLLERS:
-            res = fly(run_of(sensing, controller, args.duration, seeds[0]), batch=len(seeds), seeds=seeds,
+            res = fly(run_of(sensing, controller, duration, seeds[0]), batch=len(seeds), seeds=seeds,
                       progress=True)  # fmt: skip
             rows.append(res.summary.assign(sensing=sensing, controller=controller))
             if sensing == "outdoor" and controller == "adaptive":

@@ -16,7 +16,6 @@ docs/wind_field.png come from this command.
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 from pathlib import Path
 
@@ -26,6 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from scan import seeded_run_args
 
 from quadnn.config import build, compose_config
 from quadnn.results import write_atomic
@@ -80,18 +80,11 @@ def figure(paths: dict[str, pd.DataFrame], path: Path) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default="results/wind_field")
-    ap.add_argument("--duration", type=float, default=25.0)
-    ap.add_argument("--seeds", default="0,1,2")
-    args = ap.parse_args()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    seeds = [int(s) for s in args.seeds.split(",")]
+    out, duration, seeds = seeded_run_args("results/wind_field")
     rows, paths = [], {}
     for scenario in SCENARIOS:
         for controller in CONTROLLERS:
-            run = run_of(scenario, controller, args.duration, seeds[0])
+            run = run_of(scenario, controller, duration, seeds[0])
             for variant, wind in (("field", run.wind), ("centre only", CentreOnly(run.wind))):
                 res = fly(dataclasses.replace(run, wind=wind), batch=len(seeds), seeds=seeds, progress=True)
                 d2 = [_delta2(g, run.sim.transient) for _, g in res.timeseries.groupby("vehicle")]
