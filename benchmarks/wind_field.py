@@ -5,7 +5,7 @@
 Per vehicle-step time of the paper scenario on the compiled backend, without time series, for
 ``--batches`` vehicles: the paper's uniform wind in the C loop (today's fast path), the same in the
 Python loop (``native=False``: what a field flies in), and the paper's mean wind plus a
-boundary-layer shear and frozen von Karman turbulence (64 modes) as fields, run in turn A B C A
+boundary-layer shear and frozen von Karman turbulence (32 modes, the default) as fields, run in turn A B C A
 B C ... so that drift falls on all alike; medians of ``--repeat`` rounds and the ratio to the
 uniform C loop (min, median, max). docs/speed.md quotes it.
 """

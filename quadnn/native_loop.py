@@ -26,10 +26,7 @@ The C source is compiled on first use with the system's gcc into the per-user ca
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import os
-import shutil
-import subprocess
 import sys
 import zipfile
 from pathlib import Path
@@ -38,7 +35,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import torch
 
-from quadnn import cache, layout
+from quadnn import cache, clib, layout
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
 from quadnn.wind import wind_window
@@ -47,7 +44,6 @@ from quadnn.wind.field import N_POINTS
 if TYPE_CHECKING:
     from quadnn.simulation import Flight
 
-SOURCE = Path(__file__).resolve().parent / "csrc" / "loop1.c"
 CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-ffp-contract=off", "-D_POSIX_C_SOURCE=200809L"]
 MAX_DIM = 8  # QN_MAX_DIM in loop1.c
 #: periods per window at most: the reference and wind of a window are computed at once
@@ -65,27 +61,10 @@ def library() -> ctypes.CDLL:
     global _LIB
     if _LIB is not None:
         return _LIB
-    src = SOURCE.read_bytes()
-    key = hashlib.sha256(src + repr(CFLAGS).encode() + os.uname().machine.encode()).hexdigest()[:16]
-    path = cache.private_dir("native") / f"loop1-{key}.so"
-    with locked(path.parent / f".{path.stem}.lock"):
-        if not cache.verified(path):
-            gcc = shutil.which(os.environ.get("CC", "gcc"))
-            if gcc is None:
-                raise NativeLoopUnavailableError("gcc not found")
-            tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.so")
-            try:
-                subprocess.run([gcc, *CFLAGS, str(SOURCE), "-o", str(tmp), "-ldl", "-lm"], check=True,
-                               capture_output=True)  # fmt: skip
-            except subprocess.CalledProcessError as exc:
-                tmp.unlink(missing_ok=True)
-                raise NativeLoopUnavailableError(
-                    f"compiling {SOURCE.name} failed: {exc.stderr.decode()[-400:]}"
-                ) from exc
-            os.replace(tmp, path)
-            cache.record(path)
-    with cache.trusted(path, keep=True) as verified_path:  # dlopen reads the file that was checked
-        lib = ctypes.CDLL(verified_path)
+    try:
+        lib = clib.load("loop1", CFLAGS, ("-ldl", "-lm"))
+    except clib.CompileError as exc:
+        raise NativeLoopUnavailableError(str(exc)) from exc
     lib.qn_model_open.restype = ctypes.c_void_p
     lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_int64, ctypes.c_void_p,
                                   ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int64,

@@ -16,6 +16,7 @@ from quadnn.params import ConfigError, SimParams
 from quadnn.simulation import fly
 from quadnn.wind import WIND_MODELS, Constant, FrozenTurbulence, GustFront, Shear, SpatialField, TabulatedField
 from quadnn.wind.field import airframe_points, plant_wind
+from quadnn.wind.frozen import kernel_cos
 
 P = ref.Params()
 HUBS = P.rotors  # (4, 3) m, body: the default vehicle's rotor positions (docs/model.md section 1)
@@ -188,6 +189,29 @@ def test_frozen_turbulence_is_divergence_free_and_the_same_vehicle_by_vehicle():
     np.testing.assert_allclose((a * k).sum(-1), 0.0, atol=1e-12)
     np.testing.assert_allclose((a**2).sum(-1), 6 * 2.0**2 / model.modes, rtol=1e-12)  # |a_m|^2 = 6 sigma^2 / M
     assert (2 * np.pi / np.linalg.norm(k, axis=1)).min() >= 0.3 * (1 - 1e-12)  # the cut at min_wavelength
+
+
+def test_frozen_turbulence_kernel_is_the_mode_sum_to_rounding():
+    # csrc/modes.c against the definition summed by numpy (np.cos, float64): the kernel's own cosine
+    # is within 2e-14 of numpy's for phases up to 1e6 rad (its polynomial's fit error is 7e-15, the
+    # reduction exact for |n| < 2^21), so a 64-mode sum of amplitude <= 0.6 m/s is within 1e-12 m/s
+    theta = np.concatenate([np.linspace(-20.0, 20.0, 40001), np.random.default_rng(3).uniform(-1e6, 1e6, 40000)])
+    np.testing.assert_allclose(kernel_cos(theta), np.cos(theta), rtol=0, atol=2e-14)
+    model = FrozenTurbulence(sigma=1.0, length=3.0, modes=64, advection=[6.0, -2.0, 0.5])
+    rngs = [np.random.default_rng([5, i]) for i in range(70)]  # 70 > the kernel's block of 64 vehicles
+    field = model.field(0.01, rngs)
+    k, a, phi = model.draw_all([np.random.default_rng([5, i]) for i in range(70)])
+    pts = np.random.default_rng(4).normal(size=(70, 5, 3)) * 0.3 + [40.0, 0.0, -2.0]
+    for t in (0.0, 7.3, 400.0):  # 400 s: phases of ~1e5 rad
+        y = pts - model.advection * t
+        theta = np.einsum("bpi,bmi->bpm", y, k) + phi[:, None, :]
+        ref = (np.cos(theta)[..., None] * a[:, None]).sum(2)
+        # beyond the cosine's 2e-14, the phases themselves round differently (another order of the
+        # products): a few ulp of the largest phase, times the 64 amplitudes of <= 0.31 m/s
+        ulp = np.spacing(np.abs(theta).max())
+        np.testing.assert_allclose(field(t, pts), ref, rtol=0, atol=1e-12 + 4 * ulp * 64 * 0.31)
+    with pytest.raises(ValueError, match=r"points of shape \(70, 9, 3\)"):
+        field(0.0, np.zeros((70, 9, 3)))
 
 
 # ---------------------------------------------------------------- tabulated fields

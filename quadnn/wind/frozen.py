@@ -36,13 +36,15 @@ single divergence-free field has; ``wind.turbulence`` (``quadnn.wind.dryden``) k
 
 from __future__ import annotations
 
+import ctypes
+import functools
 import math
 from collections.abc import Sequence
 
 import numpy as np
-import torch
 from scipy.special import betainc, betaincinv
 
+from quadnn import clib
 from quadnn.wind.base import FieldSampler, register
 from quadnn.wind.field import SpatialField, number, vector
 
@@ -103,27 +105,57 @@ class FrozenTurbulence(SpatialField):
         return k, a, phi
 
     def field(self, dt: float, rngs: Sequence[np.random.Generator]) -> FieldSampler:
-        # per vehicle: k (B, 3, 1, M) by component, a (B, 1, 3, M), phi (B, 1, M); in torch (a vectorised
-        # cos, ~5x numpy's) with elementwise products and a sum over the modes, never a batched matmul,
-        # whose rounding depends on the batch: each vehicle's wind is the same in any batch or chunk
-        k, a, phi = (torch.from_numpy(z) for z in self.draw_all(rngs))
-        k = k.permute(0, 2, 1).unsqueeze(2).contiguous()
-        k32, a32 = k.float(), a.transpose(1, 2).unsqueeze(1).float().contiguous()
-        phi = phi.unsqueeze(1)
-
-        def phase(start: torch.Tensor, air: torch.Tensor, kr: torch.Tensor) -> torch.Tensor:
-            """``start + k . air`` for positions ``air (n, P, 3)``: ``(n, P, M)``, by torch's fused multiply-adds."""
-            out = torch.addcmul(start, air[..., 0:1], kr[:, 0])
-            return out.addcmul_(air[..., 1:2], kr[:, 1]).addcmul_(air[..., 2:3], kr[:, 2])
+        # mode-major, the vehicles last: k (M, 3, B), a (M, 3, B), phi (M, B), summed by csrc/modes.c
+        # (each vehicle alone: its wind is the same in any batch or chunk)
+        k, a, phi = self.draw_all(rngs)
+        modes = Modes(k.transpose(1, 2, 0), a.transpose(1, 2, 0), phi.T, self.advection)
 
         def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
-            r = slice(None) if rows is None else rows
-            air = torch.from_numpy(np.ascontiguousarray(points - self.advection * t))  # in the air mass, (n, P, 3)
-            # the phase at the first point in float64, reduced mod 2 pi (far along the path it is 1e4 rad
-            # and more); each point's offset from it (|k . dy| <= k_max x the airframe), the cosines
-            # and their sum in float32: 2x faster, the wind to ~1e-6 of sigma (um/s)
-            base = phase(phi[r], air[:, :1], k[r]).remainder_(2.0 * math.pi).float()  # (n, 1, M)
-            theta = phase(base, (air - air[:, :1]).float(), k32[r])  # (n, P, M)
-            return (theta.cos_().unsqueeze(2) * a32[r]).sum(-1).double().numpy()  # (n, P, 3)
+            return modes.at(t, points, rows)
 
         return at
+
+
+class Modes:
+    """Fourier modes of ``B`` vehicles, ``sum_m a_m cos(k_m . (x - advection t) + phi_m)``, summed by
+    csrc/modes.c (double precision, each vehicle alone): ``k (M, 3, B)`` 1/m, ``a (M, 3, B)`` m/s,
+    ``phi (M, B)`` rad, ``advection (3,)`` m/s."""
+
+    def __init__(self, k: np.ndarray, a: np.ndarray, phi: np.ndarray, advection: np.ndarray) -> None:
+        self.k, self.a, self.phi = (np.ascontiguousarray(z, dtype=float) for z in (k, a, phi))
+        self.advection = np.ascontiguousarray(advection, dtype=float)
+        self.M, self.B = self.phi.shape
+        if self.k.shape != (self.M, 3, self.B) or self.a.shape != self.k.shape:
+            raise ValueError(f"modes of shapes {self.k.shape}, {self.a.shape}, {self.phi.shape}")
+
+    def at(self, t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
+        """The sum at ``points (n, P, 3)`` m of vehicles ``rows`` (all: ``None``): ``(n, P, 3)`` m/s."""
+        s0, stop, _ = (rows or slice(None)).indices(self.B)
+        n, x = stop - s0, np.ascontiguousarray(points, dtype=float)
+        if x.ndim != 3 or x.shape[0] != n or x.shape[2] != 3 or not 1 <= x.shape[1] <= 8:
+            raise ValueError(f"points of shape {x.shape} for {n} vehicles (need ({n}, P <= 8, 3))")
+        out = np.empty_like(x)
+        ptr, f = ctypes.c_void_p, 8  # bytes per double: the chunk's first vehicle
+        rc = _modes().qn_modes(n, self.M, x.shape[1], self.B, ptr(self.k.ctypes.data + f * s0),
+                               ptr(self.a.ctypes.data + f * s0), ptr(self.phi.ctypes.data + f * s0),
+                               ptr(self.advection.ctypes.data), ctypes.c_double(t), ptr(x.ctypes.data),
+                               ptr(out.ctypes.data))  # fmt: skip
+        assert rc == 0
+        return out
+
+
+def kernel_cos(theta: np.ndarray) -> np.ndarray:
+    """csrc/modes.c's cosine, elementwise (for its test)."""
+    th = np.ascontiguousarray(theta, dtype=float)
+    out = np.empty_like(th)
+    _modes().qn_cos_n(th.size, ctypes.c_void_p(th.ctypes.data), ctypes.c_void_p(out.ctypes.data))
+    return out
+
+
+@functools.cache
+def _modes() -> ctypes.CDLL:
+    lib = clib.load("modes", ["-O3", "-fPIC", "-shared", "-std=c99", "-ffp-contract=off"])
+    lib.qn_modes.restype = ctypes.c_int
+    lib.qn_modes.argtypes = [ctypes.c_int64] * 4 + [ctypes.c_void_p] * 4 + [ctypes.c_double] + [ctypes.c_void_p] * 2
+    lib.qn_cos_n.argtypes = [ctypes.c_int64, ctypes.c_void_p, ctypes.c_void_p]
+    return lib
