@@ -15,6 +15,7 @@ defaults:
   - estimator: truth      # conf/estimator/: truth | complementary | ekf
   - _self_
   - sensing: null        # conf/sensing/: ideal | indoor | outdoor (sensors, estimator and delay together)
+  - tunnel: null         # conf/tunnel/: the wind conditions of experiment=neural_fly
   - variant: null      # conf/variant/: a controller with its networks by one name (experiment=compare)
   - experiment: null   # presets in conf/experiment/, applied last
   - override hydra/launcher: local   # conf/hydra/launcher/: local (joblib), slurm (submitit)

@@ -19,7 +19,8 @@ _PREFIX = [
 ]  # fmt: skip
 _EXACT = {
     "t": "s", "Psi": "1", "f": "N", "saturated": "1", "yaw_given_up": "N.m",
-    "rmse_ex": "m", "max_ex": "m", "rmse_eR": "1", "max_eR": "1", "rmse_ex_all": "m", "saturation_share": "1",
+    "rmse_ex": "m", "mean_ex": "m", "max_ex": "m", "rmse_eR": "1", "max_eR": "1", "rmse_ex_all": "m",
+    "saturation_share": "1",
     "t_end": "s", "real_time_factor": "1", "build_time": "s", "wall_time": "s",
     "sim.duration": "s", "sim.rate": "Hz", "sim.dt_internal": "s", "sim.transient": "s",
     "sim.max_position_error": "m", "sim.x0_offset": "m", "sim.max_log_gb": "GB",
@@ -34,6 +35,7 @@ _DESCRIPTIONS = {
     "inputs_digest": "digest of the plug-in sources and data files in the job's identity",
     "outputs": "the files the job wrote, as verified on resume and by quadnn-collect",
     "rmse_ex": "RMS of the position error |x - x_d| over t >= sim.transient (the transient excluded)",
+    "mean_ex": "mean position error |x - x_d| over t >= sim.transient (the metric of Neural-Fly's flights)",
     "max_ex": "largest position error |x - x_d| over t >= sim.transient",
     "rmse_eR": "RMS of the attitude error |e_R| over t >= sim.transient",
     "max_eR": "largest attitude error |e_R| over t >= sim.transient",

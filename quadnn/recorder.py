@@ -105,6 +105,7 @@ class Recorder:
         steps_flown = np.maximum(np.round(t_end * rate), 1)
         cols = {
             "rmse_ex": np.sqrt(acc["ex2"] / n),
+            "mean_ex": acc["ex1"] / n,
             "max_ex": acc["exmax"],
             "rmse_eR": np.sqrt(acc["eR2"] / n),
             "max_eR": acc["eRmax"],
@@ -114,12 +115,13 @@ class Recorder:
         cols.update({f"final_{c}": self.final_norms[:, j] for j, c in enumerate(self.norm_columns)})
         none_after = acc["n"] == 0  # stopped before the transient ended: no "after transient" metrics
         cols["rmse_ex"] = np.where(none_after, np.nan, cols["rmse_ex"])
+        cols["mean_ex"] = np.where(none_after, np.nan, cols["mean_ex"])
         cols["rmse_eR"] = np.where(none_after, np.nan, cols["rmse_eR"])
         return cols
 
 
 class OnlineMetrics:
-    """Per-vehicle sums for the summary: ``|e_x|^2`` (all steps and after the transient), ``|e_R|^2``,
+    """Per-vehicle sums for the summary: ``|e_x|`` and ``|e_x|^2`` (all steps and after the transient), ``|e_R|^2``,
     maxima, saturated steps, counted while the vehicle is alive.
 
     Each period writes one row of a small history; every ``chunk`` periods the rows are reduced
@@ -129,7 +131,7 @@ class OnlineMetrics:
     def __init__(self, B: int, k_transient: int, chunk: int = 256) -> None:
         self.h = np.zeros((chunk, 4, B))  # |e_x|, |e_R|, saturated, alive
         self.j, self.k0, self.k_tr = 0, 0, k_transient
-        self.acc = {k: np.zeros(B) for k in ("ex2", "ex2_all", "eR2", "exmax", "eRmax", "sat", "n")}
+        self.acc = {k: np.zeros(B) for k in ("ex1", "ex2", "ex2_all", "eR2", "exmax", "eRmax", "sat", "n")}
 
     def add(self, ex_n: np.ndarray, eR_n: np.ndarray, sat: np.ndarray, alive: np.ndarray) -> None:
         h = self.h[self.j]
@@ -145,6 +147,7 @@ class OnlineMetrics:
         ex, eR = h[:, 0], h[:, 1]
         acc["ex2_all"] += np.where(alive, ex * ex, 0.0).sum(0)
         acc["sat"] += np.where(alive, h[:, 2], 0.0).sum(0)
+        acc["ex1"] += np.where(after, ex, 0.0).sum(0)
         acc["ex2"] += np.where(after, ex * ex, 0.0).sum(0)
         acc["eR2"] += np.where(after, eR * eR, 0.0).sum(0)
         if self.j:

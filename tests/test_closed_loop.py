@@ -46,6 +46,21 @@ def test_converges_within_1cm_when_the_plant_equals_the_model(controller):
     assert res.summary.max_ex.iloc[0] < 0.01
 
 
+def test_the_summary_metrics_are_the_logged_errors_reduced():
+    # rmse_ex and mean_ex (the metric of Neural-Fly's flights) from the online sums equal the same
+    # reductions of the logged |x - x_d| over t >= sim.transient (to rounding: another summation order)
+    sim = SimParams(duration=2.0, transient=0.5, x0_offset=(0.1, 0.0, 0.0))
+    run = make_run("geometric", wind=make_wind(None), sim=sim)
+    res = fly(run)
+    ts = res.timeseries
+    # periods k with t_k in [0.5, 2): the log's last row is the state after the last period, in no metric
+    ex = _ex_norm(ts[(ts.t >= 0.5 - 1e-9) & (ts.t < 2.0 - 1e-9)]).to_numpy()
+    assert 0.01 < ex.mean() < 0.1  # the offset is still being taken out: a value that tells the two apart
+    np.testing.assert_allclose(res.summary.mean_ex.iloc[0], ex.mean(), rtol=1e-12)
+    np.testing.assert_allclose(res.summary.rmse_ex.iloc[0], np.sqrt((ex**2).mean()), rtol=1e-12)
+    np.testing.assert_allclose(res.summary.max_ex.iloc[0], ex.max(), rtol=1e-12)
+
+
 def test_a_batch_of_16_vehicles_equals_16_single_runs():
     rng = np.random.default_rng(0)
     sizes = torch.from_numpy(rng.uniform(0.5, 2.0, size=(16, 3)))
