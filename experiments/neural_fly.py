@@ -14,8 +14,6 @@ controller, the seeds' range as bars; docs/neural_fly.png is a copy).
 from __future__ import annotations
 
 import argparse
-import subprocess
-import sys
 from pathlib import Path
 
 import matplotlib
@@ -23,25 +21,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
+from scan import hydra_sweep
 
 from quadnn.results import write_atomic
-from quadnn.sweep import collect
 
-HERE = Path(__file__).resolve().parent
 #: conf/tunnel/ options in the order of the paper's conditions, and their labels
 WINDS = {"v0": "0", "v4_2": "4.2", "v8_5": "8.5", "v12_1": "12.1", "v8_5_sin": "8.5 + 2.4 sin t"}
 VARIANTS = ("geometric", "geometric_integral", "l1", "adaptive_mlp", "adaptive_deep", "adaptive_rbf",
             "adaptive_linear")  # fmt: skip
-
-
-def sweep(out: Path, seeds: int, workers: int) -> pd.DataFrame:
-    """The sweep through the real Hydra app (resumed if ``out/sweep`` holds it), collected."""
-    cmd = [sys.executable, str(HERE / "fly.py"), "--allow-failed", "-m", "experiment=neural_fly",
-           f"sim.seed=range(0,{seeds})", f"hydra.sweep.dir={out / 'sweep'}",
-           f"hydra.launcher.n_jobs={workers}"]  # fmt: skip
-    print("running:", " ".join(cmd[1:]), flush=True)
-    subprocess.run(cmd, check=True)
-    return collect(out / "sweep")
 
 
 def cell(g: pd.DataFrame) -> str:
@@ -77,7 +64,7 @@ def main() -> None:
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    df = sweep(out, args.seeds, args.workers)
+    df = hydra_sweep("neural_fly", out, args.workers, f"sim.seed=range(0,{args.seeds})")
     write_atomic(df, out / "neural_fly.parquet")
     figure(df, out / "neural_fly.png")
     print("\nmean position error over t >= 5 s, cm: median (range) over seeds / EKF position RMSE, cm")

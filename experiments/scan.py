@@ -1,5 +1,6 @@
 """One row of the scan tables of docs/choices.md (gain_scan.py, option_scan.py), and the command
-line the realism experiments share (sensing.py, rotor_fault.py, wind_field.py).
+line the realism experiments share (sensing.py, rotor_fault.py, wind_field.py), and the Hydra
+sweep the benchmark experiments run (compare.py, neural_fly.py).
 
 The paper scenario (figure-eight, light turbulence, cross gust, 25 s), compiled backend, three
 turbulence seeds flown as one batch per cell: the mean position RMSE after 5 s at 4, 8 and 12 m/s,
@@ -10,6 +11,8 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -17,6 +20,7 @@ from typing import Any
 from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
 from quadnn.params import SimParams
 from quadnn.simulation import fly
+from quadnn.sweep import collect
 
 SPEEDS = (4.0, 8.0, 12.0)
 
@@ -58,3 +62,14 @@ def row(label: str, **parts: Any) -> str:
         s = fly(build(cfg), batch=3, seeds=[0, 1, 2]).summary
         cells.append(f"{s.rmse_ex.mean():.3f}" if (s.status == "ok").all() else "div")
     return f"| {label} | " + " | ".join(cells) + " |"
+
+
+def hydra_sweep(experiment: str, out: Path, workers: int, *overrides: str):
+    """``quadnn-fly -m experiment=<experiment> <overrides>`` into ``out/sweep`` on the joblib launcher
+    with ``workers`` jobs at a time (resumed: complete jobs are skipped), collected: the results table."""
+    cmd = [sys.executable, str(Path(__file__).resolve().parent / "fly.py"), "--allow-failed", "-m",
+           f"experiment={experiment}", *overrides, f"hydra.sweep.dir={out / 'sweep'}",
+           f"hydra.launcher.n_jobs={workers}"]  # fmt: skip
+    print("running:", " ".join(cmd[1:]), flush=True)
+    subprocess.run(cmd, check=True)
+    return collect(out / "sweep")

@@ -20,7 +20,7 @@ _PREFIX = [
 _EXACT = {
     "t": "s", "Psi": "1", "f": "N", "saturated": "1", "yaw_given_up": "N.m",
     "rmse_ex": "m", "mean_ex": "m", "max_ex": "m", "rmse_eR": "1", "max_eR": "1", "rmse_ex_all": "m",
-    "saturation_share": "1",
+    "saturation_share": "1", "est_rmse_x": "m", "est_rmse_R": "1", "est_nees_mean": "1",
     "t_end": "s", "real_time_factor": "1", "build_time": "s", "wall_time": "s",
     "sim.duration": "s", "sim.rate": "Hz", "sim.dt_internal": "s", "sim.transient": "s",
     "sim.max_position_error": "m", "sim.x0_offset": "m", "sim.max_log_gb": "GB",
@@ -40,6 +40,11 @@ _DESCRIPTIONS = {
     "rmse_eR": "RMS of the attitude error |e_R| over t >= sim.transient",
     "max_eR": "largest attitude error |e_R| over t >= sim.transient",
     "rmse_ex_all": "RMS of the position error over the whole flight, transient included",
+    "est_rmse_x": "RMS of the estimator's position error over the logged rows at t >= sim.transient (NaN: "
+    "no sensing or no time series)",
+    "est_rmse_R": "RMS of the estimator's attitude error (rotation vector) over the logged rows at t >= sim.transient",
+    "est_nees_mean": "mean NEES of the estimate over the logged rows at t >= sim.transient (9 if consistent; "
+    "NaN: no covariance)",
     "saturation_share": "fraction of the control periods flown (whole flight) with a rotor at its speed limit",
     "t_end": "time the vehicle stopped (sim.duration unless it diverged or failed)",
     "real_time_factor": "simulated time / wall time of the flight loop (one-off builds excluded)",

@@ -28,9 +28,11 @@ log = logging.getLogger("quadnn")
 TIMING = [f"us_per_step_{k}" for k in ("controller", "plant", "logging", "total")]
 ROOT = Path(__file__).resolve().parent.parent
 #: the metrics every summary row has; ``final_norm_<weight><i>`` columns follow from the
-#: controller's approximators (none for the plain geometric controller)
+#: controller's approximators (none for the plain geometric controller); est_*: NaN without sensing
+#: or time series
 METRICS = ["rmse_ex", "mean_ex", "max_ex", "rmse_eR", "max_eR", "rmse_ex_all", "saturation_share", "t_end",
-           "real_time_factor", "build_time", "graph_sha256", "events_applied"]  # fmt: skip
+           "real_time_factor", "build_time", "graph_sha256", "events_applied",
+           "est_rmse_x", "est_rmse_R", "est_nees_mean"]  # fmt: skip
 
 
 def git_revision() -> str:

@@ -89,6 +89,9 @@ def test_every_variant_is_the_controller_and_networks_it_names():
     params = dict(h.sweeper.params)
     assert set(params["variant"].split(",")) == set(want) and params["trajectory"] == "figure8,helix"
     assert params["wind.speed"] == "0,4,8,12" and params["sim.seed"] == "range(0,5)"
+    assert params["sensing"] == "ideal,indoor,outdoor"  # issue 29's realism axis, on the Iris motors
+    run = qconfig.build(_compose("experiment=compare"))
+    assert (run.vehicle.tau_up, run.vehicle.tau_down) == (0.0125, 0.025)
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         h = compose("config", overrides=["experiment=ablation"], return_hydra_config=True).hydra
     params = dict(h.sweeper.params)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy import stats
 
@@ -302,3 +303,19 @@ def test_the_accelerometer_mode_measures_the_true_disturbance():
     true = ts[[f"Delta1_{i}" for i in "123"]].to_numpy()[-1]
     assert np.abs(true).max() > 1.0  # N: a disturbance worth measuring (8 m/s of gusty wind)
     np.testing.assert_allclose(D, true, rtol=0, atol=1e-9)
+
+
+def test_a_sweep_job_keeps_the_estimators_metrics(tmp_path):
+    # the job's summary row (what quadnn-collect tables gather) carries est_rmse_x, est_rmse_R and
+    # est_nees_mean as the flight computed them, not only the tracking metrics
+    from quadnn.results import run_flight
+
+    cfg = compose_config(["experiment=smoke", "sensing=indoor", "sim.duration=1", "sim.transient=0.2",
+                          "figures=false"])  # fmt: skip
+    row = run_flight(cfg, tmp_path / "job", progress=False).iloc[0]
+    assert row["status"] == "ok", row["reason"]
+    ts = pd.read_parquet(tmp_path / "job" / "timeseries.parquet")
+    ts = ts[ts["t"] >= 0.2]
+    ex = np.sqrt((ts[[f"est_ex_{i}" for i in "123"]].to_numpy() ** 2).sum(1).mean())
+    assert row["est_rmse_x"] == pytest.approx(ex, rel=1e-12) and 0 < ex < 0.003
+    assert 0 < row["est_rmse_R"] < 0.01 and row["est_nees_mean"] > 0
