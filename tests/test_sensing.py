@@ -319,3 +319,25 @@ def test_a_sweep_job_keeps_the_estimators_metrics(tmp_path):
     ex = np.sqrt((ts[[f"est_ex_{i}" for i in "123"]].to_numpy() ** 2).sum(1).mean())
     assert row["est_rmse_x"] == pytest.approx(ex, rel=1e-12) and 0 < ex < 0.003
     assert 0 < row["est_rmse_R"] < 0.01 and row["est_nees_mean"] > 0
+
+
+def test_the_noise_scale_multiplies_every_noise_and_the_filter_follows():
+    # sensors.noise_scale = k: each density, random walk, turn-on bias and sigma times k, so the EKF's
+    # process and measurement variances (tuned from the sensors) are k^2 times the unscaled ones,
+    # to rounding
+    from quadnn.estimators.ekf import EkfOptions, ErrorStateEkf
+    from quadnn.sensors.suite import SensorsConf
+
+    from omegaconf import OmegaConf
+
+    base = OmegaConf.to_object(compose_config(["sensing=indoor"]).sensors)
+    k = 3.0
+    built = {s: SensorsConf(imu=base.imu, fix=base.fix, noise_scale=s).build(500.0) for s in (1.0, k)}
+    p = {s: ErrorStateEkf(EkfOptions(sigma_bg0=1e-2, sigma_ba0=1e-1), b, 0.002).parameters() for s, b in built.items()}
+    for name in ("Q", "Rm"):
+        a, b = getattr(p[1.0], name).numpy(), getattr(p[k], name).numpy()
+        np.testing.assert_allclose(b, k**2 * a, rtol=1e-9, atol=1e-11)  # Rm has a small variance floor
+    assert built[k][1].params.position_sigma == pytest.approx(k * base.fix.position_sigma, rel=1e-15)
+    assert built[k][0].params.gyro.turn_on_bias_sigma == pytest.approx(k * base.imu.gyro.turn_on_bias_sigma)
+    with pytest.raises(ConfigError, match=r"sensors\.noise_scale = -1"):
+        SensorsConf(imu=base.imu, fix=base.fix, noise_scale=-1.0).build(500.0)

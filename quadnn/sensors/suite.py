@@ -15,15 +15,15 @@ sensor changes neither the wind nor the other sensors' noise.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 from torch import Tensor
 
-from quadnn.ranges import ConfigError, from_mapping
+from quadnn.ranges import ConfigError, check_fields, from_mapping, num
 from quadnn.sensors.fix import FixParams, FixSensor
-from quadnn.sensors.imu import ImuParams, ImuSensor
+from quadnn.sensors.imu import ImuAxis, ImuParams, ImuSensor
 from quadnn.sensors.protocol import SENSORS, Sensor, Truth
 
 #: the sensors' seed stream (``default_rng([seed, STREAM, i])``; the issue that brought them)
@@ -39,14 +39,22 @@ class SensorsConf:
     imu: ImuParams | None = None  # null: no IMU
     fix: FixParams | None = None  # null: no position/velocity fix
     extra: list[Any] = field(default_factory=list)  # plug-in sensors as {kind: <SENSORS name>, <its Params' fields>}
+    #: every noise of the IMU and the fix times this (densities, random walks, turn-on biases,
+    #: sigmas; the estimator is tuned from the scaled values): the noise axis of issue 29's margins
+    noise_scale: float = num(1.0, ge=0, le=1000)
 
     def build(self, control_rate: float, g: float = 9.81) -> list[Sensor]:
         """The sensors, validated (ConfigError naming the key): the IMU, the fix, then ``extra`` in order."""
+        check_fields(self, "sensors", skip_none=True)
         out: list[Sensor] = []
+        k = self.noise_scale
         if self.imu is not None:
-            out.append(ImuSensor(self.imu, control_rate, g, "sensors.imu"))
+            imu = replace(self.imu, gyro=_scaled(self.imu.gyro, k), accel=_scaled(self.imu.accel, k))
+            out.append(ImuSensor(imu, control_rate, g, "sensors.imu"))
         if self.fix is not None:
-            out.append(FixSensor(self.fix, control_rate, g, "sensors.fix"))
+            fix = replace(self.fix, **{f: k * getattr(self.fix, f) for f in ("position_sigma", "velocity_sigma",
+                                                                             "heading_sigma")})  # fmt: skip
+            out.append(FixSensor(fix, control_rate, g, "sensors.fix"))
         for i, spec in enumerate(self.extra):
             key = f"sensors.extra[{i}]"
             spec = dict(spec)
@@ -60,6 +68,12 @@ class SensorsConf:
         if len(set(names)) != len(names):
             raise ConfigError(f"sensors: two sensors named alike {names}: each sensor's name must be unique")
         return out
+
+
+def _scaled(axis: ImuAxis, k: float) -> ImuAxis:
+    """``axis`` with its noise times ``k`` (its correlation time kept)."""
+    return replace(axis, noise_density=k * axis.noise_density, random_walk=k * axis.random_walk,
+                   turn_on_bias_sigma=k * axis.turn_on_bias_sigma)  # fmt: skip
 
 
 class Suite:
