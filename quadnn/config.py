@@ -273,9 +273,11 @@ def schema() -> DictConfig:
 
 
 def register() -> None:
-    """Register ``config_schema`` with Hydra's ConfigStore (idempotent)."""
+    """Register ``config_schema`` and ``hydra/sweeper=bisect`` with Hydra's ConfigStore (idempotent)."""
+    from quadnn import bisect
 
     ConfigStore.instance().store(name="config_schema", node=schema())
+    bisect.register()
 
 
 def compose_config(overrides: list[str] | tuple[str, ...] = ()) -> DictConfig:
