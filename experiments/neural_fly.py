@@ -6,7 +6,7 @@ Runs (or resumes: jobs are content-addressed) the Hydra sweep ``experiment=neura
 controllers x the five wind conditions of conf/tunnel/ x ``--seeds`` seeds, conf/experiment/
 neural_fly.yaml says what is assumed) on the joblib launcher into ``OUT/sweep``, collects it, and
 prints per controller and wind the mean position error over t >= 5 s (median over the seeds and
-the range, cm) beside the EKF's position error (cm), the Markdown table of the README; writes
+the range, cm) beside the EKF's position error (mm), the Markdown table of the README; writes
 ``OUT/neural_fly.parquet`` and ``OUT/neural_fly.png`` (the mean error per wind, one line per
 controller, the seeds' range as bars; docs/neural_fly.png is a copy).
 """
@@ -36,14 +36,14 @@ def cell(g: pd.DataFrame) -> str:
     if len(ok) < len(g):
         return f"{len(g) - len(ok)} of {len(g)} {'/'.join(sorted(set(g['status']) - {'ok'}))}"
     m = 100 * ok["mean_ex"]
-    return f"{m.median():.1f} ({m.min():.1f}-{m.max():.1f}) / {100 * ok['est_rmse_x'].median():.2f}"
+    return f"{m.median():.1f} ({m.min():.1f}-{m.max():.1f}) / {1000 * ok['est_rmse_x'].median():.2f}"
 
 
 def figure(df: pd.DataFrame, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(8, 4.5))
     xs = range(len(WINDS))
     for v in VARIANTS:
-        g = df[(df["variant"] == v) & (df["status"] == "ok")].groupby("tunnel")["mean_ex"]
+        g = df[(df["choice.variant"] == v) & (df["status"] == "ok")].groupby("choice.tunnel")["mean_ex"]
         med, lo, hi = (100 * getattr(g, f)().reindex(list(WINDS)) for f in ("median", "min", "max"))
         ax.errorbar(xs, med, yerr=[med - lo, hi - med], marker="o", capsize=3, label=v)
     ax.set_xticks(list(xs), [f"{w} m/s" for w in WINDS.values()])
@@ -67,12 +67,12 @@ def main() -> None:
     df = hydra_sweep("neural_fly", out, args.workers, f"sim.seed=range(0,{args.seeds})")
     write_atomic(df, out / "neural_fly.parquet")
     figure(df, out / "neural_fly.png")
-    print("\nmean position error over t >= 5 s, cm: median (range) over seeds / EKF position RMSE, cm")
+    print("\nmean position error over t >= 5 s, cm: median (range) over seeds / EKF position RMSE, mm")
     print("| controller | " + " | ".join(f"{w} m/s" for w in WINDS.values()) + " |")
     print("|---|" + "---|" * len(WINDS))
     for v in VARIANTS:
-        g = df[df["variant"] == v]
-        print(f"| {v} | " + " | ".join(cell(g[g["tunnel"] == w]) for w in WINDS) + " |")
+        g = df[df["choice.variant"] == v]
+        print(f"| {v} | " + " | ".join(cell(g[g["choice.tunnel"] == w]) for w in WINDS) + " |")
     print(f"wrote {out / 'neural_fly.parquet'} and {out / 'neural_fly.png'}")
 
 

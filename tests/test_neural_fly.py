@@ -54,6 +54,18 @@ def test_the_vehicle_and_its_attitude_gains_are_the_paper_airframe_scaled():
     assert v.tau_up == 0.0125 and v.tau_down == 0.025  # the Iris motors
 
 
+def test_the_vehicle_hovers_at_900_rad_s_with_a_thrust_to_weight_of_2_25(fmu_path):
+    # hover: 4 C_T' w^2 = m g with the FMU's own thrust constant C_T' (N s^2); the yaml's stated figures
+    from quadnn.plant import Plant
+
+    v = build(compose_config(["experiment=neural_fly"])).vehicle
+    with Plant(fmu_path, params=v.fmu_params()) as p:
+        p.reset()
+        ct = float(p.get(["C_T_prime"])[0])
+    assert np.sqrt(v.m * v.g / (4 * ct)) == pytest.approx(900.0, rel=0.005)
+    assert 4 * ct * v.omega_max**2 / (v.m * v.g) == pytest.approx(2.25, abs=0.01)
+
+
 @pytest.mark.parametrize("variant", ["geometric", "l1"])
 def test_a_short_flight_at_the_strongest_wind_flies_through_the_sensors(variant):
     # 3 s at 12.1 m/s on the Python loop, indoor sensing (EKF): it flies, the estimate stays close

@@ -325,10 +325,10 @@ def test_the_noise_scale_multiplies_every_noise_and_the_filter_follows():
     # sensors.noise_scale = k: each density, random walk, turn-on bias and sigma times k, so the EKF's
     # process and measurement variances (tuned from the sensors) are k^2 times the unscaled ones,
     # to rounding
+    from omegaconf import OmegaConf
+
     from quadnn.estimators.ekf import EkfOptions, ErrorStateEkf
     from quadnn.sensors.suite import SensorsConf
-
-    from omegaconf import OmegaConf
 
     base = OmegaConf.to_object(compose_config(["sensing=indoor"]).sensors)
     k = 3.0
