@@ -134,6 +134,8 @@ class BisectSweeper(Sweeper):
                 records: list[dict[str, Any]]) -> dict[int, bool]:  # fmt: skip
         """Fly ``values[cell]`` for the cells given, every seed, in one batch: which cells pass."""
         c = self.conf
+        if not values:
+            return {}
         order = [(i, s) for i in values for s in range(c.seeds)]
         res = self._launch([[*cells[i], f"{c.key}={values[i]!r}", f"sim.seed={s}"] for i, s in order])
         passed = {i: True for i in values}
@@ -160,23 +162,21 @@ class BisectSweeper(Sweeper):
             res = self._launch([[*cells[i], *c.baseline, f"sim.seed={s}"] for i, s in pairs])
             base = {p: (r["value"] if r["status"] == "ok" else math.nan) for p, r in zip(pairs, res, strict=True)}
         records: list[dict[str, Any]] = []
-        lo: dict[int, float | None] = dict.fromkeys(range(len(cells)))
-        hi: dict[int, float | None] = dict.fromkeys(range(len(cells)))
-        for i, ok in self._trials(cells, dict.fromkeys(range(len(cells)), c.low), base, records).items():
+        n, nan = len(cells), math.nan
+        lo, hi = dict.fromkeys(range(n), nan), dict.fromkeys(range(n), nan)  # NaN: not yet known
+        for i, ok in self._trials(cells, dict.fromkeys(range(n), c.low), base, records).items():
             (lo if ok else hi)[i] = c.low  # failing at low: no margin in the range
-        for i, ok in self._trials(cells, {i: c.high for i in lo if lo[i] is not None}, base, records).items():
+        for i, ok in self._trials(cells, {i: c.high for i in lo if lo[i] == c.low}, base, records).items():
             (lo if ok else hi)[i] = c.high  # passing at high: the margin is at least high
         for _ in range(c.iterations):
-            todo = {i: midpoint(lo[i], hi[i], c.scale, c.step) for i in range(len(cells))
-                    if lo[i] is not None and hi[i] is not None and not done(lo[i], hi[i], c.step)}  # fmt: skip
+            todo = {i: midpoint(lo[i], hi[i], c.scale, c.step) for i in range(n)
+                    if not (math.isnan(lo[i]) or math.isnan(hi[i]) or done(lo[i], hi[i], c.step))}  # fmt: skip
             if not todo:
                 break
             for i, ok in self._trials(cells, todo, base, records).items():
                 (lo if ok else hi)[i] = todo[i]
-        nan = lambda v: math.nan if v is None else v  # noqa: E731
         margins = pd.DataFrame({"cell": [label(x, cells) for x in cells], "key": c.key,
-                                "margin": [nan(lo[i]) for i in range(len(cells))],
-                                "fails_at": [nan(hi[i]) for i in range(len(cells))]})  # fmt: skip
+                                "margin": list(lo.values()), "fails_at": list(hi.values())})  # fmt: skip
         write_atomic(pd.DataFrame(records), sweep_dir / "search.parquet")
         write_atomic(margins, sweep_dir / "margins.parquet")
         log.info("margins of %s (%d jobs):\n%s", c.key, self.job_idx, margins.to_string(index=False))

@@ -3,8 +3,8 @@
 # the measurements of a period to its command at the rotors, in plant steps of 2 ms) at which it
 # flies every seed with a position RMSE at most twice its own ideal one (sim.compute_delay=0), by
 # bisection (hydra/sweeper=bisect: quadnn/bisect.py). Exact state (sensing=ideal), so that the
-# latency alone is measured; the paper scenario on the Iris motors; 7 controllers x 5 seeds x (1
-# baseline + 2 ends + <= 6 halvings) <= 315 jobs:
+# latency alone is measured; the paper scenario on the Iris motors; 7 controllers x 3 seeds x (1
+# baseline + 2 ends + <= 6 halvings) <= 189 jobs:
 #   python experiments/margins.py            # both margins, the table and figure (README)
 #   quadnn-fly -m experiment=margins_latency  # this search alone: <sweep dir>/margins.parquet
 defaults:
@@ -24,7 +24,7 @@ hydra:
     high: 0.1
     step: 0.002
     iterations: 6
-    seeds: 5
+    seeds: 3
     metric: rmse_ex
     factor: 2.0
     baseline: [sim.compute_delay=0]

@@ -3,8 +3,8 @@
 # the indoor IMU and motion capture times k, the EKF tuned to it) at which it flies every seed with
 # a position RMSE at most twice its own ideal one (sensing=ideal: exact state, no delay), by
 # bisection on a log scale over [1, 1000] (hydra/sweeper=bisect: quadnn/bisect.py); the paper
-# scenario on the Iris motors; 7 controllers x 5 seeds x (1 baseline + 2 ends + <= 7 halvings)
-# <= 350 jobs:
+# scenario on the Iris motors; 7 controllers x 3 seeds x (1 baseline + 2 ends + <= 7 halvings)
+# <= 210 jobs:
 #   python experiments/margins.py          # both margins, the table and figure (README)
 #   quadnn-fly -m experiment=margins_noise  # this search alone: <sweep dir>/margins.parquet
 defaults:
@@ -24,7 +24,7 @@ hydra:
     high: 1000.0
     scale: log
     iterations: 7
-    seeds: 5
+    seeds: 3
     metric: rmse_ex
     factor: 2.0
     baseline: [sensing=ideal]
