@@ -27,5 +27,11 @@ ls "$QUADNN_CACHE"/fmu/*/QuadrotorWind.fmu >/dev/null
 # a wind field over the airframe (conf/wind/front.yaml, its front at the vehicle within the flight)
 "$BIN/quadnn-fly" experiment=gust_front wind.extra.0.start=0.2 sim.duration=0.5 sim.transient=0 \
     figures=false hydra.run.dir=field | tail -1
+# the Neural-Fly preset (conf/tunnel/, conf/vehicle/neural_fly.yaml) and the bisection sweeper from the package
+"$BIN/quadnn-fly" experiment=neural_fly tunnel=v8_5_sin sim.backend=eager sim.duration=0.5 sim.transient=0 \
+    hydra.run.dir=neural_fly | tail -1
+"$BIN/quadnn-fly" -m hydra/sweeper=bisect hydra/launcher=basic trajectory=hover sim.duration=0.3 sim.transient=0.1 \
+    hydra.sweeper.seeds=1 hydra.sweeper.iterations=0 hydra.sweeper.limit=1 hydra.sweep.dir=bisect | tail -1
+test -f bisect/margins.parquet
 "$BIN/python" -m quadnn.ssp --out plant.ssp && test -s plant.ssp  # the presets composed from the package's conf
 echo "installed package: console scripts OK outside the checkout"
