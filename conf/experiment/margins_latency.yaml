@@ -3,7 +3,7 @@
 # the measurements of a period to its command at the rotors, in plant steps of 2 ms) at which it
 # flies every seed with a position RMSE at most twice its own ideal one (sim.compute_delay=0), by
 # bisection (hydra/sweeper=bisect: quadnn/bisect.py). Exact state (sensing=ideal), so that the
-# latency alone is measured; the paper scenario on the Iris motors; 7 controllers x 3 seeds x (1
+# latency alone is measured; the paper scenario (12 s) on the Iris motors; 7 controllers x 3 seeds x (1
 # baseline + 2 ends + <= 6 halvings) <= 189 jobs:
 #   python experiments/margins.py            # both margins, the table and figure (README)
 #   quadnn-fly -m experiment=margins_latency  # this search alone: <sweep dir>/margins.parquet
@@ -15,7 +15,11 @@ defaults:
 name: margins_latency
 figures: false
 sim:
-  backend: compiled
+  # eager: each latency is a different command queue, so a different compiled graph (a compile per
+  # controller and value); 12 s of flight keeps the eager search short (metrics after 4 s)
+  backend: eager
+  duration: 12.0
+  transient: 4.0
   log_every: 0
 hydra:
   sweeper:
