@@ -19,7 +19,6 @@ per variant, the figure-eight; docs/compare_realistic.png is a copy).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import matplotlib
@@ -27,7 +26,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
-from scan import hydra_sweep
+from scan import hydra_sweep, sweep_args
 
 from quadnn.results import write_atomic
 from quadnn.sweep import markdown_by_wind
@@ -76,14 +75,8 @@ def figure(df: pd.DataFrame, path: Path) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default="results/compare")
-    ap.add_argument("--seeds", type=int, default=5)
-    ap.add_argument("--workers", type=int, default=2)
-    args = ap.parse_args()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    df = hydra_sweep("compare", out, args.workers, f"sim.seed=range(0,{args.seeds})")
+    out, seeds, workers = sweep_args("results/compare")
+    df = hydra_sweep("compare", out, workers, f"sim.seed=range(0,{seeds})")
     write_atomic(df, out / "compare.parquet")
     figure(df, out / "compare.png")
     print("\n" + headline(df))

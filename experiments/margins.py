@@ -12,7 +12,6 @@ writes ``OUT/margins.parquet`` and ``OUT/margins.png`` (docs/margins.png is a co
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import matplotlib
@@ -20,7 +19,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
-from scan import hydra_sweep
+from scan import hydra_sweep, sweep_args
 
 from quadnn.results import write_atomic
 
@@ -48,15 +47,11 @@ def figure(m: pd.DataFrame, path: Path) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default="results/margins")
-    ap.add_argument("--workers", type=int, default=2)
-    args = ap.parse_args()
-    out = Path(args.out)
+    out, seeds, workers = sweep_args("results/margins", seeds=None)
     parts = []
     for name, (experiment, _, _) in SEARCHES.items():
         (out / name).mkdir(parents=True, exist_ok=True)
-        hydra_sweep(experiment, out / name, args.workers)
+        hydra_sweep(experiment, out / name, workers)
         parts.append(pd.read_parquet(out / name / "sweep" / "margins.parquet").assign(search=name))
     m = pd.concat(parts, ignore_index=True)
     write_atomic(m, out / "margins.parquet")

@@ -13,7 +13,6 @@ controller, the seeds' range as bars; docs/neural_fly.png is a copy).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import matplotlib
@@ -21,7 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
-from scan import hydra_sweep
+from scan import hydra_sweep, sweep_args
 
 from quadnn.results import write_atomic
 
@@ -57,14 +56,8 @@ def figure(df: pd.DataFrame, path: Path) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default="results/neural_fly")
-    ap.add_argument("--seeds", type=int, default=5)
-    ap.add_argument("--workers", type=int, default=2)
-    args = ap.parse_args()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    df = hydra_sweep("neural_fly", out, args.workers, f"sim.seed=range(0,{args.seeds})")
+    out, seeds, workers = sweep_args("results/neural_fly")
+    df = hydra_sweep("neural_fly", out, workers, f"sim.seed=range(0,{seeds})")
     write_atomic(df, out / "neural_fly.parquet")
     figure(df, out / "neural_fly.png")
     print("\nmean position error over t >= 5 s, cm: median (range) over seeds / EKF position RMSE, mm")

@@ -73,3 +73,17 @@ def hydra_sweep(experiment: str, out: Path, workers: int, *overrides: str):
     print("running:", " ".join(cmd[1:]), flush=True)
     subprocess.run(cmd, check=True)
     return collect(out / "sweep")
+
+
+def sweep_args(out: str, seeds: int | None = 5) -> tuple[Path, int, int]:
+    """``--out`` (created; default ``out``), ``--seeds`` (``seeds``; None: no such option) and
+    ``--workers`` (2) of a benchmark experiment: ``(out, seeds, workers)``."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default=out)
+    if seeds is not None:
+        ap.add_argument("--seeds", type=int, default=seeds)
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    path = Path(args.out)
+    path.mkdir(parents=True, exist_ok=True)
+    return path, getattr(args, "seeds", 0), args.workers
