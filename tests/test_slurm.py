@@ -60,8 +60,9 @@ def test_the_realistic_comparison_and_a_margin_search_run_on_slurm(cluster, tmp_
     slurm = ["hydra/launcher=slurm", "hydra.launcher.partition=debug", "hydra.launcher.mem_gb=2",
              "hydra.launcher.timeout_min=10", "sim.duration=2", "sim.transient=1", "sim.backend=eager"]  # fmt: skip
     runs = {
-        "compare": ["experiment=compare", "variant=geometric,l1", "trajectory=figure8", "wind.speed=8", "sim.seed=0",
-                    "sensing=indoor,outdoor"],
+        # (not L1: on these motors its seed 0 diverges within 0.5 s at 8 m/s, before any estimate metric)
+        "compare": ["experiment=compare", "variant=geometric,adaptive_mlp", "trajectory=figure8", "wind.speed=8",
+                    "sim.seed=0", "sensing=indoor,outdoor"],
         "margins": ["experiment=margins_latency", "hydra.sweeper.params.variant=geometric", "hydra.sweeper.seeds=1",
                     "hydra.sweeper.iterations=1", "hydra.sweeper.high=0.02"],
     }  # fmt: skip
@@ -77,6 +78,6 @@ def test_the_realistic_comparison_and_a_margin_search_run_on_slurm(cluster, tmp_
         assert (res["vehicle.tau_up"] == 0.0125).all()  # the Iris motors in every job
     cmp = pd.read_parquet(tmp_path / "compare" / "results.parquet")
     assert sorted(cmp["choice.sensing"]) == ["indoor", "indoor", "outdoor", "outdoor"]
-    assert (cmp["est_rmse_x"] > 0).all()  # the EKF flew, and its error is in the rows
+    assert (cmp["status"] == "ok").all() and (cmp["est_rmse_x"] > 0).all()  # the EKF flew; its error is in the rows
     m = pd.read_parquet(tmp_path / "margins" / "margins.parquet").iloc[0]
     assert m["margin"] in (0.0, 0.01, 0.02) and (m["fails_at"] > m["margin"] or pd.isna(m["fails_at"]))

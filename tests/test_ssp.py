@@ -57,6 +57,7 @@ def test_libcosim_flies_the_ssp_and_applies_its_parameter_set(tmp_path, fmu_path
 
 def test_binding_an_unknown_preset_fails_naming_the_presets(tmp_path, fmu_path):
     with pytest.raises(
-        ValueError, match=r"bind = 'nope': allowed \['iris_motors', 'paper', 'paper_motors', 'stiff_rotor'\]"
+        ValueError,
+        match=r"bind = 'nope': allowed \['iris_motors', 'neural_fly', 'paper', 'paper_motors', 'stiff_rotor'\]",
     ):
         build_ssp(tmp_path / "x.ssp", fmu_path, bind="nope")
