@@ -108,12 +108,7 @@ class FrozenTurbulence(SpatialField):
         # mode-major, the vehicles last: k (M, 3, B), a (M, 3, B), phi (M, B), summed by csrc/modes.c
         # (each vehicle alone: its wind is the same in any batch or chunk)
         k, a, phi = self.draw_all(rngs)
-        modes = Modes(k.transpose(1, 2, 0), a.transpose(1, 2, 0), phi.T, self.advection)
-
-        def at(t: float, points: np.ndarray, rows: slice | None = None) -> np.ndarray:
-            return modes.at(t, points, rows)
-
-        return at
+        return Modes(k.transpose(1, 2, 0), a.transpose(1, 2, 0), phi.T, self.advection).at
 
 
 class Modes:
