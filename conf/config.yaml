@@ -17,6 +17,7 @@ defaults:
   - sensing: null        # conf/sensing/: ideal | indoor | outdoor (sensors, estimator and delay together)
   - tunnel: null         # conf/tunnel/: the wind conditions of experiment=neural_fly
   - variant: null      # conf/variant/: a controller with its networks by one name (experiment=compare)
+  - model_error: null  # conf/model_error/: what the controller believes wrong (experiment=robustness_model)
   - experiment: null   # presets in conf/experiment/, applied last
   - override hydra/launcher: local   # conf/hydra/launcher/: local (joblib), slurm (submitit)
 

@@ -272,6 +272,24 @@ def schema() -> DictConfig:
     return node
 
 
+def scale(value: Any, factor: float) -> Any:
+    """The ``${scale:x,f}`` resolver of ``conf/``: ``x * f`` for a number, element-wise for a list
+    (``controller.model.m: ${scale:${vehicle.m},1.3}``: a model error relative to the vehicle,
+    whichever vehicle preset is chosen; conf/model_error/)."""
+    if isinstance(value, bool) or not isinstance(factor, int | float) or isinstance(factor, bool):
+        raise ConfigError(f"${{scale:{value},{factor}}}: scale takes a number or a list of numbers, and a number")
+    if isinstance(value, int | float):
+        return float(value) * float(factor)
+    try:
+        return [float(v) * float(factor) for v in value]
+    except (TypeError, ValueError):
+        raise ConfigError(f"${{scale:{value},{factor}}}: scale takes a number or a list of numbers") from None
+
+
+if not OmegaConf.has_resolver("scale"):  # at import: a launcher's worker resolves the configs it is sent
+    OmegaConf.register_new_resolver("scale", scale)
+
+
 def register() -> None:
     """Register ``config_schema`` and ``hydra/sweeper=bisect`` with Hydra's ConfigStore (idempotent)."""
     from quadnn import bisect
