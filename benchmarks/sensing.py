@@ -4,9 +4,9 @@
 
 Per vehicle-step time of the paper scenario on the compiled backend: one vehicle (time series
 logged) and ``--batches`` vehicles (no time series), each under ``sensing=ideal``, under
-``sensors=mocap estimator=complementary sim.compute_delay=0.002`` (what the C loop flies) and, for
-one vehicle, under ``sensing=indoor`` (the EKF, which flies in the Python loop: see
-quadnn/native_loop.py), run in turn A B C A B C ... so that drift falls on all alike; medians of
+``sensors=mocap estimator=complementary sim.compute_delay=0.002`` and under ``sensing=indoor``
+(the EKF on motion capture, 2 ms of delay), all three on the C loop, run in turn A B C A B C ...
+so that drift falls on all alike; medians of
 ``--repeat`` rounds and the ratio to ideal (min, median, max). docs/speed.md quotes it.
 """
 
@@ -27,7 +27,7 @@ from quadnn.simulation import fly
 CASES = {
     "ideal": ["sensing=ideal"],
     "complementary (C loop)": ["sensors=mocap", "estimator=complementary", "sim.compute_delay=0.002"],
-    "indoor, EKF (Python loop)": ["sensing=indoor"],
+    "indoor, EKF (C loop)": ["sensing=indoor"],
 }
 
 
@@ -38,6 +38,7 @@ def per_step(overrides: list[str], batch: int, duration: float) -> float:
                                 f"sim.transient={min(1.0, duration / 2)}", *log, *overrides]))  # fmt: skip
     res = fly(run, batch=batch)
     assert (res.summary["status"] == "ok").all(), res.summary["reason"].iloc[0]
+    assert res.timing.native_steps == res.timing.steps, "not flown on the C loop"
     return 1e6 * res.timing.total / (duration * run.sim.rate * batch)
 
 
@@ -49,7 +50,7 @@ def main() -> None:
     args = ap.parse_args()
     torch.set_num_threads(1)
     plans = [(1, args.duration, list(CASES))]
-    plans += [(int(n), 1.0, list(CASES)[:2]) for n in args.batches.split(",") if n]
+    plans += [(int(n), 1.0, list(CASES)) for n in args.batches.split(",") if n]
     print("| case | vehicles | us per vehicle-step (median) | / ideal (min, median, max) |")
     print("|---|---|---|---|")
     for batch, duration, names in plans:

@@ -204,8 +204,6 @@ def _why_not(flight: Flight) -> str:
         "not the compiled backend" if cs.backend != "compiled"
         else "a compute delay that ends inside a control period (two plant steps per period)"
         if f.sensing is not None and f.sensing.split > 0
-        else f"the {f.sensing.estimator.name} estimator (its artifact is not yet callable from loop1.c)"
-        if f.sensing is not None and not getattr(f.sensing.estimator, "native", True)
         else "an FMU without the batch extension" if not plant.has_batch_step
         else "plant threads" if plant.batch_call() is None
         else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2

@@ -118,7 +118,9 @@ class Period(nn.Module):
         full = torch.cat([state.queue, omega[:, None]], 1)  # (B, hold + 1, 4), oldest first
         late = full[:, full.shape[1] - 1 - s.q]  # the command of period k - q
         applied = torch.cat([full[:, full.shape[1] - 2 - s.q], late], -1) if s.split > 0 else late
-        return applied, block, SensedState(sensor_state, est_state, full[:, 1:], ctrl)
+        # outputs dense (copies of the strided views): the native loop takes an artifact's outputs
+        # only dense, and a batch's views of the queue are not
+        return applied.contiguous(), block, SensedState(sensor_state, est_state, full[:, 1:].contiguous(), ctrl)
 
     def _control(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any,

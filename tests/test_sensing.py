@@ -274,15 +274,20 @@ def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sens
 
 
 @pytest.mark.slow
-def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit():
-    # compiled backend, one vehicle: the C loop (noise windows staged beside the states) against the
-    # Python loop, every column equal; the complementary filter on motion capture with 2 ms of delay
-    run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", "sensors=mocap", "estimator=complementary",
-               "sim.compute_delay=0.004", "sim.backend=compiled")  # fmt: skip
-    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
-        py = Flight(run, plant, [0], np.zeros((1, 3)), native=False).fly()
-    with BatchPlant(1, fmu_path=run.plant.path(), params=run.plant.params) as plant:
-        c = Flight(run, plant, [0], np.zeros((1, 3)), native=True).fly()
+@pytest.mark.parametrize(
+    ("sensing", "B"),
+    [(("sensors=mocap", "estimator=complementary", "sim.compute_delay=0.004"), 1), (("sensing=outdoor",), 3)],
+)
+def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit(sensing, B):
+    # compiled backend: the C loop (noise windows staged beside the states) against the Python loop,
+    # every column equal; the complementary filter on motion capture with 4 ms of delay (one vehicle),
+    # and the outdoor preset's EKF on RTK fixes with 4 ms of delay for a batch (whose delayed command,
+    # a view of the queue, the period returns dense: the C loop takes dense outputs only)
+    run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", *sensing, "sim.backend=compiled")
+    with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        py = Flight(run, plant, list(range(B)), np.zeros((B, 3)), native=False).fly()
+    with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
+        c = Flight(run, plant, list(range(B)), np.zeros((B, 3)), native=True).fly()
     assert c.timing.native_steps == 500
     num = [k for k in py.timeseries.columns if py.timeseries[k].dtype.kind == "f"]
     np.testing.assert_array_equal(c.timeseries[num].to_numpy(), py.timeseries[num].to_numpy())

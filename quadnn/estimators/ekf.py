@@ -84,9 +84,6 @@ class ErrorStateEkf:
 
     Options = EkfOptions
     name = "ekf"
-    #: the native loop (quadnn.native_loop) refuses it: its compiled period crashed when loop1.c
-    #: called it through AOTInductor's C interface (the Python loop runs the same artifact; open)
-    native = False
     covariance = True  # whether Estimate.P holds the error covariance (the nees column)
     needs = ("imu", "fix")
 
