@@ -120,7 +120,7 @@ class _Window(ctypes.Structure):
         ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
         ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
         ("n_noise", I), ("field", P), ("hubs", P), ("field_pts", P), ("field_w", P), ("vw_total", P),
-        ("dvw_in", I),
+        ("dvw_in", I), ("split", D),
     ]  # fmt: skip
 
 
@@ -202,8 +202,6 @@ def _why_not(flight: Flight) -> str:
     f, plant, cs = flight, flight.plant, flight.control
     return (
         "not the compiled backend" if cs.backend != "compiled"
-        else "a compute delay that ends inside a control period (two plant steps per period)"
-        if f.sensing is not None and f.sensing.split > 0
         else "an FMU without the batch extension" if not plant.has_batch_step
         else "plant threads" if plant.batch_call() is None
         else "a reference per vehicle" if f.B > 1 and f.run.trajectory(0.0)[0].dim() > 2
@@ -247,7 +245,8 @@ class NativeLoop:
             cs.chunk_states[c] = list(state)
             args.append([*staged, *cs.param_leaves, *state])
             self._blocks.append(np.zeros(shape((n_col,), n)))
-            outputs.append([np.zeros(shape((4,), n)), self._blocks[-1], *state])
+            n_omega = 8 if f.sensing is not None and f.sensing.split > 0 else 4  # a split period's two commands
+            outputs.append([np.zeros(shape((n_omega,), n)), self._blocks[-1], *state])
             self._state.append(state)
         if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in args[0]):
             raise NativeLoopUnavailableError("an input that is not float64")
@@ -266,6 +265,7 @@ class NativeLoop:
         if f.sensing is not None:  # the rates and the sensor noise after the states (quadnn.period.SENSED)
             w.rates, w.n_rates, w.n_noise = layout.OUT["a"].start, 6, f.sensing.suite.n_noise
             assert layout.OUT["dOmega"].start == w.rates + 3
+            w.split = f.sensing.split  # s; 0: the delay is whole periods
         w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
         seg = rec.seg
         w.log_every, w.n_log_cols, w.n_block = max(rec.log_every, 1), len(rec.columns), rec.n_block

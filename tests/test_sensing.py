@@ -276,13 +276,15 @@ def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sens
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("sensing", "B"),
-    [(("sensors=mocap", "estimator=complementary", "sim.compute_delay=0.004"), 1), (("sensing=outdoor",), 3)],
-)
+    [(("sensors=mocap", "estimator=complementary", "sim.compute_delay=0.004"), 1), (("sensing=outdoor",), 3),
+     (("sensors=mocap", "estimator=ekf", "sim.dt_internal=0.001", "sim.compute_delay=0.003"), 2)],
+)  # fmt: skip
 def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit(sensing, B):
     # compiled backend: the C loop (noise windows staged beside the states) against the Python loop,
     # every column equal; the complementary filter on motion capture with 4 ms of delay (one vehicle),
     # and the outdoor preset's EKF on RTK fixes with 4 ms of delay for a batch (whose delayed command,
-    # a view of the queue, the period returns dense: the C loop takes dense outputs only)
+    # a view of the queue, the period returns dense: the C loop takes dense outputs only), and a
+    # delay of 1.5 periods, which ends inside the period: the plant stepped twice, 1 ms each
     run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", *sensing, "sim.backend=compiled")
     with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
         py = Flight(run, plant, list(range(B)), np.zeros((B, 3)), native=False).fly()

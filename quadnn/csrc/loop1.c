@@ -130,6 +130,9 @@ typedef struct {
     const double *hubs;
     double *field_pts, *field_w, *vw_total;
     int64_t dvw_in;
+    /* a compute delay that ends inside the period (quadnn.sensing: split s > 0): omega is (8,) per
+       vehicle, the rotors get its first four for split s, then its last four for dt - split */
+    double split;
 } qn_window;
 
 static void fail(char *err, size_t n, const char *what, const char *detail) {
@@ -394,12 +397,21 @@ static void record(qn_model *m, qn_window *w, size_t c, int64_t k, double t, con
 }
 
 /* Rotor speeds and wind (and a field's hub offsets) into the plant's inputs, the vehicles of chunk c. */
-static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
-    const int64_t s0 = w->start[c], sz = w->size[c];
+static void stage_omega(qn_model *m, qn_window *w, size_t c, int64_t part) {
+    const int64_t s0 = w->start[c], sz = w->size[c], n = w->split > 0 ? 8 : 4;
     const double *om = m->dst[c * m->n_out];
     for (int64_t v = 0; v < sz; v++) {
         double *u = w->inputs + (s0 + v) * w->n_inputs;
-        for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, r, 4, v)];
+        for (int64_t r = 0; r < 4; r++) u[w->omega_in + r] = om[at(w, sz, 4 * part + r, n, v)];
+    }
+}
+
+/* Chunk c's plant inputs: its command (the first part of a split period's), wind and hub winds. */
+static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    stage_omega(m, w, c, 0);
+    for (int64_t v = 0; v < sz; v++) {
+        double *u = w->inputs + (s0 + v) * w->n_inputs;
         memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
         if (w->field) { /* quadnn.wind.field.plant_wind */
             const double *fw = w->field_w + 15 * (s0 + v);
@@ -523,10 +535,22 @@ static int fly_chunks(qn_model *m, qn_window *w) {
             stage_plant(m, w, c, vwc);
             const double c2 = now();
             for (int64_t v = s0; v < s0 + sz; v++) w->status[v] = 0;
-            const int worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt, w->vr,
-                                      (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs,
-                                      w->status + s0);
-            tm += w->dt;
+            int worst;
+            if (w->split > 0) { /* Flight.step: the plant stepped split s, then dt - split */
+                worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->split, w->vr,
+                                (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs, w->status + s0);
+                tm += w->split;
+                if (worst > 1) return 1;
+                stage_omega(m, w, c, 1);
+                worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt - w->split,
+                                w->vr, (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs,
+                                w->status + s0);
+                tm += w->dt - w->split;
+            } else {
+                worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt, w->vr,
+                                (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs, w->status + s0);
+                tm += w->dt;
+            }
             w->t_ctrl += c1 - c0;
             w->t_log += c2 - c1;
             w->t_plant += now() - c2;
@@ -609,9 +633,22 @@ int64_t qn_fly(qn_model *m, qn_window *w) {
         w->j += 1;
         const double c2 = now();
         for (int64_t b = 0; b < w->B; b++) w->status[b] = 0;
-        const int worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt, w->vr, (size_t)w->n_vr, w->out,
-                                  (size_t)w->n_outputs, w->status);
-        w->time += w->dt;
+        int worst;
+        if (w->split > 0) { /* Flight.step: the plant stepped split s, then dt - split */
+            worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->split, w->vr, (size_t)w->n_vr, w->out,
+                            (size_t)w->n_outputs, w->status);
+            w->time += w->split;
+            if (worst <= 1) {
+                for (size_t c = 0; c < m->n_chunks; c++) stage_omega(m, w, c, 1);
+                worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt - w->split, w->vr,
+                                (size_t)w->n_vr, w->out, (size_t)w->n_outputs, w->status);
+                w->time += w->dt - w->split;
+            }
+        } else {
+            worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt, w->vr, (size_t)w->n_vr, w->out,
+                            (size_t)w->n_outputs, w->status);
+            w->time += w->dt;
+        }
         w->t_plant += now() - c2;
         if (worst > 1) {
             w->why = 2;
