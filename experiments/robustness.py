@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import json
+import math
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -122,6 +124,13 @@ VARIANTS = ("geometric", "geometric_integral", "l1", "adaptive_mlp", "adaptive_d
 CELL = ["choice.model_error", "wind.speed", "trajectory.name"]
 
 
+def _failed_before_event(c: pd.DataFrame) -> bool:
+    """Whether a failed seed of the cell ``c`` stopped before its first timed event (a fault, a
+    payload) acted: then the event was not its cause (``events_applied``: JSON, the times they act)."""
+    first = c["events_applied"].map(lambda e: min((x["t"] for x in json.loads(e)), default=math.inf))
+    return bool((c["failed"] & (c["t_end"] < first) & (first < math.inf)).any())
+
+
 def model_error_cells(df: pd.DataFrame) -> pd.DataFrame:
     """One row per controller and cell (model error x wind x trajectory): mean RMSE over the seeds
     when every seed is ``ok`` (else NaN), whether any seed diverged, the first failing seed's reason,
@@ -133,6 +142,7 @@ def model_error_cells(df: pd.DataFrame) -> pd.DataFrame:
         "est_mm": 1000 * g["est_rmse_x"].median(),
         "reason": g.apply(lambda c: next((f"seed {r.seed}: {r.reason}" for r in c.itertuples() if r.failed), ""),
                           include_groups=False),
+        "before_event": g.apply(_failed_before_event, include_groups=False),
     })  # fmt: skip
     out.loc[out["div"], "rmse"] = float("nan")
     return out
@@ -150,6 +160,8 @@ def cause(c: pd.DataFrame, v: str, cell: tuple, lost: str) -> str:
         why = f"diverges ({r.reason[:90]})"
         also = (" (the reference cell)" if me == "none"
                 else " also without model error" if ref["div"] else " only with this model error")  # fmt: skip
+        if r.before_event:
+            also += ", before its event acted"
     else:
         why = f"RMSE {r.rmse:.3f} vs {geo.rmse:.3f} m ({r.rmse / geo.rmse:.2f}x)"
         also = (" (the reference cell)" if me == "none"
@@ -172,8 +184,9 @@ def model_error_summary(df: pd.DataFrame) -> str:
     c = model_error_cells(df)
     cells = sorted({k[1:] for k in c.index})
     variants, errors = present(c)
-    lines = ["| controller | cells flown (every seed) | diverges where the geometric flies | RMSE <= geometric "
-             "(cells both fly) | median ratio to geometric |", "|---|---|---|---|---|"]  # fmt: skip
+    lines = ["| controller | cells flown (every seed) | diverges where the geometric flies (also without "
+             "model error) | RMSE <= geometric (cells both fly) | median ratio to geometric |",
+             "|---|---|---|---|---|"]  # fmt: skip
     lost: list[str] = []
     for v in variants[1:]:
         div_lost = [k for k in cells if c.loc[(v, *k), "div"] and not c.loc[("geometric", *k), "div"]]
@@ -181,8 +194,9 @@ def model_error_summary(df: pd.DataFrame) -> str:
         worse = [k for k in both if c.loc[(v, *k), "rmse"] > c.loc[("geometric", *k), "rmse"]]
         ratio = pd.Series([c.loc[(v, *k), "rmse"] / c.loc[("geometric", *k), "rmse"] for k in both], dtype=float)
         flown = sum(not c.loc[(v, *k), "div"] for k in cells)
-        lines.append(f"| {v} | {flown} of {len(cells)} | {len(div_lost)} | {len(both) - len(worse)} of {len(both)} | "
-                     f"{ratio.median():.2f} |")  # fmt: skip
+        also = sum(bool(c.loc[(v, "none", k[1], k[2]), "div"]) for k in div_lost)
+        lines.append(f"| {v} | {flown} of {len(cells)} | {len(div_lost)} ({also}) | "
+                     f"{len(both) - len(worse)} of {len(both)} | {ratio.median():.2f} |")  # fmt: skip
         for k, kind in [(k, "div") for k in div_lost] + [(k, "rmse") for k in worse]:
             lost.append(f"- {v}, {ERROR_LABELS[k[0]]}, {k[1]:g} m/s, {k[2]}: {cause(c, v, k, kind)}")
     geo_div = [k for k in cells if c.loc[("geometric", *k), "div"]]
@@ -233,7 +247,8 @@ def model_error_figure(df: pd.DataFrame, path: Path) -> None:
     for i in range(ratio.shape[0]):
         for j in range(ratio.shape[1]):
             txt = f"{ratio[i, j]:.2f}" + (f"\n{ndiv[i, j]} div" if ndiv[i, j] else "")
-            ax.text(j, i, txt, ha="center", va="center", fontsize=8)
+            dark = abs(np.log2(ratio[i, j])) > 2 if np.isfinite(ratio[i, j]) else False
+            ax.text(j, i, txt, ha="center", va="center", fontsize=8, color="white" if dark else "black")
     ax.set_xticks(range(len(errors)), [ERROR_LABELS[e] for e in errors], rotation=20, fontsize=8)
     ax.set_yticks(range(len(variants) - 1), variants[1:])
     ax.set_title("RMSE / geometric's (median over wind 0/8/12 m/s x figure-eight, helix; 3 seeds), outdoor "
