@@ -233,6 +233,7 @@ class NativeLoop:
         last, n_col, zeros = cs.fn.batch_last, len(cs.columns), torch.zeros
         self._slices = list(cs.slices)
         shape = (lambda r, n: (*r, n)) if last else (lambda r, n: (n, *r))
+        split = f.sensing.split if f.sensing is not None else 0.0  # s; > 0: the period's two commands
         args: list[list[torch.Tensor]] = []
         outputs: list[list[Any]] = []
         self._state: list[list[torch.Tensor]] = []
@@ -245,8 +246,7 @@ class NativeLoop:
             cs.chunk_states[c] = list(state)
             args.append([*staged, *cs.param_leaves, *state])
             self._blocks.append(np.zeros(shape((n_col,), n)))
-            n_omega = 8 if f.sensing is not None and f.sensing.split > 0 else 4  # a split period's two commands
-            outputs.append([np.zeros(shape((n_omega,), n)), self._blocks[-1], *state])
+            outputs.append([np.zeros(shape((8 if split > 0 else 4,), n)), self._blocks[-1], *state])
             self._state.append(state)
         if any(t.dtype != torch.float64 or t.dim() > MAX_DIM for t in args[0]):
             raise NativeLoopUnavailableError("an input that is not float64")
@@ -261,11 +261,10 @@ class NativeLoop:
         w.n_states, w.r33 = layout.N_STATES, layout.OUTPUT_INDEX["R_33"]
         w.deltas, w.n_deltas = rec.out_deltas.start, rec.out_deltas.stop - rec.out_deltas.start
         w.n_inputs, w.omega_in, w.vw_in = len(layout.INPUTS), layout.IN["omega"].start, layout.IN["vw"].start
-        w.limit = f.monitor.limit
+        w.limit, w.split = f.monitor.limit, split
         if f.sensing is not None:  # the rates and the sensor noise after the states (quadnn.period.SENSED)
             w.rates, w.n_rates, w.n_noise = layout.OUT["a"].start, 6, f.sensing.suite.n_noise
             assert layout.OUT["dOmega"].start == w.rates + 3
-            w.split = f.sensing.split  # s; 0: the delay is whole periods
         w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
         seg = rec.seg
         w.log_every, w.n_log_cols, w.n_block = max(rec.log_every, 1), len(rec.columns), rec.n_block

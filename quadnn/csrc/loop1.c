@@ -396,7 +396,7 @@ static void record(qn_model *m, qn_window *w, size_t c, int64_t k, double t, con
     }
 }
 
-/* Rotor speeds and wind (and a field's hub offsets) into the plant's inputs, the vehicles of chunk c. */
+/* The rotor speed commands of chunk c into the plant's inputs: part 0, or a split period's part 1. */
 static void stage_omega(qn_model *m, qn_window *w, size_t c, int64_t part) {
     const int64_t s0 = w->start[c], sz = w->size[c], n = w->split > 0 ? 8 : 4;
     const double *om = m->dst[c * m->n_out];
@@ -406,7 +406,7 @@ static void stage_omega(qn_model *m, qn_window *w, size_t c, int64_t part) {
     }
 }
 
-/* Chunk c's plant inputs: its command (the first part of a split period's), wind and hub winds. */
+/* Chunk c's plant inputs: its command (a split period's first), wind and a field's hub offsets. */
 static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
     const int64_t s0 = w->start[c], sz = w->size[c];
     stage_omega(m, w, c, 0);
@@ -418,6 +418,25 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
             for (int r = 0; r < 12; r++) u[w->dvw_in + r] = fw[3 + r] - fw[r % 3];
         }
     }
+}
+
+/* One period of the plant for the vehicles of chunks c0 .. c1 - 1 from time *t (advanced), as
+   Flight.step flies it: one step of dt, or with a delay that ends inside the period (split s > 0)
+   split s on the staged first command, then dt - split on the second. Returns the worst status;
+   after a failed first part the second is not flown. */
+static int plant_period(qn_model *m, qn_window *w, size_t c0, size_t c1, double *t) {
+    const int64_t s0 = w->start[c0], n = w->start[c1 - 1] + w->size[c1 - 1] - s0;
+    const double h = w->split > 0 ? w->split : w->dt;
+    int worst = w->step(w->comps + s0, (size_t)n, w->inputs + s0 * w->n_inputs, *t, h, w->vr, (size_t)w->n_vr,
+                        w->out + s0 * w->n_outputs, (size_t)w->n_outputs, w->status + s0);
+    *t += h;
+    if (w->split > 0 && worst <= 1) {
+        for (size_t c = c0; c < c1; c++) stage_omega(m, w, c, 1);
+        worst = w->step(w->comps + s0, (size_t)n, w->inputs + s0 * w->n_inputs, *t, w->dt - w->split, w->vr,
+                        (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs, w->status + s0);
+        *t += w->dt - w->split;
+    }
+    return worst;
 }
 
 /* The field of chunk c at period k (Flight._field_wind): vw_total = the window's wind vw plus the
@@ -535,22 +554,7 @@ static int fly_chunks(qn_model *m, qn_window *w) {
             stage_plant(m, w, c, vwc);
             const double c2 = now();
             for (int64_t v = s0; v < s0 + sz; v++) w->status[v] = 0;
-            int worst;
-            if (w->split > 0) { /* Flight.step: the plant stepped split s, then dt - split */
-                worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->split, w->vr,
-                                (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs, w->status + s0);
-                tm += w->split;
-                if (worst > 1) return 1;
-                stage_omega(m, w, c, 1);
-                worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt - w->split,
-                                w->vr, (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs,
-                                w->status + s0);
-                tm += w->dt - w->split;
-            } else {
-                worst = w->step(w->comps + s0, (size_t)sz, w->inputs + s0 * w->n_inputs, tm, w->dt, w->vr,
-                                (size_t)w->n_vr, w->out + s0 * w->n_outputs, (size_t)w->n_outputs, w->status + s0);
-                tm += w->dt;
-            }
+            const int worst = plant_period(m, w, c, c + 1, &tm);
             w->t_ctrl += c1 - c0;
             w->t_log += c2 - c1;
             w->t_plant += now() - c2;
@@ -633,22 +637,7 @@ int64_t qn_fly(qn_model *m, qn_window *w) {
         w->j += 1;
         const double c2 = now();
         for (int64_t b = 0; b < w->B; b++) w->status[b] = 0;
-        int worst;
-        if (w->split > 0) { /* Flight.step: the plant stepped split s, then dt - split */
-            worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->split, w->vr, (size_t)w->n_vr, w->out,
-                            (size_t)w->n_outputs, w->status);
-            w->time += w->split;
-            if (worst <= 1) {
-                for (size_t c = 0; c < m->n_chunks; c++) stage_omega(m, w, c, 1);
-                worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt - w->split, w->vr,
-                                (size_t)w->n_vr, w->out, (size_t)w->n_outputs, w->status);
-                w->time += w->dt - w->split;
-            }
-        } else {
-            worst = w->step(w->comps, (size_t)w->B, w->inputs, w->time, w->dt, w->vr, (size_t)w->n_vr, w->out,
-                            (size_t)w->n_outputs, w->status);
-            w->time += w->dt;
-        }
+        const int worst = plant_period(m, w, 0, m->n_chunks, &w->time);
         w->t_plant += now() - c2;
         if (worst > 1) {
             w->why = 2;
