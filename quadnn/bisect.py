@@ -27,11 +27,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.config_store import ConfigStore
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.plugins import Plugins
 from hydra.plugins.sweeper import Sweeper
 from hydra.types import HydraContext, TaskFunction
 from omegaconf import DictConfig
+
+from quadnn.columns import write_atomic
 
 log = logging.getLogger("quadnn")
 
@@ -60,8 +65,6 @@ def register() -> None:
     checkout does not put a package there on the import path, so this module stands in for
     ``hydra_plugins.quadnn_bisect`` (in ``sys.modules``, and as the class's ``__module__``) and the
     class is registered by hand."""
-    from hydra.core.plugins import Plugins
-
     ConfigStore.instance().store(group="hydra/sweeper", name="bisect", node=BisectSweeperConf, provider="quadnn")
     Plugins.instance().register(BisectSweeper)
 
@@ -98,16 +101,12 @@ class BisectSweeper(Sweeper):
         self.job_idx = 0
 
     def setup(self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig) -> None:
-        from hydra.core.plugins import Plugins
-
         self.hydra_context, self.config = hydra_context, config
         self.launcher = Plugins.instance().instantiate_launcher(hydra_context=hydra_context,
                                                                 task_function=task_function, config=config)  # fmt: skip
 
     def _cells(self, arguments: list[str]) -> list[list[str]]:
         """Every cell of the grid (``params`` and the command line's sweeps): its overrides."""
-        from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-
         assert self.hydra_context is not None
         text = [f"{k}={v}" for k, v in self.conf.params.items()] + list(arguments)
         parsed = OverridesParser.create(config_loader=self.hydra_context.config_loader).parse_overrides(text)
@@ -115,8 +114,6 @@ class BisectSweeper(Sweeper):
 
     def _launch(self, jobs: list[list[str]]) -> list[dict[str, Any]]:
         """One batch on the launcher: per job its status and metric (from its summary.parquet)."""
-        import pandas as pd
-
         self.validate_batch_is_legal(jobs)
         returns = self.launcher.launch(jobs, initial_job_idx=self.job_idx)
         self.job_idx += len(jobs)
@@ -148,10 +145,6 @@ class BisectSweeper(Sweeper):
         return passed
 
     def sweep(self, arguments: list[str]) -> Any:
-        import pandas as pd
-
-        from quadnn.results import write_atomic
-
         assert self.config is not None
         c, cells = self.conf, self._cells(arguments)
         sweep_dir = Path(self.config.hydra.sweep.dir)

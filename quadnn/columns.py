@@ -2,12 +2,19 @@
 
 :func:`unit` and :func:`description` answer by column name for the time series (plant variables,
 the control period's columns, the reference), the summary rows (metrics, timing, identity) and
-the flattened config (``vehicle.m``, ``sim.rate``, ...). :func:`quadnn.results.write_atomic`
+the flattened config (``vehicle.m``, ``sim.rate``, ...). :func:`write_atomic`
 stores both as Parquet field metadata (``unit``, ``description``), so any Parquet reader sees them;
-:func:`quadnn.results.units` reads them back. Units are FMI unit names ("1": dimensionless).
+:func:`units` reads them back. Units are FMI unit names ("1": dimensionless).
 """
 
 from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from quadnn._layout_names import UNITS as PLANT_UNITS
 
@@ -80,3 +87,31 @@ def description(column: str) -> str | None:
     if column.startswith("plant_"):
         return f"the plant's {column[len('plant_') :]} in force over the period starting at t (timed events)"
     return _DESCRIPTIONS.get(column)
+
+
+def write_atomic(df: pd.DataFrame, path: Path) -> Path:
+    """Write ``df`` to ``path`` (Parquet) through a temporary name and a rename: readers see the old
+    file or the new one, never half of one. Each field carries its unit and description as Parquet
+    field metadata (read back with :func:`units`)."""
+
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        table = pa.Table.from_pandas(df, preserve_index=False)
+        fields = []
+        for f in table.schema:
+            meta = {k: v for k, v in (("unit", unit(f.name)), ("description", description(f.name)))
+                    if v}  # fmt: skip
+            fields.append(f.with_metadata(meta) if meta else f)
+        pq.write_table(table.cast(pa.schema(fields, metadata=table.schema.metadata)), tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def units(path: str | Path) -> dict[str, str]:
+    """Column -> unit of a table quadnn wrote (from its Parquet field metadata); columns without
+    a unit (ids, names, statuses) are absent."""
+
+    schema = pq.read_schema(path)
+    return {f.name: f.metadata[b"unit"].decode() for f in schema if f.metadata and b"unit" in f.metadata}

@@ -25,7 +25,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
-from quadnn import layout, stability
+from quadnn import bisect, layout, stability
 from quadnn._layout_names import ARRAYS_3
 from quadnn.allocation import rotor_positions
 from quadnn.conf import CONF_DIR
@@ -292,8 +292,6 @@ if not OmegaConf.has_resolver("scale"):  # at import: a launcher's worker resolv
 
 def register() -> None:
     """Register ``config_schema`` and ``hydra/sweeper=bisect`` with Hydra's ConfigStore (idempotent)."""
-    from quadnn import bisect
-
     ConfigStore.instance().store(name="config_schema", node=schema())
     bisect.register()
 

@@ -14,6 +14,7 @@ from typing import Any
 
 from quadnn.allocation import ALLOCATIONS
 from quadnn.ranges import ConfigError, check_fields, check_names, from_mapping, num
+from quadnn.registry import ARCHITECTURES, CONTROLLERS
 
 __all__ = [
     "ConfigError",
@@ -25,6 +26,9 @@ __all__ = [
     "ControllerModel",
     "SimParams",
 ]
+
+#: the ways to take ``dv`` in dA, ddA (``controller.acceleration``; the laws: quadnn.controllers.acceleration)
+ACCELERATIONS = ("measured", "model", "accelerometer")
 
 
 @dataclass(frozen=True)
@@ -132,8 +136,6 @@ def resolve_network(spec: Any, prefix: str, default: Any = POSITION_NET) -> Any:
     that architecture, else the architecture's own defaults. An unknown key fails naming the
     allowed ones. Returns the validated dataclass.
     """
-    from quadnn.nn.approximator import ARCHITECTURES
-
     if is_dataclass(spec) and not isinstance(spec, type):
         spec.validate(prefix)  # type: ignore[attr-defined]
         return spec
@@ -201,12 +203,8 @@ class ControllerParams:
     model: ControllerModel = field(default_factory=ControllerModel)  # what it believes of the vehicle
 
     def validate(self, prefix: str = "controller") -> None:
-        from quadnn.controllers import CONTROLLERS
-
         if self.name not in CONTROLLERS:
             raise ConfigError(f"{prefix}.name = {self.name!r}: allowed {sorted(CONTROLLERS)}")
-        from quadnn.controllers.acceleration import ACCELERATIONS
-
         for key, allowed in (("acceleration", ACCELERATIONS), ("allocation", ALLOCATIONS)):
             if getattr(self, key) not in allowed:
                 raise ConfigError(f"{prefix}.{key} = {getattr(self, key)!r}: allowed {list(allowed)}")
@@ -216,8 +214,6 @@ class ControllerParams:
     def resolve(self, sim: SimParams | None = None, prefix: str = "controller") -> ControllerParams:
         """Validated, with ``options`` as the controller's ``Options`` dataclass (checked against
         ``sim``'s control period where the controller needs it); ConfigError naming the key."""
-        from quadnn.controllers import CONTROLLERS
-
         self.validate(prefix)
         cls = CONTROLLERS[self.name].Options
         opts = self.options

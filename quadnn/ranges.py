@@ -11,6 +11,8 @@ import math
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
+from quadnn.registry import ACTIVATIONS, FEATURES
+
 
 class ConfigError(ValueError):
     """An invalid configuration value; the message names the key and what is allowed."""
@@ -125,9 +127,6 @@ def from_mapping(cls: type, spec: Any, prefix: str, base: Any = None, what: str 
 def check_names(obj: Any, prefix: str) -> None:
     """The registry names a network's parameters carry (``activation``, ``features``, where present)
     are registered, then every field is in range; ConfigError naming the key and the allowed names."""
-    from quadnn.nn.activations import ACTIVATIONS
-    from quadnn.nn.features import FEATURES
-
     for key, table in (("activation", ACTIVATIONS), ("features", FEATURES)):
         value = getattr(obj, key, None)
         if value is not None and value not in table:

@@ -1,9 +1,18 @@
-"""Name -> plug-in tables: activations, network features, controllers, trajectories, wind models."""
+"""Name -> part tables, every one of quadnn's: controllers, network architectures, activations,
+network features, trajectories, wind models, sensors, estimators.
+
+The tables live here, below every module that checks a name, and each knows its ``home``: the
+module whose import registers the built-ins. A table imports its home on its first read, so a
+parameter dataclass can check ``controller.name`` or ``network.activation`` against the table
+without importing the parts (which import the dataclasses: the cycle this breaks). Plug-ins add
+to the tables when ``plugins=`` imports them (:mod:`quadnn.plugins`).
+"""
 
 from __future__ import annotations
 
+import importlib
 import inspect
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 
@@ -38,9 +47,43 @@ class Registry(dict):
     definition run again (a reloaded module). Every table of quadnn is one of these.
     """
 
-    def __init__(self, what: str) -> None:
+    def __init__(self, what: str, home: str | None = None) -> None:
         super().__init__()
-        self.what = what
+        self.what, self.home, self._home_loaded = what, home, home is None
+
+    def _load_home(self) -> None:
+        """Import the module that registers the built-ins, once, before the first read."""
+        if not self._home_loaded:
+            self._home_loaded = True
+            importlib.import_module(self.home)  # type: ignore[arg-type]
+
+    def __contains__(self, name: object) -> bool:
+        self._load_home()
+        return super().__contains__(name)
+
+    def __iter__(self) -> Iterator[str]:
+        self._load_home()
+        return super().__iter__()
+
+    def __len__(self) -> int:
+        self._load_home()
+        return super().__len__()
+
+    def keys(self) -> Any:
+        self._load_home()
+        return super().keys()
+
+    def values(self) -> Any:
+        self._load_home()
+        return super().values()
+
+    def items(self) -> Any:
+        self._load_home()
+        return super().items()
+
+    def get(self, name: str, default: Any = None) -> Any:
+        self._load_home()
+        return super().get(name, default)
 
     def add(self, name: str, obj: Any, replace: bool = False) -> Any:
         """Store ``obj`` under ``name``; see the class docstring for duplicates."""
@@ -68,4 +111,18 @@ class Registry(dict):
         return deco
 
     def __missing__(self, name: str) -> Any:
+        if not self._home_loaded:
+            self._load_home()
+            return self[name]
         raise KeyError(f"unknown {self.what} {name!r}; known: {sorted(self)}")
+
+
+# the tables; each home registers the built-ins (values: what each table maps a name to)
+CONTROLLERS = Registry("controller", "quadnn.controllers")  # builder(vehicle, controller params, networks)
+ARCHITECTURES = Registry("network architecture", "quadnn.nn")  # class with .Params; (params, n_in, n_out)
+ACTIVATIONS = Registry("activation", "quadnn.nn.activations")  # Activation class
+FEATURES = Registry("network feature", "quadnn.nn.features")  # (n_in, fn)
+TRAJECTORIES = Registry("trajectory", "quadnn.trajectory")  # builder(**keys) -> Trajectory
+WIND_MODELS = Registry("wind kind", "quadnn.wind")  # WindModel subclass
+SENSORS = Registry("sensor kind", "quadnn.sensors")  # Sensor class with .Params
+ESTIMATORS = Registry("estimator", "quadnn.estimators")  # Estimator class with .Options

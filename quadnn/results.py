@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import pyarrow as pa
 import pyarrow.parquet as pq
 from omegaconf import DictConfig
 
-from quadnn import columns
+from quadnn.columns import units as units  # (re-exported: the tables' readers import it from here)
+from quadnn.columns import write_atomic as write_atomic
 from quadnn.config import Run, build, flatten
 from quadnn.params import ConfigError
 from quadnn.plots import flight_figures
@@ -59,26 +59,6 @@ class CorruptFileError(Exception):
     def __init__(self, path: Path, reason: str) -> None:
         super().__init__(f"corrupt {path}: {reason}")
         self.path, self.reason = path, reason
-
-
-def write_atomic(df: pd.DataFrame, path: Path) -> Path:
-    """Write ``df`` to ``path`` (Parquet) through a temporary name and a rename: readers see the old
-    file or the new one, never half of one. Each field carries its unit and description as Parquet
-    field metadata (:mod:`quadnn.columns`; read back with :func:`units`)."""
-
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        table = pa.Table.from_pandas(df, preserve_index=False)
-        fields = []
-        for f in table.schema:
-            meta = {k: v for k, v in (("unit", columns.unit(f.name)), ("description", columns.description(f.name)))
-                    if v}  # fmt: skip
-            fields.append(f.with_metadata(meta) if meta else f)
-        pq.write_table(table.cast(pa.schema(fields, metadata=table.schema.metadata)), tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
 
 
 #: what a job writes into its directory; the summary, written last, lists which of these it wrote
@@ -142,14 +122,6 @@ def _written(out_dir: Path) -> list[str]:
     fig = out_dir / "figures"
     names += sorted(f"figures/{p.name}" for p in fig.glob("*")) if fig.is_dir() else []
     return ["summary.parquet", *names]
-
-
-def units(path: str | Path) -> dict[str, str]:
-    """Column -> unit of a table quadnn wrote (from its Parquet field metadata); columns without
-    a unit (ids, names, statuses) are absent."""
-
-    schema = pq.read_schema(path)
-    return {f.name: f.metadata[b"unit"].decode() for f in schema if f.metadata and b"unit" in f.metadata}
 
 
 def read_summary(path: Path) -> pd.DataFrame:

@@ -181,20 +181,8 @@ def table(rows: list[Row]) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-
-    from quadnn import config as qconfig
-
-    run = qconfig.build(qconfig.compose_config(list(argv if argv is not None else sys.argv[1:])))
-    why = applies(run)
-    if why:
-        print(f"not covered: {why}")
-        return 0
-    rows = list(run.stability)
-    print(table(rows))
-    print(f"\ncertified by Prop. 2: {'yes' if certified(rows) else 'no'}")
-    return 0
-
-
+# python -m quadnn.stability [overrides]: the CLI sits above quadnn.config, which imports this module
 if __name__ == "__main__":
+    from quadnn.apps.stability import main
+
     sys.exit(main())

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 from torch import Tensor
 
-from quadnn.registry import Registry
+from quadnn.registry import TRAJECTORIES as TRAJECTORIES
 
 Vec = Sequence[float] | Tensor  # a 3-vector, or a batch of them
 
@@ -186,7 +186,6 @@ def step(start: Vec = (0.0, 0.0, 0.0), end: Vec = (1.0, 0.0, 0.0), t_step: float
     return Step(start, end, t_step, Heading(yaw))
 
 
-TRAJECTORIES = Registry("trajectory")
 TRAJECTORIES.update(
     {
         "hover": hover,

@@ -81,7 +81,8 @@ def test_every_data_directory_of_the_package_is_listed_in_pyproject():
 
 def _module_imports(name: str, path: Path, modules: set[str]) -> set[str]:
     """The quadnn modules ``name`` imports at module level (not inside functions, not under
-    ``TYPE_CHECKING``); ``from pkg import sub`` counts as importing ``pkg.sub`` alone."""
+    ``TYPE_CHECKING`` or ``__name__ == "__main__"``); ``from pkg import sub`` counts as importing
+    ``pkg.sub`` alone."""
     out: set[str] = set()
     stack: list[ast.AST] = list(ast.parse(path.read_text()).body)
     while stack:
@@ -90,6 +91,8 @@ def _module_imports(name: str, path: Path, modules: set[str]) -> set[str]:
             continue
         if isinstance(n, ast.If) and isinstance(n.test, ast.Name) and n.test.id == "TYPE_CHECKING":
             continue
+        if isinstance(n, ast.If) and ast.unparse(n.test) == "__name__ == '__main__'":
+            continue  # runs only as a script (python -m), never when the module is imported
         if isinstance(n, ast.Import):
             out |= {a.name for a in n.names}
         elif isinstance(n, ast.ImportFrom):
@@ -121,6 +124,45 @@ def test_the_module_level_import_graph_of_quadnn_has_no_cycle():
     cycles = [c for m in sorted(graph) if (c := visit(m, []))]
     assert cycles == []
     assert graph["quadnn.config"] >= {"quadnn.params", "quadnn.plugins"}  # the walk sees real imports
+
+
+#: the imports inside functions that are allowed, and why: each is of a module a run may never need
+LAZY_IMPORTS = {
+    ("quadnn/wind/tabulated.py", "netCDF4"): "optional dependency (the [netcdf] extra)",
+    # Inductor's import takes ~1.8 s and only a compiling process needs it (loading an artifact
+    # does not): every eager run, sweep worker and `quadnn-collect` would pay it at start-up
+    ("quadnn/aot.py", "torch._inductor"): "imported only to compile",
+    ("quadnn/aot.py", "torch._inductor.codegen"): "imported only to compile",
+    ("quadnn/aot.py", "torch._inductor.codegen.cpp_wrapper_cpu_array_ref"): "imported only to compile",
+}
+
+
+def _function_local_imports(path: Path, root: Path = PKG.parent) -> set[tuple[str, str]]:
+    """``(file, module)`` of every import inside a function (or method) of ``path``."""
+    out = set()
+    for fn in ast.walk(ast.parse(path.read_text())):
+        if isinstance(fn, ast.FunctionDef | ast.AsyncFunctionDef):
+            for n in ast.walk(fn):
+                if isinstance(n, ast.Import | ast.ImportFrom):
+                    names = [n.module or ""] if isinstance(n, ast.ImportFrom) else [a.name for a in n.names]
+                    out |= {(path.relative_to(root).as_posix(), m) for m in names}
+    return out
+
+
+def test_quadnn_imports_inside_functions_only_what_a_run_may_never_need():
+    # issue 25: a function-local import hides an import cycle; the tables in quadnn.registry and the
+    # CLI in quadnn.apps removed the ones that did. What is left is optional or heavy, listed above.
+    found = set().union(*(_function_local_imports(p) for p in SOURCES))
+    assert sorted(found - set(LAZY_IMPORTS)) == []
+    assert set(LAZY_IMPORTS) <= found  # (a stale entry is removed from the list)
+
+
+def test_the_function_local_import_check_has_teeth(tmp_path):
+    fake = tmp_path / "quadnn" / "x.py"
+    fake.parent.mkdir()
+    body = "import math\n\nclass A:\n    def f(self):\n        from quadnn import config\n        import os, sys\n"
+    fake.write_text(body)
+    assert _function_local_imports(fake, tmp_path) == {("quadnn/x.py", m) for m in ("quadnn", "os", "sys")}
 
 
 def _private_uses(source: str) -> list[str]:

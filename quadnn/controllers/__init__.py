@@ -21,9 +21,7 @@ from quadnn.controllers.integral import IntegralController, IntegralOptions
 from quadnn.controllers.l1 import L1Controller, L1Options
 from quadnn.controllers.protocol import Controller, ControlOutput
 from quadnn.params import ControllerParams, NetworksParams, Vehicle
-from quadnn.registry import Registry
-
-CONTROLLERS = Registry("controller")  # name -> builder(vehicle, controller params, resolved networks)
+from quadnn.registry import CONTROLLERS as CONTROLLERS  # name -> builder(vehicle, controller params, networks)
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,8 @@ from typing import NamedTuple
 import torch
 from torch import Tensor
 
-ACCELERATIONS = ("measured", "model", "accelerometer")
+from quadnn.params import ACCELERATIONS as ACCELERATIONS  # the dv laws this module implements
+
 #: s, time constant of the first-order low-pass on the measured disturbance's rate (the jerk in
 #: ddA). Unfiltered, that rate is a second difference of v at the control period, and under
 #: rotor saturation it closes a loop with a gain of order 1/dt (measured when the commanded

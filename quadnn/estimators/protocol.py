@@ -17,11 +17,8 @@ from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 from torch import Tensor
 
-from quadnn.registry import Registry
+from quadnn.registry import ESTIMATORS as ESTIMATORS  # name -> class (options, sensors, dt, g) with .Options
 from quadnn.sensors.protocol import Truth
-
-#: estimator name -> class ``(options, sensors, dt, g)`` with an ``Options`` dataclass
-ESTIMATORS = Registry("estimator")
 
 
 class Estimate(NamedTuple):

@@ -10,9 +10,8 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-from quadnn.registry import Registry
+from quadnn.registry import ACTIVATIONS as ACTIVATIONS
 
-ACTIVATIONS = Registry("activation")
 register = ACTIVATIONS.register
 
 

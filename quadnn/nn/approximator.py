@@ -20,9 +20,8 @@ from typing import Any, Protocol, runtime_checkable
 import torch
 from torch import Tensor
 
-from quadnn.registry import Registry
+from quadnn.registry import ARCHITECTURES as ARCHITECTURES  # name -> class with .Params; (params, n_in, n_out)
 
-ARCHITECTURES = Registry("network architecture")  # name -> class with .Params and (params, n_in, n_out)
 register = ARCHITECTURES.register
 
 

@@ -10,11 +10,10 @@ from collections.abc import Callable
 import torch
 from torch import Tensor
 
-from quadnn.registry import Registry
+from quadnn.registry import FEATURES as FEATURES
 from quadnn.so3 import rotmat_to_euler
 
 FeatureFn = Callable[..., Tensor]
-FEATURES = Registry("network feature")  # name -> (n_in, fn)
 #: name -> ``rate(x, v, R, Omega, dv, xd) -> d x_nn / dt``, for the features whose time derivative
 #: is known (position features: it enters ``dDelta1_bar/dt``); others count as constant
 FEATURE_RATES: dict[str, FeatureFn] = {}

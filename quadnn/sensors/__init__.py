@@ -1,7 +1,9 @@
-"""Sensors of the world side (issue 27, in progress): models that turn the plant's true state into
-measurements, with noise drawn from each vehicle's own generator. Not yet wired into the flight
-loop: :mod:`quadnn.sensors.imu` and the Allan-deviation check of its noise are the first parts."""
+"""Sensors of the world side (the ``sensors`` config group): models that turn the plant's true state
+into measurements, with noise drawn from each vehicle's own generator: the IMU
+(:mod:`quadnn.sensors.imu`), position and velocity fixes (:mod:`quadnn.sensors.fix`), the suite a
+config describes (:mod:`quadnn.sensors.suite`); :mod:`quadnn.sensors.allan` checks the noise."""
 
+from quadnn.sensors import fix as fix  # registers the built-in sensors
 from quadnn.sensors.allan import allan_deviation
 from quadnn.sensors.imu import ADIS16448, Imu, ImuAxis, ImuParams
 

@@ -17,10 +17,9 @@ import numpy as np
 from torch import Tensor
 
 from quadnn.ranges import ConfigError
-from quadnn.registry import Registry
 
 #: sensor kind -> class ``(params, control_rate, g) -> Sensor`` with a ``Params`` dataclass
-SENSORS = Registry("sensor kind")
+from quadnn.registry import SENSORS as SENSORS
 
 
 class Truth(NamedTuple):

@@ -8,9 +8,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from quadnn.registry import Registry
+from quadnn.registry import WIND_MODELS as WIND_MODELS
 
-WIND_MODELS = Registry("wind kind")
 register = WIND_MODELS.register
 
 
