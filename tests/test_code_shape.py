@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import ast
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -179,3 +181,15 @@ def test_the_native_loop_uses_public_interfaces_of_the_plant_the_control_step_an
     uses = _private_uses((PKG / "native_loop.py").read_text())
     assert [u for u in uses if u.split(".")[0] in ("plant", "cs", "rec", "f", "flight")] == []
     assert _private_uses("x = plant._fn\ny = self._w\n") == ["plant._fn"]  # the check has teeth
+
+
+def test_a_table_registers_its_built_ins_on_first_read_without_an_import_of_its_home():
+    # quadnn.registry: params checks controller.name without importing quadnn.controllers; the
+    # table imports its home when first read, so the built-ins are there
+    code = (
+        "import sys; import quadnn.params as p; assert 'quadnn.controllers' not in sys.modules; "
+        "assert 'l1' in p.CONTROLLERS and 'quadnn.controllers' in sys.modules; "
+        "from quadnn.registry import ACTIVATIONS, SENSORS; print(sorted(ACTIVATIONS), sorted(SENSORS))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["['gaussian',", "'sigmoid',", "'silu',", "'softsign',", "'tanh']", "['fix',", "'imu']"]
