@@ -5,7 +5,7 @@
 Prints two tables: (1) one vehicle at 500 Hz on one core, wall time per control step split into
 controller + networks (+ allocation), plant (FMU step) and logging, and the real-time factor of
 the whole run, for both backends, the compiled one with the Python loop and the C loop
-(quadnn.native_loop; the compiled backend's default); (2) vehicle-steps per second and wall
+(quadnn.compiled.native_loop; the compiled backend's default); (2) vehicle-steps per second and wall
 time for batches flying the same scenario (no time series, online metrics only) on the compiled backend, the batch
 split over ``--workers`` processes, with the controller / plant / loop split per step of one
 process, and per vehicle in it (``us/veh``). The compiled artifacts are built first (once per machine,
@@ -62,7 +62,7 @@ def main() -> None:
     fly(run_of("adaptive", short), batch=BATCH_LAST_MIN)  # the batches' batch-last artifact
     print(f"compiled backend ready in {time.perf_counter() - t0:.1f} s (first build on a machine ~40 s per controller)")
 
-    print("\n(1) one vehicle, one core, time series logged every step (loop: C = quadnn.native_loop)")
+    print("\n(1) one vehicle, one core, time series logged every step (loop: C = quadnn.compiled.native_loop)")
     print(
         f"{'controller':>10} {'backend':>9} {'loop':>6} {'ctrl+nets us':>13} {'plant us':>9} {'logging us':>11} "
         f"{'total us':>9} {'real-time factor':>17}"

@@ -2,7 +2,7 @@
 
     python benchmarks/wind_window.py [--batches 1000,5000] [--periods 2000]
 
-The native loop draws the wind a window of periods ahead (``quadnn.native_loop.WindAhead``, in
+The native loop draws the wind a window of periods ahead (``quadnn.compiled.native_loop.WindAhead``, in
 Python and numpy): each vehicle's Dryden noise comes from its own generator, so a refill is one
 ``standard_normal`` call per vehicle, then the filter's recursion for the batch. This times those
 windows alone, as a flight of ``B`` vehicles in one process meets them (window
@@ -16,8 +16,8 @@ import time
 
 import numpy as np
 
+from quadnn.compiled.native_loop import WINDOW
 from quadnn.config import Config, GustConf, TrajectoryConf, WindConf, build
-from quadnn.native_loop import WINDOW
 from quadnn.params import SimParams
 from quadnn.wind import wind_window
 

@@ -37,7 +37,7 @@ def code_digest() -> str:
     """SHA-256 of the package's sources (``quadnn/**/*.py``, the native loop's and the FMU's C
     sources), 16 hex digits."""
     h = hashlib.sha256()
-    files = sorted(PACKAGE.rglob("*.py")) + sorted((PACKAGE / "csrc").glob("*.c"))
+    files = sorted(PACKAGE.rglob("*.py")) + sorted((PACKAGE / "compiled" / "csrc").glob("*.c"))
     try:
         files += [*build.SOURCES, build.HERE / "modelDescription.xml"]
     except ImportError:  # pragma: no cover - a package without its FMU sources

@@ -242,7 +242,7 @@ class SimParams:
     transient: float = num(5.0, ge=0)  # s, excluded from the "after transient" metrics
     max_position_error: float = num(10.0, gt=0)  # m, beyond this a run is marked diverged
     log_every: int = num(1, ge=0, integer=True)  # keep every n-th step in the time series (0: none)
-    backend: str = "eager"  # "eager" (reference) or "compiled" (AOTInductor, quadnn.aot)
+    backend: str = "eager"  # "eager" (reference) or "compiled" (AOTInductor, quadnn.compiled.aot)
     start_on_trajectory: bool = True  # v(0) = xd'(0); false: start at rest at xd(0)
     x0_offset: tuple[float, float, float] = num((0.0, 0.0, 0.0), gt=-1e4, lt=1e4, length=3)  # m, start - xd(0)
     max_log_gb: float = num(4.0, gt=0)  # GB, the largest time series a run may allocate

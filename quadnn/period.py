@@ -11,7 +11,7 @@ packs what the log and the metrics need into one ``block``:
 - ``block (B, len(columns))``, the columns named by :func:`block_columns`.
 
 :class:`ControlStep` holds the state and runs the eager module (the reference) or its
-AOTInductor build (:mod:`quadnn.aot`); both run exactly this function.
+AOTInductor build (:mod:`quadnn.compiled.aot`); both run exactly this function.
 """
 
 from __future__ import annotations
@@ -22,9 +22,10 @@ from typing import Any, NamedTuple
 import torch
 from torch import Tensor, nn
 
-from quadnn import aot, layout, tree
+from quadnn import layout, tree
 from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
-from quadnn.batchlast import to_last
+from quadnn.compiled import aot
+from quadnn.compiled.batchlast import to_last
 from quadnn.estimators.common import spd_solve
 from quadnn.estimators.protocol import Estimate
 from quadnn.params import BACKENDS
@@ -158,7 +159,7 @@ def estimate_error(est: Estimate, truth: Truth) -> list[Tensor]:
     return out
 
 
-#: batches from this size run the batch-last artifact (quadnn.batchlast), smaller ones the
+#: batches from this size run the batch-last artifact (quadnn.compiled.batchlast), smaller ones the
 #: batch-first one. The adaptive period's call, batch-first against batch-last, on the 2-core
 #: AVX-512 box of docs/speed.md's sitting: 59 against 100 us at B = 1, 10.0 against 12.8 us
 #: per vehicle at 8, 5.8 against 6.2 at 16, 2.9 against 2.7 at 64, 2.4 against 2.0 at 256 (best of
@@ -224,13 +225,13 @@ class ControlStep:
         self._y_view = self._b1d_view = torch.empty(0)
         if backend == "compiled":
             leaves, self._spec = tree.flatten(self._state)
-            # public for a loop that calls the artifact itself (quadnn.native_loop): the parameters'
+            # public for a loop that calls the artifact itself (quadnn.compiled.native_loop): the parameters'
             # flat leaves, the vehicle slices of the chunks, and each chunk's state leaves
             self.param_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
             # the state as the artifact takes it, kept from step to step: per chunk of vehicles
             # (one chunk of all of them batch-first), its flat leaves, the batched ones
-            # (*r, len(chunk)) in a batch-last artifact (quadnn.batchlast)
+            # (*r, len(chunk)) in a batch-last artifact (quadnn.compiled.batchlast)
             self._state_last = self.fn.in_last[len(self.param_leaves) + 3 :]
             self.slices = chunk_slices(self.B, CHUNK) if self.fn.batch_last else [slice(0, self.B)]
             self.chunk_states = [
@@ -239,7 +240,7 @@ class ControlStep:
 
     def _compiled(self, controller: Any) -> aot.FlatRunner:
         # one vehicle gets a static-shape artifact (its intermediates on the C stack: a sixth of
-        # the call's fixed cost, quadnn.aot.STATIC_CONFIGS); otherwise trace with a batch > 1 so
+        # the call's fixed cost, quadnn.compiled.aot.STATIC_CONFIGS); otherwise trace with a batch > 1 so
         # the batch axis stays symbolic
         static = self.B == 1
         B = 1 if static else max(self.B, 2)

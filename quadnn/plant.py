@@ -472,7 +472,7 @@ def _batch_step(dll: Any) -> Any:
 
 class BatchCall(NamedTuple):
     """What a foreign loop needs to call the FMU binary's ``qw_batch_step`` on every vehicle itself
-    (quadnn.native_loop), as addresses: the function, the instances, the input and status arrays,
+    (quadnn.compiled.native_loop), as addresses: the function, the instances, the input and status arrays,
     the value references to read back and their count, and the FMU-state functions."""
 
     step: int

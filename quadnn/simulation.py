@@ -33,11 +33,11 @@ from tqdm import tqdm
 
 from quadnn import layout
 from quadnn.allocation import Allocator, rotor_positions
+from quadnn.compiled.native_loop import WINDOW, WindAhead, native_loop
 from quadnn.config import Run
 from quadnn.controllers import make_controller
 from quadnn.controllers.model import believed
 from quadnn.monitor import DivergenceMonitor
-from quadnn.native_loop import WINDOW, WindAhead, native_loop
 from quadnn.params import check_log_memory
 from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
@@ -56,7 +56,7 @@ class Timing:
     total: float = 0.0  # the whole flight, one-off builds excluded
     build: float = 0.0  # one-off builds (the compiled control period), not in ``total``
     steps: int = 0
-    native_steps: int = 0  # of ``steps``, those flown by the native loop (quadnn.native_loop)
+    native_steps: int = 0  # of ``steps``, those flown by the native loop (quadnn.compiled.native_loop)
 
     def per_step_us(self) -> dict[str, float]:
         n = max(self.steps, 1)
@@ -90,7 +90,7 @@ def fly(
     the reason, and keeps what it logged. ``workers > 1`` splits the batch over that many
     processes (one core each); results are the same, vehicle by vehicle. ``threads`` steps the
     plant instances on that many threads. ``native``: fly in C where that applies (the compiled
-    backend, one plant thread, one reference for the batch: :mod:`quadnn.native_loop`, the same
+    backend, one plant thread, one reference for the batch: :mod:`quadnn.compiled.native_loop`, the same
     results to the bit); ``False`` keeps every period in Python.
     """
     seeds = [run.sim.seed + i for i in range(batch)] if seeds is None else [int(s) for s in seeds]
@@ -145,7 +145,7 @@ class Flight:
         self.sampler, self.field = realise(run.wind, self.dt, [np.random.default_rng(s) for s in seeds])
         self.wind = WindAhead(self.sampler)  # (the native loop draws windows of it ahead)
         self.hubs = rotor_positions(run.vehicle.d_h, run.vehicle.d_v).numpy()
-        self.native = native  # fly one vehicle's windows in C where that applies (quadnn.native_loop)
+        self.native = native  # fly one vehicle's windows in C where that applies (quadnn.compiled.native_loop)
         self.y = torch.from_numpy(plant.out)  # shares memory with the plant's output buffer
         self.recorder = Recorder(
             self.B, self.n_steps, self.control.columns, sim.log_every, int(round(sim.transient * sim.rate))

@@ -1,4 +1,4 @@
-"""The batch-last rewrite of exported graphs (quadnn.batchlast) against the batch-first graph.
+"""The batch-last rewrite of exported graphs (quadnn.compiled.batchlast) against the batch-first graph.
 
 Each rule is checked by exporting a small function of batch-first tensors, running its
 batch-last form (eagerly, no compiling) on the same numbers moved to ``(*r, B)``, and moving the
@@ -11,9 +11,10 @@ from __future__ import annotations
 import pytest
 import torch
 
-from quadnn import aot, layout, tree
+from quadnn import layout, tree
 from quadnn.allocation import Allocator, rotor_positions
-from quadnn.batchlast import UnsupportedError, batch_last, to_last
+from quadnn.compiled import aot
+from quadnn.compiled.batchlast import UnsupportedError, batch_last, to_last
 from quadnn.controllers import make_controller
 from quadnn.params import ControllerParams, NetworksParams, Vehicle
 from quadnn.period import ControlStep

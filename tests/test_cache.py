@@ -10,7 +10,8 @@ import zipfile
 import pytest
 import torch
 
-from quadnn import aot, cache
+from quadnn import cache
+from quadnn.compiled import aot
 from quadnn.locking import locked
 
 

@@ -133,9 +133,9 @@ LAZY_IMPORTS = {
     ("quadnn/wind/tabulated.py", "netCDF4"): "optional dependency (the [netcdf] extra)",
     # Inductor's import takes ~1.8 s and only a compiling process needs it (loading an artifact
     # does not): every eager run, sweep worker and `quadnn-collect` would pay it at start-up
-    ("quadnn/aot.py", "torch._inductor"): "imported only to compile",
-    ("quadnn/aot.py", "torch._inductor.codegen"): "imported only to compile",
-    ("quadnn/aot.py", "torch._inductor.codegen.cpp_wrapper_cpu_array_ref"): "imported only to compile",
+    ("quadnn/compiled/aot.py", "torch._inductor"): "imported only to compile",
+    ("quadnn/compiled/aot.py", "torch._inductor.codegen"): "imported only to compile",
+    ("quadnn/compiled/aot.py", "torch._inductor.codegen.cpp_wrapper_cpu_array_ref"): "imported only to compile",
 }
 
 
@@ -178,7 +178,7 @@ def _private_uses(source: str) -> list[str]:
 def test_the_native_loop_uses_public_interfaces_of_the_plant_the_control_step_and_the_recorder():
     # issue 25: the C loop's Python side binds the plant through BatchPlant.batch_call() and the control
     # step and recorder through their documented attributes, never their private ones
-    uses = _private_uses((PKG / "native_loop.py").read_text())
+    uses = _private_uses((PKG / "compiled" / "native_loop.py").read_text())
     assert [u for u in uses if u.split(".")[0] in ("plant", "cs", "rec", "f", "flight")] == []
     assert _private_uses("x = plant._fn\ny = self._w\n") == ["plant._fn"]  # the check has teeth
 

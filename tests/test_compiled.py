@@ -14,8 +14,9 @@ import pytest
 import torch
 
 from flights import make_run
-from quadnn import aot, layout, period, tree
+from quadnn import layout, period, tree
 from quadnn.allocation import Allocator, rotor_positions
+from quadnn.compiled import aot
 from quadnn.config import GustConf, WindConf
 from quadnn.controllers import GeometricController, make_controller
 from quadnn.nn import ARCHITECTURES
@@ -63,7 +64,7 @@ def _net(**kw) -> dict:
     return {**NetworksParams().position, **kw}
 
 
-# B = 1: the static-shape artifact (quadnn.aot.STATIC_CONFIGS); BATCH_LAST_MIN: the batch-last
+# B = 1: the static-shape artifact (quadnn.compiled.aot.STATIC_CONFIGS); BATCH_LAST_MIN: the batch-last
 # one; B = 3 (adaptive only, the largest graph): the dynamic batch-first one between them
 CASES = [(n, B) for n in ("geometric", "adaptive", "geometric_integral", "l1") for B in (1, BATCH_LAST_MIN)]
 
@@ -80,7 +81,7 @@ def test_compiled_period_equals_eager_over_several_steps(name, B):
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
     assert blk_e.shape == (B, len(eager.columns))
-    # from BATCH_LAST_MIN vehicles the batch-last layout (quadnn.batchlast), not the fallback
+    # from BATCH_LAST_MIN vehicles the batch-last layout (quadnn.compiled.batchlast), not the fallback
     assert compiled.fn.batch_last == (B >= BATCH_LAST_MIN)
     if name == "adaptive":
         assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # the weights did move
@@ -236,6 +237,6 @@ def test_every_architecture_runs_the_same_on_both_backends(arch):
             y = _states(BATCH_LAST_MIN, k)
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
-    assert compiled.fn.batch_last  # every architecture's ops have batch-last rules (quadnn.batchlast)
+    assert compiled.fn.batch_last  # every architecture's ops have batch-last rules (quadnn.compiled.batchlast)
     assert any(c.startswith("norm_W") for c in eager.columns)  # weight norms named by the approximator
     assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # it adapted

@@ -1,4 +1,4 @@
-"""The one-vehicle loop in C (quadnn/native_loop.py, quadnn/csrc/loop1.c) flies exactly as the Python loop.
+"""The one-vehicle loop in C (quadnn/compiled/native_loop.py, csrc/loop1.c) flies exactly as the Python loop.
 
 Every comparison is to the bit: the C loop runs the same artifact on the same inputs and does the
 monitor's test, the log and the metrics with the same floating-point operations, so anything
@@ -14,9 +14,9 @@ import pandas as pd
 import pytest
 
 from flights import make_run
+from quadnn.compiled.native_loop import WINDOW, NativeLoop, WindAhead
 from quadnn.config import GustConf, WindConf
 from quadnn.events import Event
-from quadnn.native_loop import WINDOW, NativeLoop, WindAhead
 from quadnn.params import SimParams, Vehicle
 from quadnn.plant import BatchPlant
 from quadnn.simulation import Flight
@@ -78,7 +78,7 @@ FIELDS = dataclasses.replace(PAPER_WIND, extra=[
 @pytest.mark.slow
 @pytest.mark.parametrize("B", [1, 600])  # one vehicle; two chunks, each through a window before the next
 def test_a_wind_field_flies_natively_bit_for_bit_as_the_python_loop(B):
-    # the C loop asks the field for each chunk's rows by a callback (quadnn.native_loop._field_rows)
+    # the C loop asks the field for each chunk's rows by a callback (quadnn.compiled.native_loop._field_rows)
     sim = SimParams(duration=0.9, transient=0.2, backend="compiled", log_every=1, seed=5)
     run = make_run("adaptive", trajectory=figure8(), wind=FIELDS.model(), sim=sim)
     ref, nat = _fly(run, native=False, B=B), _fly(run, native=True, B=B)
@@ -238,7 +238,7 @@ def test_wind_drawn_ahead_reaches_the_loop_in_period_order():
 
 
 def test_the_native_loop_applies_to_the_compiled_backend_only():
-    from quadnn.native_loop import NativeLoopUnavailableError
+    from quadnn.compiled.native_loop import NativeLoopUnavailableError
 
     for B in (1, 2):
         run = make_run("geometric", sim=SimParams(duration=0.02, transient=0.0, backend="eager"))

@@ -3,7 +3,7 @@
 The flight computer sees the vehicle only through the sensors' measurements ``z`` (a dict by
 sensor name, :mod:`quadnn.sensors`); an estimator turns them into the state the controller
 flies on. It runs inside the control period (pure batched torch, no Python branches on values),
-so it compiles with the controller, and the native loop (quadnn.native_loop) calls that artifact
+so it compiles with the controller, and the native loop (quadnn.compiled.native_loop) calls that artifact
 through AOTInductor's C interface, which has no proxy executor: an op without a C shim (the
 ``torch.linalg`` solvers) must be written in elementwise ops, as
 :func:`quadnn.estimators.common.spd_solve` is. It may read the true state ``truth`` only to start, in the

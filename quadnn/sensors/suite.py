@@ -80,7 +80,7 @@ class Suite:
     """The built sensors of one flight of ``len(seeds)`` vehicles.
 
     ``noise(n) (n, B, n_noise)``: the next ``n`` periods' noise of all sensors side by side, in
-    period order however the loop asks (drawn ahead and kept, as :class:`quadnn.native_loop.WindAhead`
+    period order however the loop asks (drawn ahead and kept, as :class:`quadnn.compiled.native_loop.WindAhead`
     keeps the wind); ``measure`` runs them all in the control period.
     """
 

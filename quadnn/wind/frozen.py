@@ -44,7 +44,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.special import betainc, betaincinv
 
-from quadnn import clib
+from quadnn.compiled import clib
 from quadnn.wind.base import FieldSampler, register
 from quadnn.wind.field import SpatialField, number, vector
 

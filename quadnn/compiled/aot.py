@@ -13,7 +13,7 @@ Inputs and outputs may be pytrees (NamedTuples of tensors): :func:`compiled` fla
 one generic function (:mod:`quadnn.tree`) and the artifact runs on the flat leaves.
 
 Asked for (``batch_last=True``), the exported graph is rewritten batch-last before Inductor sees
-it (:mod:`quadnn.batchlast`), so its loops run along the vehicles with full vector lanes; the
+it (:mod:`quadnn.compiled.batchlast`), so its loops run along the vehicles with full vector lanes; the
 artifact's batched leaves are then ``(*r, B)`` (``FlatRunner.in_last`` / ``out_last``, recorded
 in the ``.layout`` file beside the artifact). A graph with an op the rewrite does not cover
 compiles batch-first, with a one-line note. Asked for (``static=True``, one vehicle), the graph
@@ -38,10 +38,11 @@ from pathlib import Path
 
 import torch
 
-from quadnn import batchlast, cache, tree
+from quadnn import cache, tree
+from quadnn.compiled import batchlast
 from quadnn.locking import locked
 
-PACKAGE = Path(__file__).resolve().parent
+PACKAGE = Path(__file__).resolve().parent.parent  # quadnn/
 _LOADED: dict[str, FlatRunner] = {}
 
 
@@ -78,8 +79,8 @@ BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_
 STATIC_CONFIGS: dict[str, object] = {"memory_planning": False, "aot_inductor.allow_stack_allocation": True}
 
 GRAPH_SOURCES = (
-    "aot.py",
-    "batchlast.py",
+    "compiled/aot.py",
+    "compiled/batchlast.py",
     "tree.py",
     "layout.py",
     "_layout_names.py",
@@ -140,8 +141,8 @@ class FlatRunner:
     """A loaded artifact: :meth:`run` on the flat leaves of the traced arguments (``in_spec``) returns
     the flat outputs (``out_spec`` rebuilds them).
 
-    In a batch-last artifact (:mod:`quadnn.batchlast`) the leaves flagged in ``in_last`` /
-    ``out_last`` are ``(*r, B)`` contiguous (:func:`quadnn.batchlast.to_last`), not ``(B, *r)``;
+    In a batch-last artifact (:mod:`quadnn.compiled.batchlast`) the leaves flagged in ``in_last`` /
+    ``out_last`` are ``(*r, B)`` contiguous (:func:`quadnn.compiled.batchlast.to_last`), not ``(B, *r)``;
     the caller converts (or keeps its state in that layout from step to step).
     """
 
@@ -172,7 +173,7 @@ def compiled(
 ) -> FlatRunner:
     """Load (or first compile) ``module`` for arguments like ``example`` (tensors or pytrees of
     tensors); every leaf of a ``batched`` argument has the (dynamic) batch size as its first axis.
-    ``batch_last``: compile the batch-last rewrite (:mod:`quadnn.batchlast`) where it applies;
+    ``batch_last``: compile the batch-last rewrite (:mod:`quadnn.compiled.batchlast`) where it applies;
     the runner's batched leaves are then ``(*r, B)`` (part of what ``key`` must distinguish).
     ``static``: the artifact takes exactly the example's shapes (:data:`STATIC_CONFIGS`; also
     part of what ``key`` must distinguish).
@@ -224,7 +225,7 @@ def _write_private(path: Path, text: str) -> None:
 def _export_batch_last(
     ep: torch.export.ExportedProgram, example: tuple, batched: Sequence[bool], B: object
 ) -> tuple[torch.export.ExportedProgram, list[bool]] | None:
-    """``ep`` rewritten batch-last (:mod:`quadnn.batchlast`) and exported again, with which of its
+    """``ep`` rewritten batch-last (:mod:`quadnn.compiled.batchlast`) and exported again, with which of its
     outputs are batch-last; ``None`` if the rewrite does not cover one of its ops (the batch-first
     graph is compiled then)."""
     try:

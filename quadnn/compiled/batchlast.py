@@ -12,7 +12,7 @@ batch-first, and the transposition happens in the first and last loops of the gr
 Which tensors carry the batch axis is read from the export's shape metadata: the batched
 inputs' leading dimension is one symbol ``s``, and a tensor is batched iff its leading dimension
 is ``s``. An op the rewrite does not know, or one that would mix vehicles (a reduction or slice
-over the batch axis), raises :class:`UnsupportedError`; :mod:`quadnn.aot` then compiles the graph as
+over the batch axis), raises :class:`UnsupportedError`; :mod:`quadnn.compiled.aot` then compiles the graph as
 it is. ``tests/test_batchlast.py`` checks each rule against the batch-first op.
 """
 

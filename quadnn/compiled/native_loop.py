@@ -35,7 +35,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import torch
 
-from quadnn import cache, clib, layout
+from quadnn import cache, layout
+from quadnn.compiled import clib
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
 from quadnn.wind import wind_window
@@ -80,7 +81,7 @@ def library() -> ctypes.CDLL:
 
 
 def model_library(pt2: Path) -> Path:
-    """The shared library inside the AOTInductor package ``pt2`` (itself checked by :mod:`quadnn.aot`),
+    """The shared library inside the AOTInductor package ``pt2`` (itself checked by :mod:`quadnn.compiled.aot`),
     extracted beside it once and recorded."""
     so = pt2.with_suffix(".so")
     with locked(pt2.parent / f".{so.stem}.so.lock"):

@@ -1,4 +1,4 @@
-/* The closed loop on the compiled backend, in C (quadnn/native_loop.py).
+/* The closed loop on the compiled backend, in C (quadnn/compiled/native_loop.py).
 
    One call flies a window of control periods exactly as quadnn.simulation.Flight.step does, in
    the same order and with the same floating-point operations, without the ~50 Python-level
@@ -83,7 +83,7 @@ typedef struct {
 /* One window of periods; the field order is mirrored by native_loop._Window (ctypes). The
    vehicles are n_chunks consecutive chunks (start, size), one artifact call each; the model's
    inputs 0, 1, 2 (y, xd, b1d) and outputs 0, 1 (omega, block) of a chunk are staged here,
-   batch-last ((r, size): the artifact's quadnn.batchlast layout) or batch-first ((size, r)). */
+   batch-last ((r, size): the artifact's quadnn.compiled.batchlast layout) or batch-first ((size, r)). */
 typedef struct {
     int64_t k0, n;        /* periods k0 .. k0 + n - 1 */
     double dt;            /* s */

@@ -1,4 +1,4 @@
-"""Small C sources of the package (``quadnn/csrc``) compiled on first use and loaded with ctypes.
+"""Small C sources of the package (``quadnn/compiled/csrc``) compiled on first use and loaded with ctypes.
 
 Each source is compiled once per source text, flags and machine with the system's gcc (or ``$CC``)
 into the per-user cache (``<cache>/native``), recorded and checked like every other artifact there
