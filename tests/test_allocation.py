@@ -20,6 +20,7 @@ def _alloc(mode: str, omega_max: float = 1400.0) -> Allocator:
     return Allocator(rotor_positions(0.315, -0.007), CT, CTQ, 0.0, omega_max, mode=mode)
 
 
+@pytest.mark.slow
 def test_inside_the_limits_both_modes_invert_the_allocation_matrix_exactly():
     f = torch.tensor([42.6, 30.0], dtype=torch.float64)
     M = torch.tensor([[0.3, -0.2, 0.05], [0.0, 0.1, -0.08]], dtype=torch.float64)
@@ -53,6 +54,7 @@ def _yaw_step(t0: float = 1.0, yaw: float = 0.5):
     return lambda t: before(t) if t < t0 else after(t)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["desaturate", "clip"])
 def test_a_yaw_step_near_the_thrust_limit(mode):
     # hover needs 881 rad/s per rotor (90 % of the thrust at omega_max); a 0.5 rad yaw step at

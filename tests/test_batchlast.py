@@ -60,6 +60,7 @@ def _check(fn, args: tuple, batched: tuple[bool, ...], exact: bool = True) -> No
             torch.testing.assert_close(o, r, rtol=1e-15, atol=1e-15)
 
 
+@pytest.mark.slow
 def test_unbatched_operands_broadcast_as_they_did_batch_first():
     # (3,) aligns with the last component axis; (1, 3, 3) has a unit axis against the batch;
     # a 0-d tensor broadcasts anywhere
@@ -67,6 +68,7 @@ def test_unbatched_operands_broadcast_as_they_did_batch_first():
     _check(fn, (_r(B, 3, 3), _r(3), _r(1, 3, 3), torch.tensor(2.0, dtype=torch.float64)), (True, False, False, False))
 
 
+@pytest.mark.slow
 def test_reductions_over_component_axes():
     def fn(x):
         return (
@@ -77,6 +79,7 @@ def test_reductions_over_component_axes():
     _check(fn, (_r(B, 3, 4),), (True,), exact=False)
 
 
+@pytest.mark.slow
 def test_views_indexing_and_joins():
     def fn(x, v, c):
         return (
@@ -95,6 +98,7 @@ def test_views_indexing_and_joins():
     [lambda x: x.sum(0), lambda x: x.mean((0, 1)), lambda x: x[:1] * 2, lambda x: x.sum()],
     ids=["sum over vehicles", "mean over vehicles", "slice of vehicles", "sum of all"],
 )
+@pytest.mark.slow
 def test_ops_that_mix_vehicles_are_refused(fn):
     with pytest.raises(UnsupportedError):
         _both(fn, (_r(B, 3),), (True,))

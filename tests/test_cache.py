@@ -142,6 +142,7 @@ def test_a_symlinked_lock_file_does_not_truncate_its_target(tmp_path):
     assert precious.read_text() == "keep me"
 
 
+@pytest.mark.slow
 def test_a_tampered_fmu_in_the_cache_is_rebuilt_not_loaded(private_cache):
     from quadnn.plant import default_fmu_path
 

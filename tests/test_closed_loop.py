@@ -46,6 +46,7 @@ def test_converges_within_1cm_when_the_plant_equals_the_model(controller):
     assert res.summary.max_ex.iloc[0] < 0.01
 
 
+@pytest.mark.slow
 def test_the_summary_metrics_are_the_logged_errors_reduced():
     # rmse_ex and mean_ex (the metric of Neural-Fly's flights) from the online sums equal the same
     # reductions of the logged |x - x_d| over t >= sim.transient (to rounding: another summation order)
@@ -61,6 +62,7 @@ def test_the_summary_metrics_are_the_logged_errors_reduced():
     np.testing.assert_allclose(res.summary.max_ex.iloc[0], ex.max(), rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_a_batch_of_16_vehicles_equals_16_single_runs():
     rng = np.random.default_rng(0)
     sizes = torch.from_numpy(rng.uniform(0.5, 2.0, size=(16, 3)))
@@ -111,6 +113,7 @@ def test_a_batch_split_over_processes_equals_one_process():
     assert split.summary.rmse_ex.nunique() == 3
 
 
+@pytest.mark.slow
 def test_runs_are_reproducible_bit_for_bit():
     wind = WindConf(speed=8.0, turbulence="light").model()
     run = make_run(trajectory=figure8(), wind=wind, sim=SimParams(duration=0.5, transient=0.1, seed=3))
@@ -138,6 +141,7 @@ def test_a_diverging_run_is_stopped_marked_and_keeps_its_log():
     assert s.saturation_share == pytest.approx(1.0)
 
 
+@pytest.mark.slow
 def test_saturation_is_logged_when_it_bites():
     # figure-eight peaks need ~47.6 N (|a| = 11 m/s^2 with m = 4.34 kg); 920 rad/s gives 46.5 N
     sim = SimParams(duration=6.0, transient=1.0)

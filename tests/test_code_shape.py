@@ -183,6 +183,7 @@ def test_the_native_loop_uses_public_interfaces_of_the_plant_the_control_step_an
     assert _private_uses("x = plant._fn\ny = self._w\n") == ["plant._fn"]  # the check has teeth
 
 
+@pytest.mark.slow
 def test_a_table_registers_its_built_ins_on_first_read_without_an_import_of_its_home():
     # quadnn.registry: params checks controller.name without importing quadnn.controllers; the
     # table imports its home when first read, so the built-ins are there

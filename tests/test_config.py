@@ -42,6 +42,7 @@ def _compose(*overrides: str):
         return compose("config", overrides=list(overrides))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in _options(g)])
 def test_every_option_of_every_group_composes_and_validates(group, option):
     cfg = _compose(f"{group}={option}")
@@ -49,6 +50,7 @@ def test_every_option_of_every_group_composes_and_validates(group, option):
     assert run.cfg.sim.rate > 0 and run.trajectory is not None and run.wind is not None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("experiment", _options("experiment"))
 def test_every_experiment_composes_and_validates(experiment):
     if experiment == "optuna_gains":
@@ -73,6 +75,7 @@ def test_paper_wind_and_activations_sweep_the_documented_grids():
     assert a.network.attitude.activation == "tanh"  # both networks follow the swept value
 
 
+@pytest.mark.slow
 def test_every_variant_is_the_controller_and_networks_it_names():
     # conf/variant/<name>.yaml: the compare grid's rows, each exactly one controller (+ networks)
     want = {"geometric": ("geometric", "mlp"), "geometric_integral": ("geometric_integral", "mlp"),
@@ -173,6 +176,7 @@ def test_the_default_networks_agree_with_the_dataclass_defaults():
     assert (nets.position, nets.attitude) == (POSITION_NET, ATTITUDE_NET)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["geometric_integral", "l1"])
 def test_controller_option_files_restate_the_options_dataclass(name):
     # conf/controller/<name>.yaml restates its Options defaults for the reader (the node is open)
@@ -198,6 +202,7 @@ def test_the_fmu_parameter_defaults_agree_with_the_vehicle_dataclass():
         assert starts[name] == value, name
 
 
+@pytest.mark.slow
 def test_config_validation_imports_no_simulation_module():
     import subprocess
     import sys
@@ -291,6 +296,7 @@ def test_the_defaults_check_has_teeth(tmp_path):
     assert [r[:3] for r in _defaults_restated(f, yaml.safe_load(f.read_text()), RBFParams())] == [("gamma_w", 8.5, 4.0)]
 
 
+@pytest.mark.slow
 def test_swapping_one_networks_architecture_is_one_override():
     from quadnn.nn.linear import LinearParams
     from quadnn.nn.rbf import RBFParams

@@ -40,6 +40,7 @@ def test_the_model_defaults_to_the_vehicle_and_overrides_field_by_field():
     assert mine == dataclasses.replace(v, m=4.0, J=(0.1, 0.1, 0.2)) and CT == 1.2e-5 and CTQ == rotor_constants(v)[1]
 
 
+@pytest.mark.slow
 def test_the_geometric_hover_offset_under_a_mass_mismatch_is_the_closed_form():
     # level hover, aero off: the plant's m1 x'' = m1 g - f, the controller's f = k_x e + k_v e' + m0 g (eq. A)
     # with k_x = 16 m0 (gains per kg of the mass it believes): the offset is (m1 - m0) g / (16 m0) = 0.0932 m

@@ -95,6 +95,7 @@ def test_every_documented_flight_builds_and_flies(doc, command):
     assert res.summary["status"].iloc[0] == "ok", (doc, command, res.summary["reason"].iloc[0])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("doc", "command"), SCRIPTS, ids=[c for _, c in SCRIPTS])
 def test_every_documented_script_option_exists(doc, command):
     script = SCRIPT.match(command).group(1)

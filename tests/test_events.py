@@ -51,6 +51,7 @@ def test_an_event_acts_from_the_period_starting_at_its_time_and_not_before():
         assert applied == [{"t": pytest.approx(k / RATE, abs=1e-15), "set": {"eta_1": 0.5}}]
 
 
+@pytest.mark.slow
 def test_a_payload_gives_the_geometric_controller_the_closed_form_dip():
     # the controller keeps m0 = 4.34 kg while the plant takes m1 = 5.2 kg at t = 1 s. Level hover, aero
     # off: m1 e'' + k_v e' + k_x e = (m1 - m0) g with k_x = 16 m0, k_v = 5.6 m0 (eq. A, Lee 2010's

@@ -17,6 +17,9 @@ from quadnn.params import ConfigError, SimParams
 from quadnn.plant import Plant, Plant3, default_fmu_path
 from quadnn.simulation import fly
 
+# one worker under xdist (make test -n): the module-scoped fixture below flies once for all its tests
+pytestmark = pytest.mark.xdist_group("test_fmu3")
+
 
 @pytest.fixture(scope="module")
 def fmu3():
@@ -50,6 +53,7 @@ def test_fmi3_trajectories_equal_the_fmi2_ones(fmu3, fmi_type):
     assert np.abs(x2[-1]).max() > 1.0  # it moved
 
 
+@pytest.mark.slow
 def test_quadnn_flies_the_fmi3_fmu_with_a_config_switch_and_gets_the_fmi2_flight():
     wind = WindConf(speed=8.0, turbulence="light", gust=GustConf(start=0.5))
     series = {}

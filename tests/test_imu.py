@@ -18,6 +18,7 @@ def _gyro_series(axis: ImuAxis, rate: float, n: int, seed: int = 0) -> np.ndarra
     return imu.noise(n)[0][:, 0, 0]  # one vehicle, axis 1
 
 
+@pytest.mark.slow
 def test_white_noise_has_the_density_at_one_second_and_slope_minus_a_half():
     # N = 3.39e-4 rad/s/sqrt(Hz) at 200 Hz for 2^18 samples (1311 s): sigma(tau) = N / sqrt(tau). At tau = 1 s
     # the estimate averages ~1300 independent clusters: relative standard error ~1/sqrt(2 * 1300) = 2 %

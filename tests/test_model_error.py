@@ -12,6 +12,7 @@ from quadnn.simulation import fly
 G = 9.81
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("vehicle", "m", "J"), [("paper", 4.34, (0.0820, 0.0845, 0.1377)), ("neural_fly", None, None)])
 @pytest.mark.parametrize(("group", "f"), [("plus30", 1.3), ("minus30", 0.7)])
 def test_mass_and_inertia_errors_scale_the_chosen_vehicles_values(vehicle, m, J, group, f):
@@ -25,6 +26,7 @@ def test_mass_and_inertia_errors_scale_the_chosen_vehicles_values(vehicle, m, J,
     assert run.cfg.controller.model.m is None  # only the inertia is wrong
 
 
+@pytest.mark.slow
 def test_payload_and_rotor_fault_are_plant_events_at_ten_seconds():
     # 500 Hz control: t = 10 s is period ceil(10 * 500) = 5000 (quadnn.events); payload m -> 1.25 * 4.34 kg
     run = build(compose_config(["model_error=payload"]))
@@ -36,6 +38,7 @@ def test_payload_and_rotor_fault_are_plant_events_at_ten_seconds():
     assert tuple(run.cfg.vehicle.eta) == (0.8,) * 4 and not run.events
 
 
+@pytest.mark.slow
 def test_the_geometric_hover_offset_under_the_thrust_error_is_the_closed_form():
     # level hover, aero off, no wind: the plant's m x'' = m g - 0.8 f (eta = 0.8 on every rotor), the
     # controller's f = k_x e + m g (eq. A, k_x = 16 m: gains per kg); at rest 0.8 (16 m e + m g) = m g,

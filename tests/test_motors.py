@@ -252,6 +252,7 @@ def test_libcosim_flies_the_lagged_fmu_through_a_mid_run_parameter_set(fmu_path)
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_a_hover_with_lag_holds_and_the_log_keeps_states_and_commands_apart():
     # the geometric controller hovering in a 4 m/s wind on the paper_motors vehicle (tau 0.05 s): it
     # settles, and every logged row k+1 holds the rotor state that eq. motor's closed form gives from

@@ -72,6 +72,7 @@ def test_sigma_modification_decays_weights_geometrically_when_errors_vanish():
     torch.testing.assert_close(state.V, V0 * (1 - dt * 0.5 * 2.0) ** 100, rtol=1e-12, atol=0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(ARCHITECTURES))
 def test_projection_keeps_the_bound_at_every_step_under_adversarial_errors(name):
     # every registered architecture: huge random errors drive the weights into their bounds,

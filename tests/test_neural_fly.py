@@ -41,6 +41,7 @@ def test_the_grid_is_every_controller_of_the_comparison_at_every_condition():
     assert params["sim.seed"] == "range(0,5)"
 
 
+@pytest.mark.slow
 def test_the_vehicle_and_its_attitude_gains_are_the_paper_airframe_scaled():
     # J scales as m d_h^2 (conf/vehicle/neural_fly.yaml), and kR, kOmega with J so that the attitude
     # loop's poles sqrt(kR / J) stay the paper's; 1e-3: the yaml's four significant digits
@@ -66,6 +67,7 @@ def test_the_vehicle_hovers_at_900_rad_s_with_a_thrust_to_weight_of_2_25(fmu_pat
     assert 4 * ct * v.omega_max**2 / (v.m * v.g) == pytest.approx(2.25, abs=0.01)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", ["geometric", "l1"])
 def test_a_short_flight_at_the_strongest_wind_flies_through_the_sensors(variant):
     # 3 s at 12.1 m/s on the Python loop, indoor sensing (EKF): it flies, the estimate stays close

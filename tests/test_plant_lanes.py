@@ -95,6 +95,7 @@ def test_lanes_beyond_the_sine_polynomial(fmu_path):
     assert _fly([{}] * B, fmu_path, steps=10, far=True) == 0.0
 
 
+@pytest.mark.slow
 def test_the_sine_polynomial_is_within_an_ulp_of_libm(tmp_path):
     """qw_sincos_poly (fmu/src/quadrotor.h) against glibc's sin and cos on 10^6 points of [-pi/4, pi/4].
 

@@ -34,6 +34,7 @@ def _fly(run, seeds=(0,)):
         return Flight(run, plant, list(seeds), np.zeros((len(seeds), 3)), native=False).fly()
 
 
+@pytest.mark.slow
 def test_the_default_is_the_ideal_world_and_unused_sensors_change_nothing():
     # the default config has no sensor, the truth estimator and no delay: the control period is the
     # one of before (no sensing part at all); sensors on the vehicle that the truth estimator does not
@@ -48,6 +49,7 @@ def test_the_default_is_the_ideal_world_and_unused_sensors_change_nothing():
     assert np.abs(sensed[["est_ex_1", "est_eR_2"]].to_numpy()).max() == 0.0  # the truth's error is zero
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("estimator", ["ekf", "complementary"])
 def test_with_noise_off_every_estimator_converges_to_the_truth(estimator):
     # noise-free fixes every period pull the estimate onto the truth (the EKF's measurement variance is
@@ -72,6 +74,7 @@ def test_the_compute_delay_holds_each_command_back_by_whole_periods_exactly():
         np.testing.assert_array_equal(rotor[1 : q + 1], np.broadcast_to(rotor[0], (q, 4)))
 
 
+@pytest.mark.slow
 def test_a_delay_inside_the_period_splits_the_plant_step():
     # 1 ms of delay at 500 Hz with a 1 ms plant step: the rotors end each period on its own command
     # (instant rotors), having flown its first half on the previous one; the flight lies between no
@@ -86,6 +89,7 @@ def test_a_delay_inside_the_period_splits_the_plant_step():
     assert e[0.0] != e[0.001] != e[0.002]
 
 
+@pytest.mark.slow
 def test_a_vehicle_measures_and_flies_the_same_in_a_batch_as_alone():
     # its noise is its own stream, bit for bit; its flight equal to round-off (batched linear algebra of
     # 1 and of 2 vehicles rounds differently: 1e-9 relative seen, 1e-6 allowed over 0.3 s)
@@ -235,6 +239,7 @@ class Baro:
 """
 
 
+@pytest.mark.slow
 def test_a_sensor_registered_outside_quadnn_measures_in_the_loop(tmp_path):
     # noise off: the barometer reads -x_3 of its last sample, held for 10 periods at 50 Hz (exact);
     # with noise its error has the configured standard deviation (1000 samples: 5 % is 2.2 sigma)
@@ -312,6 +317,7 @@ def test_the_accelerometer_mode_measures_the_true_disturbance():
     np.testing.assert_allclose(D, true, rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_a_sweep_job_keeps_the_estimators_metrics(tmp_path):
     # the job's summary row (what quadnn-collect tables gather) carries est_rmse_x, est_rmse_R and
     # est_nees_mean as the flight computed them, not only the tracking metrics

@@ -18,7 +18,8 @@ import pytest
 import slurm_cluster
 
 FLY = Path(__file__).resolve().parent.parent / "experiments" / "fly.py"
-pytestmark = [pytest.mark.slurm, pytest.mark.slow]
+# one worker under xdist (make test -n): the module fixture starts one cluster for all its tests
+pytestmark = [pytest.mark.slurm, pytest.mark.slow, pytest.mark.xdist_group("slurm")]
 
 
 @pytest.fixture(scope="module")

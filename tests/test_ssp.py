@@ -13,6 +13,7 @@ from quadnn.ssp import build_ssp, vehicle_presets
 SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
 
 
+@pytest.mark.slow
 def test_one_parameter_set_per_vehicle_preset_with_units(tmp_path, fmu_path):
     path = build_ssp(tmp_path / "q.ssp", fmu_path)
     with zipfile.ZipFile(path) as z:
@@ -40,6 +41,7 @@ def _fly(ssp, seconds: float = 1.0) -> float:
     return obs.last_real_values(0, [ref["x_3"]])[0]
 
 
+@pytest.mark.slow
 def test_libcosim_flies_the_ssp_and_applies_its_parameter_set(tmp_path, fmu_path):
     # the inputs start at hover for the paper vehicle: bound to it, the vehicle hovers; bound to a
     # set with 20 % more mass it sinks (less than g/6 t^2/2 = 0.82 m: descent raises the thrust),
@@ -55,6 +57,7 @@ def test_libcosim_flies_the_ssp_and_applies_its_parameter_set(tmp_path, fmu_path
     assert sink == pytest.approx(ref["x_3"][-1], abs=1e-9)
 
 
+@pytest.mark.slow
 def test_binding_an_unknown_preset_fails_naming_the_presets(tmp_path, fmu_path):
     with pytest.raises(
         ValueError,

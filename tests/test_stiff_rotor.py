@@ -38,6 +38,7 @@ def test_hover_state_is_the_blade_element_closed_form():
     assert 870 < h.omega < 890
 
 
+@pytest.mark.slow
 def test_the_preset_holds_the_centre_spring_constants_for_S_beta_2():
     K, C = hingeless(PAPER, 2.0)
     v = stiff_rotor()

@@ -57,6 +57,7 @@ def test_single_run_writes_tables_and_figures(tmp_path):
     assert "job  finished" in (out / "fly.log").read_text() or "finished" in (out / "fly.log").read_text()
 
 
+@pytest.mark.slow
 def test_invalid_config_fails_before_any_simulation(tmp_path):
     out = tmp_path / "bad"
     t0 = time.perf_counter()

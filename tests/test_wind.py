@@ -46,6 +46,7 @@ def test_low_altitude_scales_match_the_mil_f_8785c_formulas():
     assert 2.64 < su < 2.66 and 153 < Lu < 155  # worked by hand: 2.648 m/s, 505 ft
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dt", [0.005, 0.05])
 def test_dryden_rms_and_correlation_statistically(dt):
     sigma, L, V = np.array([2.0, 1.5, 1.0]), np.array([20.0, 20.0, 5.0]), 10.0

@@ -155,6 +155,7 @@ def test_frozen_dryden_turbulence_has_its_variance_and_exponential_correlation_a
     np.testing.assert_allclose(rho[:, 1], (1 - lags / (2 * L)) * np.exp(-lags / L), atol=0.06)
 
 
+@pytest.mark.slow
 def test_frozen_von_karman_turbulence_has_the_longitudinal_integral_scale():
     # von Karman: f(r) = 2^(2/3) / Gamma(1/3) (r/l)^(1/3) K_1/3(r/l), l = 1.339 L (MIL-F-8785C
     # 3.7.2.1), whose integral from 0 to infinity is L; checked pointwise (0.06: 3 standard errors)
@@ -257,6 +258,7 @@ def test_a_tabulated_field_reproduces_an_analytic_field_written_to_a_file(tmp_pa
     np.testing.assert_allclose(clamped[0], np.stack(_analytic(1.0, 0.0, 0.0, 6.0)), atol=1e-12)
 
 
+@pytest.mark.slow
 def test_the_netcdf_file_content_is_in_the_job_identity_and_the_reference_must_stay_on_its_grid(tmp_path):
     from omegaconf import OmegaConf
 
@@ -325,6 +327,7 @@ class UniformAsField(SpatialField):
         return np.broadcast_to(self.w, points.shape).copy()
 
 
+@pytest.mark.slow
 def test_a_user_field_flies_and_a_uniform_one_flies_the_uniform_model_to_the_bit():
     sim = SimParams(duration=0.6, transient=0.0, log_every=1)
     base = make_run("adaptive", sim=sim, wind=Constant([4.0, -1.0, 0.5]))
