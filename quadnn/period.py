@@ -26,6 +26,7 @@ from quadnn import layout, tree
 from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
 from quadnn.compiled import aot
 from quadnn.compiled.batchlast import to_last
+from quadnn.controllers.protocol import Controller
 from quadnn.estimators.common import spd_solve
 from quadnn.estimators.protocol import Estimate
 from quadnn.params import BACKENDS
@@ -33,6 +34,7 @@ from quadnn.sensing import Sensing
 from quadnn.sensors.protocol import Truth
 from quadnn.sensors.suite import measure_all
 from quadnn.so3 import matmul, rotmat_to_rotvec
+from quadnn.tree import PyTree
 
 V3 = ("1", "2", "3")
 #: the block's columns every controller produces, in order; the controller's own
@@ -48,7 +50,7 @@ CORE_COLUMNS = (
 METRIC_COLUMNS = ["ex_norm", "eR_norm"]
 
 
-def block_columns(controller: Any, sensing: Sensing | None = None) -> list[str]:
+def block_columns(controller: Controller, sensing: Sensing | None = None) -> list[str]:
     """Names of the columns of ``block`` for ``controller`` (and the sensing part, :func:`sensing_columns`)."""
     extra = sensing_columns(sensing) if sensing is not None else []
     return CORE_COLUMNS + list(controller.log_columns()) + extra + METRIC_COLUMNS
@@ -68,18 +70,18 @@ def input_columns(sensing: Sensing | None) -> int:
 
 
 class PeriodParams(NamedTuple):
-    controller: Any  # the controller's parameters(dt) pytree
+    controller: PyTree  # the controller's parameters(dt)
     allocation: AllocationParams
-    sensing: Any = ()  # (sensors' parameters, estimator's parameters); () in the ideal world
+    sensing: PyTree = ()  # (sensors' parameters, estimator's parameters); () in the ideal world
 
 
 class SensedState(NamedTuple):
     """The period's state when sensors, an estimator or a compute delay are in the loop."""
 
     sensors: tuple  # each sensor's state (the world's: sample-and-hold, latency buffers)
-    estimator: Any  # the estimator's state (the flight computer's)
+    estimator: PyTree  # the estimator's state (the flight computer's)
     queue: Tensor  # (B, hold, 4) rad/s, the commands not yet at the rotors, oldest first
-    controller: Any
+    controller: PyTree  # the controller's state
 
 
 def sensing_columns(sensing: Sensing) -> list[str]:
@@ -96,7 +98,7 @@ class Period(nn.Module):
     """The law of ``controller`` followed by the allocation; see the module docstring."""
 
     def __init__(
-        self, controller: Any, allocate_fn: Any = allocate_desaturating, sensing: Sensing | None = None
+        self, controller: Controller, allocate_fn: Any = allocate_desaturating, sensing: Sensing | None = None
     ) -> None:
         super().__init__()
         self.controller, self.allocate, self.sensing = controller, allocate_fn, sensing
@@ -112,7 +114,7 @@ class Period(nn.Module):
         est, est_state = s.estimator.estimate(z, truth, state.estimator, p.sensing[1])
         extra = [*z.values(), *estimate_error(est, truth)]
         ctrl = state.controller
-        if getattr(self.controller, "acceleration", None) == "accelerometer":  # dv from the estimate's a
+        if self.controller.acceleration == "accelerometer":  # dv from the estimate's a
             ctrl = self.controller.with_acceleration(ctrl, est.a)
         omega, block, ctrl = self._control(est.x, est.v, est.R, est.Omega, xd, b1d, p, ctrl, extra)
         # the command queue: what reaches the rotors this period (and, split, in its first part)
@@ -130,9 +132,8 @@ class Period(nn.Module):
         """The law on the state the flight computer has, the allocation, and the block."""
         out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
         omega, sat, yaw_lost, authority = self.allocate(out.f, out.M, p.allocation)
-        if hasattr(self.controller, "on_allocation"):  # (optional in the protocol)
-            thrust = p.allocation.C_T_prime * (omega * omega).sum(-1)  # N, what the rotor speeds give
-            nxt = self.controller.on_allocation(state, nxt, authority, thrust)
+        thrust = p.allocation.C_T_prime * (omega * omega).sum(-1)  # N, what the rotor speeds give
+        nxt = self.controller.on_allocation(state, nxt, authority, thrust)
         block = torch.cat(
             [
                 out.ex, out.ev, out.eR, out.eOmega, out.Psi[:, None], out.f[:, None], out.M, omega,
@@ -193,7 +194,7 @@ class ControlStep:
     """
 
     def __init__(
-        self, controller: Any, allocator: Allocator, dt: float, seeds: Sequence[int], backend: str = "eager",
+        self, controller: Controller, allocator: Allocator, dt: float, seeds: Sequence[int], backend: str = "eager",
         sensing: Sensing | None = None,
     ) -> None:  # fmt: skip
         if backend not in BACKENDS:
@@ -238,7 +239,7 @@ class ControlStep:
                 [to_last(t[s]) if b else t for t, b in zip(leaves, self._state_last, strict=True)] for s in self.slices
             ]
 
-    def _compiled(self, controller: Any) -> aot.FlatRunner:
+    def _compiled(self, controller: Controller) -> aot.FlatRunner:
         # one vehicle gets a static-shape artifact (its intermediates on the C stack: a sixth of
         # the call's fixed cost, quadnn.compiled.aot.STATIC_CONFIGS); otherwise trace with a batch > 1 so
         # the batch axis stays symbolic

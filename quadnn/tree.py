@@ -15,6 +15,10 @@ import torch.utils._pytree as pytree
 from torch import Tensor
 
 TreeSpec = pytree.TreeSpec
+#: a NamedTuple, frozen dataclass or tuple of tensors (nested): a controller's, approximator's,
+#: sensor's or estimator's parameters and state. Typed ``Any`` because its fields are each part's
+#: own; what every one shares is that :func:`flatten` takes it apart and puts it back together
+PyTree = Any
 
 
 def _register_dataclass(cls: type) -> None:

@@ -67,7 +67,7 @@ def _l1(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams) ->
     return L1Controller(vehicle.m, vehicle.J, vehicle.g, params.gains, params.options, params.acceleration)
 
 
-def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Any:
+def make_controller(vehicle: Vehicle, params: ControllerParams, networks: NetworksParams | None = None) -> Controller:
     """Build ``params.name`` for ``vehicle``; ``networks`` (resolved) if it uses them."""
     if not isinstance(params.options, CONTROLLERS[params.name].Options):
         params = params.resolve()  # (a Run's controller is resolved once by quadnn.config.build)

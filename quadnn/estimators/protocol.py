@@ -19,6 +19,7 @@ from torch import Tensor
 
 from quadnn.registry import ESTIMATORS as ESTIMATORS  # name -> class (options, sensors, dt, g) with .Options
 from quadnn.sensors.protocol import Truth
+from quadnn.tree import PyTree
 
 
 class Estimate(NamedTuple):
@@ -48,8 +49,8 @@ class Estimator(Protocol):
     needs: tuple[str, ...]
     covariance: bool  # Estimate.P is the error covariance (at least 9 x 9)
 
-    def parameters(self) -> Any: ...
+    def parameters(self) -> PyTree: ...
 
-    def initial_state(self, batch: int) -> Any: ...
+    def initial_state(self, batch: int) -> PyTree: ...
 
     def estimate(self, z: dict[str, Tensor], truth: Truth, state: Any, p: Any) -> tuple[Estimate, Any]: ...

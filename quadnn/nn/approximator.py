@@ -21,6 +21,7 @@ import torch
 from torch import Tensor
 
 from quadnn.registry import ARCHITECTURES as ARCHITECTURES  # name -> class with .Params; (params, n_in, n_out)
+from quadnn.tree import PyTree
 
 register = ARCHITECTURES.register
 
@@ -45,11 +46,11 @@ class Approximator(Protocol):
         """Classes/functions whose source the graph is traced from (compiled cache key)."""
         ...
 
-    def gains(self) -> Any:
+    def gains(self) -> PyTree:
         """The law's numbers as a pytree of tensors (adaptation gains, bounds)."""
         ...
 
-    def initial_state(self, generators: Sequence[torch.Generator]) -> Any:
+    def initial_state(self, generators: Sequence[torch.Generator]) -> PyTree:
         """Seeded initial state, one generator per vehicle: batch shape ``(len(generators),)``."""
         ...
 
@@ -57,7 +58,7 @@ class Approximator(Protocol):
         """``Delta_bar (*b, n_out)`` and whatever the rates need from the forward pass."""
         ...
 
-    def rates(self, x_nn: Tensor, a: Tensor, cache: Any, state: Any, gains: Any) -> Any:
+    def rates(self, x_nn: Tensor, a: Tensor, cache: PyTree, state: PyTree, gains: PyTree) -> PyTree:
         """Projected adaptive-law rates: a pytree like ``state``, or one in the architecture's own
         form with an ``as_state()`` method that gives that pytree (:func:`rate_tensors`)."""
         ...
@@ -66,7 +67,7 @@ class Approximator(Protocol):
         """``d Delta_bar / dt (*b, n_out)`` from the input's rate ``dx_nn`` and the weights' ``rates``."""
         ...
 
-    def step(self, state: Any, rates: Any, dt: Tensor, gains: Any) -> Any:
+    def step(self, state: PyTree, rates: PyTree, dt: Tensor, gains: PyTree) -> PyTree:
         """The state one period ``dt`` later, inside its bounds."""
         ...
 

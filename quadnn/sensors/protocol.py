@@ -20,6 +20,7 @@ from quadnn.ranges import ConfigError
 
 #: sensor kind -> class ``(params, control_rate, g) -> Sensor`` with a ``Params`` dataclass
 from quadnn.registry import SENSORS as SENSORS
+from quadnn.tree import PyTree
 
 
 class Truth(NamedTuple):
@@ -54,9 +55,9 @@ class Sensor(Protocol):
 
     def noise(self, n: int) -> np.ndarray: ...
 
-    def parameters(self) -> Any: ...
+    def parameters(self) -> PyTree: ...
 
-    def initial_state(self, batch: int) -> Any: ...
+    def initial_state(self, batch: int) -> PyTree: ...
 
     def measure(self, truth: Truth, noise: Tensor, state: Any, p: Any) -> tuple[Tensor, Any]: ...
 
