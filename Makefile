@@ -1,7 +1,9 @@
 # The two commands of the README:
 #   make paper   set up .venv (pinned by constraints.txt) and run the paper's wind-rejection scenario
 #   make test    set up .venv and run the generated-file check, ruff, mypy, the docs build and the whole test suite
-#                (on every core: pytest-xdist, -n auto; a test module with a module fixture stays on one worker)
+#                (on every core: pytest-xdist -n auto; --dist loadfile keeps a test file on one worker, so a
+#                module fixture (the Slurm cluster) is set up once; xdist 3.8's xdist_group does not group
+#                under pytest 9.2, which no longer reads the node id it rewrites)
 #   make test-fast   the inner loop (under a minute once set up): ruff, mypy, the suite without the slow tests
 #   make test-ray    the Ray launcher's test, in .venv-ray (the [ray] extra, pinned by constraints-ray.txt)
 PYTHON ?= $(shell command -v python3.11 || command -v python3.12 || command -v python3.13 || command -v python3)
@@ -33,7 +35,7 @@ test: setup
 	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/mypy
 	$(VENV)/bin/mkdocs build --strict --quiet
-	$(PY) -m pytest -q -n auto --dist loadgroup
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 docs: setup  # the documentation site (docs/, mkdocs.yml) into build/site/, offline, warnings as errors
 	$(VENV)/bin/mkdocs build --strict
@@ -41,7 +43,7 @@ docs: setup  # the documentation site (docs/, mkdocs.yml) into build/site/, offl
 test-fast: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/mypy
-	$(PY) -m pytest -q -m "not slow" -x -n auto --dist loadgroup
+	$(PY) -m pytest -q -m "not slow" -x -n auto --dist loadfile
 
 # the [ray] extra needs cloudpickle < 3 (hydra-ray-launcher 1.2.2), so it has its own pins and venv
 .venv-ray/.installed: pyproject.toml constraints-ray.txt

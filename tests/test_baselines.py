@@ -21,9 +21,6 @@ from quadnn.params import ConfigError, ControllerParams, SimParams
 from quadnn.simulation import fly
 from quadnn.trajectory import hover
 
-# one worker under xdist (make test -n): the module-scoped fixture below flies once for all its tests
-pytestmark = pytest.mark.xdist_group("test_baselines")
-
 AX = ("1", "2", "3")
 M = 4.34  # kg, the default vehicle
 

@@ -18,9 +18,6 @@ from quadnn.params import SimParams
 from quadnn.simulation import fly
 from quadnn.trajectory import figure8, hover
 
-# one worker under xdist (make test -n): the module-scoped fixture below flies once for all its tests
-pytestmark = pytest.mark.xdist_group("test_estimates")
-
 AX = ("1", "2", "3")
 
 

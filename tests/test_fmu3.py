@@ -17,9 +17,6 @@ from quadnn.params import ConfigError, SimParams
 from quadnn.plant import Plant, Plant3, default_fmu_path
 from quadnn.simulation import fly
 
-# one worker under xdist (make test -n): the module-scoped fixture below flies once for all its tests
-pytestmark = pytest.mark.xdist_group("test_fmu3")
-
 
 @pytest.fixture(scope="module")
 def fmu3():

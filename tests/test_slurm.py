@@ -18,8 +18,7 @@ import pytest
 import slurm_cluster
 
 FLY = Path(__file__).resolve().parent.parent / "experiments" / "fly.py"
-# one worker under xdist (make test -n): the module fixture starts one cluster for all its tests
-pytestmark = [pytest.mark.slurm, pytest.mark.slow, pytest.mark.xdist_group("slurm")]
+pytestmark = [pytest.mark.slurm, pytest.mark.slow]
 
 
 @pytest.fixture(scope="module")

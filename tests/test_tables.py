@@ -14,9 +14,6 @@ import pytest
 
 from quadnn.results import units
 
-# one worker under xdist (make test -n): the module-scoped fixture below flies once for all its tests
-pytestmark = pytest.mark.xdist_group("test_tables")
-
 FLY = Path(__file__).resolve().parent.parent / "experiments" / "fly.py"
 
 
