@@ -44,7 +44,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """The slow tests first (stable otherwise): on several xdist workers (one file each, --dist loadfile) the long files then start
-    early and the short ones fill in at the end, instead of a long test starting last on one
-    worker while the others idle (make test on 2 cores)."""
+    """The slow tests first (stable otherwise): on several xdist workers (a file each, --dist
+    loadfile) the files with long tests then start early and the short ones fill in at the end,
+    instead of a long test starting last on one worker while the others idle (2 cores)."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
