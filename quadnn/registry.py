@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, MutableMapping
 from typing import Any
 
 
@@ -39,51 +39,47 @@ def _same_definition(a: Any, b: Any) -> bool:
     ) and getattr(a, "__qualname__", None) is not None
 
 
-class Registry(dict):
-    """A ``dict`` filled by the :meth:`register` decorator; a missing name fails listing the known ones.
+class Registry(MutableMapping[str, Any]):
+    """A name -> part table filled by the :meth:`register` decorator; a missing name fails listing
+    the known ones.
 
     Registering a name that is taken raises :class:`DuplicateError` naming both definitions, unless
     ``replace=True`` (a plug-in that means to override a built-in says so) or it is the same
-    definition run again (a reloaded module). Every table of quadnn is one of these.
+    definition run again (a reloaded module). Every read (a lookup, ``in``, iteration, ``len``;
+    the mapping methods go through these) first imports ``home``, once. Every table of quadnn is
+    one of these.
     """
 
     def __init__(self, what: str, home: str | None = None) -> None:
-        super().__init__()
-        self.what, self.home, self._home_loaded = what, home, home is None
+        self.what, self.home = what, home
+        self._entries: dict[str, Any] = {}
 
     def _load_home(self) -> None:
         """Import the module that registers the built-ins, once, before the first read."""
-        if not self._home_loaded:
-            self._home_loaded = True
-            importlib.import_module(self.home)  # type: ignore[arg-type]
+        if self.home is not None:
+            home, self.home = self.home, None
+            importlib.import_module(home)
 
-    def __contains__(self, name: object) -> bool:
+    def __getitem__(self, name: str) -> Any:
         self._load_home()
-        return super().__contains__(name)
+        try:
+            return self._entries[name]
+        except KeyError:
+            raise KeyError(f"unknown {self.what} {name!r}; known: {sorted(self._entries)}") from None
 
     def __iter__(self) -> Iterator[str]:
         self._load_home()
-        return super().__iter__()
+        return iter(self._entries)
 
     def __len__(self) -> int:
         self._load_home()
-        return super().__len__()
+        return len(self._entries)
 
-    def keys(self) -> Any:
-        self._load_home()
-        return super().keys()
+    def __setitem__(self, name: str, obj: Any) -> None:
+        self.add(name, obj)
 
-    def values(self) -> Any:
-        self._load_home()
-        return super().values()
-
-    def items(self) -> Any:
-        self._load_home()
-        return super().items()
-
-    def get(self, name: str, default: Any = None) -> Any:
-        self._load_home()
-        return super().get(name, default)
+    def __delitem__(self, name: str) -> None:
+        del self._entries[name]
 
     def add(self, name: str, obj: Any, replace: bool = False) -> Any:
         """Store ``obj`` under ``name``; see the class docstring for duplicates."""
@@ -92,15 +88,8 @@ class Registry(dict):
                 f"{self.what} {name!r} is already registered by {where(self[name])}; {where(obj)} registers it "
                 "again: choose another name, or pass replace=True to override it"
             )
-        super().__setitem__(name, obj)
+        self._entries[name] = obj
         return obj
-
-    def __setitem__(self, name: str, obj: Any) -> None:
-        self.add(name, obj)
-
-    def update(self, *args: Any, **kwargs: Any) -> None:
-        for k, v in dict(*args, **kwargs).items():
-            self.add(k, v)
 
     def register(self, name: str, replace: bool = False) -> Callable[[Any], Any]:
         """``@TABLE.register("name")`` stores the decorated class or function under ``name``."""
@@ -109,12 +98,6 @@ class Registry(dict):
             return self.add(name, obj, replace=replace)
 
         return deco
-
-    def __missing__(self, name: str) -> Any:
-        if not self._home_loaded:
-            self._load_home()
-            return self[name]
-        raise KeyError(f"unknown {self.what} {name!r}; known: {sorted(self)}")
 
 
 # the tables; each home registers the built-ins (values: what each table maps a name to)
