@@ -32,7 +32,8 @@ else:  # python fmu/build.py
     sys.path.insert(0, str(HERE))
     import variables  # noqa: E402
 
-SOURCES = [HERE / "src" / name for name in ("fmi2.c", "quadrotor.c", "lanes.c", "quadrotor.h", "variables.h")]
+# model.h is the physics, written once: quadrotor.c includes it on one lane and lanes.c on QW_LANES
+SOURCES = [HERE / "src" / n for n in ("fmi2.c", "quadrotor.c", "lanes.c", "quadrotor.h", "model.h", "variables.h")]
 SOURCES_3 = [*SOURCES, HERE / "src" / "fmi3.c", HERE / "src" / "variables3.h"]  # + fmi3_unsupported.c, generated
 FMU_NAME = f"{variables.MODEL_IDENTIFIER}.fmu"
 FMU_NAME_3 = f"{variables.MODEL_IDENTIFIER_3}.fmu"

@@ -351,7 +351,7 @@ def model_description() -> str:
     out += _units_and_log_categories()
     out += [
         # hovers with the start values (inputs at omega_hover); the tolerance keeps Model Exchange's R on
-        # SO(3) to ~1e-10 with a variable-step solver (quadrotor.c, QW_SO3_GAIN; docs/fmu.md)
+        # SO(3) to ~1e-10 with a variable-step solver (model.h, QW_SO3_GAIN; docs/fmu.md)
         '  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.002" tolerance="1e-10"/>',
         "  <ModelVariables>",
     ]

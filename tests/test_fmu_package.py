@@ -64,6 +64,8 @@ def test_archive_layout(fmu_path):
         "sources/fmi2.c",
         "sources/quadrotor.c",
         "sources/quadrotor.h",
+        "sources/lanes.c",
+        "sources/model.h",  # the physics, written once (quadrotor.c and lanes.c include it)
         "sources/variables.h",
     } <= names
     md = read_model_description(str(fmu_path))

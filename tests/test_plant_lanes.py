@@ -1,9 +1,11 @@
 """The FMU's lane kernel (fmu/src/lanes.c): eight vehicles per call, structure of arrays, equal to
 the per-instance FMI step.
 
-The reference is ``Plant.step`` (one ``fmi2DoStep`` per vehicle, qw_step of quadrotor.c). The issue
-asks for agreement to 1e-12 relative; the kernel repeats qw_step's operations in its order with
-no contraction, so here it agrees to the bit (0), and the tolerance is the issue's.
+The reference is ``Plant.step`` (one ``fmi2DoStep`` per vehicle, qw_step of quadrotor.c). Both are
+the model of fmu/src/model.h, on one lane and on eight; the issue asks for agreement to 1e-12
+relative; each lane performs the one-lane operations in their order with no contraction, so here
+it agrees to the bit (0), and the tolerance is the issue's. What this guards: a lane-width
+dependence (a select whose lanes interact, the masked Newton solve, libm on far lanes).
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 /* FMI 2.0 glue for the QuadrotorWind model: Model Exchange and Co-Simulation in one binary.
- * The physics lives in quadrotor.c; this file only stores variables, checks the call sequence
- * and the inputs, and maps the value array onto the physics structs. */
+ * The physics lives in model.h (through quadrotor.c's scalar API); this file only stores
+ * variables, checks the call sequence and the inputs, and maps the value array onto the physics
+ * structs. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

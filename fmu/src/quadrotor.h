@@ -19,15 +19,15 @@
 #define QW_HUB 7 /* first hub-wind offset input: in[QW_HUB + 3 j + i] */
 
 /* no fused multiply-add whatever the importer's flags (GNU modes contract by default, and the lane
- * kernel's AVX2/AVX-512 clones have FMA): qw_step and its lane kernel (lanes.c) round alike, so
- * that each lane is bit for bit the scalar step; this covers every file that includes this one */
+ * kernel's AVX2/AVX-512 clones have FMA): the model on one lane (qw_step) and on eight (lanes.c)
+ * round alike, so that each lane is bit for bit the scalar step; this covers every file that includes this one */
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #elif defined(__GNUC__)
 #pragma GCC optimize("fp-contract=off")
 #endif
 
-/* constants of the model, shared by qw_step (quadrotor.c) and its lane kernel (lanes.c) */
+/* constants of the model (model.h) */
 #define INFLOW_MAX_ITER 100
 #define INFLOW_TOL 1e-14     /* on |G| / (V^2 + u_h^2 + u_3^2); G is O(that scale) */
 #define V_TIP_STOPPED 1e-9   /* m/s: below this tip speed the rotor is treated as stopped */
