@@ -17,6 +17,8 @@ from quadnn import layout
 from quadnn.period import METRIC_COLUMNS
 
 V3 = ("1", "2", "3")
+#: where a log row's segments come from (Recorder.plan; the codes of loop1.c's record)
+ROW_SOURCES = ("t", "out", "xd", "block", "vw")
 
 
 class Recorder:
@@ -31,20 +33,15 @@ class Recorder:
         logged = [c for c in self.block_columns if c not in METRIC_COLUMNS]
         self.n_block = len(logged)
         assert self.block_columns[: self.n_block] == logged, "metric-only columns come last"
-        segments = [
-            ("t", ["t"]),
-            ("state", list(layout.STATES)),
-            ("reference", [f"xd_{i}" for i in V3] + [f"vd_{i}" for i in V3]),
-            ("block", logged),
-            ("vw", [f"vw_{i}" for i in V3]),
-            ("Delta1", [f"Delta1_{i}" for i in V3]),
-            ("Delta2", [f"Delta2_{i}" for i in V3]),
-        ]
-        self.columns: list[str] = [c for _, cols in segments for c in cols]
+        segments = self.segments(logged)
+        self.columns: list[str] = [c for _, cols, _, _ in segments for c in cols]
         self.seg: dict[str, slice] = {}
+        #: rows ``(source, first source column, first log column, columns)``, ROW_SOURCES' codes
+        self.plan = np.zeros((len(segments), 4), np.int64)
         i = 0
-        for name, cols in segments:
+        for r, (name, cols, source, first) in enumerate(segments):
             self.seg[name] = slice(i, i + len(cols))
+            self.plan[r] = ROW_SOURCES.index(source), first, i, len(cols)
             i += len(cols)
         self.col = {c: j for j, c in enumerate(self.block_columns)}
         self.norm_columns = [c for c in self.block_columns if c.startswith("norm_")]
@@ -54,30 +51,38 @@ class Recorder:
         self.n_log = (n_steps + log_every - 1) // log_every + 1 if log_every else 0
         self.log = np.full((self.n_log, B, len(self.columns)), np.nan) if self.n_log else None
         self._row = np.zeros((B, len(self.columns)))
-        self.metrics = OnlineMetrics(B, k_transient)
+        self.metrics = OnlineMetrics(B, k_transient, [self.col[c] for c in OnlineMetrics.COLUMNS])
         self.last_k = 0
-        s = self.seg  # resolved once: record() runs every period
-        self._t, self._state, self._ref, self._block = s["t"], s["state"], s["reference"], s["block"]
-        # Delta1 and Delta2 are neighbours in the plant's outputs and in the log: one copy
-        d1, d2 = layout.OUT["Delta1"], layout.OUT["Delta2"]
-        assert d1.stop == d2.start and s["Delta1"].stop == s["Delta2"].start, "Delta1, Delta2 side by side"
-        self._vw = s["vw"]
-        self._deltas, self.out_deltas = slice(s["Delta1"].start, s["Delta2"].stop), slice(d1.start, d2.stop)
+
+    @staticmethod
+    def segments(logged: list[str]) -> list[tuple[str, list[str], str, int]]:
+        """Each segment of a log row: its name, its columns, where they come from (one of
+        ``ROW_SOURCES``) and the source's first column read; ``logged``, the block's logged columns.
+        The one description of the row: :meth:`record` and the C loop (quadnn/compiled/csrc/loop1.c,
+        ``record``) both copy by the plan made from it, so a segment added here is logged by both."""
+        return [
+            ("t", ["t"], "t", 0),
+            ("state", list(layout.STATES), "out", layout.STATE.start),
+            ("reference", [f"xd_{i}" for i in V3] + [f"vd_{i}" for i in V3], "xd", 0),  # the jet's rows 0, 1
+            ("block", logged, "block", 0),
+            ("vw", [f"vw_{i}" for i in V3], "vw", 0),
+            ("Delta1", [f"Delta1_{i}" for i in V3], "out", layout.OUT["Delta1"].start),
+            ("Delta2", [f"Delta2_{i}" for i in V3], "out", layout.OUT["Delta2"].start),
+        ]
 
     def record(self, k: int, t: float, out: np.ndarray, xd: np.ndarray, block: np.ndarray, vw: np.ndarray,
                logged: np.ndarray) -> None:  # fmt: skip
-        """Log step ``k`` for the vehicles in ``logged`` (straight into the log when all are)."""
+        """Log step ``k`` for the vehicles in ``logged`` (straight into the log when all are): the
+        row plan on the plant's outputs ``out (B, n_outputs)``, the reference jet ``xd (B or 1, 5,
+        3)``, the ``block (B, n_col)`` and the wind ``vw (B, 3)``."""
         self.last_k = k
         if self.log is None or k % self.log_every:
             return
         last = self.log[k // self.log_every]
         dst = last if logged.all() else self._row
-        dst[:, self._t] = t
-        dst[:, self._state] = out[:, layout.STATE]
-        dst[:, self._ref] = xd[..., :2, :].reshape(*xd.shape[:-2], 6)
-        dst[:, self._block] = block[:, : self.n_block]
-        dst[:, self._vw] = vw
-        dst[:, self._deltas] = out[:, self.out_deltas]
+        sources = (np.array([[t]]), out, xd.reshape(-1, 15), block, vw)
+        for src, first, col, n in self.plan:
+            dst[:, col : col + n] = sources[src][:, first : first + n]
         if dst is self._row:
             last[logged] = self._row[logged]
 
@@ -124,27 +129,35 @@ class OnlineMetrics:
     """Per-vehicle sums for the summary: ``|e_x|`` and ``|e_x|^2`` (all steps and after the transient), ``|e_R|^2``,
     maxima, saturated steps, counted while the vehicle is alive.
 
-    Each period writes one row of a small history; every ``chunk`` periods the rows are reduced
-    at once (three row writes per period instead of a dozen array operations).
+    Each period writes one row of a small history: the block's :attr:`COLUMNS` (at ``cols``), then
+    whether the vehicle is alive; every ``chunk`` periods the rows are reduced at once (row writes
+    per period instead of a dozen array operations). The C loop writes the same rows
+    (quadnn/compiled/csrc/loop1.c, record, from ``cols``).
     """
 
-    def __init__(self, B: int, k_transient: int, chunk: int = 256) -> None:
-        self.h = np.zeros((chunk, 4, B))  # |e_x|, |e_R|, saturated, alive
+    #: the block columns a period's history row holds, in order (the alive flag follows)
+    COLUMNS = ("ex_norm", "eR_norm", "saturated")
+
+    def __init__(self, B: int, k_transient: int, cols: Sequence[int], chunk: int = 256) -> None:
+        self.cols = np.asarray(cols, np.int64)
+        self.h = np.zeros((chunk, len(self.COLUMNS) + 1, B))
         self.j, self.k0, self.k_tr = 0, 0, k_transient
         self.acc = {k: np.zeros(B) for k in ("ex1", "ex2", "ex2_all", "eR2", "exmax", "eRmax", "sat", "n")}
 
-    def add(self, ex_n: np.ndarray, eR_n: np.ndarray, sat: np.ndarray, alive: np.ndarray) -> None:
+    def add(self, block: np.ndarray, alive: np.ndarray) -> None:
+        """The period's row from its ``block (B, n_col)`` and ``alive (B,)``."""
         h = self.h[self.j]
-        h[0], h[1], h[2], h[3] = ex_n, eR_n, sat, alive
+        h[:-1] = block[:, self.cols].T
+        h[-1] = alive
         self.j += 1
         if self.j == len(self.h):
             self.flush()
 
     def flush(self) -> dict[str, np.ndarray]:
         h, acc = self.h[: self.j], self.acc
-        alive = h[:, 3] > 0
+        alive = h[:, -1] > 0
         after = alive & (self.k0 + np.arange(self.j) >= self.k_tr)[:, None]
-        ex, eR = h[:, 0], h[:, 1]
+        ex, eR = h[:, 0], h[:, 1]  # COLUMNS' order
         acc["ex2_all"] += np.where(alive, ex * ex, 0.0).sum(0)
         acc["sat"] += np.where(alive, h[:, 2], 0.0).sum(0)
         acc["ex1"] += np.where(after, ex, 0.0).sum(0)

@@ -176,7 +176,7 @@ class Flight:
             omega, block_t = self.control(self.control.inputs(self.y, noise), xd, b1d)
         c1 = time.perf_counter()
         block = block_t.numpy()
-        ex_n, eR_n = block[:, self.col["ex_norm"]], block[:, self.col["eR_norm"]]
+        ex_n = block[:, self.col["ex_norm"]]
         logged = mon.alive.copy()  # the step that trips a limit is still logged
         xd_np = xd.numpy()
         if not mon.all_fine(plant.out, ex_n, vw, xd_np, block):
@@ -191,7 +191,7 @@ class Flight:
         if k == self.n_steps or not mon.alive.any():
             rec.freeze(np.flatnonzero(mon.alive), block)
             return False
-        rec.metrics.add(ex_n, eR_n, block[:, self.col["saturated"]], mon.alive)
+        rec.metrics.add(block, mon.alive)
         if self.active_stale:  # only after a vehicle stopped
             plant.set_active(mon.alive)
             self.active_stale = False

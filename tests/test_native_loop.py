@@ -67,6 +67,32 @@ def test_the_native_loop_flies_bit_for_bit_as_the_python_loop(controller, B, log
         assert nat.summary.rmse_ex.nunique() == B
 
 
+def test_a_log_segment_added_in_the_recorder_is_logged_by_both_loops(monkeypatch):
+    # the log row is described once (Recorder.segments): a segment added there (the rotor speeds
+    # again, from the plant outputs, and the block's first column again) reaches the C loop's log
+    # with no edit to it, equal to the bit to the Python loop's and to the columns it copies
+    from quadnn import layout
+    from quadnn.recorder import Recorder
+
+    base = Recorder.segments
+
+    def more(logged):
+        om = layout.OUT["omega_r"]
+        return [*base(logged), ("again", ["om1", "om2", "om3", "om4"], "out", om.start), ("b0", ["b0"], "block", 0)]
+
+    monkeypatch.setattr(Recorder, "segments", staticmethod(more))
+    sim = SimParams(duration=0.3, transient=0.1, backend="compiled", log_every=1, seed=5)
+    run = make_run("adaptive", trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim)
+    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    assert nat.timing.native_steps == 150
+    _assert_same(ref, nat)
+    ts = nat.timeseries
+    np.testing.assert_array_equal(
+        ts[["om1", "om2", "om3", "om4"]].to_numpy(), ts[[f"omega_r_{j}" for j in range(1, 5)]].to_numpy()
+    )
+    np.testing.assert_array_equal(ts["b0"].to_numpy(), ts["ex_1"].to_numpy())
+
+
 #: the paper wind plus fields over the airframe: shear, a gust front passing at 0.4 s, frozen turbulence
 FIELDS = dataclasses.replace(PAPER_WIND, extra=[
     {"kind": "shear", "u_ref": 4.0, "h_origin": 2.0},

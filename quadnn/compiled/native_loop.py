@@ -114,11 +114,10 @@ class _Window(ctypes.Structure):
     _fields_ = [
         ("k0", I), ("n", I), ("dt", D), ("B", I), ("batch_last", I), ("start", P), ("size", P), ("wind", P),
         ("xd", P), ("b1d", P), ("n_col", I), ("out", P), ("n_outputs", I), ("n_states", I), ("r33", I),
-        ("deltas", I), ("n_deltas", I), ("step", P), ("comps", P), ("inputs", P), ("n_inputs", I), ("omega_in", I),
+        ("step", P), ("comps", P), ("inputs", P), ("n_inputs", I), ("omega_in", I),
         ("vw_in", I), ("vr", P), ("n_vr", I), ("status", P), ("time", D), ("limit", D), ("ex_norm", I),
-        ("eR_norm", I), ("saturated", I), ("log", P), ("log_every", I), ("n_log_cols", I), ("log_t", I),
-        ("log_state", I), ("log_ref", I), ("log_block", I), ("n_block", I), ("log_vw", I), ("log_deltas", I),
-        ("h", P), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
+        ("log", P), ("log_every", I), ("n_log_cols", I), ("plan", P), ("n_plan", I), ("h", P), ("h_cols", P),
+        ("n_h", I), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
         ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
         ("n_noise", I), ("field", P), ("hubs", P), ("field_pts", P), ("field_w", P), ("vw_total", P),
         ("dvw_in", I), ("split", D),
@@ -260,17 +259,16 @@ class NativeLoop:
         w.dt, w.B, w.batch_last = f.dt, f.B, int(last)
         w.start, w.size, w.n_col = self._starts.ctypes.data, self._sizes.ctypes.data, n_col
         w.n_states, w.r33 = layout.N_STATES, layout.OUTPUT_INDEX["R_33"]
-        w.deltas, w.n_deltas = rec.out_deltas.start, rec.out_deltas.stop - rec.out_deltas.start
         w.n_inputs, w.omega_in, w.vw_in = len(layout.INPUTS), layout.IN["omega"].start, layout.IN["vw"].start
         w.limit, w.split = f.monitor.limit, split
         if f.sensing is not None:  # the rates and the sensor noise after the states (quadnn.period.SENSED)
             w.rates, w.n_rates, w.n_noise = layout.OUT["a"].start, 6, f.sensing.suite.n_noise
             assert layout.OUT["dOmega"].start == w.rates + 3
-        w.ex_norm, w.eR_norm, w.saturated = f.col["ex_norm"], f.col["eR_norm"], f.col["saturated"]
-        seg = rec.seg
-        w.log_every, w.n_log_cols, w.n_block = max(rec.log_every, 1), len(rec.columns), rec.n_block
-        w.log_t, w.log_state, w.log_ref = seg["t"].start, seg["state"].start, seg["reference"].start
-        w.log_block, w.log_vw, w.log_deltas = seg["block"].start, seg["vw"].start, seg["Delta1"].start
+        w.ex_norm = f.col["ex_norm"]
+        # the log row and the metrics row by the recorder's plans (one description, in quadnn.recorder)
+        w.log_every, w.n_log_cols = max(rec.log_every, 1), len(rec.columns)
+        w.plan, w.n_plan = rec.plan.ctypes.data, len(rec.plan)
+        w.h_cols, w.n_h = rec.metrics.cols.ctypes.data, rec.metrics.h.shape[1]
         # periods per window: the window's wind, (n, B, 3), within ~6 MB
         # (and the sensor noise, n_noise columns a period, as much again at most)
         per_period = f.B * max(1, -(-f.sensing.suite.n_noise // 3)) if f.sensing is not None else f.B

@@ -94,7 +94,7 @@ typedef struct {
     const double *b1d;    /* (n, 9) */
     int64_t n_col;        /* of the block */
     double *out;          /* plant outputs (B, n_outputs), the states first */
-    int64_t n_outputs, n_states, r33, deltas, n_deltas;
+    int64_t n_outputs, n_states, r33;
     batch_step_fn step;
     void **comps;
     double *inputs;       /* plant inputs (B, n_inputs) */
@@ -104,11 +104,16 @@ typedef struct {
     int *status;
     double time;          /* the plant's time, advanced by dt per period */
     double limit;         /* m, max_position_error */
-    int64_t ex_norm, eR_norm, saturated; /* block columns */
+    int64_t ex_norm;      /* the block's column of |e_x| (the monitor's) */
     double *log;          /* (n_log, B, n_log_cols) or NULL */
-    int64_t log_every, n_log_cols, log_t, log_state, log_ref, log_block, n_block, log_vw, log_deltas;
-    double *h;            /* the metrics history (chunk, 4, B), row j next */
-    int64_t j;
+    int64_t log_every, n_log_cols;
+    /* the log row's plan (quadnn.recorder.Recorder.plan): rows (source, first source column, first
+       log column, columns), sources 0 t, 1 the plant outputs, 2 the reference jet, 3 the block, 4 the wind */
+    const int64_t *plan;
+    int64_t n_plan;
+    double *h;            /* the metrics history (chunk, n_h, B), row j next (quadnn.recorder.OnlineMetrics) */
+    const int64_t *h_cols; /* the block columns of its first n_h - 1 rows; the last is alive (1) */
+    int64_t n_h, j;
     int64_t done, why;    /* periods completed; 0 all, 1 monitor (period k0+done not flown), 2 plant
                              failed in period k0+done (everything but the plant done), -1 error */
     double t_ctrl, t_log, t_plant; /* s */
@@ -369,30 +374,34 @@ static int chunk_fine(qn_model *m, const qn_window *w, size_t c) {
 }
 
 /* Recorder.record (period k at time t, when it is logged) and OnlineMetrics.add (row j), the
-   vehicles of chunk c. A period handed back after this is recorded again by the Python step. */
+   vehicles of chunk c, by their plans (the Python side describes both). A period handed back after
+   this is recorded again by the Python step. */
 static void record(qn_model *m, qn_window *w, size_t c, int64_t k, double t, const double *vw, const double *xd) {
     double *log = w->log && k % w->log_every == 0 ? w->log + (k / w->log_every) * w->B * w->n_log_cols : NULL;
-    double *h = w->h + 4 * w->j * w->B; /* |e_x|, |e_R|, saturated, alive */
-    {
-        const int64_t s0 = w->start[c], sz = w->size[c];
-        const double *blk = m->dst[c * m->n_out + 1];
-        for (int64_t v = 0; v < sz; v++) {
-            const int64_t b = s0 + v;
-            if (log) {
-                double *row = log + b * w->n_log_cols;
-                const double *o = w->out + b * w->n_outputs;
-                row[w->log_t] = t;
-                memcpy(row + w->log_state, o, (size_t)w->n_states * sizeof(double));
-                memcpy(row + w->log_ref, xd, 6 * sizeof(double)); /* x_d and v_d: the jet's rows 0, 1 */
-                for (int64_t r = 0; r < w->n_block; r++) row[w->log_block + r] = blk[at(w, sz, r, w->n_col, v)];
-                memcpy(row + w->log_vw, vw + 3 * b, 3 * sizeof(double));
-                memcpy(row + w->log_deltas, o + w->deltas, (size_t)w->n_deltas * sizeof(double));
+    double *h = w->h + w->n_h * w->j * w->B;
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    const double *blk = m->dst[c * m->n_out + 1];
+    for (int64_t v = 0; v < sz; v++) {
+        const int64_t b = s0 + v;
+        if (log) {
+            double *row = log + b * w->n_log_cols;
+            const double *o = w->out + b * w->n_outputs;
+            for (int64_t p = 0; p < w->n_plan; p++) {
+                const int64_t *q = w->plan + 4 * p, first = q[1], n = q[3];
+                double *d = row + q[2];
+                switch (q[0]) {
+                case 0: d[0] = t; break;
+                case 1: memcpy(d, o + first, (size_t)n * sizeof(double)); break;
+                case 2: memcpy(d, xd + first, (size_t)n * sizeof(double)); break;
+                case 3:
+                    for (int64_t r = 0; r < n; r++) d[r] = blk[at(w, sz, first + r, w->n_col, v)];
+                    break;
+                default: memcpy(d, vw + 3 * b + first, (size_t)n * sizeof(double)); break;
+                }
             }
-            h[b] = blk[at(w, sz, w->ex_norm, w->n_col, v)];
-            h[w->B + b] = blk[at(w, sz, w->eR_norm, w->n_col, v)];
-            h[2 * w->B + b] = blk[at(w, sz, w->saturated, w->n_col, v)];
-            h[3 * w->B + b] = 1.0;
         }
+        for (int64_t r = 0; r < w->n_h - 1; r++) h[r * w->B + b] = blk[at(w, sz, w->h_cols[r], w->n_col, v)];
+        h[(w->n_h - 1) * w->B + b] = 1.0;
     }
 }
 
