@@ -150,7 +150,7 @@ class Flight:
         self.recorder = Recorder(
             self.B, self.n_steps, self.control.columns, sim.log_every, int(round(sim.transient * sim.rate))
         )
-        self.monitor = DivergenceMonitor(self.B, sim.max_position_error, sim.duration)
+        self.monitor = DivergenceMonitor(self.B, sim.max_position_error, sim.duration, self.recorder.col["ex_norm"])
         self.col = self.recorder.col
         self.active_stale = False  # the plant steps exactly the vehicles still flying
         self.timing = Timing(build=self.control.build_seconds)
@@ -176,11 +176,10 @@ class Flight:
             omega, block_t = self.control(self.control.inputs(self.y, noise), xd, b1d)
         c1 = time.perf_counter()
         block = block_t.numpy()
-        ex_n = block[:, self.col["ex_norm"]]
         logged = mon.alive.copy()  # the step that trips a limit is still logged
         xd_np = xd.numpy()
-        if not mon.all_fine(plant.out, ex_n, vw, xd_np, block):
-            for idx in (mon.check(t, plant.out, ex_n), mon.check_inputs(t, vw, xd_np, block)):
+        if not mon.all_fine(plant.out, block, vw, xd_np):
+            for idx in (mon.check(t, plant.out, block), mon.check_inputs(t, vw, xd_np, block)):
                 if len(idx):
                     rec.freeze(idx, block)
                     self.active_stale = True

@@ -209,7 +209,7 @@ def test_an_integer_duration_keeps_fractional_stop_times():
     # a config may give sim.duration=4 (an int): stop times and shares must not be truncated
     from quadnn.monitor import DivergenceMonitor
 
-    mon = DivergenceMonitor(2, 1.0, 4)
+    mon = DivergenceMonitor(2, 1.0, 4, ex_column=0)
     mon.stop([1], 2.594, "test")
     assert mon.t_end.tolist() == [4.0, 2.594]
 
@@ -226,28 +226,29 @@ def test_the_monitor_fast_test_says_fine_exactly_when_neither_check_stops_a_vehi
     R33 = layout.OUTPUT_INDEX["R_33"]
     out = rng.uniform(-1, 1, (B, len(layout.OUTPUTS)))
     out[:, R33] = 0.9
-    base = {"out": out, "ex": np.full(B, 0.5), "vw": rng.normal(size=(B, 3)), "xd": rng.normal(size=(5, 3)),
-            "cmd": rng.normal(size=(B, n_cmd))}  # fmt: skip
+    block = rng.normal(size=(B, n_cmd))  # the control block: |e_x| in column 3, the command around it
+    block[:, 3] = 0.5
+    base = {"out": out, "vw": rng.normal(size=(B, 3)), "xd": rng.normal(size=(5, 3)), "block": block}
     faults = [("clean", None, None)]  # (array, entry, value): state, wind, reference, command, envelope
     for v in (np.nan, np.inf, -np.inf):  # (a norm is never -inf: that one only as a vector entry)
-        faults += [("out", (1, 4), v), ("vw", (2, 1), v), ("xd", (3, 2), v), ("cmd", (0, 5), v)]
-        faults += [("ex", (1,), v)] if v != -np.inf else []
-    faults += [("ex", (2,), 1.0 + 1e-12), ("out", (0, R33), -1e-12)]  # just outside; flipped
+        faults += [("out", (1, 4), v), ("vw", (2, 1), v), ("xd", (3, 2), v), ("block", (0, 5), v)]
+        faults += [("block", (1, 3), v)] if v != -np.inf else []
+    faults += [("block", (2, 3), 1.0 + 1e-12), ("out", (0, R33), -1e-12)]  # just outside; flipped
     for key, where, value in faults:
         arrays = {k: a.copy() for k, a in base.items()}
         if key != "clean":
             arrays[key][where] = value
-        mon = DivergenceMonitor(B, 1.0, 10.0)
-        fine = mon.all_fine(arrays["out"], arrays["ex"], arrays["vw"], arrays["xd"], arrays["cmd"])
+        mon = DivergenceMonitor(B, 1.0, 10.0, ex_column=3)
+        fine = mon.all_fine(arrays["out"], arrays["block"], arrays["vw"], arrays["xd"])
         stopped = [
-            *mon.check(0.1, arrays["out"], arrays["ex"]),
-            *mon.check_inputs(0.1, arrays["vw"], arrays["xd"], arrays["cmd"]),
+            *mon.check(0.1, arrays["out"], arrays["block"]),
+            *mon.check_inputs(0.1, arrays["vw"], arrays["xd"], arrays["block"]),
         ]
         assert fine == (not stopped), (key, where, value)
         assert fine == (key == "clean"), (key, where, value)  # every fault above stops a vehicle
     # a non-finite diagnostic column (after the states) is not a fault: the loop keeps flying
     arrays = {k: a.copy() for k, a in base.items()}
     arrays["out"][0, layout.N_STATES] = np.nan
-    assert DivergenceMonitor(B, 1.0, 10.0).all_fine(
-        arrays["out"], arrays["ex"], arrays["vw"], arrays["xd"], arrays["cmd"]
+    assert DivergenceMonitor(B, 1.0, 10.0, ex_column=3).all_fine(
+        arrays["out"], arrays["block"], arrays["vw"], arrays["xd"]
     )

@@ -93,6 +93,29 @@ def test_a_log_segment_added_in_the_recorder_is_logged_by_both_loops(monkeypatch
     np.testing.assert_array_equal(ts["b0"].to_numpy(), ts["ex_1"].to_numpy())
 
 
+def test_a_limit_added_to_the_monitor_stops_the_vehicle_in_both_loops_alike(monkeypatch):
+    # the envelope is described once (DivergenceMonitor.limits): a limit added there (on the yaw
+    # rate, at half its largest value in this flight) stops the vehicle in the C loop's fast test
+    # too, which hands the period to the Python checks: same period, reason and rows as Python's
+    from quadnn import layout
+    from quadnn.monitor import DivergenceMonitor, Limit
+
+    sim = SimParams(duration=0.3, transient=0.1, backend="compiled", log_every=1, seed=5)
+    run = make_run("adaptive", trajectory=figure8(), wind=PAPER_WIND.model(), sim=sim)
+    bound = 0.5 * _fly(run, native=False).timeseries["Omega_3"].abs().max()
+    init = DivergenceMonitor.__init__
+
+    def with_yaw_limit(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        self.limits.append(Limit("out", layout.OUTPUT_INDEX["Omega_3"], -bound, bound, "yaw rate"))
+
+    monkeypatch.setattr(DivergenceMonitor, "__init__", with_yaw_limit)
+    ref, nat = _fly(run, native=False), _fly(run, native=True)
+    _assert_same(ref, nat)
+    assert nat.summary.status.iloc[0] == "diverged" and nat.summary.reason.iloc[0].startswith("yaw rate at t=")
+    assert 0 < nat.timing.native_steps < 150  # flown in C until the limit, then handed to Python
+
+
 #: the paper wind plus fields over the airframe: shear, a gust front passing at 0.4 s, frozen turbulence
 FIELDS = dataclasses.replace(PAPER_WIND, extra=[
     {"kind": "shear", "u_ref": 4.0, "h_origin": 2.0},

@@ -113,9 +113,9 @@ class _Window(ctypes.Structure):
     D = ctypes.c_double
     _fields_ = [
         ("k0", I), ("n", I), ("dt", D), ("B", I), ("batch_last", I), ("start", P), ("size", P), ("wind", P),
-        ("xd", P), ("b1d", P), ("n_col", I), ("out", P), ("n_outputs", I), ("n_states", I), ("r33", I),
+        ("xd", P), ("b1d", P), ("n_col", I), ("out", P), ("n_outputs", I), ("n_states", I),
         ("step", P), ("comps", P), ("inputs", P), ("n_inputs", I), ("omega_in", I),
-        ("vw_in", I), ("vr", P), ("n_vr", I), ("status", P), ("time", D), ("limit", D), ("ex_norm", I),
+        ("vw_in", I), ("vr", P), ("n_vr", I), ("status", P), ("time", D), ("lim_at", P), ("lim", P), ("n_lim", I),
         ("log", P), ("log_every", I), ("n_log_cols", I), ("plan", P), ("n_plan", I), ("h", P), ("h_cols", P),
         ("n_h", I), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
         ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
@@ -258,13 +258,14 @@ class NativeLoop:
         w = self._w = _Window()
         w.dt, w.B, w.batch_last = f.dt, f.B, int(last)
         w.start, w.size, w.n_col = self._starts.ctypes.data, self._sizes.ctypes.data, n_col
-        w.n_states, w.r33 = layout.N_STATES, layout.OUTPUT_INDEX["R_33"]
+        w.n_states = layout.N_STATES
         w.n_inputs, w.omega_in, w.vw_in = len(layout.INPUTS), layout.IN["omega"].start, layout.IN["vw"].start
-        w.limit, w.split = f.monitor.limit, split
+        w.split = split
+        self._limits = lim_at, lim = f.monitor.plan  # the envelope, as the monitor describes it (kept alive)
+        w.lim_at, w.lim, w.n_lim = lim_at.ctypes.data, lim.ctypes.data, len(lim)
         if f.sensing is not None:  # the rates and the sensor noise after the states (quadnn.period.SENSED)
             w.rates, w.n_rates, w.n_noise = layout.OUT["a"].start, 6, f.sensing.suite.n_noise
             assert layout.OUT["dOmega"].start == w.rates + 3
-        w.ex_norm = f.col["ex_norm"]
         # the log row and the metrics row by the recorder's plans (one description, in quadnn.recorder)
         w.log_every, w.n_log_cols = max(rec.log_every, 1), len(rec.columns)
         w.plan, w.n_plan = rec.plan.ctypes.data, len(rec.plan)

@@ -94,7 +94,7 @@ typedef struct {
     const double *b1d;    /* (n, 9) */
     int64_t n_col;        /* of the block */
     double *out;          /* plant outputs (B, n_outputs), the states first */
-    int64_t n_outputs, n_states, r33;
+    int64_t n_outputs, n_states;
     batch_step_fn step;
     void **comps;
     double *inputs;       /* plant inputs (B, n_inputs) */
@@ -103,8 +103,11 @@ typedef struct {
     int64_t n_vr;
     int *status;
     double time;          /* the plant's time, advanced by dt per period */
-    double limit;         /* m, max_position_error */
-    int64_t ex_norm;      /* the block's column of |e_x| (the monitor's) */
+    /* the envelope (quadnn.monitor.DivergenceMonitor.plan): limit i reads column lim_at[2 i + 1] of
+       the plant outputs (lim_at[2 i] = 0) or of the block (1), which must lie in [lim[2 i], lim[2 i + 1]] */
+    const int64_t *lim_at;
+    const double *lim;
+    int64_t n_lim;
     double *log;          /* (n_log, B, n_log_cols) or NULL */
     int64_t log_every, n_log_cols;
     /* the log row's plan (quadnn.recorder.Recorder.plan): rows (source, first source column, first
@@ -360,15 +363,19 @@ static void stage_inputs(qn_model *m, const qn_window *w, size_t c, int64_t i, c
     }
 }
 
-/* DivergenceMonitor.all_fine on the vehicles of chunk c (a NaN fails both comparisons); the
-   reference and the wind are tested once per period by the caller. */
+/* DivergenceMonitor.all_fine on the vehicles of chunk c, by its limits (a NaN fails both
+   comparisons); the reference and the wind are tested once per period by the caller. */
 static int chunk_fine(qn_model *m, const qn_window *w, size_t c) {
     const int64_t s0 = w->start[c], sz = w->size[c];
     const double *blk = m->dst[c * m->n_out + 1];
     for (int64_t v = 0; v < sz; v++) {
         const double *o = w->out + (s0 + v) * w->n_outputs;
-        if (!(blk[at(w, sz, w->ex_norm, w->n_col, v)] <= w->limit && o[w->r33] >= 0 && finite(o, w->n_states)))
-            return 0;
+        for (int64_t i = 0; i < w->n_lim; i++) {
+            const int64_t col = w->lim_at[2 * i + 1];
+            const double x = w->lim_at[2 * i] ? blk[at(w, sz, col, w->n_col, v)] : o[col];
+            if (!(x >= w->lim[2 * i] && x <= w->lim[2 * i + 1])) return 0;
+        }
+        if (!finite(o, w->n_states)) return 0;
     }
     return finite(blk, sz * w->n_col);
 }
