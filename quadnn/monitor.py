@@ -71,10 +71,13 @@ class DivergenceMonitor:
     def _envelope_fine(self, out: np.ndarray, block: np.ndarray) -> bool:
         """No vehicle out of the envelope (a NaN fails every comparison): reductions, not the
         per-vehicle masks (the loop runs this every period)."""
-        src = {"out": out, "block": block}
         for m in self.limits:
-            x = src[m.source][:, m.column]
-            if not (np.minimum.reduce(x) >= m.low and np.maximum.reduce(x) <= m.high):
+            x = (out if m.source == "out" else block)[:, m.column]
+            # an infinite side needs no reduction: a NaN fails the other (both when both are)
+            both = m.low == -math.inf and m.high == math.inf
+            if (m.low != -math.inf or both) and not np.minimum.reduce(x) >= m.low:
+                return False
+            if (m.high != math.inf or both) and not np.maximum.reduce(x) <= m.high:
                 return False
         return _finite(out[:, layout.STATE])
 

@@ -43,6 +43,8 @@ class Recorder:
             self.seg[name] = slice(i, i + len(cols))
             self.plan[r] = ROW_SOURCES.index(source), first, i, len(cols)
             i += len(cols)
+        # the plan as slices, for record() (every period): (source, source columns, log columns)
+        self._copies = [(int(q), slice(int(f), int(f + n)), slice(int(c), int(c + n))) for q, f, c, n in self.plan]
         self.col = {c: j for j, c in enumerate(self.block_columns)}
         self.norm_columns = [c for c in self.block_columns if c.startswith("norm_")]
         self.final_norms = np.zeros((B, len(self.norm_columns)))
@@ -80,9 +82,9 @@ class Recorder:
             return
         last = self.log[k // self.log_every]
         dst = last if logged.all() else self._row
-        sources = (np.array([[t]]), out, xd.reshape(-1, 15), block, vw)
-        for src, first, col, n in self.plan:
-            dst[:, col : col + n] = sources[src][:, first : first + n]
+        sources = (t, out, xd.reshape(-1, 15), block, vw)
+        for src, read, cols in self._copies:
+            dst[:, cols] = sources[src] if src == 0 else sources[src][:, read]  # type: ignore[index]
         if dst is self._row:
             last[logged] = self._row[logged]
 
@@ -140,6 +142,7 @@ class OnlineMetrics:
 
     def __init__(self, B: int, k_transient: int, cols: Sequence[int], chunk: int = 256) -> None:
         self.cols = np.asarray(cols, np.int64)
+        self._cols = [int(c) for c in cols]
         self.h = np.zeros((chunk, len(self.COLUMNS) + 1, B))
         self.j, self.k0, self.k_tr = 0, 0, k_transient
         self.acc = {k: np.zeros(B) for k in ("ex1", "ex2", "ex2_all", "eR2", "exmax", "eRmax", "sat", "n")}
@@ -147,7 +150,8 @@ class OnlineMetrics:
     def add(self, block: np.ndarray, alive: np.ndarray) -> None:
         """The period's row from its ``block (B, n_col)`` and ``alive (B,)``."""
         h = self.h[self.j]
-        h[:-1] = block[:, self.cols].T
+        for r, c in enumerate(self._cols):
+            h[r] = block[:, c]
         h[-1] = alive
         self.j += 1
         if self.j == len(self.h):
