@@ -43,7 +43,7 @@ from quadnn.period import ControlStep
 from quadnn.plant import BatchPlant, PlantError
 from quadnn.recorder import Recorder
 from quadnn.wind.base import realise
-from quadnn.wind.field import field_inputs
+from quadnn.wind.field import airframe_points, plant_wind
 
 
 @dataclass
@@ -213,7 +213,12 @@ class Flight:
         vehicle's centre, and the hubs' offsets ``(B, 12)``. A vehicle whose field is undefined or
         non-finite anywhere on its airframe gets a NaN wind: the monitor stops it (failed)."""
         assert self.field is not None
-        total, dvw, _ = field_inputs(self.field, t, self.plant.out, self.hubs, vw)
+        w = np.asarray(self.field(t, airframe_points(self.plant.out, self.hubs)), dtype=float)
+        centre, dvw = plant_wind(w)
+        total = vw + centre
+        bad = ~np.isfinite(dvw).all(-1)
+        if bad.any():
+            total[bad], dvw[bad] = np.nan, 0.0
         return total, dvw
 
     def _apply_events(self, k: int) -> None:

@@ -40,7 +40,7 @@ from quadnn.compiled import clib
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
 from quadnn.wind import wind_window
-from quadnn.wind.field import field_inputs
+from quadnn.wind.field import N_POINTS
 
 if TYPE_CHECKING:
     from quadnn.simulation import Flight
@@ -119,7 +119,7 @@ class _Window(ctypes.Structure):
         ("log", P), ("log_every", I), ("n_log_cols", I), ("plan", P), ("n_plan", I), ("h", P), ("h_cols", P),
         ("n_h", I), ("j", I), ("done", I), ("why", I), ("t_ctrl", D), ("t_log", D), ("t_plant", D),
         ("get_state", P), ("set_state", P), ("free_state", P), ("rates", I), ("n_rates", I), ("noise", P),
-        ("n_noise", I), ("field", P), ("vw_total", P), ("field_dvw", P),
+        ("n_noise", I), ("field", P), ("hubs", P), ("field_pts", P), ("field_w", P), ("vw_total", P),
         ("dvw_in", I), ("split", D),
     ]  # fmt: skip
 
@@ -287,29 +287,30 @@ class NativeLoop:
     def _bind_field(self, w: _Window) -> None:
         """A wind field: evaluated per chunk and period by a callback into numpy/torch (:meth:`_field_rows`)."""
         f = self.flight
-        self._vw_total, self._dvw = np.zeros((f.B, 3)), np.zeros((f.B, 12))
+        self._hubs = np.ascontiguousarray(f.hubs, dtype=float)
+        self._pts, self._fw = np.zeros((f.B, N_POINTS, 3)), np.zeros((f.B, N_POINTS, 3))
+        self._vw_total = np.zeros((f.B, 3))
         self._field_fn = FIELD_FN(self._field_rows)  # kept: the C side holds its address
         self._field_error: BaseException | None = None
         w.field = ctypes.cast(self._field_fn, ctypes.c_void_p).value
-        w.vw_total, w.field_dvw, w.dvw_in = self._vw_total.ctypes.data, self._dvw.ctypes.data, layout.IN["dvw"].start
+        w.hubs, w.field_pts, w.field_w = self._hubs.ctypes.data, self._pts.ctypes.data, self._fw.ctypes.data
+        w.vw_total, w.dvw_in = self._vw_total.ctypes.data, layout.IN["dvw"].start
 
     def _field_rows(self, k: int, s0: int, n: int) -> int:
-        """loop1.c's field callback: the plant's wind inputs of vehicles ``s0 .. s0 + n - 1`` at period
-        ``k`` (:func:`quadnn.wind.field.field_inputs`, as the Python step computes them), into the
-        buffers it reads; 0 done, 1 the field is non-finite somewhere (the period goes to the Python
-        step, which stops those vehicles), 2 an exception (kept and raised by :meth:`fly`)."""
+        """loop1.c's field callback: the field at the airframe points loop1.c wrote for vehicles
+        ``s0 .. s0 + n - 1`` at period ``k`` (:func:`quadnn.wind.field.airframe_points`, the same
+        operations), into the buffer it reads. An exception is kept and raised by :meth:`fly`."""
         try:
             f, rows = self.flight, slice(s0, s0 + n)
             assert f.field is not None
-            vw = self._vw_window[k - self._k0, rows]
-            total, dvw, finite = field_inputs(f.field, k * f.dt, f.plant.out[rows], f.hubs, vw, rows)
-            if not finite:
-                return 1
-            self._vw_total[rows], self._dvw[rows] = total, dvw
+            w = np.asarray(f.field(k * f.dt, self._pts[rows], rows), dtype=float)
+            if w.shape != (n, N_POINTS, 3):
+                raise ValueError(f"the wind field gives shape {w.shape} for {n} vehicles (need ({n}, 5, 3))")
+            self._fw[rows] = w
             return 0
         except BaseException as exc:  # noqa: BLE001 (raised again in fly: never across the C frames)
             self._field_error = exc
-            return 2
+            return 1
 
     @property
     def block(self) -> np.ndarray:
@@ -353,7 +354,6 @@ class NativeLoop:
         xd = np.ascontiguousarray(xd.reshape(n, 15))
         b1d = np.ascontiguousarray(np.broadcast_to(b1d, (n, *b1d.shape[-2:])).reshape(n, 9))
         vw = f.wind.window(k0, f.dt, n)
-        self._vw_window, self._k0 = vw, k0  # (the field callback's uniform part)
         w = self._w
         if f.sensing is not None:
             noise = f.sensing.suite.window(k0, n)

@@ -84,8 +84,8 @@ class CentreOnly(WindModel):
 
 def airframe_points(out: np.ndarray, rotors: np.ndarray) -> np.ndarray:
     """Each vehicle's centre and rotor hubs, inertial: ``(B, 5, 3)`` m from plant outputs
-    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m, elementwise: ``x_i + ((R_i1 r_1
-    + R_i2 r_2) + R_i3 r_3)``. Both loops reach it through :func:`field_inputs`."""
+    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m. Elementwise, in the order
+    of loop1.c's ``field_chunk`` (``x_i + ((R_i1 r_1 + R_i2 r_2) + R_i3 r_3)``), which must agree to the bit."""
     x, _, R, _ = layout.state_parts(out)
     r = np.asarray(rotors, dtype=float)[None, :, None, :]  # (1, 4, 1, 3)
     R = R[:, None, :, :]  # (B, 1, 3, 3)
@@ -97,26 +97,6 @@ def plant_wind(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The plant's wind inputs from the field at :func:`airframe_points` ``w (B, 5, 3)`` m/s: the
     centre's ``vw (B, 3)`` and the hubs' offsets ``dvw (B, 12)`` (rotor-major, ``dvw_ji``)."""
     return w[:, 0], (w[:, 1:] - w[:, :1]).reshape(len(w), 12)
-
-
-def field_inputs(
-    field: FieldSampler, t: float, out: np.ndarray, hubs: np.ndarray, vw: np.ndarray, rows: slice | None = None
-) -> tuple[np.ndarray, np.ndarray, bool]:
-    """The plant's wind inputs in a field at ``t`` for the vehicles of ``out (n, >= 22)`` (the rows
-    ``rows`` of the batch, all when None): the uniform part ``vw (n, 3)`` plus the field at each
-    centre, the hubs' offsets ``(n, 12)``, and whether the field was finite at every point. A
-    vehicle whose field is non-finite anywhere on its airframe gets a NaN wind and zero offsets (the
-    monitor stops it, failed). The one description for both loops (the C loop calls it per chunk)."""
-    pts = airframe_points(out, hubs)
-    w = np.asarray(field(t, pts) if rows is None else field(t, pts, rows), dtype=float)
-    if w.shape != pts.shape:
-        raise ValueError(f"the wind field gives shape {w.shape} for {len(pts)} vehicles (need ({len(pts)}, 5, 3))")
-    centre, dvw = plant_wind(w)
-    total = vw + centre
-    bad = ~np.isfinite(dvw).all(-1)
-    if bad.any():
-        total[bad], dvw[bad] = np.nan, 0.0
-    return total, dvw, bool(np.isfinite(w).all())
 
 
 def check_field(sample: FieldSampler, t: float, points: np.ndarray) -> np.ndarray:

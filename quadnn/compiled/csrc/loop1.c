@@ -129,13 +129,14 @@ typedef struct {
     int64_t rates, n_rates;
     const double *noise; /* (n, B, n_noise) */
     int64_t n_noise;
-    /* a wind field over the airframe (quadnn.wind.field; NULL: none): field(k, s0, n) writes the
-       plant's wind inputs of vehicles s0 .. s0 + n - 1 at period k (quadnn.wind.field.field_inputs,
-       from the plant outputs): the wind at each centre into vw_total (B, 3), the hubs' offsets into
-       field_dvw (B, 12), which go into the plant inputs from column dvw_in; it returns 0 (done), 1
-       (the field is non-finite somewhere) or 2 (it failed) */
+    /* a wind field over the airframe (quadnn.wind.field; NULL: none): for vehicles s0 .. s0 + n - 1
+       at period k, their airframe points (centre, then the hubs x + R r_j, r_j = hubs (4, 3) body)
+       go into field_pts (B, 5, 3), and field(k, s0, n) writes the field there into field_w
+       (B, 5, 3); the centre's is added to the window's wind (vw_total (B, 3)), the hubs' offsets
+       from it go into the plant inputs from column dvw_in; nonzero: the callback failed */
     field_fn field;
-    const double *vw_total, *field_dvw;
+    const double *hubs;
+    double *field_pts, *field_w, *vw_total;
     int64_t dvw_in;
     /* a compute delay that ends inside the period (quadnn.sensing: split s > 0): omega is (8,) per
        vehicle, the rotors get its first four for split s, then its last four for dt - split */
@@ -428,7 +429,10 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
     for (int64_t v = 0; v < sz; v++) {
         double *u = w->inputs + (s0 + v) * w->n_inputs;
         memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
-        if (w->field) memcpy(u + w->dvw_in, w->field_dvw + 12 * (s0 + v), 12 * sizeof(double));
+        if (w->field) { /* quadnn.wind.field.plant_wind */
+            const double *fw = w->field_w + 15 * (s0 + v);
+            for (int r = 0; r < 12; r++) u[w->dvw_in + r] = fw[3 + r] - fw[r % 3];
+        }
     }
 }
 
@@ -451,12 +455,27 @@ static int plant_period(qn_model *m, qn_window *w, size_t c0, size_t c1, double 
     return worst;
 }
 
-/* The field of chunk c at period k (quadnn.wind.field.field_inputs, by the callback): 0 done, 1 a
-   non-finite value (the period is left to the Python step, which stops those vehicles), -1 the
-   callback failed. */
-static int field_chunk(qn_window *w, size_t c, int64_t k) {
-    const int r = w->field(k, w->start[c], w->size[c]);
-    return r == 2 ? -1 : r;
+/* The field of chunk c at period k (Flight._field_wind): vw_total = the window's wind vw plus the
+   field at each centre; 0: done, 1: a non-finite value (the period is left to the Python step, which
+   stops those vehicles), -1: the callback failed. */
+static int field_chunk(qn_window *w, size_t c, int64_t k, const double *vw) {
+    const int64_t s0 = w->start[c], sz = w->size[c];
+    for (int64_t b = s0; b < s0 + sz; b++) { /* quadnn.wind.field.airframe_points, operation by operation */
+        const double *o = w->out + b * w->n_outputs, *R = o + 6;
+        double *p = w->field_pts + 15 * b;
+        for (int i = 0; i < 3; i++) {
+            p[i] = o[i];
+            for (int j = 0; j < 4; j++) {
+                const double *r = w->hubs + 3 * j;
+                p[3 * (j + 1) + i] = o[i] + (R[3 * i] * r[0] + R[3 * i + 1] * r[1] + R[3 * i + 2] * r[2]);
+            }
+        }
+    }
+    if (w->field(k, s0, sz)) return -1;
+    if (!finite(w->field_w + 15 * s0, 15 * sz)) return 1;
+    for (int64_t b = s0; b < s0 + sz; b++)
+        for (int r = 0; r < 3; r++) w->vw_total[3 * b + r] = vw[3 * b + r] + w->field_w[15 * b + r];
+    return 0;
 }
 
 /* The window's start kept (qn_fly_chunks); 0 on success. */
@@ -535,7 +554,7 @@ static int fly_chunks(qn_model *m, qn_window *w) {
                 release(m);
                 return 1;
             }
-            const int f = w->field ? field_chunk(w, c, k) : 0;
+            const int f = w->field ? field_chunk(w, c, k, vw) : 0;
             if (f) {
                 release(m);
                 if (f < 0) fail(m->error, sizeof m->error, "the wind field's callback failed", NULL);
@@ -603,7 +622,7 @@ int64_t qn_fly(qn_model *m, qn_window *w) {
             t_ctrl += c1 - c0;
             fine = chunk_fine(m, w, c);
             if (fine && w->field) {
-                const int f = field_chunk(w, c, k);
+                const int f = field_chunk(w, c, k, vw);
                 if (f < 0) {
                     release(m);
                     fail(m->error, sizeof m->error, "the wind field's callback failed", NULL);
