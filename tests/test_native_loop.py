@@ -21,7 +21,7 @@ from quadnn.params import SimParams, Vehicle
 from quadnn.plant import BatchPlant
 from quadnn.simulation import Flight
 from quadnn.trajectory import Heading, circle, figure8, helix, hover, lissajous, reference_window, step
-from quadnn.wind import make_wind, wind_window
+from quadnn.wind import SpatialField, make_wind, wind_window
 from quadnn.wind.base import WindModel
 
 PAPER_WIND = WindConf(speed=8.0, turbulence="light", gust=GustConf(start=0.3, duration=0.2))
@@ -139,6 +139,29 @@ def test_a_wind_field_flies_natively_bit_for_bit_as_the_python_loop(B):
 
 
 @pytest.mark.slow
+class _OffTheGrid(SpatialField):
+    """A field that is undefined (NaN) from t = 0.2 s on the airframes of the vehicles whose centre
+    is at x_2 > 0: vehicles that leave a tabulated field's grid in flight."""
+
+    def velocity(self, t, points):
+        off = (t >= 0.2) & (points[:, :1, 1:2] > 0)  # (n, 1, 1): per vehicle, by its centre
+        return np.where(off, np.nan, 1.0) * np.ones(points.shape)
+
+
+@pytest.mark.slow
+def test_a_field_that_turns_non_finite_in_flight_stops_those_vehicles_as_the_python_loop_does():
+    # the C loop's field callback is quadnn.wind.field.field_inputs, the Python step's: the period in
+    # which a vehicle's airframe leaves the field is handed to Python, which stops it (failed); the rest fly on
+    sim = SimParams(duration=0.4, transient=0.1, backend="compiled", log_every=1, seed=5)
+    run = make_run("adaptive", trajectory=hover(), wind=_OffTheGrid(), sim=sim)
+    ref, nat = _fly(run, native=False, B=4), _fly(run, native=True, B=4)
+    _assert_same(ref, nat)
+    failed = nat.summary.status == "failed"
+    assert 0 < failed.sum() < 4, nat.summary[["status", "reason"]]
+    assert nat.summary.reason[failed].str.startswith("non-finite wind at t=0.200 s").all()
+    assert nat.timing.native_steps >= 100  # flown in C until then
+
+
 def test_a_divergence_is_handed_to_the_python_checks_and_kept_as_they_keep_it():
     # the falling vehicle of test_closed_loop (omega_max too small for its weight): the native loop
     # flies until the monitor's fast test fails, the Python step marks it, with the same log
