@@ -47,7 +47,6 @@ class DivergenceMonitor:
     :attr:`plan`) all read it, so a limit added there is enforced by both loops."""
 
     def __init__(self, B: int, max_position_error: float, duration: float, ex_column: int) -> None:
-        self.limit = max_position_error
         self.limits = [
             Limit("block", ex_column, -math.inf, max_position_error, f"position error > {max_position_error} m"),
             Limit("out", _R33, 0.0, math.inf, "flipped over (R_33 < 0)"),
@@ -73,11 +72,11 @@ class DivergenceMonitor:
         per-vehicle masks (the loop runs this every period)."""
         for m in self.limits:
             x = (out if m.source == "out" else block)[:, m.column]
-            # an infinite side needs no reduction: a NaN fails the other (both when both are)
-            both = m.low == -math.inf and m.high == math.inf
-            if (m.low != -math.inf or both) and not np.minimum.reduce(x) >= m.low:
+            # a side at infinity needs no reduction, since a NaN fails the other; the low side is
+            # tested when both are infinite (then it finds the NaN)
+            if (m.low > -math.inf or m.high == math.inf) and not np.minimum.reduce(x) >= m.low:
                 return False
-            if (m.high != math.inf or both) and not np.maximum.reduce(x) <= m.high:
+            if m.high < math.inf and not np.maximum.reduce(x) <= m.high:
                 return False
         return _finite(out[:, layout.STATE])
 

@@ -36,15 +36,15 @@ class Recorder:
         segments = self.segments(logged)
         self.columns: list[str] = [c for _, cols, _, _ in segments for c in cols]
         self.seg: dict[str, slice] = {}
-        #: rows ``(source, first source column, first log column, columns)``, ROW_SOURCES' codes
-        self.plan = np.zeros((len(segments), 4), np.int64)
+        # the plan, as slices for record() (every period): (source code, source columns, log columns)
+        self._copies: list[tuple[int, slice, slice]] = []
         i = 0
-        for r, (name, cols, source, first) in enumerate(segments):
+        for name, cols, source, first in segments:
             self.seg[name] = slice(i, i + len(cols))
-            self.plan[r] = ROW_SOURCES.index(source), first, i, len(cols)
+            self._copies.append((ROW_SOURCES.index(source), slice(first, first + len(cols)), self.seg[name]))
             i += len(cols)
-        # the plan as slices, for record() (every period): (source, source columns, log columns)
-        self._copies = [(int(q), slice(int(f), int(f + n)), slice(int(c), int(c + n))) for q, f, c, n in self.plan]
+        #: the same for the C loop: rows ``(source code, first source column, first log column, columns)``
+        self.plan = np.array([(q, r.start, c.start, c.stop - c.start) for q, r, c in self._copies], np.int64)
         self.col = {c: j for j, c in enumerate(self.block_columns)}
         self.norm_columns = [c for c in self.block_columns if c.startswith("norm_")]
         self.final_norms = np.zeros((B, len(self.norm_columns)))
@@ -141,8 +141,8 @@ class OnlineMetrics:
     COLUMNS = ("ex_norm", "eR_norm", "saturated")
 
     def __init__(self, B: int, k_transient: int, cols: Sequence[int], chunk: int = 256) -> None:
-        self.cols = np.asarray(cols, np.int64)
         self._cols = [int(c) for c in cols]
+        self.cols = np.array(self._cols, np.int64)  # (for the C loop)
         self.h = np.zeros((chunk, len(self.COLUMNS) + 1, B))
         self.j, self.k0, self.k_tr = 0, 0, k_transient
         self.acc = {k: np.zeros(B) for k in ("ex1", "ex2", "ex2_all", "eR2", "exmax", "eRmax", "sat", "n")}
