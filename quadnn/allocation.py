@@ -6,6 +6,7 @@ second row ``[0 -dh 0 -dh]`` is singular (docs/model.md section 3).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import torch
@@ -44,6 +45,10 @@ class AllocationParams(NamedTuple):
 
 
 ALLOCATIONS = ("desaturate", "clip")
+
+#: an allocation: ``(f (B,) N, M (B, 3) N m, p) -> (omega (B, 4) rad/s, saturated (B,), yaw_lost (B,),
+#: authority (B,))``, as :func:`allocate` and :func:`allocate_desaturating`
+Allocate = Callable[[Tensor, Tensor, AllocationParams], tuple[Tensor, Tensor, Tensor, Tensor]]
 
 
 def allocate(f: Tensor, M: Tensor, p: AllocationParams) -> tuple[Tensor, Tensor, Tensor, Tensor]:

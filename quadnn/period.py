@@ -17,13 +17,13 @@ AOTInductor build (:mod:`quadnn.compiled.aot`); both run exactly this function.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import torch
 from torch import Tensor, nn
 
 from quadnn import layout, tree
-from quadnn.allocation import AllocationParams, Allocator, allocate_desaturating
+from quadnn.allocation import Allocate, AllocationParams, Allocator, allocate_desaturating
 from quadnn.compiled import aot
 from quadnn.compiled.batchlast import to_last
 from quadnn.controllers.protocol import Controller
@@ -98,13 +98,15 @@ class Period(nn.Module):
     """The law of ``controller`` followed by the allocation; see the module docstring."""
 
     def __init__(
-        self, controller: Controller, allocate_fn: Any = allocate_desaturating, sensing: Sensing | None = None
+        self, controller: Controller, allocate_fn: Allocate = allocate_desaturating, sensing: Sensing | None = None
     ) -> None:
         super().__init__()
         self.controller, self.allocate, self.sensing = controller, allocate_fn, sensing
         self.extra = tuple(controller.log_columns())
 
-    def forward(self, y: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any) -> tuple[Tensor, Tensor, Any]:
+    def forward(
+        self, y: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: PyTree
+    ) -> tuple[Tensor, Tensor, PyTree]:
         if self.sensing is None:  # the ideal world: the controller reads the plant's state
             return self._control(*layout.state_parts(y), xd, b1d, p, state, [])
         s = self.sensing
@@ -126,9 +128,9 @@ class Period(nn.Module):
         return applied.contiguous(), block, SensedState(sensor_state, est_state, full[:, 1:].contiguous(), ctrl)
 
     def _control(
-        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: Any,
+        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, p: PeriodParams, state: PyTree,
         extra: list[Tensor],
-    ) -> tuple[Tensor, Tensor, Any]:  # fmt: skip
+    ) -> tuple[Tensor, Tensor, PyTree]:  # fmt: skip
         """The law on the state the flight computer has, the allocation, and the block."""
         out, nxt = self.controller.law(x, v, R, Omega, xd, b1d, state, p.controller)
         omega, sat, yaw_lost, authority = self.allocate(out.f, out.M, p.allocation)
@@ -270,7 +272,7 @@ class ControlStep:
         return runner
 
     @property
-    def full_state(self) -> Any:
+    def full_state(self) -> PyTree:
         """The period's state (a pytree of ``(B, ...)`` tensors; compiled: the chunks joined, copies):
         the controller's, or with sensing a :class:`SensedState`."""
         if self.backend == "eager":
@@ -282,7 +284,7 @@ class ControlStep:
         return tree.unflatten(leaves, self._spec)
 
     @property
-    def state(self) -> Any:
+    def state(self) -> PyTree:
         """The controller's state (see :attr:`full_state`)."""
         full = self.full_state
         return full.controller if self.sensing is not None else full

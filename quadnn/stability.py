@@ -23,12 +23,16 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from quadnn.ranges import ConfigError, check_fields, num
+
+if TYPE_CHECKING:  # quadnn.config imports this module
+    from quadnn.config import Run
 
 
 @dataclass(frozen=True)
@@ -67,14 +71,14 @@ def _max_eig(M: np.ndarray) -> float:
     return float(np.linalg.eigvalsh(M).max())
 
 
-def _trajectory_bounds(traj: Any, duration: float) -> tuple[float, float, float]:
+def _trajectory_bounds(traj: Callable, duration: float) -> tuple[float, float, float]:
     """max ||x_d||, ||x_d'||, ||x_d''|| over 201 times of the flight."""
     xs = [traj(duration * k / 200)[0] for k in range(201)]
     x = np.array([[float(np.linalg.norm(np.asarray(j[i]))) for i in range(3)] for j in xs])
     return float(x[:, 0].max()), float(x[:, 1].max()), float(x[:, 2].max())
 
 
-def conditions(run: Any, a: Assumptions | None = None) -> list[Row]:
+def conditions(run: Run, a: Assumptions | None = None) -> list[Row]:
     """Every condition and constant of Prop. 2 for ``run`` (adaptive controller, mlp networks)."""
     a = a or Assumptions()
     v, g = run.vehicle, run.controller.gains
@@ -132,7 +136,7 @@ def certified(rows: list[Row]) -> bool:
     return all(r.ok for r in rows if r.ok is not None)
 
 
-def check(run: Any, a: Assumptions | None = None) -> list[Row]:
+def check(run: Run, a: Assumptions | None = None) -> list[Row]:
     """The rows for an adaptive run; ConfigError if eq. c10 or c20 fails and ``a.override`` is false."""
     a = a or Assumptions()
     rows = conditions(run, a)
@@ -147,7 +151,7 @@ def check(run: Any, a: Assumptions | None = None) -> list[Row]:
     return rows
 
 
-def applies(run: Any) -> str | None:
+def applies(run: Run) -> str | None:
     """None if Prop. 2 covers the run's controller and networks, else why not."""
     if run.controller.name != "adaptive":
         return f"controller {run.controller.name!r}: Prop. 2 is about the adaptive controller"
@@ -159,7 +163,7 @@ def applies(run: Any) -> str | None:
     return None
 
 
-def summary(run: Any) -> str:
+def summary(run: Run) -> str:
     """One line for the run's log: covered or not, certified or which conditions fail."""
     why = applies(run)
     if why:

@@ -4,17 +4,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import torch
 from torch import Tensor
 
 from quadnn import tree
-from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
+from quadnn.controllers.geometric import AccelState, GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.protocol import ControlOutput
-from quadnn.nn.approximator import Approximator, make_approximator, norm_column
+from quadnn.nn.approximator import Approximator, ApproximatorParams, make_approximator, norm_column
 from quadnn.nn.features import FEATURE_RATES, FEATURES
+from quadnn.params import GeometricGains
 from quadnn.ranges import ConfigError
+from quadnn.tree import PyTree
 
 NETWORKS = ("1", "2")  # i = 1 position (Delta_bar_1), i = 2 attitude (Delta_bar_2)
 
@@ -45,8 +47,8 @@ class AdaptiveParams(NamedTuple):
     """The geometric law's parameters, each network's gains and ``c_i`` (eq. a1a2), and ``dt``."""
 
     geometric: GeometricParams
-    position: Any  # the position approximator's gains pytree
-    attitude: Any
+    position: PyTree  # the position approximator's gains (Approximator.gains)
+    attitude: PyTree
     c1: Tensor
     c2: Tensor
     dt: Tensor  # s, the control period (explicit Euler step of the laws)
@@ -55,10 +57,10 @@ class AdaptiveParams(NamedTuple):
 class AdaptiveState(NamedTuple):
     """Per vehicle: each approximator's state (any pytree) and the previous period's errors."""
 
-    position: Any
-    attitude: Any
+    position: PyTree  # the position approximator's state (Approximator.initial_state)
+    attitude: PyTree
     errors: Tensor  # (B, 12) e_x, e_v, e_R, e_Omega of the previous period (the error features read it)
-    accel: Any  # the measured acceleration's state (GeometricController.acceleration_state)
+    accel: AccelState  # the measured acceleration's state (GeometricController.acceleration_state)
 
 
 class AdaptiveController(GeometricController):
@@ -73,7 +75,8 @@ class AdaptiveController(GeometricController):
     name = "adaptive"
 
     def __init__(
-        self, m: float, J: Sequence[float], g: float, gains: Any, position: Any, attitude: Any, delta_rate: bool = True,
+        self, m: float, J: Sequence[float], g: float, gains: GeometricGains | None, position: ApproximatorParams,
+        attitude: ApproximatorParams, delta_rate: bool = True,
         acceleration: str = "measured", options: AdaptiveOptions | None = None,
     ) -> None:  # fmt: skip
         super().__init__(m, J, g, gains, acceleration)
@@ -117,7 +120,7 @@ class AdaptiveController(GeometricController):
     def law(
         self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: AdaptiveState,
         p: AdaptiveParams,
-    ) -> tuple[ControlOutput, Any]:  # fmt: skip
+    ) -> tuple[ControlOutput, AdaptiveState]:  # fmt: skip
         errs = state.errors.unflatten(-1, (4, 3)).unbind(-2)
         (_, feat1), (_, feat2) = self.features
         net1, net2 = self.nets

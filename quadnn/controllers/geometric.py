@@ -12,7 +12,7 @@ of :mod:`quadnn.jet`.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any, NamedTuple
+from typing import NamedTuple, TypeAlias
 
 import torch
 from torch import Tensor
@@ -22,6 +22,11 @@ from quadnn.controllers import acceleration as accel
 from quadnn.controllers.protocol import ControlOutput
 from quadnn.params import GeometricGains
 from quadnn.so3 import matmul, matvec, vee
+from quadnn.tree import PyTree
+
+#: the measured acceleration's state: its :class:`~quadnn.controllers.acceleration.Previous`, or
+#: ``()`` with ``acceleration = "model"``
+AccelState: TypeAlias = accel.Previous | tuple[()]
 
 #: rad/s and rad/s^2: the commanded rate and its derivative are limited in norm (scaled, so the
 #: direction is kept and the law stays continuous). b3c = -A/|A| has derivatives ~ dA/|A|, which
@@ -39,7 +44,7 @@ class GeometricParams(NamedTuple):
     m: Tensor  # kg
     g: Tensor  # m/s^2
     J: Tensor  # (3,) kg m^2, principal moments (the body axes are principal, docs/model.md section 1)
-    gains: Any  # the gains dataclass with tensor fields (GeometricGains: kx, kv, kR, kOmega)
+    gains: GeometricGains  # its fields as 0-d tensors (tree.tensors; a subclass adds gains)
     dt: Tensor  # s, the control period (the measured acceleration's difference quotient)
 
 
@@ -147,7 +152,12 @@ class GeometricController:
     name = "geometric"
 
     def __init__(
-        self, m: float, J: Sequence[float], g: float, gains: Any = None, acceleration: str = "measured"
+        self,
+        m: float,
+        J: Sequence[float],
+        g: float,
+        gains: GeometricGains | None = None,
+        acceleration: str = "measured",
     ) -> None:
         self.m, self.J, self.g = float(m), tuple(float(j) for j in J), float(g)
         self.gains = gains if gains is not None else GeometricGains()
@@ -155,7 +165,7 @@ class GeometricController:
             raise ValueError(f"acceleration = {acceleration!r}: allowed {list(accel.ACCELERATIONS)}")
         self.acceleration = acceleration
 
-    def parameters(self, dt: float) -> Any:
+    def parameters(self, dt: float) -> PyTree:
         return self.geometric_parameters(dt)
 
     def geometric_parameters(self, dt: float) -> GeometricParams:
@@ -170,46 +180,50 @@ class GeometricController:
     def plugins(self) -> tuple:
         return (type(self), accel.measured_disturbance, accel.advance)
 
-    def initial_state(self, seeds: Sequence[int]) -> Any:
+    def initial_state(self, seeds: Sequence[int]) -> PyTree:
         return self.acceleration_state(len(seeds))
 
-    def acceleration_state(self, batch: int) -> Any:
+    def acceleration_state(self, batch: int) -> AccelState:
         """The measured acceleration's state for ``batch`` vehicles (``()`` for the model's)."""
         return accel.initial(batch) if self.acceleration != "model" else ()
 
-    def measured(self, prev: Any, v: Tensor, R: Tensor, p: GeometricParams, model: Tensor) -> accel.Measured | None:
+    def measured(
+        self, prev: AccelState, v: Tensor, R: Tensor, p: GeometricParams, model: Tensor
+    ) -> accel.Measured | None:
         """``measured`` for :func:`geometric_control`, or None (the model's acceleration)."""
-        if self.acceleration == "model":
+        if self.acceleration == "model" or not isinstance(prev, accel.Previous):
             return None
         return accel.measured_disturbance(prev, v, R, p.m, p.g, p.dt, model, self.acceleration == "accelerometer")
 
-    def measure(self, prev: Any, v: Tensor, out: ControlOutput, R: Tensor, measured: Any) -> Any:
+    def measure(
+        self, prev: AccelState, v: Tensor, out: ControlOutput, R: Tensor, measured: accel.Measured | None
+    ) -> AccelState:
         """The acceleration state for the next period (``measured``: what :meth:`measured` gave)."""
-        if measured is None:
+        if measured is None or not isinstance(prev, accel.Previous):
             return ()
         return accel.advance(prev, v, out.f, R, measured, out.dDelta1_bar, out.ddDelta1_bar)
 
     def log_columns(self) -> tuple[str, ...]:
         return ()
 
-    def on_allocation(self, state: Any, nxt: Any, authority: Tensor, thrust: Tensor) -> Any:
+    def on_allocation(self, state: PyTree, nxt: PyTree, authority: Tensor, thrust: Tensor) -> PyTree:
         """The next state once the allocation is known: ``authority (B,)`` in [0, 1], the share of
         the command the rotors deliver (:mod:`quadnn.allocation`; the adaptive controller's
         anti-windup reads it), and ``thrust (B,)`` N, the collective thrust of the allocated rotor
         speeds, which the measured acceleration takes (:func:`~quadnn.controllers.acceleration.delivered`)."""
         return self.delivered(nxt, thrust)
 
-    def delivered(self, nxt: Any, thrust: Tensor) -> Any:
+    def delivered(self, nxt: PyTree, thrust: Tensor) -> PyTree:
         """``nxt`` with the allocated ``thrust (B,)`` in its measured acceleration's state: the
         state itself (this class) or its ``accel`` field (the controllers built on this one)."""
         return self._in_acceleration_state(nxt, lambda prev: accel.delivered(prev, thrust))
 
-    def with_acceleration(self, state: Any, a: Tensor) -> Any:
+    def with_acceleration(self, state: PyTree, a: Tensor) -> PyTree:
         """``state`` with the acceleration ``a (B, 3)`` m/s^2 the flight computer measured this period
         (``acceleration = "accelerometer"``; the period calls it before :meth:`law`)."""
         return self._in_acceleration_state(state, lambda prev: accel.with_acceleration(prev, a))
 
-    def _in_acceleration_state(self, state: Any, fn: Any) -> Any:
+    def _in_acceleration_state(self, state: PyTree, fn: Callable[[accel.Previous], accel.Previous]) -> PyTree:
         """``state`` with ``fn`` applied to its measured acceleration's state: the state itself (this
         class) or its ``accel`` field (the controllers built on this one); unchanged for the model's."""
         if self.acceleration == "model":
@@ -219,8 +233,8 @@ class GeometricController:
         return state._replace(accel=fn(state.accel))
 
     def law(
-        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: Any, p: Any
-    ) -> tuple[ControlOutput, Any]:
+        self, x: Tensor, v: Tensor, R: Tensor, Omega: Tensor, xd: Tensor, b1d: Tensor, state: PyTree, p: PyTree
+    ) -> tuple[ControlOutput, PyTree]:
         z = torch.zeros_like(x)
         meas = self.measured(state, v, R, p, z)
         out = geometric_control(x, v, R, Omega, xd, b1d, p, z, z, None, meas)

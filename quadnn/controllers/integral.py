@@ -24,15 +24,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import torch
 from torch import Tensor
 
 from quadnn import tree
-from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
+from quadnn.controllers.geometric import AccelState, GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.protocol import ControlOutput
+from quadnn.params import GeometricGains
 from quadnn.ranges import check_fields, num
+from quadnn.tree import PyTree
 
 
 @dataclass(frozen=True)
@@ -52,14 +54,14 @@ class IntegralOptions:
 
 class IntegralParams(NamedTuple):
     geometric: GeometricParams
-    options: Any  # IntegralOptions as 0-d tensors
+    options: PyTree  # IntegralOptions with its fields as 0-d tensors (tree.tensors)
     dt: Tensor  # s
 
 
 class IntegralState(NamedTuple):
     eIx: Tensor  # (B, 3) m: int (e_v + c1 e_x) dt
     eIR: Tensor  # (B, 3) rad: int (e_Omega + c2 e_R) dt
-    accel: Any  # the measured acceleration's state (GeometricController.acceleration_state)
+    accel: AccelState  # the measured acceleration's state (GeometricController.acceleration_state)
 
 
 def clamped_step(e: Tensor, rate: Tensor, dt: Tensor, limit: Tensor) -> tuple[Tensor, Tensor]:
@@ -76,7 +78,7 @@ class IntegralController(GeometricController):
     name = "geometric_integral"
 
     def __init__(
-        self, m: float, J: Sequence[float], g: float, gains: Any, options: IntegralOptions,
+        self, m: float, J: Sequence[float], g: float, gains: GeometricGains | None, options: IntegralOptions,
         acceleration: str = "measured",
     ) -> None:  # fmt: skip
         super().__init__(m, J, g, gains, acceleration)

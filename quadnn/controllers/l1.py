@@ -29,13 +29,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import torch
 from torch import Tensor
 
-from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
+from quadnn.controllers.geometric import AccelState, GeometricController, GeometricParams, geometric_control
 from quadnn.controllers.protocol import ControlOutput
+from quadnn.params import GeometricGains
 from quadnn.ranges import ConfigError, check_fields, num
 
 COMPENSATE = ("full", "matched")
@@ -89,7 +90,7 @@ class L1State(NamedTuple):
     y_f: Tensor  # (B, 3) N, filtered: Delta1_bar
     y_M: Tensor  # (B, 3) N m, filtered: Delta2_bar
     k: Tensor  # (B,) periods flown
-    accel: Any  # the measured acceleration's state (GeometricController.acceleration_state)
+    accel: AccelState  # the measured acceleration's state (GeometricController.acceleration_state)
 
 
 def _gain(a: float, Ts: float) -> float:
@@ -103,7 +104,13 @@ class L1Controller(GeometricController):
     name = "l1"
 
     def __init__(
-        self, m: float, J: Sequence[float], g: float, gains: object, options: L1Options, acceleration: str = "measured"
+        self,
+        m: float,
+        J: Sequence[float],
+        g: float,
+        gains: GeometricGains | None,
+        options: L1Options,
+        acceleration: str = "measured",
     ) -> None:
         super().__init__(m, J, g, gains, acceleration)
         self.options = options

@@ -13,7 +13,7 @@ zero); the ``truth`` estimator is the one exception, and needs no sensor.
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple, Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 from torch import Tensor
 
@@ -53,4 +53,4 @@ class Estimator(Protocol):
 
     def initial_state(self, batch: int) -> PyTree: ...
 
-    def estimate(self, z: dict[str, Tensor], truth: Truth, state: Any, p: Any) -> tuple[Estimate, Any]: ...
+    def estimate(self, z: dict[str, Tensor], truth: Truth, state: PyTree, p: PyTree) -> tuple[Estimate, PyTree]: ...

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import torch
 from torch import Tensor
 
 from quadnn.estimators.protocol import ESTIMATORS, Estimate
 from quadnn.sensors.protocol import Sensor, Truth
+from quadnn.tree import PyTree
 
 
 @dataclass(frozen=True)
@@ -40,7 +41,7 @@ class TruthEstimator:
     def initial_state(self, batch: int) -> _Empty:
         return _Empty()
 
-    def estimate(self, z: dict[str, Tensor], truth: Truth, state: Any, p: Any) -> tuple[Estimate, Any]:
+    def estimate(self, z: dict[str, Tensor], truth: Truth, state: PyTree, p: PyTree) -> tuple[Estimate, _Empty]:
         zero = torch.zeros_like(truth.x)
         return Estimate(
             truth.x, truth.v, truth.R, truth.Omega, truth.a, zero, zero, truth.x.new_zeros(truth.x.shape[0], 0, 0)

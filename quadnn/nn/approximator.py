@@ -15,7 +15,7 @@ To add an architecture: one module with a parameter dataclass (its config keys, 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import torch
 from torch import Tensor
@@ -24,6 +24,25 @@ from quadnn.registry import ARCHITECTURES as ARCHITECTURES  # name -> class with
 from quadnn.tree import PyTree
 
 register = ARCHITECTURES.register
+
+
+class ApproximatorParams(Protocol):
+    """What the controller and the stability check read from any architecture's parameter
+    dataclass (each architecture adds its own keys): its registry name, its input's registry
+    name (:mod:`quadnn.nn.features`) and ``c``, the ``c1`` or ``c2`` of its error signal (eq. a1a2)."""
+
+    @property
+    def architecture(self) -> str: ...
+
+    @property
+    def features(self) -> str: ...
+
+    @property
+    def c(self) -> float: ...
+
+    def validate(self, prefix: str) -> None:
+        """Raise :class:`quadnn.ranges.ConfigError` naming ``prefix.<key>`` for a value out of range."""
+        ...
 
 
 @runtime_checkable
@@ -54,7 +73,7 @@ class Approximator(Protocol):
         """Seeded initial state, one generator per vehicle: batch shape ``(len(generators),)``."""
         ...
 
-    def forward(self, x_nn: Tensor, state: Any) -> tuple[Tensor, Any]:
+    def forward(self, x_nn: Tensor, state: PyTree) -> tuple[Tensor, PyTree]:
         """``Delta_bar (*b, n_out)`` and whatever the rates need from the forward pass."""
         ...
 
@@ -63,7 +82,7 @@ class Approximator(Protocol):
         form with an ``as_state()`` method that gives that pytree (:func:`rate_tensors`)."""
         ...
 
-    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: Any, state: Any, rates: Any) -> Tensor:
+    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: PyTree, state: PyTree, rates: PyTree) -> Tensor:
         """``d Delta_bar / dt (*b, n_out)`` from the input's rate ``dx_nn`` and the weights' ``rates``."""
         ...
 
@@ -71,17 +90,17 @@ class Approximator(Protocol):
         """The state one period ``dt`` later, inside its bounds."""
         ...
 
-    def weight_norms(self, state: Any) -> dict[str, Tensor]:
+    def weight_norms(self, state: PyTree) -> dict[str, Tensor]:
         """Name -> ``(*b,)`` norm, one per adapted weight (log columns ``norm_<name><i>``)."""
         ...
 
 
-def make_approximator(params: Any, n_in: int, n_out: int) -> Approximator:
+def make_approximator(params: ApproximatorParams, n_in: int, n_out: int) -> Approximator:
     """The registered architecture ``params.architecture`` for ``n_in`` features and ``n_out`` outputs."""
     return ARCHITECTURES[params.architecture](params, n_in, n_out)
 
 
-def rate_tensors(rates: Any) -> Any:
+def rate_tensors(rates: PyTree) -> PyTree:
     """The rates of :meth:`Approximator.rates` as a pytree like the state (the MLP's are factored)."""
     return rates.as_state() if hasattr(rates, "as_state") else rates
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import torch
 from torch import Tensor, nn
@@ -53,17 +52,17 @@ class Zero(nn.Module):
     def initial_state(self, generators: Sequence[torch.Generator]) -> tuple:
         return ()
 
-    def forward(self, x_nn: Tensor, state: Any) -> tuple[Tensor, None]:
+    def forward(self, x_nn: Tensor, state: tuple[()]) -> tuple[Tensor, None]:
         return torch.zeros(*x_nn.shape[:-1], self.n_out, dtype=x_nn.dtype), None
 
-    def rates(self, x_nn: Tensor, a: Tensor, cache: None, state: Any, gains: Any) -> tuple:
+    def rates(self, x_nn: Tensor, a: Tensor, cache: None, state: tuple[()], gains: tuple[()]) -> tuple:
         return ()
 
-    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: None, state: Any, rates: Any) -> Tensor:
+    def estimate_rate(self, x_nn: Tensor, dx_nn: Tensor, cache: None, state: tuple[()], rates: tuple[()]) -> Tensor:
         return torch.zeros(*x_nn.shape[:-1], self.n_out, dtype=x_nn.dtype)
 
-    def step(self, state: Any, rates: Any, dt: Tensor, gains: Any) -> tuple:
+    def step(self, state: tuple[()], rates: tuple[()], dt: Tensor, gains: tuple[()]) -> tuple:
         return ()
 
-    def weight_norms(self, state: Any) -> dict[str, Tensor]:
+    def weight_norms(self, state: tuple[()]) -> dict[str, Tensor]:
         return {}

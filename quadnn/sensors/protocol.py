@@ -11,7 +11,7 @@ on the native loop. :data:`SENSORS` holds the kinds by name (plug-ins register t
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, NamedTuple, Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from torch import Tensor
@@ -59,7 +59,7 @@ class Sensor(Protocol):
 
     def initial_state(self, batch: int) -> PyTree: ...
 
-    def measure(self, truth: Truth, noise: Tensor, state: Any, p: Any) -> tuple[Tensor, Any]: ...
+    def measure(self, truth: Truth, noise: Tensor, state: PyTree, p: PyTree) -> tuple[Tensor, PyTree]: ...
 
 
 def sample_periods(rate: float, control_rate: float, key: str) -> int:

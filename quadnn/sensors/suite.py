@@ -25,6 +25,7 @@ from quadnn.ranges import ConfigError, check_fields, from_mapping, num
 from quadnn.sensors.fix import FixParams, FixSensor
 from quadnn.sensors.imu import ImuAxis, ImuParams, ImuSensor
 from quadnn.sensors.protocol import SENSORS, Sensor, Truth
+from quadnn.tree import PyTree
 
 #: the sensors' seed stream (``default_rng([seed, STREAM, i])``; the issue that brought them)
 STREAM = 27
@@ -113,16 +114,16 @@ class Suite:
         self._k += n
         self._ahead = self._ahead[n:]
 
-    def parameters(self) -> tuple[Any, ...]:
+    def parameters(self) -> tuple[PyTree, ...]:
         return tuple(s.parameters() for s in self.sensors)
 
-    def initial_state(self, batch: int) -> tuple[Any, ...]:
+    def initial_state(self, batch: int) -> tuple[PyTree, ...]:
         return tuple(s.initial_state(batch) for s in self.sensors)
 
 
 def measure_all(
-    sensors: Sequence[Sensor], truth: Truth, noise: Tensor, state: tuple[Any, ...], p: tuple[Any, ...]
-) -> tuple[dict[str, Tensor], tuple[Any, ...]]:
+    sensors: Sequence[Sensor], truth: Truth, noise: Tensor, state: tuple[PyTree, ...], p: tuple[PyTree, ...]
+) -> tuple[dict[str, Tensor], tuple[PyTree, ...]]:
     """Every sensor's measurement by name ``{name: (B, len(columns))}`` and their next states;
     ``noise (B, n_noise)`` is split in the sensors' order."""
     z: dict[str, Tensor] = {}
