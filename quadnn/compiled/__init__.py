@@ -6,6 +6,8 @@
   axis, so Inductor's loops run along them with full vector lanes;
 - :mod:`quadnn.compiled.native_loop`: the flight loop in C (``csrc/loop1.c``), calling the
   artifact and the FMU's batch step without Python between periods;
+- :mod:`quadnn.compiled.loop1`: ``csrc/loop1.c`` loaded, and the wind field's airframe geometry
+  written there once for both loops;
 - :mod:`quadnn.compiled.clib`: the package's small C sources (``csrc/``: the loop, the frozen
   turbulence's mode sum) compiled on first use and loaded with ctypes.
 

@@ -36,7 +36,7 @@ import numpy as np
 import torch
 
 from quadnn import cache, layout
-from quadnn.compiled import clib
+from quadnn.compiled.loop1 import NativeLoopUnavailableError, library
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
 from quadnn.wind import wind_window
@@ -45,39 +45,9 @@ from quadnn.wind.field import N_POINTS
 if TYPE_CHECKING:
     from quadnn.simulation import Flight
 
-CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-ffp-contract=off", "-D_POSIX_C_SOURCE=200809L"]
 MAX_DIM = 8  # QN_MAX_DIM in loop1.c
 #: periods per window at most: the reference and wind of a window are computed at once
 WINDOW = 256
-
-_LIB: ctypes.CDLL | None = None
-
-
-class NativeLoopUnavailableError(RuntimeError):
-    """The native loop cannot run here (the message says why); the Python loop flies instead."""
-
-
-def library() -> ctypes.CDLL:
-    """``loop1.c`` compiled (once per source and machine) into the cache, and loaded."""
-    global _LIB
-    if _LIB is not None:
-        return _LIB
-    try:
-        lib = clib.load("loop1", CFLAGS, ("-ldl", "-lm"))
-    except clib.CompileError as exc:
-        raise NativeLoopUnavailableError(str(exc)) from exc
-    lib.qn_model_open.restype = ctypes.c_void_p
-    lib.qn_model_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int64, ctypes.c_int64, ctypes.c_void_p,
-                                  ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int64,
-                                  ctypes.c_void_p, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int64]  # fmt: skip
-    lib.qn_model_close.argtypes = [ctypes.c_void_p]
-    lib.qn_model_check.argtypes = [ctypes.c_void_p]
-    lib.qn_model_error.argtypes = [ctypes.c_void_p]
-    lib.qn_model_error.restype = ctypes.c_char_p
-    lib.qn_fly.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
-    lib.qn_fly.restype = ctypes.c_int64
-    _LIB = lib
-    return lib
 
 
 def model_library(pt2: Path) -> Path:

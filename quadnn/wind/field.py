@@ -20,7 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from quadnn import layout
+from quadnn.compiled import loop1
 from quadnn.wind.base import FieldSampler, WindModel, WindSampler, realise
 
 #: points per vehicle: the centre of mass, then the hubs of rotors 1..4
@@ -84,19 +84,16 @@ class CentreOnly(WindModel):
 
 def airframe_points(out: np.ndarray, rotors: np.ndarray) -> np.ndarray:
     """Each vehicle's centre and rotor hubs, inertial: ``(B, 5, 3)`` m from plant outputs
-    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m. Elementwise, in the order
-    of loop1.c's ``field_chunk`` (``x_i + ((R_i1 r_1 + R_i2 r_2) + R_i3 r_3)``), which must agree to the bit."""
-    x, _, R, _ = layout.state_parts(out)
-    r = np.asarray(rotors, dtype=float)[None, :, None, :]  # (1, 4, 1, 3)
-    R = R[:, None, :, :]  # (B, 1, 3, 3)
-    hubs = x[:, None, :] + (R[..., 0] * r[..., 0] + R[..., 1] * r[..., 1] + R[..., 2] * r[..., 2])
-    return np.concatenate([x[:, None, :], hubs], axis=1)
+    ``out (B, >= 22)`` and the hubs' body positions ``rotors (4, 3)`` m. Computed by the native
+    loop's C (:func:`quadnn.compiled.loop1.airframe_points`), the one description both loops use."""
+    return loop1.airframe_points(out, rotors)
 
 
 def plant_wind(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The plant's wind inputs from the field at :func:`airframe_points` ``w (B, 5, 3)`` m/s: the
-    centre's ``vw (B, 3)`` and the hubs' offsets ``dvw (B, 12)`` (rotor-major, ``dvw_ji``)."""
-    return w[:, 0], (w[:, 1:] - w[:, :1]).reshape(len(w), 12)
+    centre's ``vw (B, 3)`` and the hubs' offsets ``dvw (B, 12)`` (rotor-major, ``dvw_ji``; the
+    native loop's C, :func:`quadnn.compiled.loop1.hub_offsets`)."""
+    return w[:, 0], loop1.hub_offsets(w)
 
 
 def check_field(sample: FieldSampler, t: float, points: np.ndarray) -> np.ndarray:

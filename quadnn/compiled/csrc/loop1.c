@@ -422,6 +422,31 @@ static void stage_omega(qn_model *m, qn_window *w, size_t c, int64_t part) {
     }
 }
 
+/* A wind field's airframe (quadnn.wind.field.airframe_points and hub_offsets call these too, so
+   the Python loop and this one compute them once, here). The points of B vehicles, (B, 5, 3) m
+   inertial: each centre x and its hubs x + R r_j, from plant outputs out (B, n_outputs; x at 0, R
+   row-major at 6) and the hubs' body positions hubs (4, 3) m. */
+void qn_airframe_points(const double *out, int64_t n_outputs, int64_t B, const double *hubs, double *pts) {
+    for (int64_t b = 0; b < B; b++) {
+        const double *o = out + b * n_outputs, *R = o + 6;
+        double *p = pts + 15 * b;
+        for (int i = 0; i < 3; i++) {
+            p[i] = o[i];
+            for (int j = 0; j < 4; j++) {
+                const double *r = hubs + 3 * j;
+                p[3 * (j + 1) + i] = o[i] + (R[3 * i] * r[0] + R[3 * i + 1] * r[1] + R[3 * i + 2] * r[2]);
+            }
+        }
+    }
+}
+
+/* The plant's hub-wind inputs dvw (B, 12), rotor-major dvw_ji = w_j - w_centre, from the field
+   at the airframe points fw (B, 5, 3) m/s. */
+void qn_hub_offsets(const double *fw, int64_t B, double *dvw) {
+    for (int64_t b = 0; b < B; b++)
+        for (int r = 0; r < 12; r++) dvw[12 * b + r] = fw[15 * b + 3 + r] - fw[15 * b + r % 3];
+}
+
 /* Chunk c's plant inputs: its command (a split period's first), wind and a field's hub offsets. */
 static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
     const int64_t s0 = w->start[c], sz = w->size[c];
@@ -429,10 +454,7 @@ static void stage_plant(qn_model *m, qn_window *w, size_t c, const double *vw) {
     for (int64_t v = 0; v < sz; v++) {
         double *u = w->inputs + (s0 + v) * w->n_inputs;
         memcpy(u + w->vw_in, vw + 3 * (s0 + v), 3 * sizeof(double));
-        if (w->field) { /* quadnn.wind.field.plant_wind */
-            const double *fw = w->field_w + 15 * (s0 + v);
-            for (int r = 0; r < 12; r++) u[w->dvw_in + r] = fw[3 + r] - fw[r % 3];
-        }
+        if (w->field) qn_hub_offsets(w->field_w + 15 * (s0 + v), 1, u + w->dvw_in);
     }
 }
 
@@ -460,17 +482,7 @@ static int plant_period(qn_model *m, qn_window *w, size_t c0, size_t c1, double 
    stops those vehicles), -1: the callback failed. */
 static int field_chunk(qn_window *w, size_t c, int64_t k, const double *vw) {
     const int64_t s0 = w->start[c], sz = w->size[c];
-    for (int64_t b = s0; b < s0 + sz; b++) { /* quadnn.wind.field.airframe_points, operation by operation */
-        const double *o = w->out + b * w->n_outputs, *R = o + 6;
-        double *p = w->field_pts + 15 * b;
-        for (int i = 0; i < 3; i++) {
-            p[i] = o[i];
-            for (int j = 0; j < 4; j++) {
-                const double *r = w->hubs + 3 * j;
-                p[3 * (j + 1) + i] = o[i] + (R[3 * i] * r[0] + R[3 * i + 1] * r[1] + R[3 * i + 2] * r[2]);
-            }
-        }
-    }
+    qn_airframe_points(w->out + s0 * w->n_outputs, w->n_outputs, sz, w->hubs, w->field_pts + 15 * s0);
     if (w->field(k, s0, sz)) return -1;
     if (!finite(w->field_w + 15 * s0, 15 * sz)) return 1;
     for (int64_t b = s0; b < s0 + sz; b++)
