@@ -194,3 +194,28 @@ def test_a_table_registers_its_built_ins_on_first_read_without_an_import_of_its_
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["['gaussian',", "'sigmoid',", "'silu',", "'softsign',", "'tanh']", "['fix',", "'imu']"]
+
+
+def test_every_architectures_parameters_keep_the_contract_the_controller_reads():
+    # quadnn.nn.approximator.ApproximatorParams: the adaptive controller reads `features` and `c`
+    # of whichever architecture a slot holds, and make_approximator its `architecture`; a
+    # parameter class without one of them fails the protocol check
+    from dataclasses import dataclass
+
+    from quadnn.nn.approximator import ARCHITECTURES, ApproximatorParams
+    from quadnn.nn.features import FEATURES
+
+    for name, cls in ARCHITECTURES.items():
+        p = cls.Params()
+        assert isinstance(p, ApproximatorParams), name
+        assert p.architecture == name and p.features in FEATURES and p.c > 0, name
+        p.validate("network.position")  # the defaults are in range
+
+    @dataclass(frozen=True)
+    class NoFeatures:
+        architecture: str = "x"
+        c: float = 1.0
+
+        def validate(self, prefix: str) -> None: ...
+
+    assert not isinstance(NoFeatures(), ApproximatorParams)

@@ -26,6 +26,7 @@ from quadnn.tree import PyTree
 register = ARCHITECTURES.register
 
 
+@runtime_checkable
 class ApproximatorParams(Protocol):
     """What the controller and the stability check read from any architecture's parameter
     dataclass (each architecture adds its own keys): its registry name, its input's registry
