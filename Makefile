@@ -11,7 +11,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 EXTRAS ?= test,optuna
 
-.PHONY: paper test test-fast test-ray setup fmu bench sweep docs clean
+.PHONY: paper test test-fast test-ray setup fmu bench bench-vs sweep docs clean
 
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
@@ -61,6 +61,9 @@ bench: setup
 	$(PY) benchmarks/motors.py
 	$(PY) benchmarks/sensing.py
 	$(PY) benchmarks/wind_field.py
+
+bench-vs: setup  # make bench paired against another commit: make bench-vs OLD=<rev> (benchmarks/versus.py)
+	$(PY) benchmarks/versus.py $(OLD)
 
 sweep: setup
 	$(PY) experiments/fly.py -m experiment=paper_wind
