@@ -69,7 +69,11 @@ def main() -> None:
     out, py = a.out.resolve(), sys.executable
     wt = out / "old"
     if not wt.exists():
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-f", "--detach", str(wt), a.old], check=True)
+        subprocess.run(
+            ["git", "-C", str(ROOT), "worktree", "add", "-f", "--detach", str(wt), a.old],
+            check=True,
+            capture_output=True,
+        )
     fmu = out / "old.fmu"
     if not fmu.exists():
         subprocess.run([py, str(wt / "fmu" / "build.py"), "--out", str(fmu)], check=True, capture_output=True)
@@ -89,7 +93,7 @@ def main() -> None:
                 if r > 0:
                     for row, v in rows_of(bench, run.stdout).items():
                         got[f"{bench}: {row}"][r][ver] = v
-    print(f"\nnew = this checkout, old = {a.old}; {a.rounds} rounds after a warm-up\n")
+    print(f"\nnew = this checkout, old = {a.old}; rounds after a warm-up: {a.rounds}\n")
     print("| row | old (median) | new (median) | new / old per round: median (min-max) |")
     print("|---|---|---|---|")
     for row, rounds in got.items():
