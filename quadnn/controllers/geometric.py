@@ -191,7 +191,7 @@ class GeometricController:
         self, prev: AccelState, v: Tensor, R: Tensor, p: GeometricParams, model: Tensor
     ) -> accel.Measured | None:
         """``measured`` for :func:`geometric_control`, or None (the model's acceleration)."""
-        if self.acceleration == "model" or not isinstance(prev, accel.Previous):
+        if not isinstance(prev, accel.Previous):  # the model's acceleration: its state is ()
             return None
         return accel.measured_disturbance(prev, v, R, p.m, p.g, p.dt, model, self.acceleration == "accelerometer")
 
