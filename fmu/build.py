@@ -221,6 +221,12 @@ def _pack(stage: Path, target: Path) -> None:
     partial.replace(target)  # atomic: a concurrent reader never sees half an archive
 
 
+#: the model's sources the sanitizer drivers link: the lane kernel replaced by a stand-in that aborts
+#: (fmu/tests/no_lanes.c: the drivers step single instances, which never reach it, and instrumented it
+#: alone took two minutes of the suite's compiling)
+SANITIZED_MODEL = (HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c", HERE / "tests" / "no_lanes.c")
+
+
 def build_leak_check() -> Path:
     """A C driver that runs instantiate/reset/terminate cycles under AddressSanitizer."""
     out = cache_dir() / "leak_check" / source_digest() / "leak_check"
@@ -228,7 +234,7 @@ def build_leak_check() -> Path:
     _compile(
         out,
         ["-g", "-fsanitize=address", "-fno-omit-frame-pointer"],
-        [HERE / "tests" / "leak_check.c", *(HERE / "src" / f for f in ("fmi2.c", "quadrotor.c", "lanes.c"))],
+        [HERE / "tests" / "leak_check.c", *SANITIZED_MODEL],
         shared=False,
     )
     return out
@@ -241,7 +247,7 @@ def build_state_fuzz() -> Path:
     _compile(
         out,
         ["-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"],
-        [HERE / "tests" / "state_fuzz.c", *(HERE / "src" / f for f in ("fmi2.c", "quadrotor.c", "lanes.c"))],
+        [HERE / "tests" / "state_fuzz.c", *SANITIZED_MODEL],
         shared=False,
     )
     return out
