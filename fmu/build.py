@@ -221,9 +221,7 @@ def _pack(stage: Path, target: Path) -> None:
     partial.replace(target)  # atomic: a concurrent reader never sees half an archive
 
 
-#: the model's sources the sanitizer drivers link: the lane kernel replaced by a stand-in that aborts
-#: (fmu/tests/no_lanes.c: the drivers step single instances, which never reach it, and instrumented it
-#: alone took two minutes of the suite's compiling)
+#: the model's sources the sanitizer drivers link, the lane kernel replaced by its stand-in (why: fmu/tests/no_lanes.c)
 SANITIZED_MODEL = (HERE / "src" / "fmi2.c", HERE / "src" / "quadrotor.c", HERE / "tests" / "no_lanes.c")
 
 
