@@ -15,7 +15,9 @@ from quadnn import layout, tree
 from quadnn.allocation import Allocator, rotor_positions
 from quadnn.compiled import aot
 from quadnn.compiled.batchlast import UnsupportedError, batch_last, to_last
+from quadnn.config import build, compose_config
 from quadnn.controllers import make_controller
+from quadnn.controllers.model import believed
 from quadnn.params import ControllerParams, NetworksParams, Vehicle
 from quadnn.period import ControlStep
 from quadnn.so3 import rotvec_to_rotmat
@@ -74,6 +76,7 @@ def test_reductions_over_component_axes():
         return (
             x.sum(-1), x.sum((-1, -2)), x.sum(1, keepdim=True), x.amax(-1), x.amin(1),
             (x > 0).any(-1), torch.linalg.vector_norm(x, dim=-1), torch.linalg.vector_norm(x, dim=(1, 2)),
+            x.argmax(-1), x.argmin(1), x.gather(-1, x.argmax(-1, keepdim=True)),
         )  # fmt: skip
 
     _check(fn, (_r(B, 3, 4),), (True,), exact=False)
@@ -91,6 +94,19 @@ def test_views_indexing_and_joins():
         )  # fmt: skip
 
     _check(fn, (_r(B, 3, 3), _r(B, 3), _r(3)), (True, True, False))
+
+
+@pytest.mark.slow
+def test_matrix_products_and_slice_assignment():
+    # an estimator's covariance maths: batched @ batched (bmm), batched @ unbatched and back (matmul
+    # folds the batch into the rows for its mm), unbatched @ batched, and blocks written in place
+    def fn(p, a, w):
+        out = torch.zeros(p.shape[0], 5, 5, dtype=p.dtype)
+        out[:, 0:3, 1:4] = a @ p[:, :3, :3]
+        out[:, 4] = p[:, 0]
+        return p @ p.mT, p @ w, w.mT @ p @ w, a @ w[:3, :3], out
+
+    _check(fn, (_r(B, 5, 5), _r(B, 3, 3), _r(5, 5)), (True, True, False), exact=False)
 
 
 @pytest.mark.parametrize(
@@ -111,12 +127,26 @@ def _period(name: str, networks=None) -> tuple[aot._Flat, list[torch.Tensor], li
     """A control period's flat module and example leaves, as :class:`quadnn.period.ControlStep` traces it."""
     ctrl = make_controller(VEH, ControllerParams(name=name), networks)
     alloc = Allocator(rotor_positions(VEH.d_h, VEH.d_v), 1.37e-5, 0.0105, VEH.omega_min, VEH.omega_max)
-    step = ControlStep(ctrl, alloc, 0.002, list(range(3, 3 + B)), "eager")
+    return _traced(ControlStep(ctrl, alloc, 0.002, list(range(3, 3 + B)), "eager"))
+
+
+def _sensed_period(*overrides: str) -> tuple[aot._Flat, list[torch.Tensor], list[bool]]:
+    """The paper scenario's period with the sensors, estimator and delay of ``overrides``."""
+    run = build(compose_config(["experiment=paper_scenario", *overrides]))
+    v, C_T_prime, C_TQ = believed(run.vehicle, run.controller.model)
+    alloc = Allocator(rotor_positions(v.d_h, v.d_v), C_T_prime, C_TQ, v.omega_min, v.omega_max)
+    seeds = list(range(3, 3 + B))
+    sensing = run.sensing.start(seeds, torch.full((B, 4), 880.0, dtype=torch.float64))
+    return _traced(ControlStep(make_controller(v, run.controller), alloc, 0.002, seeds, "eager", sensing))
+
+
+def _traced(step: ControlStep) -> tuple[aot._Flat, list[torch.Tensor], list[bool]]:
     R = rotvec_to_rotmat(0.3 * _r(B, 3))
     rotors = 880.0 + 50.0 * _r(B, 4)  # omega_r, rad/s
     y = torch.cat([0.2 * _r(B, 3) + torch.tensor([0, 0, -2.0]), _r(B, 3), R.flatten(-2), 0.5 * _r(B, 3), rotors], -1)
     assert y.shape[1] == layout.N_STATES
-    args = (y, _r(B, 5, 3), rotvec_to_rotmat(_r(B, 3)), step.p, step.state)
+    y = torch.cat([y, 0.1 * _r(B, step.n_y - layout.N_STATES)], -1)  # with sensing: rates and sensor noise
+    args = (y, _r(B, 5, 3), rotvec_to_rotmat(_r(B, 3)), step.p, step.full_state)
     leaves, spec = tree.flatten(args)
     flags = [b for a, b in zip(args, (True, True, True, False, True), strict=True) for _ in tree.flatten(a)[0]]
     return aot._Flat(step.module, spec), leaves, flags
@@ -139,6 +169,22 @@ def test_a_whole_control_period_runs_batch_last(name, networks):
     """Every op of the four controllers and the network architectures has a rule (no
     UnsupportedError), and the batch-last period gives the batch-first numbers to 1e-13."""
     flat, leaves, flags = _period(name, networks)
+    ref, out = _both(flat, tuple(leaves), tuple(flags))
+    for r, o in zip(ref, out, strict=True):
+        torch.testing.assert_close(o, r, rtol=1e-13, atol=1e-13)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "overrides",
+    [["sensing=indoor"], ["sensors=mocap", "estimator=complementary", "sim.compute_delay=0.002"]],
+    ids=["ekf", "complementary"],
+)
+def test_a_sensed_control_period_runs_batch_last(overrides):
+    """The sensors, both filters (their covariance products, blocks written in place, the attitude
+    error's logarithm) and the command queue have rules too: 1,000 vehicles flying ``sensing=indoor``
+    get the vectorised artifact (docs/speed.md), with the batch-first numbers to 1e-13."""
+    flat, leaves, flags = _sensed_period(*overrides)
     ref, out = _both(flat, tuple(leaves), tuple(flags))
     for r, o in zip(ref, out, strict=True):
         torch.testing.assert_close(o, r, rtol=1e-13, atol=1e-13)

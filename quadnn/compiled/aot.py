@@ -259,6 +259,20 @@ def _stack_allocating_wrapper() -> Iterator[None]:
         common.device_codegens["cpu"] = before
 
 
+@contextlib.contextmanager
+def _deep_recursion(limit: int = 20_000) -> Iterator[None]:
+    """Python's recursion limit raised while Inductor generates code: it prints each index
+    expression recursively (sympy), and the batch-last EKF period's nest ~170 deep, about 1,000
+    frames, past the default limit (a RecursionError, 2026-12-23). Python 3.11+ frames of pure
+    Python calls do not grow the C stack, so the higher limit is safe."""
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, limit))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(old)
+
+
 def _compile(
     module: torch.nn.Module,
     example: tuple,
@@ -285,7 +299,7 @@ def _compile(
             last = _export_batch_last(ep, example, batched, B) if batch_last and not static else None
             program = last[0] if last else ep
             configs = {**INDUCTOR_CONFIGS, **(BATCH_LAST_CONFIGS if last else {}), **(STATIC_CONFIGS if static else {})}
-            with _stack_allocating_wrapper() if static else contextlib.nullcontext():
+            with _stack_allocating_wrapper() if static else contextlib.nullcontext(), _deep_recursion():
                 aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=configs)
     except Exception as exc:
         tmp.unlink(missing_ok=True)

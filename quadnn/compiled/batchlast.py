@@ -51,7 +51,8 @@ def _lift(t: Any, rank: int) -> Any:
 
 #: ops without a pointwise tag that act elementwise on broadcast operands
 _ELEMENTWISE = {aten.where.self, aten.clamp.Tensor, aten.clamp.default, aten._to_copy.default, aten.copy.default}
-_REDUCTIONS = {aten.sum.dim_IntList, aten.amax.default, aten.amin.default, aten.any.dim, aten.any.dims}
+_REDUCTIONS = {aten.sum.dim_IntList, aten.amax.default, aten.amin.default, aten.any.dim, aten.any.dims,
+               aten.argmax.default, aten.argmin.default}  # fmt: skip
 _FACTORIES = {aten.full.default, aten.zeros.default, aten.ones.default, aten.empty.memory_format}
 _FOLLOW = {aten.clone.default, aten.alias.default, aten.full_like.default, aten.zeros_like.default,
            aten.ones_like.default, aten.empty_like.default}  # fmt: skip
@@ -71,7 +72,16 @@ class _BatchLast(Interpreter):
         syms = [isinstance(n, torch.SymInt) and self.symbol in n.node.expr.free_symbols for n in val.shape]
         if any(syms[1:]):
             raise UnsupportedError(f"{node.target}: the batch axis is not leading in shape {tuple(val.shape)}")
-        return syms[0]
+        return syms[0] and not self.merged(node)
+
+    def merged(self, node: Any) -> bool:
+        """Whether ``node``'s leading axis is the batch axis merged with others (``n * s``: what
+        ``matmul`` of a batched ``(B, n, k)`` by an unbatched ``(k, m)`` folds to before its ``mm``)."""
+        val = node.meta.get("val") if isinstance(node, Node) else None
+        if not isinstance(val, Tensor) or val.dim() == 0 or not isinstance(val.shape[0], torch.SymInt):
+            return False
+        expr = val.shape[0].node.expr
+        return self.symbol in expr.free_symbols and expr != self.symbol
 
     def run_node(self, n: Node) -> Any:
         if n.op != "call_function":
@@ -81,6 +91,8 @@ class _BatchLast(Interpreter):
             return None  # its recorded strides are the batch-first ones
         op: Any = n.target
         inputs = [a for a in n.all_input_nodes if isinstance(a.meta.get("val"), Tensor)]
+        if self.merged(n) or any(self.merged(a) for a in inputs):
+            return _folded(self, n, list(args))
         if not any(self.batched(a) for a in inputs) and not self.batched(n):
             return op(*args, **kwargs)  # nothing per vehicle: as traced
         return _rewrite(self, n, list(args), kwargs)
@@ -108,6 +120,32 @@ def _rewrite(run: _BatchLast, n: Node, args: list, kwargs: dict) -> Any:
     if op in _REDUCTIONS or op is aten.linalg_vector_norm.default:
         return _reduction(run, n, args, kwargs, x_rank)
     return _structural(run, n, args, kwargs, x_rank)
+
+
+class _Folded:
+    """A batched ``(B, n, k)`` tensor as ``matmul`` folds it to ``(B * n, k)``, held batch-last and
+    unfolded, ``(n, k, B)``: only the fold's ``mm`` by an unbatched matrix and the unfold use it."""
+
+    def __init__(self, t: Tensor) -> None:
+        self.t = t
+
+
+def _folded(run: _BatchLast, n: Node, args: list) -> Any:
+    """``view (B, n, k) -> (B n, k)``, ``mm`` by an unbatched ``(k, m)``, ``view (B n, m) -> (B, n, m)``:
+    the three ops of ``matmul`` with one unbatched operand, as one broadcast product and sum over ``k``."""
+    op, x = n.target, args[0]
+    views = (aten.view.default, aten._unsafe_view.default, aten.reshape.default)
+    src = n.args[0]
+    if op in views and run.batched(src) and _rank(src) == 3 and _rank(n) == 2:
+        return _Folded(x)  # (n, k, B)
+    if op is aten.mm.default and isinstance(x, _Folded) and not run.batched(n.args[1]) and not run.merged(n.args[1]):
+        w = args[1]  # (k, m)
+        return _Folded((x.t.unsqueeze(2) * w[None, :, :, None]).sum(1))  # (n, m, B)
+    if op in views and isinstance(x, _Folded) and run.batched(n) and _rank(n) == 3:
+        if tuple(x.t.shape[:2]) != tuple(n.meta["val"].shape[1:]):
+            raise UnsupportedError(f"{op}: a fold unfolded to another shape {tuple(n.meta['val'].shape)}")
+        return x.t
+    raise UnsupportedError(f"{op}: the batch axis merged with another (shape {tuple(n.meta['val'].shape)})")
 
 
 def _reduction(run: _BatchLast, n: Node, args: list, kwargs: dict, rank: int) -> Any:
@@ -166,6 +204,17 @@ def _structural(run: _BatchLast, n: Node, args: list, kwargs: dict, rank: int) -
         offset, d1, d2 = (list(args[1:]) + [0, 0, 1][len(args) - 1 :])[:3]
         if d1 % rank and d2 % rank:  # the diagonal comes out last, after the batch axis: swap them
             return aten.diagonal.default(x, offset, _dim(d1, rank), _dim(d2, rank)).movedim(-1, -2)
+    if op is aten.gather.default and out_rank > 0 and run.batched(n.args[0]) and run.batched(n.args[2]):
+        if args[1] % rank != 0:  # x.gather(d, idx) along a component axis
+            return aten.gather.default(x, _dim(args[1], rank), args[2])
+    if op is aten.bmm.default and run.batched(n.args[0]) and run.batched(n.args[1]):
+        # (n, k, B) x (k, m, B) -> (n, m, B): a broadcast product and a sum over k, as quadnn.so3.matmul
+        return (x.unsqueeze(2) * args[1].unsqueeze(0)).sum(1)
+    if op in (aten.slice_scatter.default, aten.select_scatter.default) and out_rank > 0:
+        # x[:, .., a:b] = src (or x[:, .., i] = src): the batch axis of both moved last
+        dim = args[2] if len(args) > 2 else kwargs.pop("dim", 0)
+        if run.batched(n.args[0]) and run.batched(n.args[1]) and dim % rank != 0:
+            return op(x, args[1], _dim(dim, rank), *args[3:], **kwargs)
     raise UnsupportedError(f"{op} with args {n.args}")
 
 
