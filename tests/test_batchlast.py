@@ -168,7 +168,13 @@ def _traced(step: ControlStep) -> tuple[aot._Flat, list[torch.Tensor], list[bool
 def test_a_whole_control_period_runs_batch_last(name, networks):
     """Every op of the four controllers and the network architectures has a rule (no
     UnsupportedError), and the batch-last period gives the batch-first numbers to 1e-13."""
-    flat, leaves, flags = _period(name, networks)
+    _period_check(*_period(name, networks))
+
+
+def _period_check(flat: aot._Flat, leaves: list[torch.Tensor], flags: list[bool]) -> None:
+    """The batch-last period against the batch-first one, to 1e-13: only sums over components run
+    in another order, last-bit differences of values up to ~1e3 (the sensed periods: 7.1e-15 at most,
+    measured 2026-12-23)."""
     ref, out = _both(flat, tuple(leaves), tuple(flags))
     for r, o in zip(ref, out, strict=True):
         torch.testing.assert_close(o, r, rtol=1e-13, atol=1e-13)
@@ -184,7 +190,4 @@ def test_a_sensed_control_period_runs_batch_last(overrides):
     """The sensors, both filters (their covariance products, blocks written in place, the attitude
     error's logarithm) and the command queue have rules too: 1,000 vehicles flying ``sensing=indoor``
     get the vectorised artifact (docs/speed.md), with the batch-first numbers to 1e-13."""
-    flat, leaves, flags = _sensed_period(*overrides)
-    ref, out = _both(flat, tuple(leaves), tuple(flags))
-    for r, o in zip(ref, out, strict=True):
-        torch.testing.assert_close(o, r, rtol=1e-13, atol=1e-13)
+    _period_check(*_sensed_period(*overrides))

@@ -122,6 +122,12 @@ def _rewrite(run: _BatchLast, n: Node, args: list, kwargs: dict) -> Any:
     return _structural(run, n, args, kwargs, x_rank)
 
 
+def _product(a: Tensor, b: Tensor) -> Tensor:
+    """Batch-last matrix product ``(n, k, B) x (k, m, B or 1) -> (n, m, B)``: a broadcast product and a
+    sum over ``k``, as :func:`quadnn.so3.matmul` batch-first (fused into Inductor's loops, no GEMM call)."""
+    return (a.unsqueeze(2) * b.unsqueeze(0)).sum(1)
+
+
 class _Folded:
     """A batched ``(B, n, k)`` tensor as ``matmul`` folds it to ``(B * n, k)``, held batch-last and
     unfolded, ``(n, k, B)``: only the fold's ``mm`` by an unbatched matrix and the unfold use it."""
@@ -139,8 +145,7 @@ def _folded(run: _BatchLast, n: Node, args: list) -> Any:
     if op in views and run.batched(src) and _rank(src) == 3 and _rank(n) == 2:
         return _Folded(x)  # (n, k, B)
     if op is aten.mm.default and isinstance(x, _Folded) and not run.batched(n.args[1]) and not run.merged(n.args[1]):
-        w = args[1]  # (k, m)
-        return _Folded((x.t.unsqueeze(2) * w[None, :, :, None]).sum(1))  # (n, m, B)
+        return _Folded(_product(x.t, args[1].unsqueeze(-1)))  # (n, k, B) x (k, m, 1) -> (n, m, B)
     if op in views and isinstance(x, _Folded) and run.batched(n) and _rank(n) == 3:
         if tuple(x.t.shape[:2]) != tuple(n.meta["val"].shape[1:]):
             raise UnsupportedError(f"{op}: a fold unfolded to another shape {tuple(n.meta['val'].shape)}")
@@ -208,8 +213,7 @@ def _structural(run: _BatchLast, n: Node, args: list, kwargs: dict, rank: int) -
         if args[1] % rank != 0:  # x.gather(d, idx) along a component axis
             return aten.gather.default(x, _dim(args[1], rank), args[2])
     if op is aten.bmm.default and run.batched(n.args[0]) and run.batched(n.args[1]):
-        # (n, k, B) x (k, m, B) -> (n, m, B): a broadcast product and a sum over k, as quadnn.so3.matmul
-        return (x.unsqueeze(2) * args[1].unsqueeze(0)).sum(1)
+        return _product(x, args[1])
     if op in (aten.slice_scatter.default, aten.select_scatter.default) and out_rank > 0:
         # x[:, .., a:b] = src (or x[:, .., i] = src): the batch axis of both moved last
         dim = args[2] if len(args) > 2 else kwargs.pop("dim", 0)
