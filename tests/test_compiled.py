@@ -222,13 +222,23 @@ def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatc
     assert not list(tmp_path.rglob("*.pt2"))  # nothing half-written is left to be loaded later
 
 
-@pytest.mark.parametrize("arch", [a for a in sorted(ARCHITECTURES) if a != "mlp"])
-def test_every_architecture_runs_the_same_on_both_backends(arch):
+def _architecture_pairs() -> list[tuple[str, str]]:
+    """Every architecture but mlp (the tests above) once, two to an artifact (position, attitude):
+    each batch-last build of the adaptive period takes ~2 min on the 2-core box, and the rules an
+    architecture needs do not depend on its slot. "none", which holds no state, goes in the attitude
+    slot, as the ablation uses it."""
+    rest = [a for a in sorted(ARCHITECTURES) if a not in ("mlp", "none")]
+    order = rest + (["none"] if "none" in ARCHITECTURES else [])
+    if len(order) % 2:
+        order.insert(len(rest), "mlp")  # an odd count: the last real one beside mlp, "none" still attitude
+    return [(order[i], order[i + 1]) for i in range(0, len(order), 2)]
+
+
+@pytest.mark.parametrize(("position", "attitude"), _architecture_pairs())
+def test_every_architecture_runs_the_same_on_both_backends(position, attitude):
     # the approximator protocol is all the period needs: another architecture's state and gains
-    # pass through both backends untouched by hand (mlp: the tests above; "none", which holds no
-    # state, in the attitude slot as the ablation uses it)
-    position = {"architecture": arch} if arch != "none" else {}
-    nets = NetworksParams(position=position, attitude={"architecture": arch, "features": "euler"})
+    # pass through both backends untouched by hand
+    nets = NetworksParams(position={"architecture": position}, attitude={"architecture": attitude, "features": "euler"})
     seeds, traj = range(4, 4 + BATCH_LAST_MIN), figure8(center=(0, 0, -2), size=2.0, period=10.0)
     eager, compiled = (_step("adaptive", b, seeds, networks=nets) for b in ("eager", "compiled"))
     with torch.inference_mode():

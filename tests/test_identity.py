@@ -27,6 +27,11 @@ ROOT = Path(__file__).resolve().parent.parent
 FLY = ROOT / "experiments" / "fly.py"
 COLLECT = ROOT / "experiments" / "collect.py"
 QUICK = ["experiment=smoke", "sim.duration=0.2", "sim.transient=0.1", "wind=none", "controller=geometric"]
+#: the jobs of a sweep one after another in the fly.py process (Hydra's basic launcher): what these
+#: tests check is the job's identity and resume, not the launcher; joblib's workers would add two
+#: ~7 s interpreter start-ups to each of the ~12 commands (tests/test_sweeps.py and test_plugins.py
+#: fly the joblib launcher itself)
+LAUNCHER = "hydra/launcher=basic"
 
 
 def _sha(p: Path) -> str:
@@ -279,7 +284,7 @@ def test_editing_a_plugin_its_helper_or_a_csv_reruns_exactly_the_jobs_that_read_
         *QUICK,
         f"plugins=[{plug}]",
         f"+wind.extra={extra}",
-        "hydra/launcher=local",
+        LAUNCHER,
         f"hydra.sweep.dir={sweep}",
     ]
     _fly(*args, cwd=tmp_path, env=env)
@@ -302,7 +307,7 @@ def test_editing_a_plugin_its_helper_or_a_csv_reruns_exactly_the_jobs_that_read_
 @pytest.mark.slow
 def test_a_new_cache_and_a_rebuilt_fmu_rerun_nothing(tmp_path):
     sweep = tmp_path / "sweep"
-    args = ["-m", *QUICK, "sim.seed=0,1", "hydra/launcher=local", f"hydra.sweep.dir={sweep}"]
+    args = ["-m", *QUICK, "sim.seed=0,1", LAUNCHER, f"hydra.sweep.dir={sweep}"]
     _fly(*args, cwd=tmp_path, env={"QUADNN_CACHE": str(tmp_path / "cache1")})
     _fly(*args, cwd=tmp_path, env={"QUADNN_CACHE": str(tmp_path / "cache2")})  # another node's cache: FMU rebuilt
     assert _ran(sweep) == []
@@ -313,7 +318,7 @@ def test_outputs_are_verified_as_a_set_and_a_failed_rebuild_sets_the_old_ones_as
     sweep = tmp_path / "sweep"
     plug = tmp_path / "movable_e2e.py"
     plug.write_text("X = 1\n")
-    args = ["-m", *QUICK, "sim.seed=0,1,2", f"plugins=[{plug}]", "hydra/launcher=local", f"hydra.sweep.dir={sweep}"]
+    args = ["-m", *QUICK, "sim.seed=0,1,2", f"plugins=[{plug}]", LAUNCHER, f"hydra.sweep.dir={sweep}"]
     _fly(*args, cwd=tmp_path)
     ts0 = sweep / "0" / "timeseries.parquet"
     ts0.write_bytes(ts0.read_bytes()[: ts0.stat().st_size // 2])  # truncated
@@ -399,7 +404,7 @@ def test_the_wind_probe_covers_the_whole_flight_not_its_start():
 @pytest.mark.slow
 def test_a_multirun_summary_lists_its_outputs(tmp_path):
     sweep = tmp_path / "s"
-    _fly("-m", *QUICK, "figures=true", "hydra/launcher=local", f"hydra.sweep.dir={sweep}", cwd=tmp_path)
+    _fly("-m", *QUICK, "figures=true", LAUNCHER, f"hydra.sweep.dir={sweep}", cwd=tmp_path)
     row = pd.read_parquet(sweep / "0" / "summary.parquet").iloc[0]
     outputs = list(row["outputs"])
     assert outputs[:2] == ["summary.parquet", "timeseries.parquet"] and any(o.endswith(".png") for o in outputs)
@@ -414,7 +419,7 @@ def test_editing_a_module_plugin_on_sys_path_reruns_exactly_the_job_that_names_i
         (tmp_path / f"{name}.py").write_text("X = 1\n")
     sweep = tmp_path / "sweep"
     env = {"PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    args = ["-m", *QUICK, "plugins=[modplug_a],[modplug_b]", "hydra/launcher=local", f"hydra.sweep.dir={sweep}"]
+    args = ["-m", *QUICK, "plugins=[modplug_a],[modplug_b]", LAUNCHER, f"hydra.sweep.dir={sweep}"]
     _fly(*args, cwd=tmp_path, env=env)
     assert _ran(sweep) == [0, 1]
     (tmp_path / "modplug_b.py").write_text("X = 2\n")  # imported by name from sys.path, by job 1 only

@@ -17,7 +17,9 @@ import yaml
 
 FLY = Path(__file__).resolve().parent.parent / "experiments" / "fly.py"
 COLLECT = Path(__file__).resolve().parent.parent / "experiments" / "collect.py"
-QUICK = ["experiment=smoke", "sim.duration=0.3", "sim.transient=0.1", "wind=none"]
+#: (Hydra's basic launcher: the jobs in the fly.py process one after another; resume is the job's
+#: business, and joblib's two workers would add ~7 s of start-up to each command)
+QUICK = ["experiment=smoke", "sim.duration=0.3", "sim.transient=0.1", "wind=none", "hydra/launcher=basic"]
 
 
 def _fly(*args: str, cwd: Path) -> subprocess.CompletedProcess:

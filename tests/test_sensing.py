@@ -281,15 +281,17 @@ def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sens
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("sensing", "B"),
-    [(("sensors=mocap", "estimator=complementary", "sim.compute_delay=0.004"), 1), (("sensing=outdoor",), 3),
-     (("sensors=mocap", "estimator=ekf", "sim.dt_internal=0.001", "sim.compute_delay=0.003"), 2)],
+    [(("sensors=mocap", "estimator=complementary", "sim.compute_delay=0.004"), 1),
+     (("sensing=outdoor", "sim.dt_internal=0.001", "sim.compute_delay=0.003"), 3)],
 )  # fmt: skip
 def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit(sensing, B):
     # compiled backend: the C loop (noise windows staged beside the states) against the Python loop,
-    # every column equal; the complementary filter on motion capture with 4 ms of delay (one vehicle),
-    # and the outdoor preset's EKF on RTK fixes with 4 ms of delay for a batch (whose delayed command,
-    # a view of the queue, the period returns dense: the C loop takes dense outputs only), and a
-    # delay of 1.5 periods, which ends inside the period: the plant stepped twice, 1 ms each
+    # every column equal; the complementary filter on motion capture with two whole periods of delay
+    # (one vehicle), and for a batch the outdoor preset's EKF on RTK fixes (10 Hz, 100 ms, dropouts)
+    # with a delay of 1.5 periods: a whole period from the queue (whose delayed command, a view of it,
+    # the period returns dense: the C loop takes dense outputs only) and one that ends inside the
+    # period, the plant stepped twice, 1 ms each. (One case, not two: each batched EKF artifact
+    # compiles for ~4 min on the 2-core box.)
     run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", *sensing, "sim.backend=compiled")
     with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
         py = Flight(run, plant, list(range(B)), np.zeros((B, 3)), native=False).fly()
