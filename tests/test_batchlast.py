@@ -45,11 +45,9 @@ def _both(fn, args: tuple, batched: tuple[bool, ...]) -> tuple[list[torch.Tensor
     shapes = (tuple({0: dim} if b else None for b in batched),)
     ep = torch.export.export(_Fn(fn), args, dynamic_shapes=shapes, strict=False)
     module = batch_last(ep, batched)
-    # the reference: the decomposed graph the rewrite reads (the same ATen ops), run batch-first on the
-    # inputs as the module feeds them (lifted constants in their places); decomposing once, not twice,
-    # takes ~50 s off the sensed EKF period's case
-    user = iter(args)
-    ref = list(module.gm(*(module.fixed[i] if i in module.fixed else next(user) for i in range(module.n))))
+    # the reference: the decomposed graph the rewrite reads (the same ATen ops), run batch-first;
+    # decomposing once, not twice, takes ~50 s off the sensed EKF period's case
+    ref = list(module.gm(*module.placeholders(args)))
     out = module(*(to_last(a) if b else a for a, b in zip(args, batched, strict=True)))
     back = [o.movedim(-1, 0) if b else o for o, b in zip(out, module.out_batched, strict=True)]
     return ref, back

@@ -227,10 +227,9 @@ def _architecture_pairs() -> list[tuple[str, str]]:
     each batch-last build of the adaptive period takes ~2 min on the 2-core box, and the rules an
     architecture needs do not depend on its slot. "none", which holds no state, goes in the attitude
     slot, as the ablation uses it."""
-    rest = [a for a in sorted(ARCHITECTURES) if a not in ("mlp", "none")]
-    order = rest + (["none"] if "none" in ARCHITECTURES else [])
+    order = [a for a in sorted(ARCHITECTURES) if a not in ("mlp", "none")] + ["none"]
     if len(order) % 2:
-        order.insert(len(rest), "mlp")  # an odd count: the last real one beside mlp, "none" still attitude
+        order.insert(-1, "mlp")  # an odd count: the last one beside mlp, "none" still in the attitude slot
     return [(order[i], order[i + 1]) for i in range(0, len(order), 2)]
 
 

@@ -253,10 +253,13 @@ class _Module(torch.nn.Module):
         outputs = gm.graph.find_nodes(op="output")[0].args[0]
         self.out_batched: list[bool] = [_BatchLast(gm, symbol).batched(o) for o in outputs]
 
-    def forward(self, *leaves: Tensor) -> tuple[Tensor, ...]:
+    def placeholders(self, leaves: Sequence[Tensor]) -> list[Tensor]:
+        """Every input of ``gm`` in order: the user's ``leaves``, the lifted constants in their places."""
         user = iter(leaves)
-        args = [self.fixed[i] if i in self.fixed else next(user) for i in range(self.n)]
-        return tuple(o.contiguous() for o in _BatchLast(self.gm, self.symbol).run(*args))
+        return [self.fixed[i] if i in self.fixed else next(user) for i in range(self.n)]
+
+    def forward(self, *leaves: Tensor) -> tuple[Tensor, ...]:
+        return tuple(o.contiguous() for o in _BatchLast(self.gm, self.symbol).run(*self.placeholders(leaves)))
 
 
 def to_last(t: Tensor) -> Tensor:
