@@ -64,9 +64,14 @@ def _net(**kw) -> dict:
     return {**NetworksParams().position, **kw}
 
 
-# B = 1: the static-shape artifact (quadnn.compiled.aot.STATIC_CONFIGS); BATCH_LAST_MIN: the batch-last
-# one; B = 3 (adaptive only, the largest graph): the dynamic batch-first one between them
-CASES = [(n, B) for n in ("geometric", "adaptive", "geometric_integral", "l1") for B in (1, BATCH_LAST_MIN)]
+# B = 1: the static-shape artifact (quadnn.compiled.aot.STATIC_CONFIGS), every controller; B = 3
+# (adaptive only, the largest graph): the dynamic batch-first one; BATCH_LAST_MIN: the batch-last one,
+# for adaptive and l1 only. The geometric law is a part of the adaptive one (its ops a subset) and
+# geometric_integral adds elementwise clamps only; each of the four periods' batch-last rewrite is
+# held to the batch-first numbers op by op in tests/test_batchlast.py (1e-13), so a batch-last
+# compile of those two (~2 min each on the 2-core box) would check no further op
+CASES = [(n, 1) for n in ("geometric", "adaptive", "geometric_integral", "l1")]
+CASES += [(n, BATCH_LAST_MIN) for n in ("adaptive", "l1")]
 
 
 @pytest.mark.parametrize(("name", "B"), [*CASES, ("adaptive", 3)])

@@ -2,7 +2,8 @@
 networks' estimates converge to the plant's true disturbances (issue 11).
 
 The true disturbances are the FMU's outputs ``Delta1 = U'_e - U_e``, ``Delta2 = M'_e - M_e``
-(docs/model.md section 6). Every flight here is against the FMU plant, compiled backend.
+(docs/model.md section 6). Every flight here is against the FMU plant, on the compiled backend but
+one (the model acceleration's, a structure no other test builds: eager, see there).
 """
 
 from __future__ import annotations
@@ -21,9 +22,9 @@ from quadnn.trajectory import figure8, hover
 AX = ("1", "2", "3")
 
 
-def _hover(duration: float, acceleration: str = "measured") -> pd.DataFrame:
+def _hover(duration: float, acceleration: str = "measured", backend: str = "compiled") -> pd.DataFrame:
     """Hover at 2 m in a constant 8 m/s wind (the issue's case), from rest."""
-    sim = SimParams(duration=duration, transient=5.0, backend="compiled")
+    sim = SimParams(duration=duration, transient=5.0, backend=backend)
     wind = WindConf(speed=8.0).model()
     return fly(make_run(trajectory=hover((0, 0, -2)), wind=wind, sim=sim, acceleration=acceleration)).timeseries
 
@@ -54,8 +55,10 @@ def test_omega_c_is_the_rate_of_R_c_at_hover_in_wind(hover_40s):
 @pytest.mark.slow
 def test_omega_c_from_the_model_acceleration_is_not_the_rate_of_R_c():
     # the paper's dv (eq. E1 with Delta1_bar) is off by (Delta1_bar - Delta1)/m in wind: the
-    # analytic Omega_c misses the rate of R_c by a relative RMS of 1.19 over 10 s
-    assert omega_c_error(_hover(10.0, acceleration="model")) > 0.5
+    # analytic Omega_c misses the rate of R_c by a relative RMS of 1.19 over 10 s (both backends, 1.18998 on
+    # 2026-12-24). Eager: its compiled period would be an artifact of its own (~1 min to build against a
+    # ~30 s eager flight), and the backends' agreement is tests/test_compiled.py's business
+    assert omega_c_error(_hover(10.0, acceleration="model", backend="eager")) > 0.5
 
 
 @pytest.mark.slow

@@ -145,15 +145,17 @@ def test_the_ekf_learns_the_gyro_bias_and_the_vertical_accelerometer_bias():
 def test_the_complementary_filters_hover_attitude_error_is_what_its_gain_and_the_noise_predict():
     # white noise only (no bias, noise-free fixes): linearised, roll and pitch errors obey
     # d' = -k d + n_g + k n_a/g with k = k_P k_a, so the stationary variance per axis is
-    # sigma_g^2/(2k) + k sigma_a^2/(2 g^2) (quadnn/estimators/complementary.py). Over 16 s after a 4 s
-    # start, at 500 Hz, the RMS over 8 vehicles has a statistical spread of a few % (correlation time
-    # 1/k = 2 s: ~64 independent samples); 25 % allows for the hover's own small accelerations
+    # sigma_g^2/(2k) + k sigma_a^2/(2 g^2) (quadnn/estimators/complementary.py). Over 4 s after a 4 s
+    # start, at 500 Hz, the RMS over 32 vehicles has a statistical spread of a few % (correlation time
+    # 1/k = 2 s: ~64 independent samples, as 16 s of 8 vehicles, in 2/5 of the periods: the eager
+    # period's cost barely grows with the batch; rms / predicted 0.831, 0.839 with 8 x 16 s, 2026-12-24);
+    # 25 % allows for the hover's own small accelerations
     sg, sa, kP, ka, g = 3.3937e-4, 4.0e-3, 1.0, 0.5, 9.81
     quiet_bias = [f"sensors.imu.{s}.{k}=0" for s in ("gyro", "accel") for k in ("random_walk", "turn_on_bias_sigma")]
     fixes = ["sensors.fix.position_sigma=0", "sensors.fix.velocity_sigma=0", "sensors.fix.heading_sigma=0"]
-    run = _run(*HOVER, "sim.duration=20", "sensors=mocap", "estimator=complementary", *quiet_bias, *fixes,
+    run = _run(*HOVER, "sim.duration=8", "sensors=mocap", "estimator=complementary", *quiet_bias, *fixes,
                "sensors.fix.latency=0")  # fmt: skip
-    ts = _fly(run, tuple(range(8))).timeseries
+    ts = _fly(run, tuple(range(32))).timeseries
     late = ts[ts["t"] >= 4.0]
     rms = math.sqrt(np.mean(late[["est_eR_1", "est_eR_2"]].to_numpy() ** 2))
     k = kP * ka
@@ -242,16 +244,18 @@ class Baro:
 @pytest.mark.slow
 def test_a_sensor_registered_outside_quadnn_measures_in_the_loop(tmp_path):
     # noise off: the barometer reads -x_3 of its last sample, held for 10 periods at 50 Hz (exact);
-    # with noise its error has the configured standard deviation (1000 samples: 5 % is 2.2 sigma)
+    # with noise its error has the configured standard deviation (1000 samples: 5 % is 2.2 sigma; 100 from
+    # each of 10 vehicles, whose streams are independent, in 2 s: a tenth of one vehicle's 20 s eager)
     f = tmp_path / "baro.py"
     f.write_text(BARO_PLUGIN)
     quiet = _fly(_run(*HOVER, "sim.duration=0.5", f"plugins=[{f}]", "sensors.extra=[{kind: baro, sigma: 0.0}]"))
     ts = quiet.timeseries
     k = np.arange(len(ts))
     np.testing.assert_array_equal(ts["baro_alt"].to_numpy(), -ts["x_3"].to_numpy()[k - k % 10])
-    noisy = _fly(_run(*HOVER, "sim.duration=20", f"plugins=[{f}]", "sensors.extra=[{kind: baro, sigma: 0.2}]"))
-    ts = noisy.timeseries
-    samples = ts.iloc[::10]
+    run = _run(*HOVER, "sim.duration=2", f"plugins=[{f}]", "sensors.extra=[{kind: baro, sigma: 0.2}]")
+    ts = _fly(run, tuple(range(10))).timeseries
+    samples = ts[(np.rint(ts["t"] / 0.002).astype(int) % 10 == 0) & (ts["t"] < 2.0)]  # the periods sampling
+    assert len(samples) == 1000
     err = samples["baro_alt"].to_numpy() + samples["x_3"].to_numpy()
     assert abs(err.std() / 0.2 - 1) < 0.05
     with pytest.raises(ConfigError, match=r"sensors\.extra\[0\]\.kind = 'sonar'"):
