@@ -14,7 +14,6 @@ import inspect
 import json
 import math
 import zipfile
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -40,7 +39,7 @@ from quadnn.ranges import check_fields, check_finite_tree, num
 from quadnn.sensing import IDEAL, SensingSpec
 from quadnn.sensors.suite import SensorsConf
 from quadnn.stability import Assumptions
-from quadnn.trajectory import TRAJECTORIES, make_trajectory
+from quadnn.trajectory import TRAJECTORIES, Trajectory, make_trajectory
 from quadnn.wind import Constant, Dryden, Gust, Sum, WindModel, make_wind, wind_window
 from quadnn.wind.base import realise
 from quadnn.wind.dryden import SEVERITY_W20_KT
@@ -183,7 +182,7 @@ def _probe_wind(model: WindModel, dt: float, duration: float) -> None:
 FIELD_PROBES = 201
 
 
-def _probe_field(model: WindModel, dt: float, duration: float, trajectory: Callable, vehicle: Vehicle) -> None:
+def _probe_field(model: WindModel, dt: float, duration: float, trajectory: Trajectory, vehicle: Vehicle) -> None:
     """A wind field (``uniform = False`` parts, :mod:`quadnn.wind.field`) evaluated for one vehicle
     (seed 0) on the reference's airframe points (level attitude) at :data:`FIELD_PROBES` times: a
     value that is misshapen, non-finite (a tabulated field's grid the reference leaves) or outside
@@ -212,7 +211,7 @@ class TrajectoryConf:
     name: str = "figure8"
     params: dict[str, Any] = field(default_factory=dict)
 
-    def build(self, duration: float = 1.0) -> Callable:
+    def build(self, duration: float = 1.0) -> Trajectory:
         """The trajectory, its reference checked finite at 11 times over ``duration`` s."""
         if self.name not in TRAJECTORIES:
             raise ConfigError(f"trajectory.name = {self.name!r}: allowed {sorted(TRAJECTORIES)}")
@@ -331,7 +330,7 @@ class Run:
     controller: ControllerParams  # resolved: options as the controller's Options dataclass
     networks: NetworksParams  # resolved: each network its architecture's parameter dataclass
     sim: SimParams
-    trajectory: Callable
+    trajectory: Trajectory
     wind: WindModel
     plant: PlantSpec
     stability: tuple = ()  # quadnn.stability rows for the built parts, computed once by build() (empty: not covered)

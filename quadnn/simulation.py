@@ -24,7 +24,6 @@ import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -243,7 +242,7 @@ class Flight:
         self.active_stale = True
 
     def _progress(
-        self, k_from: int, k_to: int, tick: int, bar: Any, on_progress: Callable[[float], None] | None
+        self, k_from: int, k_to: int, tick: int, bar: tqdm | None, on_progress: Callable[[float], None] | None
     ) -> None:
         """Report the periods ``k_from .. k_to - 1`` flown: a bar tick and a callback at every
         multiple of ``tick`` among them (as the period-by-period loop did)."""

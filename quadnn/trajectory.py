@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import torch
@@ -19,6 +19,14 @@ from torch import Tensor
 from quadnn.registry import TRAJECTORIES as TRAJECTORIES
 
 Vec = Sequence[float] | Tensor  # a 3-vector, or a batch of them
+
+
+class Trajectory(Protocol):
+    """A reference (``Run.trajectory``; registered in :data:`TRAJECTORIES`): at a time ``t`` (s),
+    ``xd (*b, 5, 3)``, the position and its first four derivatives (m, m/s, ... m/s^4), and the
+    desired heading ``b1d (*b, 3, 3)``. It may carry a ``window(ts)`` (:func:`reference_window`)."""
+
+    def __call__(self, t: float | Tensor) -> tuple[Tensor, Tensor]: ...
 
 
 def _t(x: Vec | float, dtype: torch.dtype = torch.float64) -> Tensor:
@@ -123,7 +131,7 @@ class Step:
         return xd, self.heading(t)
 
 
-def reference_window(traj: Any, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def reference_window(traj: Trajectory, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The reference at the times ``ts`` (s, ``(n,)``): ``xd (n, *b, 5, 3)`` and ``b1d``, ``(n, *b, 3, 3)``
     or one heading for all times, ``(*b, 3, 3)``. Equal to the bit to ``traj(t)`` at each ``t`` (what
     the Python loop evaluates; ``tests/test_native_loop.py``): the trajectory's own ``window`` where it
@@ -198,6 +206,6 @@ TRAJECTORIES.update(
 )
 
 
-def make_trajectory(name: str, **kwargs: Any) -> Sinusoid | Step:
+def make_trajectory(name: str, **kwargs: Any) -> Trajectory:
     """Build a trajectory by registry name; an unknown name lists the known ones."""
     return TRAJECTORIES[name](**kwargs)

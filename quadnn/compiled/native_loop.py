@@ -39,7 +39,7 @@ from quadnn import cache, layout
 from quadnn.compiled.loop1 import NativeLoopUnavailableError, library
 from quadnn.locking import locked
 from quadnn.trajectory import reference_window
-from quadnn.wind import wind_window
+from quadnn.wind import WindSampler, wind_window
 from quadnn.wind.field import N_POINTS
 
 if TYPE_CHECKING:
@@ -104,7 +104,7 @@ class WindAhead:
     periods are split between the native and the Python loop (a sampler is a stream: Dryden's
     noise advances per call)."""
 
-    def __init__(self, sampler: Any) -> None:
+    def __init__(self, sampler: WindSampler) -> None:
         self.sampler = sampler
         self._k = 0  # the first period drawn ahead, and the samples from it on
         self._ahead: np.ndarray | None = None
