@@ -1,6 +1,10 @@
 """The baselines ``geometric_integral`` and ``l1``: what each must do in steady wind, and their config.
 
-Hover at (0, 0, -2) in a constant 8 m/s wind for 20 s (eager backend); means over the last 5 s.
+Hover at (0, 0, -2) in a constant 8 m/s wind for 20 s; means over the last 5 s. On the compiled
+backend (its one-vehicle artifacts are built for tests/test_compiled.py anyway; the C loop flies
+20 s in well under a second against ~40 s eager; the matched L1's artifact, built here, costs
+what its eager flight did, 47-49 s, once per machine): what is asserted is the law's steady state,
+and the backends' agreement is tests/test_compiled.py's and tests/test_native_loop.py's business.
 The plant's true disturbance ``Delta_1`` (FMU output, docs/model.md section 6) is about
 (-6.55, 0, 3.21) N there. Expected values are closed forms or the plain geometric controller's
 own numbers from the same run; tolerances say what they cover.
@@ -26,7 +30,7 @@ M = 4.34  # kg, the default vehicle
 
 
 def _hover(name: str, **options: object) -> dict[str, np.ndarray]:
-    sim = SimParams(duration=20.0, transient=5.0)
+    sim = SimParams(duration=20.0, transient=5.0, backend="compiled")
     run = make_run(name, trajectory=hover((0, 0, -2)), wind=WindConf(speed=8.0).model(), sim=sim, options=options)
     ts = fly(run).timeseries
     last = ts[ts.t >= 15.0]

@@ -30,12 +30,13 @@ def test_converges_within_1cm_when_the_plant_equals_the_model(controller):
     # wind off and aero off: the FMU then integrates exactly the controller's model (eqs. E1-E4).
     # Start 0.37 m off the trajectory; the position network learns from that transient and its
     # sigma-modification leaks the learnt estimate away (rate kappa gamma_w = 0.02/s), so the
-    # adaptive controller takes longer than the plain one: both are within 1 cm after 20 s.
+    # adaptive controller takes longer than the plain one: both are within 1 cm after 20 s. (Compiled
+    # backend: the one-vehicle artifacts other tests build; 25 s eager would take ~40-80 s.)
     run = make_run(
         controller,
         trajectory=figure8(center=(0, 0, -2), size=1.0, period=10.0),
         wind=make_wind(None),
-        sim=SimParams(duration=25.0, transient=20.0, x0_offset=(0.3, -0.2, 0.1)),
+        sim=SimParams(duration=25.0, transient=20.0, x0_offset=(0.3, -0.2, 0.1), backend="compiled"),
         aero=False,
     )
     res = fly(run)

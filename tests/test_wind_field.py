@@ -373,10 +373,12 @@ def test_a_plugin_field_that_is_misshapen_or_non_finite_fails_before_flight(cls,
 def test_every_controller_flies_through_the_shear_layer_and_the_gust_front(controller):
     # experiment=shear_layer (climbing through the log profile) and experiment=gust_front (the
     # figure eight met at 8 s by the front), shortened; bound: 0.15 m after the transient, ~1.7x the
-    # worst measured (geometric, 0.087 m; python experiments/wind_field.py --duration 12)
+    # worst measured (geometric, 0.087 m; python experiments/wind_field.py --duration 12). On the compiled
+    # backend's C loop (each controller's one-vehicle artifact, built for tests/test_compiled.py), a
+    # field's callback included: ~50 s a controller eager
     for scenario, duration in (("shear_layer", 8.0), ("gust_front", 11.0)):
-        run = build(compose_config([f"experiment={scenario}", f"controller={controller}",
-                                    f"sim.duration={duration}", "sim.transient=2"]))  # fmt: skip
+        run = build(compose_config([f"experiment={scenario}", f"controller={controller}", f"sim.duration={duration}",
+                                    "sim.transient=2", "sim.backend=compiled"]))  # fmt: skip
         s = fly(run, 1).summary.iloc[0]
         assert s["status"] == "ok", (scenario, s["reason"])
         assert s["rmse_ex"] < 0.15, (scenario, s["rmse_ex"])
@@ -390,7 +392,7 @@ def test_the_field_over_the_airframe_changes_the_disturbance_moment_the_network_
     from quadnn.wind.field import CentreOnly
 
     run = build(compose_config(["experiment=gust_front", "controller=geometric", "sim.duration=11",
-                                "sim.transient=2"]))  # fmt: skip
+                                "sim.transient=2", "sim.backend=compiled"]))  # fmt: skip
     rms = []
     for wind in (run.wind, CentreOnly(run.wind)):
         ts = fly(dataclasses.replace(run, wind=wind), 1).timeseries
