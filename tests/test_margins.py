@@ -24,7 +24,7 @@ def test_the_next_trial_halves_the_bracket_on_its_scale_and_grid():
     assert done(0.004, 0.006, 0.002) and not done(0.004, 0.008, 0.002) and not done(0.0, 1e-9, 0.0)
 
 
-@pytest.mark.slow  # ten 4 s hover flights, eager, through the app (~40 s)
+@pytest.mark.slow  # ten 4 s hover flights through the app, twice (compiled: test_compiled's geometric artifact)
 def test_the_search_brackets_the_closed_form_mass_margin_and_resumes(tmp_path):
     # level hover, aero off, the controller believing m0 = 4.34 kg: the geometric controller's offset is
     # (m - m0) g / (16 m0) (tests/test_controller_model.py), so max_ex <= 0.05 m holds up to
@@ -33,7 +33,7 @@ def test_the_search_brackets_the_closed_form_mass_margin_and_resumes(tmp_path):
     want = M0 * (1 + LIMIT * 16.0 / G)
     args = [sys.executable, str(ROOT / "experiments" / "fly.py"), "-m", "hydra/sweeper=bisect", "hydra/launcher=basic",
             "controller=geometric", "trajectory=hover", "wind=none", "plant.aero=false", f"controller.model.m={M0}",
-            "sim.duration=4", "sim.transient=3", "sim.backend=eager", "sim.log_every=0", "figures=false",
+            "sim.duration=4", "sim.transient=3", "sim.backend=compiled", "sim.log_every=0", "figures=false",
             "hydra.sweeper.key=vehicle.m", f"hydra.sweeper.low={M0}", "hydra.sweeper.high=6.0",
             "hydra.sweeper.iterations=8", "hydra.sweeper.seeds=1", "hydra.sweeper.metric=max_ex",
             f"hydra.sweeper.limit={LIMIT}", f"hydra.sweep.dir={tmp_path / 'sweep'}"]  # fmt: skip
