@@ -23,6 +23,11 @@ QUIET = [
     "sensors.fix.heading_sigma=0",
 ]  # fmt: skip
 HOVER = ["trajectory=hover", "wind=none", "sim.transient=0"]
+#: the indoor preset with a delay of 1.5 periods (a whole one from the queue, half of one inside the
+#: period: the plant stepped twice, 1 ms each): on the compiled backend, the batched EKF artifact that
+#: the bias test and the native-loop test share (its build is ~4 min on the 2-core box; a dropout
+#: probability is a value, not structure)
+EKF_BATCH = ["sensing=indoor", "sim.dt_internal=0.001", "sim.compute_delay=0.003"]
 
 
 def _run(*overrides: str):
@@ -125,9 +130,10 @@ def test_the_ekf_is_consistent_over_seeds():
 @pytest.mark.slow
 def test_the_ekf_learns_the_gyro_bias_and_the_vertical_accelerometer_bias():
     # the true biases are the IMU's noise stream, redrawn from the same seed (an independent path:
-    # quadnn.sensors.suite.Suite outside the loop); turn-on biases of 0.5 deg/s and 20 mg, per vehicle
+    # quadnn.sensors.suite.Suite outside the loop); turn-on biases of 0.5 deg/s and 20 mg, per vehicle.
+    # Indoors with 3 ms of compute delay, compiled (EKF_BATCH: 20 s of 4 vehicles eager took ~2 min)
     seeds = (0, 1, 2, 3)
-    run = _run(*HOVER, "sim.duration=20", "sensing=indoor")
+    run = _run(*HOVER, "sim.duration=20", *EKF_BATCH, "sim.backend=compiled")
     ts = _fly(run, seeds).timeseries
     suite = run.sensing.start(list(seeds)).suite
     noise = suite.window(0, int(20 * 500) + 1)[-1]  # (B, n_noise) at t = 20 s: gyro bias 0:3, accel bias 6:9
@@ -286,16 +292,16 @@ def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sens
 @pytest.mark.parametrize(
     ("sensing", "B"),
     [(("sensors=mocap", "estimator=complementary", "sim.compute_delay=0.004"), 1),
-     (("sensing=outdoor", "sim.dt_internal=0.001", "sim.compute_delay=0.003"), 3)],
+     ((*EKF_BATCH, "sensors.fix.dropout=0.2"), 3)],
 )  # fmt: skip
 def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit(sensing, B):
     # compiled backend: the C loop (noise windows staged beside the states) against the Python loop,
     # every column equal; the complementary filter on motion capture with two whole periods of delay
-    # (one vehicle), and for a batch the outdoor preset's EKF on RTK fixes (10 Hz, 100 ms, dropouts)
-    # with a delay of 1.5 periods: a whole period from the queue (whose delayed command, a view of it,
-    # the period returns dense: the C loop takes dense outputs only) and one that ends inside the
-    # period, the plant stepped twice, 1 ms each. (One case, not two: each batched EKF artifact
-    # compiles for ~4 min on the 2-core box.)
+    # (one vehicle), and for a batch the indoor preset's EKF on motion-capture fixes (100 Hz, 4 ms) with
+    # a fifth of them dropped and a delay of 1.5 periods: a whole period from the queue (whose delayed
+    # command, a view of it, the period returns dense: the C loop takes dense outputs only) and one that
+    # ends inside the period, the plant stepped twice, 1 ms each. (One case, not two: each batched EKF
+    # artifact compiles for ~4 min on the 2-core box; the bias test above flies this one.)
     run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", *sensing, "sim.backend=compiled")
     with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
         py = Flight(run, plant, list(range(B)), np.zeros((B, 3)), native=False).fly()
