@@ -297,11 +297,10 @@ def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sens
 def test_the_native_loop_flies_sensors_a_filter_and_a_delay_to_the_bit(sensing, B):
     # compiled backend: the C loop (noise windows staged beside the states) against the Python loop,
     # every column equal; the complementary filter on motion capture with two whole periods of delay
-    # (one vehicle), and for a batch the indoor preset's EKF on motion-capture fixes (100 Hz, 4 ms) with
-    # a fifth of them dropped and a delay of 1.5 periods: a whole period from the queue (whose delayed
-    # command, a view of it, the period returns dense: the C loop takes dense outputs only) and one that
-    # ends inside the period, the plant stepped twice, 1 ms each. (One case, not two: each batched EKF
-    # artifact compiles for ~4 min on the 2-core box; the bias test above flies this one.)
+    # (one vehicle), and for a batch EKF_BATCH (motion-capture fixes at 100 Hz, 4 ms) with a fifth of
+    # them dropped: its whole period of delay comes from the queue (whose delayed command, a view of it,
+    # the period returns dense: the C loop takes dense outputs only). One batched case, not two: each
+    # batched EKF artifact compiles for ~4 min, and the bias test above flies this one.
     run = _run("sim.duration=1", "sim.transient=0", "wind=gusty", *sensing, "sim.backend=compiled")
     with BatchPlant(B, fmu_path=run.plant.path(), params=run.plant.params) as plant:
         py = Flight(run, plant, list(range(B)), np.zeros((B, 3)), native=False).fly()
