@@ -19,9 +19,13 @@ M_TRUE, M_MODEL, G = 5.0, 4.34, 9.81
 
 
 def _run(controller: str, duration: float, *extra: str):
+    """A level hover of the heavier vehicle. On the compiled backend's C loop: each controller's
+    one-vehicle artifact is built for tests/test_compiled.py anyway (the believed mass is a value, not
+    structure), and 25 s of the adaptive hover eager took ~90 s of the suite; the backends' agreement
+    is tests/test_compiled.py's and tests/test_native_loop.py's business."""
     over = [f"controller.name={controller}", "trajectory.name=hover", "wind.speed=0", "plant.aero=false",
             f"vehicle.m={M_TRUE}", f"controller.model.m={M_MODEL}", f"sim.duration={duration}", "sim.transient=0",
-            *extra]  # fmt: skip
+            "sim.backend=compiled", *extra]  # fmt: skip
     return build(OmegaConf.merge(schema(), OmegaConf.from_dotlist(over)))
 
 
@@ -49,7 +53,7 @@ def test_the_geometric_hover_offset_under_a_mass_mismatch_is_the_closed_form():
     assert ez[-1] == pytest.approx((M_TRUE - M_MODEL) * G / (16.0 * M_MODEL), rel=1e-3)
 
 
-@pytest.mark.slow  # 25 s of flight, eager (~25 s)
+@pytest.mark.slow
 def test_the_adaptive_estimate_converges_to_the_unmodelled_weight():
     # the position network's estimate of Delta_1 along e3 tends to -(m1 - m0) g = -6.47 N (the controller's
     # model lacks that weight) and the offset of the geometric controller goes away

@@ -273,9 +273,14 @@ def test_a_sensor_registered_outside_quadnn_measures_in_the_loop(tmp_path):
 @pytest.mark.parametrize("variant", ["geometric", "geometric_integral", "adaptive_mlp", "l1"])
 def test_every_controller_flies_the_paper_scenario_with_each_sensing_preset(sensing, variant):
     # the paper's wind-rejection scenario (figure eight, 8 m/s with turbulence: experiment=paper_wind) for
-    # 10 s; the estimator's position error stays inside its bound: RMS under 3 mm indoors (motion capture
-    # at 0.5 mm) and 3 cm outdoors (RTK at 2 cm, 10 Hz, 100 ms), attitude under 0.01 rad
-    run = _run("experiment=paper_wind", f"variant={variant}", f"sensing={sensing}", "sim.duration=10",
+    # 6 s; the estimator's position error stays inside its bound: RMS under 3 mm indoors (motion capture
+    # at 0.5 mm) and 3 cm outdoors (RTK at 2 cm, 10 Hz, 100 ms), attitude under 0.01 rad. Seed 0, measured
+    # 2026-12-24 over 2-6 s (and over 2-10 s, the flight this was before: 8 x ~50 s of the suite, eager):
+    # est_rmse_x 0.00031 (0.00031) indoors and 0.0184 (0.0184) outdoors for every controller, est_rmse_R
+    # at most 0.0020 (0.0015) indoors and 0.0067 (0.0061) outdoors, rmse_ex at most 0.18 (0.15). A bound
+    # for this seed, not for every one: over seeds 0-11 outdoors (geometric) est_rmse_R is 0.0102 +- 0.0026
+    # in 2-6 s and 0.0085 +- 0.0022 in 2-10 s (max 0.0145 and 0.0130; seed 0 the lowest at 10 s)
+    run = _run("experiment=paper_wind", f"variant={variant}", f"sensing={sensing}", "sim.duration=6",
                "sim.transient=2")  # fmt: skip
     res = _fly(run)
     s = res.summary.iloc[0]
