@@ -13,11 +13,13 @@ EXTRAS ?= test,optuna
 
 .PHONY: paper test test-fast test-ray setup fmu bench bench-vs sweep docs clean
 
+# pip -qq: errors only (-q still prints setuptools' notice on editable installs, a BuildBackendWarning
+# "Editable installation" that is information, not a deprecation, and warnings of the machine's pip config)
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[$(EXTRAS)]'
+	$(PY) -m pip install -qq --upgrade pip
+	$(PY) -m pip install -qq -c constraints.txt -e '.[$(EXTRAS)]'
 	touch $@
 
 setup: $(VENV)/.installed-$(EXTRAS)
@@ -48,8 +50,8 @@ test-fast: setup
 # the [ray] extra needs cloudpickle < 3 (hydra-ray-launcher 1.2.2), so it has its own pins and venv
 .venv-ray/.installed: pyproject.toml constraints-ray.txt
 	test -x .venv-ray/bin/python || $(PYTHON) -m venv .venv-ray
-	.venv-ray/bin/python -m pip install --quiet --upgrade pip
-	.venv-ray/bin/python -m pip install --quiet -c constraints-ray.txt -e '.[ray,test]'
+	.venv-ray/bin/python -m pip install -qq --upgrade pip
+	.venv-ray/bin/python -m pip install -qq -c constraints-ray.txt -e '.[ray,test]'
 	touch $@
 
 test-ray: .venv-ray/.installed

@@ -16,6 +16,7 @@ AOTInductor build (:mod:`quadnn.compiled.aot`); both run exactly this function.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -189,8 +190,11 @@ class ControlStep:
 
     ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(columns)))`` advances the state by
     one period (from a batch-last artifact both are transposed views of ``(4, B)`` and
-    ``(C, B)`` buffers, not contiguous). ``backend="compiled"`` loads (first builds, about a minute) the AOTInductor
-    artifact (for one vehicle a static-shape one); the reference jets may be unbatched (``(5, 3)``, ``(3, 3)``). From
+    ``(C, B)`` buffers, not contiguous). ``backend="compiled"`` loads (first builds, about a
+    minute) the AOTInductor artifact (for one vehicle a static-shape one, whose outputs the next
+    call of any step on it overwrites, as :meth:`quadnn.plant.Plant.step` reuses its output:
+    clone what you keep; the carried state stays each step's own); the reference jets may be
+    unbatched (``(5, 3)``, ``(3, 3)``). From
     :data:`BATCH_LAST_MIN` vehicles the artifact is batch-last and a batch of more than
     :data:`CHUNK` runs as :func:`chunk_slices`, one call and one batch-last state per chunk.
     """
@@ -232,6 +236,10 @@ class ControlStep:
             # flat leaves, the vehicle slices of the chunks, and each chunk's state leaves
             self.param_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
+            # whether this step's carried state is safe from the artifact's next run: a static one
+            # returns its outputs in per-thread buffers (aot.FlatRunner.static), where the state of
+            # the step that ran it last lives; another step takes them over with _hold
+            self._holding = not self.fn.static
             # the state as the artifact takes it, kept from step to step: per chunk of vehicles
             # (one chunk of all of them batch-first), its flat leaves, the batched ones
             # (*r, len(chunk)) in a batch-last artifact (quadnn.compiled.batchlast)
@@ -240,6 +248,18 @@ class ControlStep:
             self.chunk_states = [
                 [to_last(t[s]) if b else t for t, b in zip(leaves, self._state_last, strict=True)] for s in self.slices
             ]
+
+    def _hold(self) -> None:
+        """Make this step the holder of the static artifact's output buffers: the previous holder's
+        carried state, which lives there, is first copied into its own memory (two one-vehicle
+        flights of the same structure stepped in turn would otherwise carry each other's state)."""
+        prev = self.fn.holder() if self.fn.holder is not None else None
+        if isinstance(prev, ControlStep) and prev is not self:
+            for chunk in prev.chunk_states:
+                chunk[:] = [t.clone() for t in chunk]
+            prev._holding = False
+        self.fn.holder = weakref.ref(self)
+        self._holding = True
 
     def _compiled(self, controller: Controller) -> aot.FlatRunner:
         # one vehicle gets a static-shape artifact (its intermediates on the C stack: a sixth of
@@ -316,6 +336,8 @@ class ControlStep:
         # the artifact reads dense inputs, flat: the states (plant outputs may carry diagnostics
         # after them), xd, b1d, the parameters' leaves, the state's
         y, b1d = self._views(y, b1d)
+        if not self._holding:
+            self._hold()
         if not self.fn.batch_last:  # one call on the whole batch
             omega, block, *self.chunk_states[0] = self.fn.run(
                 y.contiguous(), xd.contiguous(), b1d.contiguous(), *self.param_leaves, *self.chunk_states[0]

@@ -196,23 +196,46 @@ class YawDamped(GeometricController):
 
 def test_a_gain_added_in_one_place_reaches_both_backends():
     # eager and compiled agree for k_yaw = 0.8, and differ from k_yaw = 0 by exactly the added
-    # term: -k_yaw Omega_3 changes M_3 and hence the rotor speeds
-    seeds, traj = [0, 1], figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    # term: -k_yaw Omega_3 changes M_3 and hence the rotor speeds. One vehicle: the static build, the
+    # cheapest (a law's gains reach a static artifact as they reach a batched one: the same leaves)
+    seeds, traj = [0], figure8(center=(0, 0, -2), size=2.0, period=10.0)
     mk = lambda k, backend: _step(  # noqa: E731
         "geometric", backend, seeds, controller=YawDamped(VEH.m, VEH.J, VEH.g, GainsWithYawDamping(k_yaw=k))
     )
     e, c, zero = mk(0.8, "eager"), mk(0.8, "compiled"), mk(0.0, "compiled")
     assert c.fn is zero.fn  # one artifact: the gain is an input of the graph
     xd, b1d = traj(0.2)
-    y = _states(2, 3)
+    y = _states(1, 3)
     with torch.inference_mode():
-        (we, be), (wc, bc), (_, b0) = e(y, xd, b1d), c(y, xd, b1d), zero(y, xd, b1d)
+        we, be = e(y, xd, b1d)
+        wc, bc = (t.clone() for t in c(y, xd, b1d))  # a static artifact's outputs last until its next call
+        _, b0 = zero(y, xd, b1d)
     torch.testing.assert_close(bc, be, **TOL)
     torch.testing.assert_close(wc, we, **TOL)
     M3 = e.columns.index("M_3")
     Omega_3 = y[:, layout.OUTPUT_INDEX["Omega_3"]]
     torch.testing.assert_close(be[:, M3] - b0[:, M3], -0.8 * Omega_3, rtol=1e-12, atol=1e-12)
     assert any(n.endswith(".k_yaw") for n in tree.leaf_names(e.p))  # a named leaf, not a position
+
+
+def test_one_vehicle_steps_flown_in_turn_on_one_artifact_carry_their_own_state():
+    # one vehicle's static artifact returns its outputs in per-thread buffers that its next call
+    # overwrites (quadnn.compiled.aot.FlatRunner.static): two steps of one structure called in turn
+    # (two vehicles co-simulated one period at a time) each fly as the eager backend flies them.
+    # Before ControlStep._hold, the second step's call replaced the first one's carried weights
+    seeds, traj = ([3], [4]), figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    eager = [_step("adaptive", "eager", s) for s in seeds]
+    compiled = [_step("adaptive", "compiled", s) for s in seeds]
+    assert compiled[0].fn is compiled[1].fn and compiled[0].fn.static
+    with torch.inference_mode():
+        for k in range(3):
+            xd, b1d = traj(0.1 * k)
+            for i in (0, 1):
+                y = _states(1, 10 * i + k)
+                out_e = eager[i](y, xd, b1d)
+                _assert_period_close(compiled[i], eager[i], compiled[i](y, xd, b1d), out_e)
+    states = [tree.flatten(c.state)[0] for c in compiled]
+    assert any(not torch.equal(a, b) for a, b in zip(*states, strict=True))  # two states, not one
 
 
 def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatch):

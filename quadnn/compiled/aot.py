@@ -33,6 +33,7 @@ import platform
 import sys
 import time
 import warnings
+import weakref
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
@@ -160,6 +161,11 @@ class FlatRunner:
         self.build_seconds = 0.0
         self.sha256 = ""  # of the loaded artifact, as recorded when it was built
         self.path: Path | None = None  # the artifact (.pt2), checked against its record when loaded
+        # a static artifact returns its outputs in per-thread buffers that its next run overwrites
+        # (AOTInductor's stack-allocated outputs: no allocation per call); ``holder`` is a weak
+        # reference to the caller whose outputs (a carried state) live there now
+        self.static = False
+        self.holder: weakref.ReferenceType | None = None
 
 
 def compiled(
@@ -207,7 +213,7 @@ def compiled(
         with cache.trusted(path) as verified_path:  # the loader reads the bytes that were checked
             runner = FlatRunner(_load(verified_path), in_spec, flat.out_spec, layout["in_last"], layout["out_last"])
             runner.sha256 = verified_path.sha256  # hashed once, by the check
-        runner.path = path
+        runner.path, runner.static = path, static
     runner.build_seconds = time.perf_counter() - t0 if built else 0.0
     _LOADED[key] = runner
     return runner
