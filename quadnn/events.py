@@ -18,7 +18,6 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -37,7 +36,7 @@ class Event:
     set: dict[str, float] = field(default_factory=dict)
 
 
-def _check_value(key: str, name: str, value: Any) -> float:
+def _check_value(key: str, name: str, value: object) -> float:
     if name not in TUNABLE:
         raise ConfigError(f"{key}.{name}: not a tunable plant parameter; allowed: {sorted(TUNABLE)}")
     lo, hi, positive = TUNABLE[name]
@@ -95,7 +94,7 @@ class EventSchedule:
                           sort_keys=True)  # fmt: skip
 
 
-def schedule(events: Sequence[Any], duration: float, rate: float, initial: Mapping[str, float]) -> EventSchedule:
+def schedule(events: Sequence[object], duration: float, rate: float, initial: Mapping[str, float]) -> EventSchedule:
     """Validate ``events`` (:class:`Event` or mappings with ``t`` and ``set``) for a flight of
     ``duration`` s at ``rate`` Hz whose plant starts with the parameter values ``initial``;
     ConfigError naming ``events[i]...`` otherwise. Events are applied in time order (at the same

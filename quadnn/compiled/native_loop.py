@@ -30,7 +30,7 @@ import os
 import sys
 import zipfile
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
@@ -135,7 +135,9 @@ class WindAhead:
             self._ahead = self._ahead[n:] if n < len(self._ahead) else None
 
 
-def _open_model(lib: ctypes.CDLL, so: Path, args: list[list[torch.Tensor]], outputs: list[list[Any]]) -> int:
+def _open_model(
+    lib: ctypes.CDLL, so: Path, args: list[list[torch.Tensor]], outputs: list[list[np.ndarray | torch.Tensor]]
+) -> int:
     """The artifact ``so`` opened in C with the inputs of chunk ``c`` bound to ``args[c]``'s memory
     (sizes and strides as they are) and its output ``o`` copied to ``outputs[c][o]`` (a dense
     tensor or array of as many doubles); one checked dry run. Returns the ``qn_model`` handle."""
@@ -163,7 +165,7 @@ def _open_model(lib: ctypes.CDLL, so: Path, args: list[list[torch.Tensor]], outp
     return int(m)
 
 
-def _address(buf: Any) -> int:
+def _address(buf: np.ndarray | torch.Tensor) -> int:
     return int(buf.ctypes.data) if isinstance(buf, np.ndarray) else int(buf.data_ptr())
 
 
@@ -205,7 +207,7 @@ class NativeLoop:
         shape = (lambda r, n: (*r, n)) if last else (lambda r, n: (n, *r))
         split = f.sensing.split if f.sensing is not None else 0.0  # s; > 0: the period's two commands
         args: list[list[torch.Tensor]] = []
-        outputs: list[list[Any]] = []
+        outputs: list[list[np.ndarray | torch.Tensor]] = []
         self._state: list[list[torch.Tensor]] = []
         self._blocks: list[np.ndarray] = []
         for c, s in enumerate(self._slices):
