@@ -236,10 +236,7 @@ class ControlStep:
             # flat leaves, the vehicle slices of the chunks, and each chunk's state leaves
             self.param_leaves, _ = tree.flatten(self.p)
             self.fn = self._compiled(controller)
-            # whether this step's carried state is safe from the artifact's next run: a static one
-            # returns its outputs in per-thread buffers (aot.FlatRunner.static), where the state of
-            # the step that ran it last lives; another step takes them over with _hold
-            self._holding = not self.fn.static
+            self._holding = not self.fn.static  # whether the artifact's next run leaves our state alone (_hold)
             # the state as the artifact takes it, kept from step to step: per chunk of vehicles
             # (one chunk of all of them batch-first), its flat leaves, the batched ones
             # (*r, len(chunk)) in a batch-last artifact (quadnn.compiled.batchlast)

@@ -252,9 +252,9 @@ def test_a_law_that_cannot_be_traced_fails_with_the_way_out(tmp_path, monkeypatc
 
 def _architecture_pairs() -> list[tuple[str, str]]:
     """Every architecture but mlp (the tests above) once, two to an artifact (position, attitude):
-    each build of the adaptive period takes 1-3 min on the 2-core box, and what an architecture
-    needs does not depend on its slot. "none", which holds no state, goes in the attitude slot, as
-    the ablation uses it."""
+    each batch-last build of the adaptive period takes ~2 min on the 2-core box, and the rules an
+    architecture needs do not depend on its slot. "none", which holds no state, goes in the attitude
+    slot, as the ablation uses it."""
     order = [a for a in sorted(ARCHITECTURES) if a not in ("mlp", "none")] + ["none"]
     if len(order) % 2:
         order.insert(-1, "mlp")  # an odd count: the last one beside mlp, "none" still in the attitude slot
@@ -264,18 +264,16 @@ def _architecture_pairs() -> list[tuple[str, str]]:
 @pytest.mark.parametrize(("position", "attitude"), _architecture_pairs())
 def test_every_architecture_runs_the_same_on_both_backends(position, attitude):
     # the approximator protocol is all the period needs: another architecture's state and gains
-    # pass through both backends untouched by hand. One vehicle: the static artifact, the cheapest
-    # build (57 and 62 s, the two side by side on the 2-core box; 117 and 166 s batch-last in the
-    # suite, 2026-12-24). That every architecture's ops have batch-last rules, with the batch-first
-    # numbers, is tests/test_batchlast.py's (deep+rbf, linear+none)
+    # pass through both backends untouched by hand
     nets = NetworksParams(position={"architecture": position}, attitude={"architecture": attitude, "features": "euler"})
-    seeds, traj = [4], figure8(center=(0, 0, -2), size=2.0, period=10.0)
+    seeds, traj = range(4, 4 + BATCH_LAST_MIN), figure8(center=(0, 0, -2), size=2.0, period=10.0)
     eager, compiled = (_step("adaptive", b, seeds, networks=nets) for b in ("eager", "compiled"))
     with torch.inference_mode():
         for k in range(3):
             xd, b1d = traj(0.1 * k)
-            y = _states(1, k)
+            y = _states(BATCH_LAST_MIN, k)
             (w_e, blk_e), out_c = eager(y, xd, b1d), compiled(y, xd, b1d)
             _assert_period_close(compiled, eager, out_c, (w_e, blk_e))
+    assert compiled.fn.batch_last  # every architecture's ops have batch-last rules (quadnn.compiled.batchlast)
     assert any(c.startswith("norm_W") for c in eager.columns)  # weight norms named by the approximator
     assert float(blk_e[:, eager.columns.index("norm_W1")].max()) > 0  # it adapted
