@@ -272,15 +272,17 @@ class ControlStep:
         last = self.B >= BATCH_LAST_MIN
         structure: tuple = (controller.structure(), self.allocation, str(self._spec), last,
                             "static" if static else "dynamic")  # fmt: skip
+        plugins = controller.plugins()
         if self.sensing is not None:  # the sensors', estimator's and queue's structure and sources
             s = self.sensing
             structure += (tuple((type(x).__qualname__, x.n_noise, getattr(x, "every", 1), getattr(x, "delay", 0))
                                 for x in s.sensors), type(s.estimator).__qualname__, s.q, s.split)  # fmt: skip
+            plugins += (*(type(x) for x in s.sensors), type(s.estimator))  # a plug-in's source too
         runner = aot.compiled(
             self.module,
             (*example, self.p, state),
             (True, True, True, False, True),
-            aot.cache_key(structure, controller.plugins()),
+            aot.cache_key(structure, plugins),
             f"{controller.name} control period",
             batch_last=last,
             static=static,

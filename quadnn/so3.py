@@ -36,7 +36,7 @@ def rotvec_to_rotmat(w: Tensor) -> Tensor:
     b = torch.where(small, 0.5 - t2 / 24, (1 - torch.cos(ts)) / (ts * ts))
     K = hat(w)
     eye = torch.eye(3, dtype=w.dtype, device=w.device).expand(K.shape)
-    return eye + a[..., None, None] * K + b[..., None, None] * (K @ K)
+    return eye + a[..., None, None] * K + b[..., None, None] * matmul(K, K)  # (no GEMM: see matmul)
 
 
 def rotmat_to_rotvec(R: Tensor) -> Tensor:
@@ -92,7 +92,10 @@ def matmul(a: Tensor, b: Tensor) -> Tensor:
     The blocks here are small (3x3 rotations and jets, 4x4 allocation, the networks' 7x10 and
     11x3): a batched GEMM of a thousand such blocks costs ~100 us on the CPU against ~10 us for
     the two elementwise kernels, and the compiled backend fuses those into its own loops
-    (benchmarks/closed_loop.py). Same result as ``a @ b`` up to summation order.
+    (benchmarks/closed_loop.py). In a one-vehicle artifact a GEMM is also an extern kernel, which
+    turns off its stack allocation (quadnn.compiled.aot.STATIC_CONFIGS): two 2 x 2 products as GEMMs
+    made the complementary filter's period ~220 us a call against ~30 without (2026-12-24). No
+    control period calls ``@`` (tests/test_sensing.py checks). Same result as ``a @ b`` up to summation order.
     """
     return (a.unsqueeze(-1) * b.unsqueeze(-3)).sum(-2)
 

@@ -128,6 +128,27 @@ def test_the_module_level_import_graph_of_quadnn_has_no_cycle():
     assert graph["quadnn.config"] >= {"quadnn.params", "quadnn.plugins"}  # the walk sees real imports
 
 
+def test_every_module_the_control_period_imports_keys_its_artifact():
+    # a compiled artifact is named by the digest of aot.GRAPH_SOURCES: a module the traced period
+    # runs but the digest misses flies a stale artifact after an edit (the sensors and estimators,
+    # until 2026-12-24). The walk starts at the period and at the packages its controllers come from
+    from quadnn.compiled import aot
+
+    paths = {".".join(p.relative_to(PKG.parent).with_suffix("").parts).removesuffix(".__init__"): p for p in SOURCES}
+    todo = ["quadnn.period", *(m for m in paths if m.startswith(("quadnn.controllers", "quadnn.nn")))]
+    reached: set[str] = set()
+    while todo:
+        m = todo.pop()
+        if m not in reached:
+            reached.add(m)
+            todo.extend(_module_imports(m, paths[m], set(paths)))
+    covered = {*aot.GRAPH_SOURCES, *aot.NOT_TRACED}
+    rel = {paths[m].relative_to(PKG).as_posix() for m in reached}
+    missing = sorted(r for r in rel if r not in covered and r.split("/")[0] not in covered)
+    assert missing == []
+    assert {"period.py", "estimators/ekf.py", "sensors/imu.py", "nn/deep.py"} <= rel  # the walk sees the period
+
+
 #: the imports inside functions that are allowed, and why: each is of a module a run may never need
 LAZY_IMPORTS = {
     ("quadnn/wind/tabulated.py", "netCDF4"): "optional dependency (the [netcdf] extra)",

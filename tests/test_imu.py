@@ -11,6 +11,7 @@ import pytest
 from quadnn import layout
 from quadnn.plant import Plant
 from quadnn.sensors import ADIS16448, Imu, ImuAxis, ImuParams, allan_deviation
+from quadnn.sensors.imu import FILTER_MAX_B, _Noise
 
 
 def _gyro_series(axis: ImuAxis, rate: float, n: int, seed: int = 0) -> np.ndarray:
@@ -73,6 +74,21 @@ def test_a_vehicle_measures_the_same_in_a_batch_as_alone():
         m1 = alone.measure(*state)
         m3 = batch.measure(*(np.repeat(x, 3, axis=0) for x in state))
         assert np.array_equal(m1[0][0], m3[0][1]) and np.array_equal(m1[1][0], m3[1][1])
+
+
+@pytest.mark.parametrize("tau", [300.0, math.inf], ids=["gauss_markov", "random_walk"])
+def test_the_bias_recursion_gives_the_same_bits_by_filter_and_by_loop(tau):
+    # quadnn.sensors.imu._Noise runs b_{k+1} = phi b_k + drive_k in scipy's lfilter up to FILTER_MAX_B
+    # vehicles and as a numpy loop above: vehicle 42 alone (filter) and in a batch one over the limit
+    # (loop) must draw the same bias, bit for bit, over windows of uneven sizes (as the loops ask)
+    axis = ImuAxis(noise_density=4e-3, random_walk=6e-3, bias_correlation_time=tau, turn_on_bias_sigma=0.2)
+    seeds = [42, *range(FILTER_MAX_B)]
+    alone, batch = (_Noise(axis, 0.002, [np.random.default_rng(s) for s in ss]) for ss in ([42], seeds))
+    for n in (1, 7, 256, 3):
+        (b1, w1), (bn, wn) = alone.parts(n), batch.parts(n)
+        assert np.array_equal(b1[:, 0], bn[:, 0]) and np.array_equal(w1[:, 0], wn[:, 0])
+    assert np.array_equal(alone.bias[0], batch.bias[0])
+    assert np.abs(b1[-1, 0] - b1[0, 0]).max() > 0  # the bias moves: the check has teeth
 
 
 def test_the_specific_force_is_the_fmus_acceleration_less_gravity_in_the_body_frame(fmu_path):

@@ -8,12 +8,16 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+import torch
 from scipy import stats
+from torch.utils._python_dispatch import TorchDispatchMode
 
 from quadnn.config import build, compose_config
+from quadnn.estimators.ekf import N, apply_F, apply_H
 from quadnn.params import ConfigError
 from quadnn.plant import BatchPlant
 from quadnn.simulation import Flight
+from quadnn.so3 import hat, rotvec_to_rotmat
 
 #: noise off, every fix at the control rate without latency (the sensors' structure, no randomness)
 QUIET = [
@@ -125,6 +129,72 @@ def test_the_ekf_is_consistent_over_seeds():
         m = ts.loc[np.isclose(ts["t"], t), "nees"].mean()
         inside += lo <= m <= hi
     assert inside >= 4, (lo, hi)  # one of five may fall out at the 95 % level (P(>= 2 out) ~ 2 %)
+
+
+def test_the_ekf_covariance_by_blocks_is_the_dense_textbook_algebra():
+    # quadnn/estimators/ekf.py applies F and H by their 3x3 blocks; here both are formed densely from
+    # the module docstring's definitions (A with -R hat(s'), -R, -hat(w'), -I; bias rows scaled by phi)
+    # and the propagation F P F^T + Q and the Joseph update (I-KH) P (I-KH)^T + K R K^T computed as
+    # dense products: equal to round-off (1e-12 relative on entries of order 1: float64 sums of 15 terms)
+    g = torch.Generator().manual_seed(7)
+    B, dt = 5, torch.tensor(0.002, dtype=torch.float64)
+    r = lambda *s: torch.randn(*s, generator=g, dtype=torch.float64)  # noqa: E731
+    R, sf, w, h = rotvec_to_rotmat(r(B, 3)), r(B, 3) * 9.8, r(B, 3), torch.nn.functional.normalize(r(B, 3), dim=-1)
+    L = r(B, N, N)
+    P = L @ L.transpose(-1, -2) + torch.eye(N, dtype=torch.float64)  # symmetric positive definite
+    phi = torch.cat([torch.ones(9), torch.full((3,), 0.999), torch.full((3,), 0.99)]).double()
+    A = torch.zeros(B, N, N, dtype=torch.float64)
+    A[:, 0:3, 3:6] = torch.eye(3)
+    A[:, 3:6, 6:9], A[:, 3:6, 12:15] = -R @ hat(sf), -R
+    A[:, 6:9, 6:9], A[:, 6:9, 9:12] = -hat(w), -torch.eye(3)
+    F = (torch.eye(N, dtype=torch.float64) + A * dt) * phi[None, :, None]
+    FP = apply_F(P, R, sf, w, dt, phi)
+    torch.testing.assert_close(apply_F(FP.transpose(-1, -2), R, sf, w, dt, phi), F @ P @ F.transpose(-1, -2),
+                               rtol=1e-12, atol=1e-12)  # fmt: skip
+    H = torch.zeros(B, 9, N, dtype=torch.float64)
+    H[:, 0:3, 0:3], H[:, 3:6, 3:6], H[:, 6:9, 6:9] = torch.eye(3), torch.eye(3), hat(h)
+    torch.testing.assert_close(apply_H(P, h), H @ P, rtol=1e-12, atol=1e-12)
+    # the Joseph form by blocks, as _correct writes it, against the dense one
+    Rm = torch.rand(9, generator=g, dtype=torch.float64) + 0.1
+    HP = apply_H(P, h)
+    S = apply_H(HP.transpose(-1, -2), h) + torch.diag(Rm)
+    torch.testing.assert_close(S, H @ P @ H.transpose(-1, -2) + torch.diag(Rm), rtol=1e-12, atol=1e-12)
+    K = torch.linalg.solve(S, HP).transpose(-1, -2)
+    G = P - K @ HP
+    blocks = G - (apply_H(G.transpose(-1, -2), h).transpose(-1, -2) - K * Rm) @ K.transpose(-1, -2)
+    IKH = torch.eye(N, dtype=torch.float64) - K @ H
+    dense = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(Rm) @ K.transpose(-1, -2)
+    torch.testing.assert_close(blocks, dense, rtol=1e-12, atol=1e-12)
+    assert (F @ P @ F.transpose(-1, -2) - P).abs().max() > 1e-2  # F is not I: the check has teeth
+
+
+class _Ops(TorchDispatchMode):
+    """The aten ops run under it, by name."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.names: set[str] = set()
+
+    def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        self.names.add(func.overloadpacket.__name__)
+        return func(*args, **(kwargs or {}))
+
+
+@pytest.mark.parametrize("controller", ["geometric", "geometric_integral", "l1", "adaptive"])
+def test_no_control_period_multiplies_matrices_by_a_gemm(controller):
+    # a GEMM (mm, bmm, matmul) in a one-vehicle artifact is an extern kernel, and with one AOTInductor
+    # gives every intermediate a heap tensor instead of a stack array (quadnn.compiled.aot.STATIC_CONFIGS):
+    # the complementary filter's period cost 218 against 30 us a call for two 2x2 products (2026-12-24).
+    # Products of small blocks are quadnn.so3.matmul's broadcast and sum; two eager periods of every
+    # sensing preset and the complementary filter must run none (the ops recorded under dispatch)
+    cases = [["sensing=ideal"], ["sensing=indoor"], ["sensing=outdoor"], ["sensors=mocap", "estimator=complementary"]]
+    for case in cases:
+        run = _run("experiment=paper_scenario", "sim.duration=0.004", "sim.transient=0", f"controller={controller}",
+                   *case)  # fmt: skip
+        with _Ops() as ops:
+            _fly(run)
+        assert "linalg_cross" in ops.names  # the period ran under the recorder (the teeth)
+        assert ops.names & {"mm", "bmm", "matmul", "addmm", "baddbmm", "addbmm", "dot", "mv"} == set(), case
 
 
 @pytest.mark.slow

@@ -79,6 +79,11 @@ BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_
 #: tensors, still correct)
 STATIC_CONFIGS: dict[str, object] = {"memory_planning": False, "aot_inductor.allow_stack_allocation": True}
 
+#: the modules (files and packages, relative to the package) whose code the traced control period
+#: runs: their bytes key every artifact. tests/test_identity.py checks that every quadnn module the
+#: period imports is here or in :data:`NOT_TRACED`, so a module added to the period cannot be
+#: edited without a rebuild (before 2026-12-24 the sensors and estimators were missing: an edit
+#: of the EKF flew the old artifact)
 GRAPH_SOURCES = (
     "compiled/aot.py",
     "compiled/batchlast.py",
@@ -91,7 +96,12 @@ GRAPH_SOURCES = (
     "jet.py",
     "controllers",
     "nn",
+    "sensing.py",
+    "sensors",
+    "estimators",
 )
+#: modules the period imports whose code is not traced (the cache, config checks, registries)
+NOT_TRACED = ("__init__.py", "compiled/__init__.py", "cache.py", "locking.py", "params.py", "ranges.py", "registry.py")
 
 
 def _source_digest(objects: Sequence[object]) -> str:

@@ -10,7 +10,7 @@ and the heading vector of the last fix ``h`` (``R^T e1``, :mod:`quadnn.sensors.f
 
 Linearised at hover the roll/pitch error obeys ``d' = -k d + n_g + k n_a / g`` with ``k = k_P k_a``
 (yaw: ``k_P k_h``), so with white noise alone its stationary variance per axis is
-``sigma_g^2 / (2 k) + k sigma_a^2 / (2 g^2)`` (densities; tests/test_estimators.py holds the
+``sigma_g^2 / (2 k) + k sigma_a^2 / (2 g^2)`` (densities; tests/test_sensing.py holds the
 filter to it). The accelerometer is taken as gravity: under acceleration ``a`` the reference tilts
 by ``|a_horizontal|/g``, low-passed by ``1/k`` (the defaults, ``k`` = 0.5/s, average a
 figure-eight's accelerations; in flight the EKF is the estimator to fly).
@@ -127,7 +127,7 @@ class ComplementaryFilter:
         v = v + run * a * dt
         F = torch.stack([torch.ones_like(dt), dt, torch.zeros_like(dt), torch.ones_like(dt)]).reshape(2, 2)
         Q = p.q * torch.stack([dt**3 / 3, dt**2 / 2, dt**2 / 2, dt]).reshape(2, 2)
-        P = torch.where(run[..., None] > 0, F @ s.P @ F.T + Q, s.P)
+        P = torch.where(run[..., None] > 0, matmul(matmul(F, s.P), F.T) + Q, s.P)
         # ... and correct with a fix that arrived, against the estimate of when it was sampled
         then = delayed(s.history, torch.cat([x, v], -1))
         nu_x, nu_v = fix[:, 0:3] - then[:, :3], fix[:, 3:6] - then[:, 3:]
@@ -138,12 +138,13 @@ class ComplementaryFilter:
         S_inv = (
             torch.stack([S[:, 1, 1], -S[:, 0, 1], -S[:, 1, 0], S[:, 0, 0]], -1).reshape(-1, 2, 2) / det[:, None, None]
         )
-        K = P @ S_inv
+        K = matmul(P, S_inv)
         dx = K[:, 0, 0, None] * nu_x + K[:, 0, 1, None] * nu_v
         dv = K[:, 1, 0, None] * nu_x + K[:, 1, 1, None] * nu_v
         fresh = fix[:, 9:10]
         I_K = torch.eye(2, dtype=P.dtype) - K
-        P_new = I_K @ P @ I_K.transpose(-1, -2) + K @ torch.diag(torch.stack([p.r_x, p.r_v])) @ K.transpose(-1, -2)
+        KT = K.transpose(-1, -2)
+        P_new = matmul(matmul(I_K, P), I_K.transpose(-1, -2)) + matmul(K * torch.stack([p.r_x, p.r_v]), KT)
         P = select(fresh, P_new, P)
         x = x + fresh * (dx + p.lag * dv)
         v = v + fresh * dv

@@ -16,7 +16,14 @@ it was sampled in (kept ``L`` periods): residual ``z - [x, v, R_hat^T e1]`` with
 0, 0], [0, I, 0, 0, 0], [0, 0, hat(R_hat^T e1), 0, 0]]`` (``Exp(-dtheta) h ~ h + h x dtheta``);
 Joseph-form update; the correction is injected and moved to now as in the complementary filter
 (``dx + L dt dv``); the covariance is the current one (an approximation for ``L > 0``; without
-latency the filter is consistent, tests/test_estimators.py: NEES in the chi-square band).
+latency the filter is consistent, tests/test_sensing.py: NEES in the chi-square band).
+
+``F`` and ``H`` are applied by their 3 x 3 blocks (:func:`apply_F`, :func:`apply_H`), never formed:
+most of their blocks are zero or identity, so ``F P F^T = F (F P)^T`` costs ~800 multiplications
+instead of 6,750 as two dense products, and the Joseph form, rewritten as ``P' = G - (G H^T - K R)
+K^T`` with ``G = (I - K H) P = P - K (H P)``, two 15 x 9 x 15 products instead of seven. Same
+algebra as the dense products, equal to round-off (tests/test_sensing.py holds them to 1e-12);
+in the compiled period the dense products cost more than the rest of the period together.
 """
 
 from __future__ import annotations
@@ -132,24 +139,36 @@ class ErrorStateEkf:
         return Estimate(x, v, R, imu[:, :3] - bg, a_now, bg, ba, P), nxt
 
 
+def apply_F(X: Tensor, R: Tensor, sf: Tensor, w: Tensor, dt: Tensor, phi: Tensor) -> Tensor:
+    """``F X`` for ``X (B, 15, k)``, ``F = diag(phi) (I + A dt)`` of the module docstring by blocks
+    (``sf``, ``w``: the bias-corrected specific force and rate, ``(B, 3)``)."""
+    X0, X1, X2, X3, X4 = X.split(3, dim=1)
+    return torch.cat([
+        X0 + dt * X1,
+        X1 - dt * matmul(R, matmul(hat(sf), X2) + X4),  # A_12 = -R hat(s'), A_14 = -R
+        X2 - dt * (matmul(hat(w), X2) + X3),  # A_22 = -hat(w'), A_23 = -I
+        phi[9:12, None] * X3,
+        phi[12:15, None] * X4,
+    ], 1)  # fmt: skip
+
+
+def apply_H(X: Tensor, h_hat: Tensor) -> Tensor:
+    """``H X`` for ``X (B, 15, k)``, ``H`` of the module docstring by blocks: ``(B, 9, k)``."""
+    return torch.cat([X[:, 0:6], matmul(hat(h_hat), X[:, 6:9])], 1)
+
+
 def _propagate(
     s: EkfState, x: Tensor, v: Tensor, R: Tensor, P: Tensor, p: EkfParams
 ) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
     """The nominal state and the covariance one period on, from the last period's IMU sample (none
     in period 0: ``s.started`` is 0 there)."""
-    B, run, dt = x.shape[0], s.started, p.dt
+    run, dt = s.started, p.dt
     w, sf = s.imu[:, :3] - s.bg, s.imu[:, 3:] - s.ba
     a = matvec(R, sf)
     a = torch.cat([a[:, :2], a[:, 2:] + p.g], -1)
-    A = torch.zeros(B, N, N, dtype=x.dtype)
-    eye3 = torch.eye(3, dtype=x.dtype).expand(B, 3, 3)
-    A[:, 0:3, 3:6] = eye3
-    A[:, 3:6, 6:9] = -matmul(R, hat(sf))
-    A[:, 3:6, 12:15] = -R
-    A[:, 6:9, 6:9] = -hat(w)
-    A[:, 6:9, 9:12] = -eye3
-    F = (torch.eye(N, dtype=x.dtype) + A * dt) * p.phi[None, :, None]  # the bias rows decay by phi
-    P = torch.where(run[..., None] > 0, F @ P @ F.transpose(-1, -2) + torch.diag(p.Q), P)
+    FP = apply_F(P, R, sf, w, dt, p.phi)
+    FPFt = apply_F(FP.transpose(-1, -2), R, sf, w, dt, p.phi)  # F (F P)^T = F P F^T (P symmetric)
+    P = torch.where(run[..., None] > 0, FPFt + torch.diag(p.Q), P)
     x = x + run * (v * dt + 0.5 * a * dt * dt)
     v = v + run * a * dt
     R = matmul(R, rotvec_to_rotmat(run * w * dt))
@@ -163,21 +182,17 @@ def _correct(
 ) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
     """The update by a fix that arrived (``fix (B, 10)``, its ``fresh`` flag last), against the
     estimate of when it was sampled (``history``); also returns the injected correction ``d (B, 15)``."""
-    B = x.shape[0]
     then = delayed(history, torch.cat([x, v, R[..., 0, :]], -1))  # R_hat^T e1 is the first row of R_hat
     h_hat = then[:, 6:9]
     h = fix[:, 6:9] / torch.linalg.vector_norm(fix[:, 6:9], dim=-1, keepdim=True).clamp_min(1e-9)
     r = torch.cat([fix[:, 0:6] - then[:, 0:6], h - h_hat], -1)  # (B, 9)
-    H = torch.zeros(B, 9, N, dtype=x.dtype)
-    eye3 = torch.eye(3, dtype=x.dtype).expand(B, 3, 3)
-    H[:, 0:3, 0:3] = eye3
-    H[:, 3:6, 3:6] = eye3
-    H[:, 6:9, 6:9] = hat(h_hat)
-    HP = H @ P  # (B, 9, 15)
-    S = HP @ H.transpose(-1, -2) + torch.diag(p.Rm)
+    HP = apply_H(P, h_hat)  # (B, 9, 15)
+    S = apply_H(HP.transpose(-1, -2), h_hat) + torch.diag(p.Rm)  # H (H P)^T = H P H^T
     K = spd_solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
-    IKH = torch.eye(N, dtype=x.dtype) - K @ H
-    P_new = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(p.Rm) @ K.transpose(-1, -2)
+    # Joseph: (I - K H) P (I - K H)^T + K R K^T = G - (G H^T - K R) K^T,  G = (I - K H) P
+    G = P - matmul(K, HP)
+    GHt = apply_H(G.transpose(-1, -2), h_hat).transpose(-1, -2)  # (B, 15, 9)
+    P_new = G - matmul(GHt - K * p.Rm, K.transpose(-1, -2))
     fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
     P = select(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
     d = fresh * matvec(K, r)

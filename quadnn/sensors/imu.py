@@ -29,6 +29,7 @@ from typing import NamedTuple
 
 import numpy as np
 import torch
+from scipy.signal import lfilter
 from torch import Tensor
 
 from quadnn.ranges import check_fields, num
@@ -65,6 +66,13 @@ ADIS16448 = ImuParams(
 )
 
 
+#: up to this many vehicles the bias recursion runs in scipy's lfilter (one C loop: ~0.3 against
+#: ~4.5 us a period for one vehicle, a tenth of its compiled period), above it as a numpy loop over
+#: periods; both round ``phi b + drive`` once per product and sum, so both give the same bits
+#: (tests/test_imu.py: one vehicle alone and in a batch of 100)
+FILTER_MAX_B = 64
+
+
 class _Noise:
     """White noise plus a Gauss-Markov (or random-walk) bias plus a turn-on bias, for ``B`` vehicles.
 
@@ -89,10 +97,16 @@ class _Noise:
         Per vehicle and step six normal draws (three white, three driving the bias), so ``n`` at once
         equals ``n`` calls of one, to the bit."""
         w = np.stack([g.standard_normal((n, 6)) for g in self.rngs], axis=1)  # (n, B, 6)
-        bias = np.empty((n, len(self.rngs), 3))
-        for k in range(n):
-            bias[k] = self.bias
-            self.bias = self.phi * self.bias + self.sigma_bias * w[k, :, 3:]
+        drive = self.sigma_bias * w[..., 3:]
+        if len(self.rngs) <= FILTER_MAX_B:  # b_{k+1} = phi b_k + drive_k by scipy's lfilter: the same bits
+            nxt, _ = lfilter([1.0], [1.0, -self.phi], drive, axis=0, zi=(self.phi * self.bias)[None])
+            bias = np.concatenate([self.bias[None], nxt[:-1]])
+            self.bias = nxt[-1]
+        else:  # the recursion vectorised over vehicles (lfilter's cost grows with B: slower from ~100 on)
+            bias = np.empty((n, len(self.rngs), 3))
+            for k in range(n):
+                bias[k] = self.bias
+                self.bias = self.phi * self.bias + drive[k]
         return bias, self.sigma_white * w[..., :3]
 
     def series(self, n: int) -> np.ndarray:
