@@ -140,8 +140,9 @@ class ErrorStateEkf:
 
 
 def apply_F(X: Tensor, R: Tensor, sf: Tensor, w: Tensor, dt: Tensor, phi: Tensor) -> Tensor:
-    """``F X`` for ``X (B, 15, k)``, ``F = diag(phi) (I + A dt)`` of the module docstring by blocks
-    (``sf``, ``w``: the bias-corrected specific force and rate, ``(B, 3)``)."""
+    """``F X`` for ``X (B, 15, k)`` by blocks: ``F = I + A dt`` of the module docstring on the
+    navigation rows, ``phi`` (the bias decay, exact) on the bias rows; ``sf``, ``w``: the
+    bias-corrected specific force and rate, ``(B, 3)``."""
     X0, X1, X2, X3, X4 = X.split(3, dim=1)
     return torch.cat([
         X0 + dt * X1,
