@@ -143,7 +143,7 @@ def apply_F(X: Tensor, R: Tensor, sf: Tensor, w: Tensor, dt: Tensor, phi: Tensor
     """``F X`` for ``X (B, 15, k)`` by blocks: ``F = I + A dt`` of the module docstring on the
     navigation rows, ``phi`` (the bias decay, exact) on the bias rows; ``sf``, ``w``: the
     bias-corrected specific force and rate, ``(B, 3)``."""
-    X0, X1, X2, X3, X4 = X.split(3, dim=1)
+    X0, X1, X2, X3, X4 = (X[:, i : i + 3] for i in range(0, N, 3))  # (slices: batch-last has rules for them)
     return torch.cat([
         X0 + dt * X1,
         X1 - dt * matmul(R, matmul(hat(sf), X2) + X4),  # A_12 = -R hat(s'), A_14 = -R
