@@ -80,7 +80,7 @@ BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_
 STATIC_CONFIGS: dict[str, object] = {"memory_planning": False, "aot_inductor.allow_stack_allocation": True}
 
 #: the modules (files and packages, relative to the package) whose code the traced control period
-#: runs: their bytes key every artifact. tests/test_identity.py checks that every quadnn module the
+#: runs: their bytes key every artifact. tests/test_code_shape.py checks that every quadnn module the
 #: period imports is here or in :data:`NOT_TRACED`, so a module added to the period cannot be
 #: edited without a rebuild (before 2026-12-24 the sensors and estimators were missing: an edit
 #: of the EKF flew the old artifact)

@@ -69,7 +69,7 @@ ADIS16448 = ImuParams(
 #: up to this many vehicles the bias recursion runs in scipy's lfilter (one C loop: ~0.3 against
 #: ~4.5 us a period for one vehicle, a tenth of its compiled period), above it as a numpy loop over
 #: periods; both round ``phi b + drive`` once per product and sum, so both give the same bits
-#: (tests/test_imu.py: one vehicle alone and in a batch of 100)
+#: (tests/test_imu.py: one vehicle alone and in a batch of FILTER_MAX_B + 1)
 FILTER_MAX_B = 64
 
 
