@@ -9,6 +9,7 @@ the user cache (quadnn.cache); later runs load them.
 from __future__ import annotations
 
 import dataclasses
+import sys
 
 import pytest
 import torch
@@ -155,6 +156,29 @@ def test_cache_key_follows_the_structure_not_the_numbers():
     assert key(base) != key(dataclasses.replace(base, position=_net(activation="tanh")))
     assert key(base) != key(dataclasses.replace(base, position=_net(hidden=12)))
     assert key(base) != key(dataclasses.replace(base, attitude=_net(features="rotmat")))
+
+
+def test_a_plug_ins_whole_file_keys_the_artifact(tmp_path, monkeypatch):
+    """A plug-in outside the package is keyed by the file that defines it: an edit of a helper
+    beside its class rebuilds (``inspect.getsource`` of the class alone, the key before
+    2026-12-24, missed that edit)."""
+    import importlib.util
+
+    src = tmp_path / "my_plugin.py"
+
+    def key_of(helper_body: str) -> str:
+        src.write_text(f"def helper(x):\n    return {helper_body}\n\n\nclass Feature:\n    def f(self, x):\n"
+                       "        return helper(x)\n")  # fmt: skip
+        spec = importlib.util.spec_from_file_location("my_plugin", src)
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        monkeypatch.setitem(sys.modules, "my_plugin", mod)  # imported as a user imports it
+        spec.loader.exec_module(mod)
+        return aot.cache_key(("s",), [mod.Feature])
+
+    a, b = key_of("x + 1"), key_of("x + 2")
+    assert a != b and a == key_of("x + 1")  # the helper's edit, and back: the same key again
+    assert aot.cache_key(("s",), []) not in (a, b)
 
 
 def test_closed_loop_on_the_compiled_backend_flies_like_the_eager_one():

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import hashlib
 import inspect
 import json
@@ -104,18 +105,56 @@ GRAPH_SOURCES = (
 NOT_TRACED = ("__init__.py", "compiled/__init__.py", "cache.py", "locking.py", "params.py", "ranges.py", "registry.py")
 
 
+@functools.cache
+def _graph_files() -> tuple[Path, ...]:
+    """The files of :data:`GRAPH_SOURCES`, in a fixed order (listed once a process)."""
+    files: list[Path] = []
+    for name in GRAPH_SOURCES:
+        files += [PACKAGE / name] if name.endswith(".py") else sorted((PACKAGE / name).rglob("*.py"))
+    return tuple(files)
+
+
+#: the last digest of the GRAPH_SOURCES files and the (mtime, size) stamps it is of
+_GRAPH_DIGEST: tuple[tuple, bytes] = ((), b"")
+
+
+def _graph_digest() -> bytes:
+    """The digest of the :data:`GRAPH_SOURCES` files' bytes, hashed again only when a file's size or
+    modification time changed (a stat each: ~0.1 ms for all, against ~5 ms to read them)."""
+    global _GRAPH_DIGEST
+    stamps = tuple((st.st_mtime_ns, st.st_size) for st in (f.stat() for f in _graph_files()))
+    if _GRAPH_DIGEST[0] != stamps:
+        h = hashlib.sha256()
+        for f in _graph_files():
+            h.update(f.read_bytes())
+        _GRAPH_DIGEST = (stamps, h.digest())
+    return _GRAPH_DIGEST[1]
+
+
 def _source_digest(objects: Sequence[object]) -> str:
     """Hash of the quadnn sources a control period is traced from (:data:`GRAPH_SOURCES`) and
-    of the source of ``objects`` (the controller class, activations, features: user plug-ins
-    may live outside the package)."""
-    h = hashlib.sha256()
-    pkg = PACKAGE
-    for name in GRAPH_SOURCES:
-        files = [pkg / name] if name.endswith(".py") else sorted((pkg / name).rglob("*.py"))
-        for f in files:
-            h.update(f.read_bytes())
+    of the files that define ``objects`` (the controller class, activations, features, sensors,
+    estimators: user plug-ins may live outside the package).
+
+    A plug-in is keyed by its whole file, not by ``inspect.getsource`` of its class: a helper
+    beside the class is traced too, and ``getsource`` tokenizes the module per call (~20 ms each,
+    ~0.3 s of a sensed flight's 13 plug-ins before 2026-12-24: more than the 3-s flight's periods
+    cost in all). One defined in a file of :data:`GRAPH_SOURCES` adds nothing (hashed already);
+    one without a file (a notebook cell) adds its source or its ``repr``."""
+    h = hashlib.sha256(_graph_digest())
+    seen = set(_graph_files())
     for obj in objects:
         target = obj if inspect.isclass(obj) or inspect.isfunction(obj) else type(obj)
+        h.update(f"{getattr(target, '__module__', '')}.{getattr(target, '__qualname__', '')}".encode())
+        try:
+            path = Path(inspect.getsourcefile(target) or "").resolve()
+        except (OSError, TypeError):  # a built-in, or defined where no file is
+            path = Path()
+        if path.is_file():
+            if path not in seen:
+                seen.add(path)
+                h.update(path.read_bytes())
+            continue
         try:
             h.update(inspect.getsource(target).encode())
         except (OSError, TypeError):
