@@ -38,9 +38,9 @@ def _run(*overrides: str):
     return build(compose_config(list(overrides)))
 
 
-def _fly(run, seeds=(0,)):
+def _fly(run, seeds=(0,), native=False):
     with BatchPlant(len(seeds), fmu_path=run.plant.path(), params=run.plant.params) as plant:
-        return Flight(run, plant, list(seeds), np.zeros((len(seeds), 3)), native=False).fly()
+        return Flight(run, plant, list(seeds), np.zeros((len(seeds), 3)), native=native).fly()
 
 
 @pytest.mark.slow
@@ -201,10 +201,13 @@ def test_no_control_period_multiplies_matrices_by_a_gemm(controller):
 def test_the_ekf_learns_the_gyro_bias_and_the_vertical_accelerometer_bias():
     # the true biases are the IMU's noise stream, redrawn from the same seed (an independent path:
     # quadnn.sensors.suite.Suite outside the loop); turn-on biases of 0.5 deg/s and 20 mg, per vehicle.
-    # Indoors with 3 ms of compute delay, compiled (EKF_BATCH: 20 s of 4 vehicles eager took ~2 min)
+    # Indoors with 3 ms of compute delay, compiled (EKF_BATCH: 20 s of 4 vehicles eager took ~2 min) and
+    # on the C loop (the Python loop took ~2 min more; both fly the same bits: the native-loop test below)
     seeds = (0, 1, 2, 3)
     run = _run(*HOVER, "sim.duration=20", *EKF_BATCH, "sim.backend=compiled")
-    ts = _fly(run, seeds).timeseries
+    res = _fly(run, seeds, native=True)
+    assert res.timing.native_steps == res.timing.steps
+    ts = res.timeseries
     suite = run.sensing.start(list(seeds)).suite
     noise = suite.window(0, int(20 * 500) + 1)[-1]  # (B, n_noise) at t = 20 s: gyro bias 0:3, accel bias 6:9
     last = ts[np.isclose(ts["t"], 20.0)].sort_values("vehicle")
