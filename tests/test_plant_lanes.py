@@ -22,14 +22,21 @@ NS = len(STATE_NAMES)
 
 
 def _fly(
-    params: list[dict], fmu_path, steps: int = 40, h: float = 0.002, far: bool = False, field: bool = False
+    params: list[dict],
+    fmu_path,
+    steps: int = 40,
+    h: float = 0.002,
+    far: bool = False,
+    field: bool = False,
+    outputs: bool = False,
 ) -> float:
     """Largest relative state difference, BatchPlant (lanes) vs one Plant per vehicle, over ``steps``
     steps of random rotor speeds and wind from random tumbling states. ``far``: vehicle 5 spins at
     ~970 rad/s (rotation angles |h W / 2| ~ 0.97 rad per step) and vehicle 6 flies at 250 m/s into
     200 m/s of wind (the FMU's bound; flapping angles C_alpha u_h ~ 0.9 rad): sin and cos beyond
     the polynomial's pi/4, from libm. ``field``: random hub-wind offsets on every vehicle but 3 and 9
-    (a group mixing lanes in a field and lanes in uniform wind)."""
+    (a group mixing lanes in a field and lanes in uniform wind). ``outputs``: every output compared, the
+    derivatives and diagnostics too (the lane kernel's model evaluation after the step)."""
     rng = np.random.default_rng(7)
     x0, v0, W0 = rng.normal(size=(B, 3)), 3 * rng.normal(size=(B, 3)), 2 * rng.normal(size=(B, 3))
     if far:
@@ -40,7 +47,7 @@ def _fly(
     worst = 0.0
     with BatchPlant(B, fmu_path) as bp:
         assert bp.lanes
-        bp.diagnostics = False
+        bp.diagnostics = outputs
         for i, (p, pb) in enumerate(zip(ref, bp.plants, strict=True)):
             p.reset(params[i], x0[i], v0[i], R0[i], W0[i])
             pb.reset(params[i], x0[i], v0[i], R0[i], W0[i])
@@ -59,8 +66,14 @@ def _fly(
                 dvw[[3, 9]] = 0.0
             out = bp.step(om, vw, h, dvw)
             for i, p in enumerate(ref):
-                o = p.step(om[i], vw[i], h, None if dvw is None else dvw[i])[:NS]
-                worst = max(worst, float((np.abs(out[i, :NS] - o) / np.maximum(1.0, np.abs(o))).max()))
+                o = p.step(om[i], vw[i], h, None if dvw is None else dvw[i])
+                n = len(o) if outputs else NS
+                assert out.shape[1] == len(o)
+                assert np.array_equal(np.isnan(out[i, :n]), np.isnan(o[:n]))
+                diff = np.abs(np.nan_to_num(out[i, :n]) - np.nan_to_num(o[:n])) / np.maximum(
+                    1.0, np.abs(np.nan_to_num(o[:n]))
+                )
+                worst = max(worst, float(diff.max()))
     for p in ref:
         p.close()
     return worst
@@ -68,6 +81,15 @@ def _fly(
 
 def test_lanes_equal_the_per_instance_step(fmu_path):
     assert _fly([{}] * B, fmu_path) <= 1e-12
+
+
+def test_the_derivatives_and_diagnostics_a_batch_step_reads_are_the_per_instance_ones(fmu_path):
+    # a read of der(v), der(Omega), T, Delta1 ... after a batch step is evaluated on the lanes
+    # (qw_derivatives_lanes: a sensed flight reads the accelerations every period; before 2026-12-24
+    # each instance's read ran the model once more in scalar code), to the bit, in a wind field and
+    # beyond the sine polynomial, the padded lanes of the partial group included
+    assert _fly([{}] * B, fmu_path, outputs=True) == 0.0
+    assert _fly([{}] * B, fmu_path, steps=8, far=True, field=True, outputs=True) == 0.0
 
 
 def test_lanes_in_a_wind_field_equal_the_per_instance_step(fmu_path):

@@ -96,10 +96,11 @@ static void load_initial_state(Instance *c) {
     for (int j = 0; j < 4; j++) c->r[VR_omega_r_1 + j] = qw_motor_command(&c->p, c->r[VR_omega_1 + j]);
 }
 
-static void update_outputs(Instance *c) {
-    if (!c->dirty) return;
-    qw_diag d;
-    qw_derivatives(&c->p, c->r + VR_x_1, c->r + VR_omega_1, c->r + VR_der_x_1, &d);
+/* The diagnostics d of the model evaluation whose derivatives are already in c->r[VR_der_x_1 ..]
+ * into c's outputs (the one place that maps qw_diag to value references); c's outputs are then
+ * current. */
+static void store_outputs(Instance *c, const qw_diag *dp) {
+    const qw_diag d = *dp;
     for (int j = 0; j < 4; j++) {
         c->r[VR_T_1 + j] = d.T[j];
         c->r[VR_Q_1 + j] = d.Q[j];
@@ -121,6 +122,13 @@ static void update_outputs(Instance *c) {
                 c->time);
     }
     c->dirty = 0;
+}
+
+static void update_outputs(Instance *c) {
+    if (!c->dirty) return;
+    qw_diag d;
+    qw_derivatives(&c->p, c->r + VR_x_1, c->r + VR_omega_1, c->r + VR_der_x_1, &d);
+    store_outputs(c, &d);
 }
 
 static void set_defaults(Instance *c) {
@@ -776,8 +784,11 @@ static int same_params(const qw_params *a, const qw_params *b) {
 }
 
 /* Steps the k <= QW_LANES instances g[] (same parameters, n internal steps each) with the lane
- * kernel and writes each one's status into status[idx[]]. */
-static void step_group(Instance **g, const size_t *idx, int k, long n, double t, double h, int *status) {
+ * kernel and writes each one's status into status[idx[]]; with outputs set, also evaluates the model
+ * at the new states on the lanes (the derivatives and diagnostics a read asks for: update_outputs's
+ * values, bit for bit, without its scalar call per instance). */
+static void step_group(Instance **g, const size_t *idx, int k, long n, double t, double h, int *status,
+                       int outputs) {
     double st[QW_NX][QW_LANES], in[QW_NU][QW_LANES];
     for (int l = 0; l < QW_LANES; l++) { /* unused lanes repeat the first vehicle */
         const Instance *c = g[l < k ? l : 0];
@@ -786,10 +797,17 @@ static void step_group(Instance **g, const size_t *idx, int k, long n, double t,
     }
     const double sub = h / (double)n;
     for (long s = 0; s < n; s++) qw_step_lanes(&g[0]->p, st, in, sub);
+    double dst[QW_NX][QW_LANES];
+    qw_diag d[QW_LANES];
+    if (outputs) qw_derivatives_lanes(&g[0]->p, st, in, dst, d);
     for (int l = 0; l < k; l++) {
         for (int i = 0; i < QW_NX; i++) g[l]->r[VR_x_1 + i] = st[i][l];
         const int e = step_end(g[l], t, h);
         if (e > status[idx[l]]) status[idx[l]] = e;
+        if (outputs && e == fmi2OK) {
+            for (int i = 0; i < QW_NX; i++) g[l]->r[VR_der_x_1 + i] = dst[i][l];
+            store_outputs(g[l], &d[l]);
+        }
     }
 }
 
@@ -836,8 +854,12 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
     int k = 0;
     long gn = 0;
     int plain = nout == 0 || (vr_out && outputs);
-    for (size_t i = 0; i < nout && plain; i++)
-        plain = vr_out[i] < QW_N_REAL && !(vr_out[i] >= VR_der_x_1 && vr_out[i] <= VR_inflow_residual);
+    int derived = 0; /* a derivative or diagnostic is read: evaluated on the lanes after the step */
+    for (size_t i = 0; i < nout && plain; i++) {
+        const int d = vr_out[i] >= VR_der_x_1 && vr_out[i] <= VR_inflow_residual;
+        derived |= d;
+        plain = vr_out[i] < QW_N_REAL && !d;
+    }
     for (size_t i = 0; i < n; i++) {
         Instance *c = (Instance *)comps[i];
         const double *u = inputs ? inputs + QW_NU * i : NULL;
@@ -862,16 +884,16 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
             continue;
         }
         if (k && (nsub != gn || !same_params(&c->p, &g[0]->p))) { /* a new group */
-            step_group(g, idx, k, gn, t, h, status);
+            step_group(g, idx, k, gn, t, h, status, derived);
             k = 0;
         }
         g[k] = c, idx[k] = i, gn = nsub;
         if (++k == QW_LANES) {
-            step_group(g, idx, k, gn, t, h, status);
+            step_group(g, idx, k, gn, t, h, status, derived);
             k = 0;
         }
     }
-    if (k) step_group(g, idx, k, gn, t, h, status);
+    if (k) step_group(g, idx, k, gn, t, h, status, derived);
     int worst = fmi2OK;
     for (size_t i = 0; i < n; i++) {
         int s = status[i];

@@ -25,3 +25,9 @@ QW_CLONES
 void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_NU][QW_LANES], double h) {
     step_lanes(p, st, in, h);
 }
+
+QW_CLONES
+void qw_derivatives_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_NU][QW_LANES],
+                          double dst[QW_NX][QW_LANES], qw_diag d[QW_LANES]) {
+    evaluate_lanes(p, st, in, dst, d);
+}

@@ -407,4 +407,33 @@ INLINE void step_lanes(const qw_params *p, lane st[QW_NX], lane in[QW_NU], doubl
     for (int j = 0; j < 4; j++) LANES st[QW_OMR + j][l] = wn[2][j][l];
 }
 
+/* The model evaluated at the state st under the inputs in, as Model Exchange and a read of the
+ * derivatives see it: dst = f(st, in) with the attitude's rate, the rotors at their speeds just
+ * after the command (qw_motor_at at t = 0), cold inflow starts (so the result is a function of st
+ * and in only), and lane l's diagnostics into d[l] (qw_derivatives on one lane; the lane kernel's
+ * qw_derivatives_lanes after a batch step, so that reading the derivatives costs no scalar call). */
+INLINE void evaluate_lanes(const qw_params *p, lane st[QW_NX], lane in[QW_NU], lane dst[QW_NX], qw_diag *d) {
+    lane om[4], guess[4];
+    diag_lanes dl;
+    for (int j = 0; j < 4; j++) LANES {
+        om[j][l] = qw_motor_at(p, st[QW_OMR + j][l], in[j][l], 0.0);
+        dst[QW_OMR + j][l] = qw_motor_rate(p, st[QW_OMR + j][l], in[j][l]);
+        guess[j][l] = NAN;
+    }
+    derivatives_lanes(p, st, in, om, dst, guess, 1, d ? &dl : NULL);
+    if (!d) return;
+    LANES {
+        for (int j = 0; j < 4; j++) {
+            d[l].T[j] = dl.T[j][l]; d[l].Q[j] = dl.Q[j][l]; d[l].CT[j] = dl.CT[j][l];
+            d[l].lambda[j] = dl.lambda[j][l]; d[l].alpha[j] = dl.alpha[j][l];
+        }
+        for (int i = 0; i < 3; i++) {
+            d[l].F[i] = dl.F[i][l]; d[l].M[i] = dl.M[i][l];
+            d[l].Delta1[i] = dl.Delta1[i][l]; d[l].Delta2[i] = dl.Delta2[i][l];
+        }
+        d[l].inflow_residual = dl.residual[l];
+        d[l].inflow_failures = (int)dl.failures[l];
+    }
+}
+
 #endif

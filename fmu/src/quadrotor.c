@@ -114,26 +114,7 @@ int qw_inflow(double c, double th, double V, double uh, double u3, double *Lambd
 
 void qw_derivatives(const qw_params *p, const double st[QW_NX], const double in[QW_NU],
                     double dst[QW_NX], qw_diag *d) {
-    lane om[4], guess[4];
-    diag_lanes dl;
-    for (int j = 0; j < 4; j++) {
-        om[j][0] = qw_motor_at(p, st[QW_OMR + j], in[j], 0.0);
-        dst[QW_OMR + j] = qw_motor_rate(p, st[QW_OMR + j], in[j]);
-        guess[j][0] = NAN; /* cold starts: the derivatives are a function of st and in only */
-    }
-    derivatives_lanes(p, LANE1(st), LANE1(in), om, LANE1(dst), guess, 1, d ? &dl : NULL);
-    if (d) {
-        for (int j = 0; j < 4; j++) {
-            d->T[j] = dl.T[j][0]; d->Q[j] = dl.Q[j][0]; d->CT[j] = dl.CT[j][0];
-            d->lambda[j] = dl.lambda[j][0]; d->alpha[j] = dl.alpha[j][0];
-        }
-        for (int i = 0; i < 3; i++) {
-            d->F[i] = dl.F[i][0]; d->M[i] = dl.M[i][0];
-            d->Delta1[i] = dl.Delta1[i][0]; d->Delta2[i] = dl.Delta2[i][0];
-        }
-        d->inflow_residual = dl.residual[0];
-        d->inflow_failures = (int)dl.failures[0];
-    }
+    evaluate_lanes(p, LANE1(st), LANE1(in), LANE1(dst), d);
 }
 
 void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], double h) {

@@ -104,6 +104,9 @@ void qw_step(const qw_params *p, double st[QW_NX], const double in[QW_NU], doubl
  * structures of arrays, st[i][l] the state i of vehicle l; bit for bit qw_step on each lane. */
 #define QW_LANES 8
 void qw_step_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_NU][QW_LANES], double h);
+/* qw_derivatives on QW_LANES vehicles at once (fmu/src/lanes.c), each lane bit for bit the scalar call */
+void qw_derivatives_lanes(const qw_params *p, double st[QW_NX][QW_LANES], double in[QW_NU][QW_LANES],
+                          double dst[QW_NX][QW_LANES], qw_diag d[QW_LANES]);
 
 /* sin x and cos x for |x| <= QW_SINCOS_POLY (pi/4) by their Taylor polynomials to x^17 and x^18
  * (truncation below 1e-19 there; rounding within 2 ulp of libm, tests/test_plant_lanes.py), in
