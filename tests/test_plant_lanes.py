@@ -69,11 +69,10 @@ def _fly(
                 o = p.step(om[i], vw[i], h, None if dvw is None else dvw[i])
                 n = len(o) if outputs else NS
                 assert out.shape[1] == len(o)
-                assert np.array_equal(np.isnan(out[i, :n]), np.isnan(o[:n]))
-                diff = np.abs(np.nan_to_num(out[i, :n]) - np.nan_to_num(o[:n])) / np.maximum(
-                    1.0, np.abs(np.nan_to_num(o[:n]))
-                )
-                worst = max(worst, float(diff.max()))
+                a, b = out[i, :n], o[:n]
+                assert np.array_equal(np.isnan(a), np.isnan(b))  # (a stopped rotor's diagnostics may be NaN)
+                a, b = np.nan_to_num(a), np.nan_to_num(b)
+                worst = max(worst, float((np.abs(a - b) / np.maximum(1.0, np.abs(b))).max()))
     for p in ref:
         p.close()
     return worst
