@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, is_dataclass
-from typing import Any
+from typing import TypeVar
 
 from quadnn.controllers.adaptive import AdaptiveController, AdaptiveOptions
 from quadnn.controllers.geometric import GeometricController, GeometricParams, geometric_control
@@ -32,13 +32,18 @@ class NoOptions:
         pass
 
 
-def register(name: str, options: type = NoOptions, replace: bool = False) -> Callable[[Any], Any]:
+#: a controller builder ``(vehicle, controller params, networks) -> controller``
+Builder = Callable[[Vehicle, ControllerParams, NetworksParams], Controller]
+_B = TypeVar("_B", bound=Builder)
+
+
+def register(name: str, options: type = NoOptions, replace: bool = False) -> Callable[[_B], _B]:
     """``@register("name", options=Dataclass)`` on a builder ``(vehicle, params, networks) -> controller``;
     a name that is taken is refused unless ``replace=True`` (:class:`quadnn.registry.Registry`)."""
 
-    def deco(builder: Any) -> Any:
+    def deco(builder: _B) -> _B:
         CONTROLLERS.add(name, builder, replace=replace)
-        builder.Options = options
+        setattr(builder, "Options", options)  # noqa: B010 (read by quadnn.config's validation)
         return builder
 
     return deco

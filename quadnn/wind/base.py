@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import inspect
-from collections.abc import Mapping, Sequence
-from typing import Any, Protocol
+from collections.abc import Callable, Mapping, Sequence
+from typing import Protocol, TypeVar
 
 import numpy as np
 
@@ -29,7 +29,7 @@ def calm(batch: int) -> WindSampler:
     """A sampler of zero wind for ``batch`` vehicles (with its window)."""
     zero = np.zeros((batch, 3))
     sample = with_window(lambda t: zero, lambda ts: np.zeros((len(ts), batch, 3)))
-    sample.calm = True  # (a sum leaves it out)
+    setattr(sample, "calm", True)  # noqa: B010 (a sum leaves it out)
     return sample
 
 
@@ -46,9 +46,13 @@ def wind_window(sampler: WindSampler, ts: np.ndarray) -> np.ndarray:
     return np.stack([sampler(float(t)) for t in ts])
 
 
-def with_window(sample: Any, window: Any) -> Any:
-    """``sample`` with its ``window`` (see :func:`wind_window`) attached."""
-    sample.window = window
+_S = TypeVar("_S", bound=Callable[..., np.ndarray])
+
+
+def with_window(sample: _S, window: Callable[[np.ndarray], np.ndarray]) -> _S:
+    """``sample`` (``t -> (batch, 3)`` m/s) with its ``window`` (``ts (n,) -> (n, batch, 3)`` m/s,
+    see :func:`wind_window`) attached."""
+    setattr(sample, "window", window)  # noqa: B010 (a function's attribute, which mypy cannot declare)
     return sample
 
 
