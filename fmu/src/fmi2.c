@@ -96,29 +96,28 @@ static void load_initial_state(Instance *c) {
     for (int j = 0; j < 4; j++) c->r[VR_omega_r_1 + j] = qw_motor_command(&c->p, c->r[VR_omega_1 + j]);
 }
 
-/* The diagnostics d of the model evaluation whose derivatives are already in c->r[VR_der_x_1 ..]
+/* The diagnostics *d of the model evaluation whose derivatives are already in c->r[VR_der_x_1 ..]
  * into c's outputs (the one place that maps qw_diag to value references); c's outputs are then
  * current. */
-static void store_outputs(Instance *c, const qw_diag *dp) {
-    const qw_diag d = *dp;
+static void store_outputs(Instance *c, const qw_diag *d) {
     for (int j = 0; j < 4; j++) {
-        c->r[VR_T_1 + j] = d.T[j];
-        c->r[VR_Q_1 + j] = d.Q[j];
-        c->r[VR_C_T_1 + j] = d.CT[j];
-        c->r[VR_lambda_1 + j] = d.lambda[j];
-        c->r[VR_alpha_1 + j] = d.alpha[j];
+        c->r[VR_T_1 + j] = d->T[j];
+        c->r[VR_Q_1 + j] = d->Q[j];
+        c->r[VR_C_T_1 + j] = d->CT[j];
+        c->r[VR_lambda_1 + j] = d->lambda[j];
+        c->r[VR_alpha_1 + j] = d->alpha[j];
     }
     for (int i = 0; i < 3; i++) {
-        c->r[VR_F_1 + i] = d.F[i];
-        c->r[VR_M_1 + i] = d.M[i];
-        c->r[VR_Delta1_1 + i] = d.Delta1[i];
-        c->r[VR_Delta2_1 + i] = d.Delta2[i];
+        c->r[VR_F_1 + i] = d->F[i];
+        c->r[VR_M_1 + i] = d->M[i];
+        c->r[VR_Delta1_1 + i] = d->Delta1[i];
+        c->r[VR_Delta2_1 + i] = d->Delta2[i];
     }
-    c->r[VR_inflow_residual] = d.inflow_residual;
-    if (d.inflow_failures) {
-        c->inflow_failures += d.inflow_failures;
+    c->r[VR_inflow_residual] = d->inflow_residual;
+    if (d->inflow_failures) {
+        c->inflow_failures += d->inflow_failures;
         log_msg(c, fmi2Warning, "logStatusWarning",
-                "inflow solve hit its iteration cap on %d rotor(s) at t=%g", d.inflow_failures,
+                "inflow solve hit its iteration cap on %d rotor(s) at t=%g", d->inflow_failures,
                 c->time);
     }
     c->dirty = 0;
@@ -853,12 +852,13 @@ int qw_batch_step(fmi2Component *comps, size_t n, const double *inputs, double t
     size_t idx[QW_LANES];
     int k = 0;
     long gn = 0;
-    int plain = nout == 0 || (vr_out && outputs);
-    int derived = 0; /* a derivative or diagnostic is read: evaluated on the lanes after the step */
-    for (size_t i = 0; i < nout && plain; i++) {
+    /* plain: every output a stored value (read_plain); derived: a derivative or diagnostic among
+     * them, evaluated on the lanes after the step (step_group) */
+    int plain = nout == 0 || (vr_out && outputs), derived = 0;
+    for (size_t i = 0; vr_out && outputs && i < nout; i++) {
         const int d = vr_out[i] >= VR_der_x_1 && vr_out[i] <= VR_inflow_residual;
         derived |= d;
-        plain = vr_out[i] < QW_N_REAL && !d;
+        plain &= vr_out[i] < QW_N_REAL && !d;
     }
     for (size_t i = 0; i < n; i++) {
         Instance *c = (Instance *)comps[i];
