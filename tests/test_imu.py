@@ -7,11 +7,12 @@ import math
 
 import numpy as np
 import pytest
+from scipy.signal import lfilter
 
 from quadnn import layout
 from quadnn.plant import Plant
 from quadnn.sensors import ADIS16448, Imu, ImuAxis, ImuParams, allan_deviation
-from quadnn.sensors.imu import FILTER_MAX_B, _Noise
+from quadnn.sensors.imu import _Noise, gauss_markov
 
 
 def _gyro_series(axis: ImuAxis, rate: float, n: int, seed: int = 0) -> np.ndarray:
@@ -77,18 +78,40 @@ def test_a_vehicle_measures_the_same_in_a_batch_as_alone():
 
 
 @pytest.mark.parametrize("tau", [300.0, math.inf], ids=["gauss_markov", "random_walk"])
-def test_the_bias_recursion_gives_the_same_bits_by_filter_and_by_loop(tau):
-    # quadnn.sensors.imu._Noise runs b_{k+1} = phi b_k + drive_k in scipy's lfilter up to FILTER_MAX_B
-    # vehicles and as a numpy loop above: vehicle 42 alone (filter) and in a batch one over the limit
-    # (loop) must draw the same bias, bit for bit, over windows of uneven sizes (as the loops ask)
+def test_a_vehicles_bias_is_the_same_bits_alone_and_in_a_batch(tau):
+    # quadnn.sensors.imu._Noise draws per vehicle and runs b_{k+1} = phi b_k + drive_k over the batch
+    # in one C loop: vehicle 42 alone and in a batch of 65 must draw the same bias, bit for bit, over
+    # windows of uneven sizes (as the loops ask)
     axis = ImuAxis(noise_density=4e-3, random_walk=6e-3, bias_correlation_time=tau, turn_on_bias_sigma=0.2)
-    seeds = [42, *range(FILTER_MAX_B)]
+    seeds = [42, *range(64)]
     alone, batch = (_Noise(axis, 0.002, [np.random.default_rng(s) for s in ss]) for ss in ([42], seeds))
     for n in (1, 7, 256, 3):
         (b1, w1), (bn, wn) = alone.parts(n), batch.parts(n)
         assert np.array_equal(b1[:, 0], bn[:, 0]) and np.array_equal(w1[:, 0], wn[:, 0])
     assert np.array_equal(alone.bias[0], batch.bias[0])
     assert np.abs(b1[-1, 0] - b1[0, 0]).max() > 0  # the bias moves: the check has teeth
+
+
+@pytest.mark.parametrize("B", [1, 3, 64, 1000])
+def test_the_c_bias_recursion_is_numpys_step_and_scipys_lfilter_to_the_bit(B):
+    # references: numpy's phi * b + d step by step (the definition), and scipy's lfilter with
+    # b = [1], a = [1, -phi], zi = phi b_0 (its direct form II transposed: y_k = d_k + phi y_{k-1},
+    # one rounding per product and sum, what the recursion replaced on 2026-12-24)
+    rng = np.random.default_rng(B)
+    phi, drive, b0 = (
+        math.exp(-0.002 / 300.0),
+        1e-4 * rng.standard_normal((257, B, 3)),
+        0.02 * rng.standard_normal((B, 3)),
+    )
+    state = b0.copy()
+    got = gauss_markov(phi, state, drive)
+    want, b = np.empty_like(drive), b0.copy()
+    for k in range(len(drive)):
+        want[k], b = b, phi * b + drive[k]
+    assert np.array_equal(got, want) and np.array_equal(state, b)
+    nxt, _ = lfilter([1.0], [1.0, -phi], drive, axis=0, zi=(phi * b0)[None])
+    assert np.array_equal(got[1:], nxt[:-1]) and np.array_equal(state, nxt[-1])
+    assert np.abs(got[-1] - got[0]).max() > 1e-4  # it moved
 
 
 def test_the_specific_force_is_the_fmus_acceleration_less_gravity_in_the_body_frame(fmu_path):

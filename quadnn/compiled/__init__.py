@@ -9,7 +9,7 @@
 - :mod:`quadnn.compiled.loop1`: ``csrc/loop1.c`` loaded, and the wind field's airframe geometry
   written there once for both loops;
 - :mod:`quadnn.compiled.clib`: the package's small C sources (``csrc/``: the loop, the frozen
-  turbulence's mode sum) compiled on first use and loaded with ctypes.
+  turbulence's mode sum, the IMU's bias recursion) compiled on first use and loaded with ctypes.
 
 The eager period is the reference; every path here is tested equal to it (to the bit, or to the
 stated round-off).

@@ -101,8 +101,10 @@ GRAPH_SOURCES = (
     "sensors",
     "estimators",
 )
-#: modules the period imports whose code is not traced (the cache, config checks, registries)
-NOT_TRACED = ("__init__.py", "compiled/__init__.py", "cache.py", "locking.py", "params.py", "ranges.py", "registry.py")
+#: modules the period imports whose code is not traced (the cache, config checks, registries, the
+#: loader of the C helpers that the sensors' noise runs outside the graph)
+NOT_TRACED = ("__init__.py", "compiled/__init__.py", "compiled/clib.py", "cache.py", "locking.py", "params.py",
+              "ranges.py", "registry.py")  # fmt: skip
 
 
 @functools.cache

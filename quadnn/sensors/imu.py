@@ -22,6 +22,8 @@ the Analog Devices ADIS16448's datasheet figures in this convention (docs/model.
 
 from __future__ import annotations
 
+import ctypes
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -29,9 +31,9 @@ from typing import NamedTuple
 
 import numpy as np
 import torch
-from scipy.signal import lfilter
 from torch import Tensor
 
+from quadnn.compiled import clib
 from quadnn.ranges import check_fields, num
 from quadnn.sensors.protocol import SENSORS, Truth, sample_periods
 from quadnn.so3 import matvec
@@ -66,11 +68,27 @@ ADIS16448 = ImuParams(
 )
 
 
-#: up to this many vehicles the bias recursion runs in scipy's lfilter (one C loop: ~0.3 against
-#: ~4.5 us a period for one vehicle, a tenth of its compiled period), above it as a numpy loop over
-#: periods; both round ``phi b + drive`` once per product and sum, so both give the same bits
-#: (tests/test_imu.py: one vehicle alone and in a batch of FILTER_MAX_B + 1)
-FILTER_MAX_B = 64
+@functools.cache
+def _recursion() -> ctypes.CDLL:
+    """``csrc/gauss_markov.c``: the bias recursion in one C loop (~0.01 us a vehicle and period)."""
+    lib = clib.load("gauss_markov", ["-O2", "-fPIC", "-shared", "-std=c99", "-ffp-contract=off"])
+    lib.qn_gauss_markov.restype = None
+    lib.qn_gauss_markov.argtypes = [ctypes.c_int64, ctypes.c_int64, ctypes.c_double, *[ctypes.c_void_p] * 3]
+    return lib
+
+
+def gauss_markov(phi: float, state: np.ndarray, drive: np.ndarray) -> np.ndarray:
+    """``b_k`` of ``b_{k+1} = phi b_k + drive_k`` for ``drive (n, ...)`` from ``b_0 = state (...)``,
+    ``(n, ...)``; ``state`` becomes ``b_n`` in place (C-contiguous float64). The same bits as numpy's
+    ``phi * b + drive`` step by step."""
+    assert state.flags.c_contiguous and state.dtype == np.float64
+    d = np.ascontiguousarray(drive, dtype=np.float64)
+    out = np.empty_like(d)
+    ptr = ctypes.c_void_p
+    _recursion().qn_gauss_markov(
+        d.shape[0], state.size, phi, ptr(d.ctypes.data), ptr(out.ctypes.data), ptr(state.ctypes.data)
+    )
+    return out
 
 
 class _Noise:
@@ -98,15 +116,7 @@ class _Noise:
         equals ``n`` calls of one, to the bit."""
         w = np.stack([g.standard_normal((n, 6)) for g in self.rngs], axis=1)  # (n, B, 6)
         drive = self.sigma_bias * w[..., 3:]
-        if len(self.rngs) <= FILTER_MAX_B:  # b_{k+1} = phi b_k + drive_k by scipy's lfilter: the same bits
-            nxt, _ = lfilter([1.0], [1.0, -self.phi], drive, axis=0, zi=(self.phi * self.bias)[None])
-            bias = np.concatenate([self.bias[None], nxt[:-1]])
-            self.bias = nxt[-1]
-        else:  # the recursion vectorised over vehicles (lfilter's cost grows with B: slower from ~100 on)
-            bias = np.empty((n, len(self.rngs), 3))
-            for k in range(n):
-                bias[k] = self.bias
-                self.bias = self.phi * self.bias + drive[k]
+        bias = gauss_markov(self.phi, self.bias, drive)
         return bias, self.sigma_white * w[..., :3]
 
     def series(self, n: int) -> np.ndarray:
