@@ -143,11 +143,17 @@ def test_a_symlinked_lock_file_does_not_truncate_its_target(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_tampered_fmu_in_the_cache_is_rebuilt_not_loaded(private_cache):
-    from quadnn.plant import default_fmu_path
+def test_a_tampered_fmu_in_the_cache_is_rebuilt_not_loaded(private_cache, fmu_path):
+    from quadnn.plant import default_fmu_path, package_fmu_target
 
-    fmu = default_fmu_path()  # built into the private cache and recorded
-    assert cache.verified(fmu)
+    # the session's FMU copied into the private cache and recorded, as a build there leaves it (one
+    # build fewer: ~17 s); default_fmu_path then takes it as it is
+    fmu = package_fmu_target(2)
+    cache.private_dir(*fmu.parent.relative_to(cache.cache_root()).parts)
+    fmu.write_bytes(fmu_path.read_bytes())
+    cache.record(fmu)
+    built = fmu.stat().st_mtime_ns
+    assert default_fmu_path() == fmu and cache.verified(fmu) and fmu.stat().st_mtime_ns == built
     fmu.write_bytes(fmu.read_bytes()[:-10] + b"0123456789")
     assert not cache.verified(fmu)
     assert default_fmu_path() == fmu and cache.verified(fmu)  # rebuilt before anything loads it

@@ -308,9 +308,10 @@ def test_editing_a_plugin_its_helper_or_a_csv_reruns_exactly_the_jobs_that_read_
 def test_a_new_cache_and_a_rebuilt_fmu_rerun_nothing(tmp_path):
     sweep = tmp_path / "sweep"
     args = ["-m", *QUICK, "sim.seed=0,1", LAUNCHER, f"hydra.sweep.dir={sweep}"]
-    _fly(*args, cwd=tmp_path, env={"QUADNN_CACHE": str(tmp_path / "cache1")})
+    _fly(*args, cwd=tmp_path)  # the session's cache (its FMU built already)
     _fly(*args, cwd=tmp_path, env={"QUADNN_CACHE": str(tmp_path / "cache2")})  # another node's cache: FMU rebuilt
     assert _ran(sweep) == []
+    assert (tmp_path / "cache2" / "fmu").is_dir()  # it was: the second run built its own FMU
 
 
 @pytest.mark.slow

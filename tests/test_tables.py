@@ -23,7 +23,14 @@ def sweeps(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("sweeps")
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     for name, ctrl in (("a", "adaptive"), ("b", "geometric")):
-        args = ["-m", "experiment=smoke", f"controller={ctrl}", "sim.seed=0,1", f"hydra.sweep.dir={root / name}"]
+        args = [
+            "-m",
+            "experiment=smoke",
+            f"controller={ctrl}",
+            "sim.seed=0,1",
+            f"hydra.sweep.dir={root / name}",
+            "hydra/launcher=basic",
+        ]  # the jobs in this process: the tables are the same, two worker start-ups fewer
         r = subprocess.run([sys.executable, str(FLY), *args], cwd=root, env=env, capture_output=True, text=True)
         assert r.returncode == 0, r.stderr[-3000:]
     return root
