@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import logging
-import os
-import shutil
 import subprocess
 import time
 import traceback
@@ -13,12 +11,12 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import pyarrow.parquet as pq
 from omegaconf import DictConfig
 
 from quadnn.columns import units as units  # (re-exported: the tables' readers import it from here)
 from quadnn.columns import write_atomic as write_atomic
 from quadnn.config import Run, build, flatten
+from quadnn.outputs import set_aside, written
 from quadnn.params import ConfigError
 from quadnn.plots import flight_figures
 from quadnn.simulation import fly
@@ -53,88 +51,6 @@ def git_revision() -> str:
         return "unknown"
 
 
-class CorruptFileError(Exception):
-    """A result file that exists but cannot be read back (truncated, not Parquet, wrong content)."""
-
-    def __init__(self, path: Path, reason: str) -> None:
-        super().__init__(f"corrupt {path}: {reason}")
-        self.path, self.reason = path, reason
-
-
-#: what a job writes into its directory; the summary, written last, lists which of these it wrote
-OUTPUTS = ("summary.parquet", "timeseries.parquet", "error.txt", "figures")
-#: where a rerun moves the outputs of the run before it (the one set before that is removed)
-PREVIOUS = ".previous"
-_PNG = b"\x89PNG\r\n\x1a\n"
-
-
-def set_aside(out_dir: Path, why: str) -> Path | None:
-    """Move every output of an earlier run of ``out_dir`` into ``out_dir/.previous/`` (replacing
-    the set that was there) with a ``why.txt``, so that the directory never mixes two runs and a
-    rerun that fails leaves the old results out of the tables but not lost; None if there was none."""
-
-    present = [out_dir / n for n in OUTPUTS if (out_dir / n).exists() or (out_dir / n).is_symlink()]
-    if not present:
-        return None
-    prev = out_dir / PREVIOUS
-    if prev.exists():
-        shutil.rmtree(prev)
-    prev.mkdir()
-    for p in present:
-        os.replace(p, prev / p.name)
-    (prev / "why.txt").write_text(f"{time.strftime('%Y-%m-%dT%H:%M:%S')} set aside: {why}\n")
-    log.info("%s: the previous outputs are set aside in %s (%s)", out_dir, prev, why)
-    return prev
-
-
-def verify_outputs(out_dir: Path, row: dict[str, Any]) -> str | None:
-    """Why the files of a job whose summary is ``row`` are not the complete set it says it wrote
-    (a missing, empty, unreadable or inconsistent file, named), or None when they are."""
-
-    outputs = row.get("outputs")
-    if outputs is None or (isinstance(outputs, float) and outputs != outputs):
-        return "the summary lists no outputs (written by an older quadnn)"
-    for name in list(outputs):
-        path = out_dir / str(name)
-        if not path.is_file() or path.is_symlink() or path.stat().st_size == 0:
-            return f"{path}: missing or empty"
-        if path.suffix == ".png" and path.read_bytes()[:8] != _PNG:
-            return f"{path}: not a PNG file"
-    if "timeseries.parquet" in list(outputs):
-        path = out_dir / "timeseries.parquet"
-        try:
-            meta = pq.ParquetFile(path).metadata
-            vehicles = pq.read_table(path, columns=["vehicle"]).column("vehicle").to_numpy()
-        except Exception as exc:
-            return f"{path}: unreadable ({type(exc).__name__}: {' '.join(str(exc).split())[:160]})"
-        if meta.num_rows != int(row.get("timeseries_rows", -1)):
-            return f"{path}: {meta.num_rows} rows, the summary says {row.get('timeseries_rows')}"
-        ids = np.unique(vehicles)
-        n = int(row.get("timeseries_vehicles", -1))
-        if len(ids) != n or (n and (ids[0] != 0 or ids[-1] != n - 1)):
-            return f"{path}: vehicles {ids[:8].tolist()}..., the summary says {n} vehicles numbered from 0"
-    return None
-
-
-def _written(out_dir: Path) -> list[str]:
-    """The outputs in ``out_dir`` (figures one by one), as the summary lists them."""
-    names = [n for n in ("timeseries.parquet", "error.txt") if (out_dir / n).is_file()]
-    fig = out_dir / "figures"
-    names += sorted(f"figures/{p.name}" for p in fig.glob("*")) if fig.is_dir() else []
-    return ["summary.parquet", *names]
-
-
-def read_summary(path: Path) -> pd.DataFrame:
-    """A job's summary (one row with a status); :class:`CorruptFileError` if it cannot be read as one."""
-    try:
-        df = pd.read_parquet(path)
-    except Exception as exc:
-        raise CorruptFileError(path, f"{type(exc).__name__}: {' '.join(str(exc).split())[:200]}") from None
-    if len(df) != 1 or "status" not in df.columns or df["status"].iloc[0] not in set(Status):
-        raise CorruptFileError(path, "not a one-row summary with a status")
-    return df
-
-
 def summary_row(
     cfg: DictConfig,
     status: Status | str,
@@ -149,7 +65,7 @@ def summary_row(
 ) -> pd.DataFrame:
     """One job's row: sweep and job ids, status, reason, metrics, timing, identity, the files the
     job wrote (``outputs``, with ``timeseries_rows`` and ``timeseries_vehicles`` taken from
-    ``metrics``: what :func:`verify_outputs` checks), and the config flattened to columns (lists as
+    ``metrics``: what :func:`quadnn.outputs.verify_outputs` checks), and the config flattened to columns (lists as
     lists; a config value that is null, e.g. ``plant.fmu`` when the package's FMU is flown, is
     left out rather than stored as an all-null column)."""
     try:
@@ -231,6 +147,6 @@ def run_flight(
         s, status, reason = {}, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500]
         (out_dir / "error.txt").write_text(traceback.format_exc())
     wall = float(s.get("wall_time", time.perf_counter() - t0))  # the flight's, one-off builds excluded
-    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity, ids, _written(out_dir))
+    row = summary_row(cfg, status, reason, s, wall, overrides, choices, identity, ids, written(out_dir))
     write_atomic(row, out_dir / "summary.parquet")  # last: a summary marks a complete job
     return row

@@ -15,7 +15,8 @@ from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.experimental.callback import Callback
 
-from quadnn.results import CorruptFileError, read_summary, verify_outputs, write_atomic
+from quadnn.columns import write_atomic
+from quadnn.outputs import CorruptFileError, read_summary, verify_outputs
 
 log = logging.getLogger("quadnn")
 

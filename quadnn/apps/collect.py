@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from quadnn.columns import write_atomic
 from quadnn.plots import rmse_vs_wind
-from quadnn.results import write_atomic
 from quadnn.sweep import aggregate, bad_jobs, collect, markdown_by_wind, status_counts, table
 
 

@@ -32,7 +32,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from quadnn import config as qconfig
-from quadnn import results, stability, sweep
+from quadnn import outputs, results, stability, sweep
 from quadnn.conf import CONF_DIR
 from quadnn.identity import job_identity
 from quadnn.params import ConfigError
@@ -98,8 +98,8 @@ def _previous(path: Path, job_id: str) -> dict | None:
     if not path.exists():
         return None
     try:
-        prev = results.read_summary(path)
-    except results.CorruptFileError as exc:
+        prev = outputs.read_summary(path)
+    except outputs.CorruptFileError as exc:
         log.warning("%s; rerunning the job", exc)
         return None
     row = prev.iloc[0].to_dict()
@@ -109,7 +109,7 @@ def _previous(path: Path, job_id: str) -> dict | None:
         return None
     if row["status"] not in (Status.OK, Status.DIVERGED):
         return None
-    bad = results.verify_outputs(path.parent, row)
+    bad = outputs.verify_outputs(path.parent, row)
     if bad is not None:
         log.warning("the outputs are not the set the summary lists (%s); rerunning the job", bad)
         return None
@@ -121,7 +121,7 @@ def _failed(cfg: DictConfig, out: Path, exc: Exception, multirun: bool, meta: di
     what = "invalid configuration" if isinstance(exc, ConfigError) else "the run could not be built"
     log.error("%s: %s", what, exc)
     out.mkdir(parents=True, exist_ok=True)
-    results.set_aside(out, f"the rerun could not be built ({type(exc).__name__})")  # out of the tables, kept
+    outputs.set_aside(out, f"the rerun could not be built ({type(exc).__name__})")  # out of the tables, kept
     row = results.summary_row(cfg, Status.FAILED, f"{type(exc).__name__}: {exc}"[:500], {}, 0.0, **meta)
     results.write_atomic(row, out / "summary.parquet")
     if not multirun:
