@@ -17,6 +17,7 @@ left out, by the markers in ``PLACEHOLDERS``.
 
 from __future__ import annotations
 
+import functools
 import re
 import shlex
 import subprocess
@@ -100,9 +101,15 @@ def test_every_documented_flight_builds_and_flies(doc, command):
 def test_every_documented_script_option_exists(doc, command):
     script = SCRIPT.match(command).group(1)
     shown = set(re.findall(r"(?<!\S)(--[a-z][a-z-]*)", command))
-    help_text = subprocess.run([sys.executable, str(ROOT / script), "--help"], capture_output=True, text=True,
-                               timeout=120, check=True).stdout  # fmt: skip
+    help_text = _help(script)
     assert shown <= set(re.findall(r"--[a-z][a-z-]*", help_text)), (doc, command, help_text)
+
+
+@functools.cache
+def _help(script: str) -> str:
+    """``python <script> --help``'s output, once per script (9 commands show 4 scripts: ~8 s each)."""
+    return subprocess.run([sys.executable, str(ROOT / script), "--help"], capture_output=True, text=True,
+                          timeout=120, check=True).stdout  # fmt: skip
 
 
 @pytest.mark.parametrize(("doc", "command"), MAKES, ids=[c for _, c in MAKES])
