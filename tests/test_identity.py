@@ -21,6 +21,7 @@ import yaml
 
 from quadnn import plugins
 from quadnn.params import ConfigError
+from quadnn.plant import package_fmu_target
 from quadnn.registry import DuplicateError, Registry
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -151,12 +152,19 @@ def test_a_csv_window_equals_its_calls():
 # ------------------------------------------------------------------ the FMU
 
 
-@pytest.mark.slow  # two FMU builds, ~13 s
-def test_two_fmu_builds_from_two_directories_are_byte_identical(tmp_path):
+@pytest.mark.slow  # one FMU build, ~17 s
+def test_two_fmu_builds_from_two_directories_are_byte_identical(tmp_path, fmu_path):
+    # a: the session's FMU, built from this checkout's fmu/ into the cache (the package's own build);
+    # b: fmu/build.py run from a copy of fmu/ elsewhere, into a file
     copy = tmp_path / "elsewhere" / "fmu"
     shutil.copytree(ROOT / "fmu", copy, ignore=shutil.ignore_patterns("__pycache__"))
     a, b = tmp_path / "a.fmu", tmp_path / "b.fmu"
-    for src, out in ((ROOT / "fmu", a), (copy, b)):
+    builds = [(copy, b)]
+    if fmu_path == package_fmu_target(2):
+        shutil.copy(fmu_path, a)
+    else:  # $QUADNN_FMU names another FMU: build this checkout's too
+        builds.append((ROOT / "fmu", a))
+    for src, out in builds:
         subprocess.run([sys.executable, str(src / "build.py"), "--force", "--out", str(out)], check=True,
                        capture_output=True)  # fmt: skip
     assert a.read_bytes() == b.read_bytes()
