@@ -62,7 +62,7 @@ def test_an_edited_config_file_reruns_every_job_it_changes(tmp_path):
     exp.write_text("# @package _global_\ndefaults:\n  - override /sim: short\nwind:\n  speed: 2.0\n")
     sweep = tmp_path / "sweep"
     args = ["-m", f"--config-dir={tmp_path / 'myconf'}", "experiment=mine", "sim.duration=0.3", "sim.transient=0.1",
-            "controller=geometric", "sim.seed=0,1", f"hydra.sweep.dir={sweep}"]  # fmt: skip
+            "controller=geometric", "sim.seed=0,1", "hydra/launcher=basic", f"hydra.sweep.dir={sweep}"]  # fmt: skip
     _fly(*args, cwd=tmp_path)
     exp.write_text(exp.read_text().replace("speed: 2.0", "speed: 5.0"))  # the user edits the YAML
     _fly(*args, cwd=tmp_path)
@@ -116,7 +116,8 @@ def test_an_optuna_rerun_with_another_sampler_seed_reports_what_it_flew(tmp_path
     pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
     sweep = tmp_path / "optuna"
     base = ["-m", "experiment=optuna_gains", "sim=short", "sim.duration=0.3", "sim.transient=0.1",
-            "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=1", f"hydra.sweep.dir={sweep}"]  # fmt: skip
+            "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=1", "hydra/launcher=basic",
+            f"hydra.sweep.dir={sweep}"]  # fmt: skip
     _fly(*base, "hydra.sweeper.sampler.seed=0", cwd=tmp_path)
     first = {o["network.position.gamma_w"] for o, _ in _jobs(sweep)}
     _fly(*base, "hydra.sweeper.sampler.seed=1", cwd=tmp_path)
