@@ -179,6 +179,7 @@ def test_optuna_sweeper_tunes_the_adaptation_gains(tmp_path):
         "sim=short",
         "hydra.sweeper.n_trials=2",
         "hydra.sweeper.n_jobs=1",
+        "hydra/launcher=basic",  # the sweeper under test; joblib's launcher has the tests above
         f"hydra.sweep.dir={sweep}",
         cwd=tmp_path,
     )
@@ -193,8 +194,9 @@ def test_optuna_sweeper_tunes_the_adaptation_gains(tmp_path):
 def test_a_job_that_cannot_be_built_is_a_failed_row_and_the_sweep_goes_on(tmp_path):
     # trajectory.params.period=0 used to raise ZeroDivisionError and end the whole sweep
     sweep = tmp_path / "sweep"
+    # (the basic launcher: the jobs in the fly.py process, where an exception would end the sweep)
     r = _run("-m", "experiment=smoke", "controller=geometric", "trajectory.params.period=10,0",
-             f"hydra.sweep.dir={sweep}", cwd=tmp_path)  # fmt: skip
+             "hydra/launcher=basic", f"hydra.sweep.dir={sweep}", cwd=tmp_path)  # fmt: skip
     assert r.returncode == 1 and "1 of 2 jobs are {'failed': 1}" in r.stderr, r.stderr[-3000:]
     res = pd.read_parquet(sweep / "results.parquet").set_index("trajectory.params.period")
     assert res.loc[10, "status"] == "ok" and res.loc[0, "status"] == "failed"
