@@ -134,7 +134,10 @@ def test_the_sine_polynomial_is_within_an_ulp_of_libm(tmp_path):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
     import build
 
-    exe = build.build_driver(tmp_path / "sincos_ulp", build.HERE / "tests" / "sincos_ulp.c")
+    # the driver with quadrotor.c only, the FMU's flags (build_driver also links lanes.c, 16 s of
+    # target clones this driver never calls: 1.3 s instead of ~17 s)
+    exe = tmp_path / "sincos_ulp"
+    build._compile(exe, [], [build.HERE / "tests" / "sincos_ulp.c", build.HERE / "src" / "quadrotor.c"], shared=False)
     out = subprocess.run([str(exe), "1000000"], capture_output=True, text=True, check=True, timeout=60).stdout
     _, s, _, c, _, beyond = out.split()
     assert float(s) <= 1.0 and float(c) <= 1.0, out

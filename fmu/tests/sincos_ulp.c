@@ -1,7 +1,8 @@
 /* The largest error of qw_sincos_poly (quadrotor.h) against libm's sin and cos, in units of the
  * last place of libm's value, over n + 1 evenly spaced points of [-pi/4, pi/4]; and whether
  * qw_sincos hands arguments beyond pi/4 (and NaN) to libm unchanged.
- * Prints "sin <ulp> cos <ulp> beyond <0|1>". Built by fmu/build.py (build_driver). */
+ * Prints "sin <ulp> cos <ulp> beyond <0|1>". Built with quadrotor.c and the FMU's flags by
+ * tests/test_plant_lanes.py (it needs no lane kernel). */
 #include "quadrotor.h"
 
 #include <math.h>
