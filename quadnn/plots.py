@@ -2,18 +2,32 @@
 
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 AX = ("1", "2", "3")
+
+
+@functools.cache
+def _pyplot() -> ModuleType:
+    """matplotlib's pyplot on the Agg backend, imported with the first figure: ~0.45 s of start-up
+    that a sweep job (``figures: false``, every experiment's default) and ``quadnn-collect
+    --help`` never pay."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def _norm(ts: pd.DataFrame, stem: str) -> np.ndarray:
@@ -32,7 +46,7 @@ def flight_figures(ts: pd.DataFrame, out: Path, title: str = "") -> list[Path]:
 def _position(ts: pd.DataFrame, out: Path, title: str) -> Path:
     """Position against the reference, and the error norms."""
     t = ts["t"]
-    fig, axs = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    fig, axs = _pyplot().subplots(3, 1, figsize=(8, 7), sharex=True)
     for i, ax in zip(AX, axs, strict=True):
         ax.plot(t, ts[f"xd_{i}"], "k--", lw=1, label="reference")
         ax.plot(t, ts[f"x_{i}"], lw=1.2, label="vehicle")
@@ -42,7 +56,7 @@ def _position(ts: pd.DataFrame, out: Path, title: str) -> Path:
     axs[-1].set_xlabel("t [s]")
     path = _save(fig, out / "position.png")
 
-    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    fig, axs = _pyplot().subplots(2, 1, figsize=(8, 5), sharex=True)
     axs[0].plot(t, _norm(ts, "ex"))
     axs[0].set_ylabel("|e_x| [m]")
     axs[1].plot(t, _norm(ts, "eR"))
@@ -56,7 +70,7 @@ def _position(ts: pd.DataFrame, out: Path, title: str) -> Path:
 def _disturbance(ts: pd.DataFrame, out: Path, title: str) -> Path:
     """True (plant) against estimated disturbances, per axis."""
     t = ts["t"]
-    fig, axs = plt.subplots(2, 3, figsize=(11, 5), sharex=True)
+    fig, axs = _pyplot().subplots(2, 3, figsize=(11, 5), sharex=True)
     for row, (stem, unit) in enumerate((("Delta1", "N"), ("Delta2", "N m"))):
         for col, i in enumerate(AX):
             ax = axs[row, col]
@@ -75,7 +89,7 @@ def _weights(ts: pd.DataFrame, out: Path, title: str) -> Path | None:
     norms = [c for c in ts.columns if c.startswith("norm_")]
     if not norms:
         return None
-    fig, ax = plt.subplots(figsize=(8, 3.5))
+    fig, ax = _pyplot().subplots(figsize=(8, 3.5))
     for c in norms:
         ax.plot(ts["t"], ts[c], label=f"||{c[5:]}||")
     ax.set_xlabel("t [s]")
@@ -86,7 +100,7 @@ def _weights(ts: pd.DataFrame, out: Path, title: str) -> Path | None:
 
 def _rotors_wind(ts: pd.DataFrame, out: Path, title: str) -> Path:
     t = ts["t"]
-    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    fig, axs = _pyplot().subplots(2, 1, figsize=(8, 5), sharex=True)
     for j in ("1", "2", "3", "4"):
         axs[0].plot(t, ts[f"omega_{j}"], lw=0.8, label=f"rotor {j}")
     axs[0].set_ylabel("omega [rad/s]")
@@ -103,7 +117,7 @@ def _rotors_wind(ts: pd.DataFrame, out: Path, title: str) -> Path:
 def comparison_figures(runs: dict[str, pd.DataFrame], out: Path, transient: float = 5.0) -> list[Path]:
     """Controllers side by side on one scenario: ground track and position-error norm."""
     out.mkdir(parents=True, exist_ok=True)
-    fig, axs = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, axs = _pyplot().subplots(1, 2, figsize=(12, 4.5))
     first = next(iter(runs.values()))
     axs[0].plot(first["xd_1"], first["xd_2"], "k--", lw=1, label="reference")
     for name, ts in runs.items():
@@ -131,7 +145,7 @@ def rmse_vs_wind(
     out.mkdir(parents=True, exist_ok=True)
     ok = results[results["status"] == "ok"]
     panels = sorted(ok[panel].unique()) if panel else [None]
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.5), squeeze=False, sharey=True)
+    fig, axes = _pyplot().subplots(1, len(panels), figsize=(6.5 * len(panels), 4.5), squeeze=False, sharey=True)
     for ax, pv in zip(axes[0], panels, strict=True):
         sub = ok if pv is None else ok[ok[panel] == pv]
         for key, grp in sub.groupby(by, sort=False):
@@ -153,6 +167,6 @@ def _save(fig: Figure, path: Path) -> Path:
     fig.tight_layout()
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
     fig.savefig(tmp, dpi=110)
-    plt.close(fig)
+    _pyplot().close(fig)
     os.replace(tmp, path)
     return path

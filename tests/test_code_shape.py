@@ -157,6 +157,10 @@ LAZY_IMPORTS = {
     ("quadnn/compiled/aot.py", "torch._inductor"): "imported only to compile",
     ("quadnn/compiled/aot.py", "torch._inductor.codegen"): "imported only to compile",
     ("quadnn/compiled/aot.py", "torch._inductor.codegen.cpp_wrapper_cpu_array_ref"): "imported only to compile",
+    # matplotlib's import takes ~0.45 s and only a run that draws needs it: every experiment's sweep
+    # jobs run with figures: false
+    ("quadnn/plots.py", "matplotlib"): "imported only to draw",
+    ("quadnn/plots.py", "matplotlib.pyplot"): "imported only to draw",
 }
 
 
