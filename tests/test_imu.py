@@ -112,6 +112,10 @@ def test_the_c_bias_recursion_is_numpys_step_and_scipys_lfilter_to_the_bit(B):
     nxt, _ = lfilter([1.0], [1.0, -phi], drive, axis=0, zi=(phi * b0)[None])
     assert np.array_equal(got[1:], nxt[:-1]) and np.array_equal(state, nxt[-1])
     assert np.abs(got[-1] - got[0]).max() > 1e-4  # it moved
+    with pytest.raises(ValueError, match="not \\(n, "):  # a drive of another batch: refused, not read past its end
+        gauss_markov(phi, state, drive[..., :2])
+    with pytest.raises(ValueError, match="C-contiguous"):  # a view would not receive the new state
+        gauss_markov(phi, np.zeros((B, 6))[:, ::2], drive)
 
 
 def test_the_specific_force_is_the_fmus_acceleration_less_gravity_in_the_body_frame(fmu_path):

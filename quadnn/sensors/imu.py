@@ -70,7 +70,8 @@ ADIS16448 = ImuParams(
 
 @functools.cache
 def _recursion() -> ctypes.CDLL:
-    """``csrc/gauss_markov.c``: the bias recursion in one C loop (~0.01 us a vehicle and period)."""
+    """``csrc/gauss_markov.c``: the bias recursion in one C loop (a window of 250 periods: ~0.006 us a
+    vehicle and period for 1,000 vehicles, ~0.08 for one, where the call's overhead dominates)."""
     lib = clib.load("gauss_markov", ["-O2", "-fPIC", "-shared", "-std=c99", "-ffp-contract=off"])
     lib.qn_gauss_markov.restype = None
     lib.qn_gauss_markov.argtypes = [ctypes.c_int64, ctypes.c_int64, ctypes.c_double, *[ctypes.c_void_p] * 3]
@@ -81,7 +82,11 @@ def gauss_markov(phi: float, state: np.ndarray, drive: np.ndarray) -> np.ndarray
     """``b_k`` of ``b_{k+1} = phi b_k + drive_k`` for ``drive (n, ...)`` from ``b_0 = state (...)``,
     ``(n, ...)``; ``state`` becomes ``b_n`` in place (C-contiguous float64). The same bits as numpy's
     ``phi * b + drive`` step by step."""
-    assert state.flags.c_contiguous and state.dtype == np.float64
+    # the C loop writes ``state`` through its pointer and reads ``drive`` as (n, state.size)
+    if not (state.flags.c_contiguous and state.dtype == np.float64):
+        raise ValueError("gauss_markov: state must be a C-contiguous float64 array (it is updated in place)")
+    if drive.shape[1:] != state.shape:
+        raise ValueError(f"gauss_markov: drive {drive.shape} is not (n, *{state.shape})")
     d = np.ascontiguousarray(drive, dtype=np.float64)
     out = np.empty_like(d)
     ptr = ctypes.c_void_p
