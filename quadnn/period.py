@@ -28,7 +28,7 @@ from quadnn.allocation import Allocate, AllocationParams, Allocator, allocate_de
 from quadnn.compiled import aot
 from quadnn.compiled.batchlast import to_last
 from quadnn.controllers.protocol import Controller
-from quadnn.estimators.common import spd_solve
+from quadnn.estimators.common import whiten
 from quadnn.estimators.protocol import Estimate
 from quadnn.params import BACKENDS
 from quadnn.sensing import Sensing
@@ -158,8 +158,9 @@ def estimate_error(est: Estimate, truth: Truth) -> list[Tensor]:
     eR = rotmat_to_rotvec(matmul(truth.R.transpose(-1, -2), est.R))  # R_hat = R Exp(eR)
     out = [ex, ev, eR, est.b_gyro, est.b_accel]
     if est.P.shape[-1] >= 9:  # the error state [dx, dv, dtheta] with R = R_hat Exp(dtheta): dtheta = -eR
-        e = torch.cat([-ex, -ev, -eR], -1)[..., None]
-        out.append((e * spd_solve(est.P[:, :9, :9], e)).sum((-1, -2))[:, None])
+        e = torch.cat([-ex, -ev, -eR], -1)[..., None]  # e^T P^-1 e = |L^-1 e|^2, P = L L^T
+        w = whiten(est.P[:, :9, :9], e)
+        out.append((w * w).sum((-1, -2))[:, None])
     return out
 
 

@@ -13,6 +13,7 @@ from scipy import stats
 from torch.utils._python_dispatch import TorchDispatchMode
 
 from quadnn.config import build, compose_config
+from quadnn.estimators.common import whiten
 from quadnn.estimators.ekf import N, apply_F, apply_H
 from quadnn.params import ConfigError
 from quadnn.plant import BatchPlant
@@ -131,11 +132,11 @@ def test_the_ekf_is_consistent_over_seeds():
     assert inside >= 4, (lo, hi)  # one of five may fall out at the 95 % level (P(>= 2 out) ~ 2 %)
 
 
-def test_the_ekf_covariance_by_blocks_is_the_dense_textbook_algebra():
+def test_the_ekf_covariance_by_blocks_is_the_dense_textbook_algebra(monkeypatch):
     # quadnn/estimators/ekf.py applies F and H by their 3x3 blocks; here both are formed densely from
     # the module docstring's definitions (A with -R hat(s'), -R, -hat(w'), -I; bias rows scaled by phi)
     # and the propagation F P F^T + Q and the Joseph update (I-KH) P (I-KH)^T + K R K^T computed as
-    # dense products: equal to round-off (1e-12 relative on entries of order 1: float64 sums of 15 terms)
+    # dense products: equal to round-off (1e-12 on entries of order 1-15: float64 sums of 15 terms)
     g = torch.Generator().manual_seed(7)
     B, dt = 5, torch.tensor(0.002, dtype=torch.float64)
     r = lambda *s: torch.randn(*s, generator=g, dtype=torch.float64)  # noqa: E731
@@ -154,17 +155,26 @@ def test_the_ekf_covariance_by_blocks_is_the_dense_textbook_algebra():
     H = torch.zeros(B, 9, N, dtype=torch.float64)
     H[:, 0:3, 0:3], H[:, 3:6, 3:6], H[:, 6:9, 6:9] = torch.eye(3), torch.eye(3), hat(h)
     torch.testing.assert_close(apply_H(P, h), H @ P, rtol=1e-12, atol=1e-12)
-    # the Joseph form by blocks, as _correct writes it, against the dense one
+    # the update as _correct writes it (S = L L^T, U = L^-1 H P, w = L^-1 r: P - U^T U and the correction
+    # U^T w), in both of whiten's paths, against the dense Joseph form and the dense gain's K r
     Rm = torch.rand(9, generator=g, dtype=torch.float64) + 0.1
     HP = apply_H(P, h)
     S = apply_H(HP.transpose(-1, -2), h) + torch.diag(Rm)
     torch.testing.assert_close(S, H @ P @ H.transpose(-1, -2) + torch.diag(Rm), rtol=1e-12, atol=1e-12)
-    K = torch.linalg.solve(S, HP).transpose(-1, -2)
-    G = P - K @ HP
-    blocks = G - (apply_H(G.transpose(-1, -2), h).transpose(-1, -2) - K * Rm) @ K.transpose(-1, -2)
+    res = r(B, 9, 1)
+    K = P @ H.transpose(-1, -2) @ torch.linalg.inv(H @ P @ H.transpose(-1, -2) + torch.diag(Rm))
     IKH = torch.eye(N, dtype=torch.float64) - K @ H
-    dense = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(Rm) @ K.transpose(-1, -2)
-    torch.testing.assert_close(blocks, dense, rtol=1e-12, atol=1e-12)
+    joseph = IKH @ P @ IKH.transpose(-1, -2) + K @ torch.diag(Rm) @ K.transpose(-1, -2)
+    b = torch.cat([HP, res], -1)
+    eager = whiten(S, b)
+    with monkeypatch.context() as m:  # the elementwise path a compiled period takes
+        m.setattr(torch.compiler, "is_compiling", lambda: True)
+        traced = whiten(S, b)
+    for Uw in (eager, traced):
+        U, w = Uw[..., :N], Uw[..., N:]
+        torch.testing.assert_close(P - U.transpose(-1, -2) @ U, joseph, rtol=1e-12, atol=1e-12)
+        torch.testing.assert_close(U.transpose(-1, -2) @ w, K @ res, rtol=1e-12, atol=1e-12)
+    torch.testing.assert_close(traced, eager, rtol=1e-13, atol=1e-13)
     assert (F @ P @ F.transpose(-1, -2) - P).abs().max() > 1e-2  # F is not I: the check has teeth
 
 

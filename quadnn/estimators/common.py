@@ -51,16 +51,10 @@ def delayed(history: Tensor, now: Tensor) -> Tensor:
     return history[:, 0] if history.shape[1] else now
 
 
-def spd_solve(A: Tensor, b: Tensor) -> Tensor:
-    """``A^-1 b`` for symmetric positive definite ``A (B, n, n)`` and ``b (B, n, k)``, by Cholesky
-    factorisation and two triangular solves written in elementwise ops: ``torch.linalg`` would put an
-    op without a C shim into the compiled graph (its native loop calls the artifact without torch's
-    proxy executor). ``n`` is small (9 here): the loops unroll when traced. Eager (not compiling),
-    ``torch.linalg.solve`` does the same in one call (equal to round-off, ~1e-16 relative)."""
-    if not torch.compiler.is_compiling():
-        return torch.linalg.solve(A, b)
+def _cholesky(A: Tensor) -> list[list[Tensor]]:
+    """The lower factor of ``A = L L^T``, element by element: ``L[i][j] (B,)`` for ``j <= i``."""
     n = A.shape[-1]
-    L: list[list[Tensor]] = [[] for _ in range(n)]  # L[i][j], j <= i: (B,)
+    L: list[list[Tensor]] = [[] for _ in range(n)]
     for j in range(n):
         d = A[:, j, j] - sum((L[j][k] * L[j][k] for k in range(j)), torch.zeros_like(A[:, 0, 0]))
         ljj = torch.sqrt(d)
@@ -70,12 +64,25 @@ def spd_solve(A: Tensor, b: Tensor) -> Tensor:
             else:
                 s = A[:, i, j] - sum((L[i][k] * L[j][k] for k in range(j)), torch.zeros_like(A[:, 0, 0]))
                 L[i].append(s / ljj)
-    y: list[Tensor] = []  # L y = b
-    for i in range(n):
+    return L
+
+
+def _forward(L: list[list[Tensor]], b: Tensor) -> list[Tensor]:
+    """``y = L^-1 b`` by forward substitution, row by row: ``y[i] (B, k)``."""
+    y: list[Tensor] = []
+    for i in range(len(L)):
         acc = b[:, i] - sum((L[i][k][:, None] * y[k] for k in range(i)), torch.zeros_like(b[:, 0]))
         y.append(acc / L[i][i][:, None])
-    x: list[Tensor] = [torch.zeros_like(b[:, 0])] * n  # L^T x = y
-    for i in reversed(range(n)):
-        acc = y[i] - sum((L[k][i][:, None] * x[k] for k in range(i + 1, n)), torch.zeros_like(b[:, 0]))
-        x[i] = acc / L[i][i][:, None]
-    return torch.stack(x, 1)
+    return y
+
+
+def whiten(A: Tensor, b: Tensor) -> Tensor:
+    """``L^-1 b`` for symmetric positive definite ``A = L L^T (B, n, n)`` (Cholesky) and ``b (B, n, k)``:
+    then ``b^T A^-1 c = (L^-1 b)^T (L^-1 c)``: the EKF's update and the NEES need only such
+    products, so no backward substitution. Traced (compiling), written in elementwise ops:
+    ``torch.linalg`` would put an op without a C shim into the compiled graph (its native loop
+    calls the artifact without torch's proxy executor); ``n`` is small (9 here), and the loops
+    unroll. Eager, ``torch.linalg.cholesky`` and ``solve_triangular`` (equal to round-off, tested)."""
+    if not torch.compiler.is_compiling():
+        return torch.linalg.solve_triangular(torch.linalg.cholesky(A), b, upper=False)
+    return torch.stack(_forward(_cholesky(A), b), 1)

@@ -14,16 +14,24 @@ from the last period's IMU sample (gyro ``w``, specific force ``s``)::
 A fix ``z = [x, v, h]`` (``h = R^T e1``) that arrives is compared with the estimate of the period
 it was sampled in (kept ``L`` periods): residual ``z - [x, v, R_hat^T e1]`` with ``H = [[I, 0, 0,
 0, 0], [0, I, 0, 0, 0], [0, 0, hat(R_hat^T e1), 0, 0]]`` (``Exp(-dtheta) h ~ h + h x dtheta``);
-Joseph-form update; the correction is injected and moved to now as in the complementary filter
-(``dx + L dt dv``); the covariance is the current one (an approximation for ``L > 0``; without
-latency the filter is consistent, tests/test_sensing.py: NEES in the chi-square band).
+the update ``P <- P - K S K^T`` with ``K = P H^T S^-1``, ``S = H P H^T + R``, computed through the
+Cholesky factor ``S = L L^T``: ``U = L^-1 H P`` and ``w = L^-1 r`` give ``K S K^T = U^T U`` and the
+correction ``K r = U^T w`` (:func:`~quadnn.estimators.common.whiten`; no gain is formed). The
+correction is injected and moved to now as in the complementary filter (``dx + L dt dv``); the
+covariance is the current one (an approximation for ``L > 0``; without latency the filter is
+consistent, tests/test_sensing.py: NEES in the chi-square band).
 
 ``F`` and ``H`` are applied by their 3 x 3 blocks (:func:`apply_F`, :func:`apply_H`), never formed:
 most of their blocks are zero or identity, so ``F P F^T = F (F P)^T`` costs ~800 multiplications
-instead of 6,750 as two dense products, and the Joseph form, rewritten as ``P' = G - (G H^T - K R)
-K^T`` with ``G = (I - K H) P = P - K (H P)``, two 15 x 9 x 15 products instead of seven. Same
-algebra as the dense products, equal to round-off (tests/test_sensing.py holds them to 1e-12);
-in the compiled period the dense products cost more than the rest of the period together.
+instead of 6,750 as two dense products. The update costs one 15 x 9 x 15 product and one forward
+substitution, where the Joseph form ``(I - K H) P (I - K H)^T + K R K^T`` cost two such products
+and a solve with a backward substitution as well (written by blocks; the 9 x 9 solve and the two
+products were ~36 % of the compiled period's samples at 1,000 vehicles, docs/speed.md). For the
+optimal gain the two forms are the same algebra; tests/test_sensing.py holds this one to the
+dense Joseph form to 1e-12. What the Joseph form adds, a covariance that stays positive for any
+gain, is not used: the gain is the optimal one, ``U^T U`` is symmetric to the bit, the covariance
+is symmetrised after each update, and noise-free fixes every period (variances of 1e-12) keep it
+positive (tests/test_sensing.py: every estimator converges to the truth with noise off).
 """
 
 from __future__ import annotations
@@ -36,7 +44,7 @@ from typing import NamedTuple
 import torch
 from torch import Tensor
 
-from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, select, spd_solve
+from quadnn.estimators.common import VAR_FLOOR, delayed, imu_and_fix, push, select, whiten
 from quadnn.estimators.protocol import ESTIMATORS, Estimate
 from quadnn.ranges import check_fields, num
 from quadnn.sensors.imu import ImuAxis
@@ -189,14 +197,13 @@ def _correct(
     r = torch.cat([fix[:, 0:6] - then[:, 0:6], h - h_hat], -1)  # (B, 9)
     HP = apply_H(P, h_hat)  # (B, 9, 15)
     S = apply_H(HP.transpose(-1, -2), h_hat) + torch.diag(p.Rm)  # H (H P)^T = H P H^T
-    K = spd_solve(S, HP).transpose(-1, -2)  # (B, 15, 9): P H^T S^-1 (P and S symmetric)
-    # Joseph: (I - K H) P (I - K H)^T + K R K^T = G - (G H^T - K R) K^T,  G = (I - K H) P
-    G = P - matmul(K, HP)
-    GHt = apply_H(G.transpose(-1, -2), h_hat).transpose(-1, -2)  # (B, 15, 9)
-    P_new = G - matmul(GHt - K * p.Rm, K.transpose(-1, -2))
+    # S = L L^T: U = L^-1 H P, w = L^-1 r; then K r = P H^T S^-1 r = U^T w and K H P = U^T U
+    Uw = whiten(S, torch.cat([HP, r[..., None]], -1))  # (B, 9, 16)
+    U = Uw[..., :N]
+    P_new = P - matmul(U.transpose(-1, -2), U)  # P - K S K^T, symmetric where P is
     fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
     P = select(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
-    d = fresh * matvec(K, r)
+    d = fresh * matvec(U.transpose(-1, -2), Uw[..., N])
     x = x + d[:, 0:3] + p.lag * d[:, 3:6]
     v = v + d[:, 3:6]
     R = matmul(R, rotvec_to_rotmat(d[:, 6:9]))

@@ -6,7 +6,7 @@ flies on. It runs inside the control period (pure batched torch, no Python branc
 so it compiles with the controller, and the native loop (quadnn.compiled.native_loop) calls that artifact
 through AOTInductor's C interface, which has no proxy executor: an op without a C shim (the
 ``torch.linalg`` solvers) must be written in elementwise ops, as
-:func:`quadnn.estimators.common.spd_solve` is. It may read the true state ``truth`` only to start, in the
+:func:`quadnn.estimators.common.whiten` is. It may read the true state ``truth`` only to start, in the
 first period (as after alignment on the ground: a filter that starts on the truth, biases from
 zero); the ``truth`` estimator is the one exception, and needs no sensor.
 """
