@@ -13,13 +13,20 @@ EXTRAS ?= test,optuna
 
 .PHONY: paper test test-fast test-ray setup fmu bench bench-vs sweep docs clean
 
+# --no-compile, then compileall -j 0: pip byte-compiles what it installs on one core (43 of the
+# install's 70 s on the 2-core machine, 2026-12-25); compileall on every core takes 32 s. The .pyc
+# files are written here, not left to the first import: under PYTHONDONTWRITEBYTECODE (set on this
+# project's machines) an import never writes them, and every process would compile torch again
+# (~3 s). `|| true`: like pip, a file that does not compile is skipped (torch ships a
+# Python-3.12-only test module), not an install failure
 # pip -qq: errors only (-q still prints setuptools' notice on editable installs, a BuildBackendWarning
 # "Editable installation" that is information, not a deprecation, and warnings of the machine's pip config)
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -qq --upgrade pip
-	$(PY) -m pip install -qq -c constraints.txt -e '.[$(EXTRAS)]'
+	$(PY) -m pip install -qq --no-compile -c constraints.txt -e '.[$(EXTRAS)]'
+	$(PY) -m compileall -qq -j 0 $$($(PY) -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
 	touch $@
 
 setup: $(VENV)/.installed-$(EXTRAS)
