@@ -13,12 +13,14 @@ EXTRAS ?= test,optuna
 
 .PHONY: paper test test-fast test-ray setup fmu bench bench-vs sweep docs clean
 
-# --no-compile, then compileall -j 0: pip byte-compiles what it installs on one core (43 of the
-# install's 70 s on the 2-core machine, 2026-12-25); compileall on every core takes 32 s. The .pyc
-# files are written here, not left to the first import: under PYTHONDONTWRITEBYTECODE (set on this
-# project's machines) an import never writes them, and every process would compile torch again
-# (~3 s). `|| true`: like pip, a file that does not compile is skipped (torch ships a
-# Python-3.12-only test module), not an install failure
+# $(call pyc,VENV): byte-compile VENV's site-packages on every core, after pip install --no-compile.
+# pip byte-compiles what it installs on one core (43 of the install's 70 s on the 2-core machine,
+# 2026-12-25); compileall -j 0 takes 32 s. The .pyc files are written here, not left to the first
+# import: under PYTHONDONTWRITEBYTECODE (set on this project's machines) an import never writes
+# them, and every process would compile torch again (~3 s). `|| true`: like pip, a file that does
+# not compile is skipped (torch ships a Python-3.12-only test module), not an install failure
+pyc = $(1)/bin/python -m compileall -qq -j 0 $$($(1)/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
+
 # pip -qq: errors only (-q still prints setuptools' notice on editable installs, a BuildBackendWarning
 # "Editable installation" that is information, not a deprecation, and warnings of the machine's pip config)
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
@@ -26,7 +28,7 @@ $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -qq --upgrade pip
 	$(PY) -m pip install -qq --no-compile -c constraints.txt -e '.[$(EXTRAS)]'
-	$(PY) -m compileall -qq -j 0 $$($(PY) -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
+	$(call pyc,$(VENV))
 	touch $@
 
 setup: $(VENV)/.installed-$(EXTRAS)
@@ -58,7 +60,8 @@ test-fast: setup
 .venv-ray/.installed: pyproject.toml constraints-ray.txt
 	test -x .venv-ray/bin/python || $(PYTHON) -m venv .venv-ray
 	.venv-ray/bin/python -m pip install -qq --upgrade pip
-	.venv-ray/bin/python -m pip install -qq -c constraints-ray.txt -e '.[ray,test]'
+	.venv-ray/bin/python -m pip install -qq --no-compile -c constraints-ray.txt -e '.[ray,test]'
+	$(call pyc,.venv-ray)
 	touch $@
 
 test-ray: .venv-ray/.installed
