@@ -13,22 +13,26 @@ EXTRAS ?= test,optuna
 
 .PHONY: paper test test-fast test-ray setup fmu bench bench-vs sweep docs clean
 
-# $(call pyc,VENV): byte-compile VENV's site-packages on every core, after pip install --no-compile.
-# pip byte-compiles what it installs on one core (43 of the install's 70 s on the 2-core machine,
-# 2026-12-25); compileall -j 0 takes 32 s. The .pyc files are written here, not left to the first
-# import: under PYTHONDONTWRITEBYTECODE (set on this project's machines) an import never writes
-# them, and every process would compile torch again (~3 s). `|| true`: like pip, a file that does
-# not compile is skipped (torch ships a Python-3.12-only test module), not an install failure
-pyc = $(1)/bin/python -m compileall -qq -j 0 $$($(1)/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
+# $(call install,VENV,CONSTRAINTS,SPEC): pip into VENV, pinned by CONSTRAINTS, then its site-packages
+# byte-compiled on every core. pip byte-compiles what it installs on one core (43 of the install's
+# 70 s on the 2-core machine, 2026-12-25); compileall -j 0 takes 32 s. The .pyc files are written
+# here, not left to the first import: under PYTHONDONTWRITEBYTECODE (set on this project's
+# machines) an import never writes them, and every process would compile torch again (~3 s).
+# `|| true`: like pip, a file that does not compile is skipped (torch ships a Python-3.12-only
+# test module), not an install failure. pip -qq: errors only (-q still prints setuptools' notice
+# on editable installs, a BuildBackendWarning "Editable installation" that is information, not a
+# deprecation, and warnings of the machine's pip config)
+comma := ,
+define install
+$(1)/bin/python -m pip install -qq --upgrade pip
+$(1)/bin/python -m pip install -qq --no-compile -c $(2) -e '$(3)'
+$(1)/bin/python -m compileall -qq -j 0 $$($(1)/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
+endef
 
-# pip -qq: errors only (-q still prints setuptools' notice on editable installs, a BuildBackendWarning
-# "Editable installation" that is information, not a deprecation, and warnings of the machine's pip config)
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
 	$(PYTHON) -c 'import sys; assert (3, 11) <= sys.version_info[:2] < (3, 14), "quadnn needs Python 3.11-3.13"'
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -qq --upgrade pip
-	$(PY) -m pip install -qq --no-compile -c constraints.txt -e '.[$(EXTRAS)]'
-	$(call pyc,$(VENV))
+	$(call install,$(VENV),constraints.txt,.[$(EXTRAS)])
 	touch $@
 
 setup: $(VENV)/.installed-$(EXTRAS)
@@ -59,9 +63,7 @@ test-fast: setup
 # the [ray] extra needs cloudpickle < 3 (hydra-ray-launcher 1.2.2), so it has its own pins and venv
 .venv-ray/.installed: pyproject.toml constraints-ray.txt
 	test -x .venv-ray/bin/python || $(PYTHON) -m venv .venv-ray
-	.venv-ray/bin/python -m pip install -qq --upgrade pip
-	.venv-ray/bin/python -m pip install -qq --no-compile -c constraints-ray.txt -e '.[ray,test]'
-	$(call pyc,.venv-ray)
+	$(call install,.venv-ray,constraints-ray.txt,.[ray$(comma)test])
 	touch $@
 
 test-ray: .venv-ray/.installed
