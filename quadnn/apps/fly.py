@@ -71,7 +71,7 @@ def main(cfg: DictConfig) -> float:
     t0 = time.perf_counter()
     row = results.run_flight(cfg, out, progress=not multirun, run=run, identity=ident, **meta)
     r = row.iloc[0]
-    log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job if multirun else "",
+    log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job,
              time.perf_counter() - t0, r["status"], f" ({r['reason']})" if r["reason"] else "", r["rmse_ex"],
              r["max_ex"])  # fmt: skip
     if not multirun:
