@@ -9,12 +9,14 @@ logged) and ``--batches`` vehicles (no time series), each under ``sensing=ideal`
 so that drift falls on all alike; medians of
 ``--repeat`` rounds and the ratio to ideal (min, median, max). docs/speed.md quotes it.
 
-    python benchmarks/sensing.py --parts [--repeat 3] [--batches 1000]
+    python benchmarks/sensing.py --parts [--repeat 3] [--batches 1000] [--chunks 512,256]
 
 Where a sensed period's time goes: ``--batches`` vehicles, 1 s of flight, the same cases and two
 more (motion capture read by the truth estimator, with and without the delay), the flight's time
 split as ``quadnn.simulation.Timing`` splits it (controller, plant, logging; the rest of the total
 is the window's work outside the C loop: reference, wind, sensor noise, the flight's set-up).
+``--chunks``: each case with each chunk size (``quadnn.period.CHUNK``, the vehicles per artifact
+call), the sizes in turn within a round.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import statistics
 
 import torch
 
+from quadnn import period
 from quadnn.config import build, compose_config
 from quadnn.simulation import fly
 
@@ -62,22 +65,26 @@ def per_step(overrides: list[str], batch: int, duration: float) -> float:
     return parts(overrides, batch, duration)["total"]
 
 
-def parts_table(batches: list[int], repeat: int) -> None:
-    """The ``--parts`` table: medians of ``repeat`` rounds, 1 s of flight, the ratio of the totals."""
-    print("| case | vehicles | controller | plant | logging | total | / ideal (median) |")
-    print("|---|---|---|---|---|---|---|")
+def parts_table(batches: list[int], repeat: int, chunks: list[int]) -> None:
+    """The ``--parts`` table: medians of ``repeat`` rounds, 1 s of flight, the ratio of the totals
+    (to the ideal case of the same chunk size)."""
+    print("| case | vehicles | chunk | controller | plant | logging | total | / ideal (median) |")
+    print("|---|---|---|---|---|---|---|---|")
     for batch in batches:
         for over in PARTS_CASES.values():
             parts(over, batch, 0.2)  # builds (or loads) the artifacts first
-        got: dict[str, list[dict[str, float]]] = {n: [] for n in PARTS_CASES}
+        got: dict[tuple[str, int], list[dict[str, float]]] = {(n, c): [] for n in PARTS_CASES for c in chunks}
         for _ in range(repeat):
-            for name, over in PARTS_CASES.items():
-                got[name].append(parts(over, batch, 1.0))
-        for name, rounds in got.items():
+            for c in chunks:
+                period.CHUNK = c
+                for name, over in PARTS_CASES.items():
+                    got[name, c].append(parts(over, batch, 1.0))
+        for (name, c), rounds in got.items():
             med = {k: statistics.median(r[k] for r in rounds) for k in PARTS}
-            ratio = statistics.median(r["total"] / i["total"] for r, i in zip(rounds, got["ideal"], strict=True))
+            ideal = got["ideal", c]
+            ratio = statistics.median(r["total"] / i["total"] for r, i in zip(rounds, ideal, strict=True))
             cells = " | ".join(f"{med[k]:.2f}" for k in PARTS)
-            print(f"| {name} | {batch} | {cells} | {ratio:.2f} |", flush=True)
+            print(f"| {name} | {batch} | {c} | {cells} | {ratio:.2f} |", flush=True)
 
 
 def main() -> None:
@@ -86,10 +93,12 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=5.0, help="s of flight of the one-vehicle case")
     ap.add_argument("--batches", default="1000")
     ap.add_argument("--parts", action="store_true", help="the time split by part, and the sensors without a filter")
+    ap.add_argument("--chunks", default=str(period.CHUNK), help="--parts: vehicles per artifact call, each in turn")
     args = ap.parse_args()
     torch.set_num_threads(1)
     if args.parts:
-        parts_table([int(n) for n in args.batches.split(",") if n], args.repeat)
+        chunks = [int(c) for c in args.chunks.split(",")]
+        parts_table([int(n) for n in args.batches.split(",") if n], args.repeat, chunks)
         return
     plans = [(1, args.duration, list(CASES))]
     plans += [(int(n), 1.0, list(CASES)) for n in args.batches.split(",") if n]
