@@ -15,18 +15,21 @@ EXTRAS ?= test,optuna
 
 # $(call install,VENV,CONSTRAINTS,SPEC): pip into VENV, pinned by CONSTRAINTS, then its site-packages
 # byte-compiled on every core. pip byte-compiles what it installs on one core (43 of the install's
-# 70 s on the 2-core machine, 2026-12-25); compileall -j 0 takes 32 s. The .pyc files are written
+# 70 s on the 2-core machine, 2026-12-25); compileall -j 0 takes ~30 s. The .pyc files are written
 # here, not left to the first import: under PYTHONDONTWRITEBYTECODE (set on this project's
 # machines) an import never writes them, and every process would compile torch again (~3 s).
-# `|| true`: like pip, a file that does not compile is skipped (torch ships a Python-3.12-only
-# test module), not an install failure. pip -qq: errors only (-q still prints setuptools' notice
-# on editable installs, a BuildBackendWarning "Editable installation" that is information, not a
-# deprecation, and warnings of the machine's pip config)
+# `-x`: not the packages' own test suites (their `tests/` and `test/` folders: 3,157 of the 12,085
+# files; no quadnn process imports one (checked), and one that were imported would compile in
+# memory, not fail): 31 -> 23 s (2026-12-25, two alternating pairs). `|| true`: like pip, a file that does
+# not compile is skipped (torch ships a Python-3.12-only test module), not an install failure.
+# pip -qq: errors only (-q still prints setuptools' notice on editable installs, a
+# BuildBackendWarning "Editable installation" that is information, not a deprecation, and
+# warnings of the machine's pip config)
 comma := ,
 define install
 $(1)/bin/python -m pip install -qq --upgrade pip
 $(1)/bin/python -m pip install -qq --no-compile -c $(2) -e '$(3)'
-$(1)/bin/python -m compileall -qq -j 0 $$($(1)/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
+$(1)/bin/python -m compileall -qq -j 0 -x '/tests?/' $$($(1)/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))') || true
 endef
 
 $(VENV)/.installed-$(EXTRAS): pyproject.toml constraints.txt
