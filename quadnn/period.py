@@ -191,8 +191,8 @@ class ControlStep:
 
     ``control(y, xd, b1d) -> (omega (B, 4), block (B, len(columns)))`` advances the state by
     one period (from a batch-last artifact both are transposed views of ``(4, B)`` and
-    ``(C, B)`` buffers, not contiguous). ``backend="compiled"`` loads (first builds, about a
-    minute) the AOTInductor artifact (for one vehicle a static-shape one, whose outputs the next
+    ``(C, B)`` buffers, not contiguous). ``backend="compiled"`` loads (first builds: 20 s to a
+    few minutes) the AOTInductor artifact (for one vehicle a static-shape one, whose outputs the next
     call of any step on it overwrites, as :meth:`quadnn.plant.Plant.step` reuses its output:
     clone what you keep; the carried state stays each step's own); the reference jets may be
     unbatched (``(5, 3)``, ``(3, 3)``). From

@@ -343,7 +343,8 @@ def _compile(
     batch-last (``None``: batch-first). ``static``: for the example's shapes only."""
     from torch._inductor import aoti_compile_and_package
 
-    print(f"quadnn: compiling the {label} for this machine (once; about a minute) -> {path}", file=sys.stderr)
+    # how long: 20-60 s for one vehicle, 1-5 min for a batch with an estimator (docs/choices.md, "The test loop")
+    print(f"quadnn: compiling the {label} for this machine (once; 20 s to a few minutes) -> {path}", file=sys.stderr)
     t0 = time.perf_counter()
     B = torch.export.Dim("batch", min=1, max=1 << 20)
     shapes = None if static else (tuple({0: B} if b else None for b in batched),)  # one spec for ``*args``
