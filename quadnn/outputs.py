@@ -33,7 +33,8 @@ class CorruptFileError(Exception):
 
 #: what a job writes into its directory; the summary, written last, lists which of these it wrote
 OUTPUTS = ("summary.parquet", "timeseries.parquet", "error.txt", "figures")
-#: where a rerun moves the outputs of the run before it (the one set before that is removed)
+#: where a rerun moves the outputs of the run before it (the one set before that is removed,
+#: unless the run before flew nothing: :func:`set_aside`)
 PREVIOUS = ".previous"
 _PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -41,12 +42,24 @@ _PNG = b"\x89PNG\r\n\x1a\n"
 def set_aside(out_dir: Path, why: str) -> Path | None:
     """Move every output of an earlier run of ``out_dir`` into ``out_dir/.previous/`` (replacing
     the set that was there) with a ``why.txt``, so that the directory never mixes two runs and a
-    rerun that fails leaves the old results out of the tables but not lost; None if there was none."""
+    rerun that fails leaves the old results out of the tables but not lost; None if there was none.
+
+    A set that holds no flight (a ``failed`` summary and no time series: a job that could not be
+    built, or whose flight raised) never replaces one that does: it is removed instead, so two
+    failed reruns in a row still leave the last flown results in ``.previous/``."""
 
     present = [out_dir / n for n in OUTPUTS if (out_dir / n).exists() or (out_dir / n).is_symlink()]
     if not present:
         return None
     prev = out_dir / PREVIOUS
+    if prev.exists() and _flown(prev) and not _flown(out_dir):
+        for p in present:
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p)
+            else:
+                p.unlink()
+        log.info("%s: the earlier failed attempt is removed; %s keeps the last flown run (%s)", out_dir, prev, why)
+        return prev
     if prev.exists():
         shutil.rmtree(prev)
     prev.mkdir()
@@ -55,6 +68,20 @@ def set_aside(out_dir: Path, why: str) -> Path | None:
     (prev / "why.txt").write_text(f"{time.strftime('%Y-%m-%dT%H:%M:%S')} set aside: {why}\n")
     log.info("%s: the previous outputs are set aside in %s (%s)", out_dir, prev, why)
     return prev
+
+
+def _flown(out_dir: Path) -> bool:
+    """Whether ``out_dir``'s outputs hold a flight: a time series, or a summary that is not a
+    readable ``failed`` row (an unreadable one counts as flown: it is kept, not judged)."""
+    if (out_dir / "timeseries.parquet").exists():
+        return True
+    path = out_dir / "summary.parquet"
+    if not path.exists():
+        return False
+    try:
+        return read_summary(path)["status"].iloc[0] != Status.FAILED
+    except CorruptFileError:
+        return True
 
 
 def verify_outputs(out_dir: Path, row: dict[str, Any]) -> str | None:

@@ -351,6 +351,9 @@ def test_outputs_are_verified_as_a_set_and_a_failed_rebuild_sets_the_old_ones_as
     assert kept["job_id"] == good["job_id"] and (sweep / "2" / ".previous" / "timeseries.parquet").is_file()
     assert "could not be built" in (sweep / "2" / ".previous" / "why.txt").read_text()
     _fly("--allow-failed", *args, cwd=tmp_path)  # told to, it exits 0 all the same
+    # and that second failed rerun did not replace the flown results kept in .previous/ (quadnn.outputs.set_aside)
+    kept = pd.read_parquet(sweep / "2" / ".previous" / "summary.parquet").iloc[0]
+    assert kept["job_id"] == good["job_id"] and (sweep / "2" / ".previous" / "timeseries.parquet").is_file()
 
 
 @pytest.mark.slow  # two processes
