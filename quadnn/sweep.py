@@ -70,6 +70,9 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
 
     Jobs are kept whatever their status (ok, diverged, failed); a summary that cannot be read
     is a ``corrupt`` row with the reason; jobs of the grid that have no summary are ``missing``.
+    Where the grid is known (the basic sweeper), a job directory whose overrides are not one of
+    its jobs (left by an earlier, larger grid flown into the same directory) is not this sweep's:
+    it is left out of the table, named in a warning, and its files are left where they are.
     Writes ``results.parquet`` (atomically); safe to re-run.
     """
     sweep_dir = Path(sweep_dir)
@@ -81,8 +84,13 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
             "summary.parquet): give the directory a `quadnn-fly -m` run printed, e.g. multirun/paper_wind-1a2b3c4d"
         )
 
-    frames, seen = [], set()
+    grid = expected_jobs(sweep_dir)
+    keys = None if grid is None else {" ".join(sorted(job)) for job in grid}
+    frames, seen, stale = [], set(), []
     for path in sorted(sweep_dir.glob("*/summary.parquet"), key=lambda p: _job_key(p.parent.name)):
+        if _stale(path.parent, keys):
+            stale.append(path.parent.name)
+            continue
         try:
             df = read_summary(path)
             if df["status"].iloc[0] in ("ok", "diverged"):
@@ -96,10 +104,16 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
         seen.add(" ".join(sorted(_job_overrides(path.parent))))
     for job_dir in sorted(sweep_dir.iterdir(), key=lambda p: _job_key(p.name)):
         if job_dir.is_dir() and (job_dir / ".hydra").is_dir() and not (job_dir / "summary.parquet").exists():
+            if _stale(job_dir, keys):
+                stale.append(job_dir.name)
+                continue
             frames.append(_missing(job_dir.name, "started but wrote no summary (killed or crashed)",
                                    _job_overrides(job_dir)))  # fmt: skip
             seen.add(" ".join(sorted(_job_overrides(job_dir))))
-    grid = expected_jobs(sweep_dir)
+    if stale:
+        log.warning("%s: job directories %s are not jobs of this sweep's grid (multirun.yaml; left by an earlier "
+                    "grid in the same directory): left out of results.parquet, their files kept", sweep_dir,
+                    sorted(stale, key=_job_key))  # fmt: skip
     for job in grid or []:
         if " ".join(sorted(job)) not in seen:
             frames.append(_missing("", "never started", job))
@@ -121,6 +135,15 @@ def is_sweep(sweep_dir: Path) -> bool:
     return any(
         d.is_dir() and ((d / ".hydra").is_dir() or (d / "summary.parquet").exists()) for d in sweep_dir.iterdir()
     )
+
+
+def _stale(job_dir: Path, grid_keys: set[str] | None) -> bool:
+    """Whether the job in ``job_dir`` is not one of the grid's (``grid_keys``: each job's sorted
+    overrides joined; None: the grid is not known). A directory without recorded overrides is kept."""
+    if grid_keys is None:
+        return False
+    overrides = _job_overrides(job_dir)
+    return bool(overrides) and " ".join(sorted(overrides)) not in grid_keys
 
 
 def _missing(job: str, reason: str, overrides: list[str]) -> pd.DataFrame:

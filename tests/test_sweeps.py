@@ -54,7 +54,7 @@ def test_single_run_writes_tables_and_figures(tmp_path):
         "weights.png",
         "rotors_wind.png",
     }
-    assert "job  finished" in (out / "fly.log").read_text() or "finished" in (out / "fly.log").read_text()
+    assert f"job {out} finished in" in (out / "fly.log").read_text()  # a single run is named by its directory
 
 
 @pytest.mark.slow
@@ -209,3 +209,20 @@ def test_a_failed_single_run_exits_non_zero(tmp_path):
     r = _run("experiment=smoke", "plant.fmu=" + str(tmp_path / "missing.fmu"), f"hydra.run.dir={out}", cwd=tmp_path)
     assert r.returncode == 2 and "plant.fmu" in r.stderr + r.stdout
     assert pd.read_parquet(out / "summary.parquet").status.iloc[0] == "failed"  # the row is kept
+
+
+@pytest.mark.slow
+def test_a_smaller_grid_in_the_same_directory_collects_only_its_own_jobs(tmp_path):
+    # four seeds, then two into the same sweep directory: jobs 2 and 3 are the first grid's, and
+    # results.parquet said "collected 4 jobs" for the two-job sweep until 2026-12-25
+    sweep = tmp_path / "sweep"
+    base = ["-m", "experiment=smoke", "controller=geometric", "sim.duration=0.2", "sim.transient=0",
+            "hydra/launcher=basic", f"hydra.sweep.dir={sweep}"]  # fmt: skip
+    assert _run(*base, "sim.seed=0,1,2,3", cwd=tmp_path).returncode == 0
+    r = _run(*base, "sim.seed=0,1", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-3000:]
+    log = r.stdout + r.stderr
+    assert "collected 2 jobs" in log and "job directories ['2', '3'] are not jobs of this sweep's grid" in log
+    res = pd.read_parquet(sweep / "results.parquet")
+    assert sorted(res["sim.seed"]) == [0, 1] and (res["status"] == "ok").all()
+    assert (sweep / "3" / "summary.parquet").is_file()  # left out of the table, not deleted
