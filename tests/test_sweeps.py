@@ -11,6 +11,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from quadnn.outputs import read_summary, verify_outputs
+
 ROOT = Path(__file__).resolve().parent.parent
 FLY = ROOT / "experiments" / "fly.py"
 COLLECT = ROOT / "experiments" / "collect.py"
@@ -226,3 +228,25 @@ def test_a_smaller_grid_in_the_same_directory_collects_only_its_own_jobs(tmp_pat
     res = pd.read_parquet(sweep / "results.parquet")
     assert sorted(res["sim.seed"]) == [0, 1] and (res["status"] == "ok").all()
     assert (sweep / "3" / "summary.parquet").is_file()  # left out of the table, not deleted
+
+
+@pytest.mark.slow
+def test_two_runs_started_at_once_into_one_directory_run_in_turn(tmp_path):
+    # before the job directory's lock (2026-12-25) both flew at once: the later one's files replaced
+    # the earlier one's without setting them aside, so one run's results were lost
+    out = tmp_path / "run"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "HYDRA_FULL_ERROR": "0"}
+    cmd = [sys.executable, str(FLY), "experiment=smoke", "controller=geometric", "sim.transient=0"]
+    cmd.append(f"hydra.run.dir={out}")
+    pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, "text": True}
+    procs = [subprocess.Popen([*cmd, f"sim.duration={d}"], cwd=tmp_path, env=env, **pipes) for d in (0.4, 0.8)]
+    for p in procs:
+        _, err = p.communicate(timeout=600)
+        assert p.returncode == 0, err[-3000:]
+    flown = {}
+    for d in (out, out / ".previous"):
+        row = read_summary(d / "summary.parquet").iloc[0].to_dict()
+        assert row["status"] == "ok" and verify_outputs(d, row) is None, d  # each a complete, unmixed set
+        flown[next(o for o in row["overrides"] if o.startswith("sim.duration="))] = row["timeseries_rows"]
+    assert set(flown) == {"sim.duration=0.4", "sim.duration=0.8"}  # both kept: the later run set the other aside
+    assert flown["sim.duration=0.8"] > flown["sim.duration=0.4"]

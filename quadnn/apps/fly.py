@@ -35,11 +35,14 @@ from quadnn import config as qconfig
 from quadnn import outputs, results, stability, sweep
 from quadnn.conf import CONF_DIR
 from quadnn.identity import job_identity
+from quadnn.locking import locked
 from quadnn.params import ConfigError
 from quadnn.status import Status
 from quadnn.sweep import sweep_dir_for
 
 log = logging.getLogger("quadnn")
+#: the lock file a job holds in its directory while it decides, flies and writes
+LOCK = ".quadnn.lock"
 
 
 def main(cfg: DictConfig) -> float:
@@ -58,32 +61,35 @@ def main(cfg: DictConfig) -> float:
     ids = {"sweep": Path(str(hc.sweep.dir)).name, "job": int(hc.job.num)} if multirun else {"sweep": out.name, "job": 0}
     choices = {k: str(v) for k, v in hc.runtime.choices.items() if not k.startswith("hydra")}
     meta: dict[str, Any] = {"overrides": list(hc.overrides.task), "choices": choices, "ids": ids}
-    try:
-        run, ident = _prepare(cfg)
-    except Exception as exc:  # any error while building a job is that job's failed row
-        return _failed(cfg, out, exc, multirun, meta)
+    # one process at a time in a job's directory: the same run started twice at once waits, then
+    # skips (a complete summary of its identity); two configurations into one directory run in turn
+    with locked(out / LOCK):
+        try:
+            run, ident = _prepare(cfg)
+        except Exception as exc:  # any error while building a job is that job's failed row
+            return _failed(cfg, out, exc, multirun, meta)
 
-    log.info("%s", stability.summary(run))
-    prev = _previous(out / "summary.parquet", ident["job_id"])
-    if prev is not None:
-        log.info("job %s: complete summary of the same identity (%s), skipping", job, prev["status"])
-        return float(prev["rmse_ex"]) if prev["status"] == Status.OK else float("inf")
-    t0 = time.perf_counter()
-    row = results.run_flight(cfg, out, progress=not multirun, run=run, identity=ident, **meta)
-    r = row.iloc[0]
-    log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job,
-             time.perf_counter() - t0, r["status"], f" ({r['reason']})" if r["reason"] else "", r["rmse_ex"],
-             r["max_ex"])  # fmt: skip
-    if not multirun:
-        print(
-            row[["name", "status", "rmse_ex", "max_ex", "rmse_eR", "saturation_share", "wall_time"]].to_string(
-                index=False
+        log.info("%s", stability.summary(run))
+        prev = _previous(out / "summary.parquet", ident["job_id"])
+        if prev is not None:
+            log.info("job %s: complete summary of the same identity (%s), skipping", job, prev["status"])
+            return float(prev["rmse_ex"]) if prev["status"] == Status.OK else float("inf")
+        t0 = time.perf_counter()
+        row = results.run_flight(cfg, out, progress=not multirun, run=run, identity=ident, **meta)
+        r = row.iloc[0]
+        log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job,
+                 time.perf_counter() - t0, r["status"], f" ({r['reason']})" if r["reason"] else "", r["rmse_ex"],
+                 r["max_ex"])  # fmt: skip
+        if not multirun:
+            print(
+                row[["name", "status", "rmse_ex", "max_ex", "rmse_eR", "saturation_share", "wall_time"]].to_string(
+                    index=False
+                )
             )
-        )
-        print(f"results in {out}")
-        if r["status"] == Status.FAILED:
-            raise SystemExit(1)  # a failed single run exits non-zero (its summary is written)
-    return float(r["rmse_ex"]) if r["status"] == Status.OK else float("inf")
+            print(f"results in {out}")
+            if r["status"] == Status.FAILED:
+                raise SystemExit(1)  # a failed single run exits non-zero (its summary is written)
+        return float(r["rmse_ex"]) if r["status"] == Status.OK else float("inf")
 
 
 def _prepare(cfg: DictConfig) -> tuple[qconfig.Run, dict[str, str]]:
