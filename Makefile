@@ -20,8 +20,8 @@ EXTRAS ?= test,optuna
 # machines) an import never writes them, and every process would compile torch again (~3 s).
 # `-x`: not the packages' own test suites (their `tests/` and `test/` folders: 3,157 of the 12,085
 # files; no quadnn process imports one (checked), and one that were imported would compile in
-# memory, not fail): 31 -> 23 s (2026-12-25, two alternating pairs). `|| true`: like pip, a file that does
-# not compile is skipped (torch ships a Python-3.12-only test module), not an install failure.
+# memory, not fail): 31 -> 23 s (2026-12-25, two alternating pairs). `|| true`: like pip, a file
+# that does not compile is skipped (torch ships a Python-3.12-only test module), not an install failure.
 # pip -qq: errors only (-q still prints setuptools' notice on editable installs, a
 # BuildBackendWarning "Editable installation" that is information, not a deprecation, and
 # warnings of the machine's pip config)

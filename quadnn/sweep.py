@@ -85,10 +85,11 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
         )
 
     grid = expected_jobs(sweep_dir)
-    keys = None if grid is None else {" ".join(sorted(job)) for job in grid}
+    keys = None if grid is None else {_key(job) for job in grid}
     frames, seen, stale = [], set(), []
     for path in sorted(sweep_dir.glob("*/summary.parquet"), key=lambda p: _job_key(p.parent.name)):
-        if _stale(path.parent, keys):
+        over = _job_overrides(path.parent)
+        if _stale(over, keys):
             stale.append(path.parent.name)
             continue
         try:
@@ -98,24 +99,24 @@ def collect(sweep_dir: str | Path, write: bool = True) -> pd.DataFrame:
                 if bad is not None:
                     raise CorruptFileError(path, f"its outputs are not the set it lists: {bad}")
         except CorruptFileError as exc:  # kept, marked, and rerun by the same sweep command
-            df = pd.DataFrame([{"status": "corrupt", "reason": str(exc), "overrides": _job_overrides(path.parent)}])
+            df = pd.DataFrame([{"status": "corrupt", "reason": str(exc), "overrides": over}])
         df["job"] = _job_number(path.parent.name)  # the directory's number (older summaries had none)
         frames.append(df)
-        seen.add(" ".join(sorted(_job_overrides(path.parent))))
+        seen.add(_key(over))
     for job_dir in sorted(sweep_dir.iterdir(), key=lambda p: _job_key(p.name)):
         if job_dir.is_dir() and (job_dir / ".hydra").is_dir() and not (job_dir / "summary.parquet").exists():
-            if _stale(job_dir, keys):
+            over = _job_overrides(job_dir)
+            if _stale(over, keys):
                 stale.append(job_dir.name)
                 continue
-            frames.append(_missing(job_dir.name, "started but wrote no summary (killed or crashed)",
-                                   _job_overrides(job_dir)))  # fmt: skip
-            seen.add(" ".join(sorted(_job_overrides(job_dir))))
+            frames.append(_missing(job_dir.name, "started but wrote no summary (killed or crashed)", over))
+            seen.add(_key(over))
     if stale:
         log.warning("%s: job directories %s are not jobs of this sweep's grid (multirun.yaml; left by an earlier "
                     "grid in the same directory): left out of results.parquet, their files kept", sweep_dir,
                     sorted(stale, key=_job_key))  # fmt: skip
     for job in grid or []:
-        if " ".join(sorted(job)) not in seen:
+        if _key(job) not in seen:
             frames.append(_missing("", "never started", job))
     results = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["job", "status"])
     results = _analyst_columns(uniform_columns(results), sweep_dir)
@@ -137,13 +138,15 @@ def is_sweep(sweep_dir: Path) -> bool:
     )
 
 
-def _stale(job_dir: Path, grid_keys: set[str] | None) -> bool:
-    """Whether the job in ``job_dir`` is not one of the grid's (``grid_keys``: each job's sorted
-    overrides joined; None: the grid is not known). A directory without recorded overrides is kept."""
-    if grid_keys is None:
-        return False
-    overrides = _job_overrides(job_dir)
-    return bool(overrides) and " ".join(sorted(overrides)) not in grid_keys
+def _key(overrides: list[str]) -> str:
+    """A job's overrides in a form that does not depend on their order (grid jobs against job directories)."""
+    return " ".join(sorted(overrides))
+
+
+def _stale(overrides: list[str], grid_keys: set[str] | None) -> bool:
+    """Whether a job directory's recorded ``overrides`` are not one of the grid's jobs (``grid_keys``,
+    by :func:`_key`; None: the grid is not known). A directory without recorded overrides is kept."""
+    return grid_keys is not None and bool(overrides) and _key(overrides) not in grid_keys
 
 
 def _missing(job: str, reason: str, overrides: list[str]) -> pd.DataFrame:

@@ -57,39 +57,44 @@ def main(cfg: DictConfig) -> float:
     multirun = hc.mode == RunMode.MULTIRUN
     torch.set_num_threads(1)  # one thread per job: parallel jobs share the cores
     out = Path(hc.runtime.output_dir)
-    job = hc.job.num if multirun else str(out)
+    job = str(hc.job.num) if multirun else str(out)
     ids = {"sweep": Path(str(hc.sweep.dir)).name, "job": int(hc.job.num)} if multirun else {"sweep": out.name, "job": 0}
     choices = {k: str(v) for k, v in hc.runtime.choices.items() if not k.startswith("hydra")}
     meta: dict[str, Any] = {"overrides": list(hc.overrides.task), "choices": choices, "ids": ids}
     # one process at a time in a job's directory: the same run started twice at once waits, then
     # skips (a complete summary of its identity); two configurations into one directory run in turn
     with locked(out / LOCK):
-        try:
-            run, ident = _prepare(cfg)
-        except Exception as exc:  # any error while building a job is that job's failed row
-            return _failed(cfg, out, exc, multirun, meta)
+        return _job(cfg, out, job, multirun, meta)
 
-        log.info("%s", stability.summary(run))
-        prev = _previous(out / "summary.parquet", ident["job_id"])
-        if prev is not None:
-            log.info("job %s: complete summary of the same identity (%s), skipping", job, prev["status"])
-            return float(prev["rmse_ex"]) if prev["status"] == Status.OK else float("inf")
-        t0 = time.perf_counter()
-        row = results.run_flight(cfg, out, progress=not multirun, run=run, identity=ident, **meta)
-        r = row.iloc[0]
-        log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job,
-                 time.perf_counter() - t0, r["status"], f" ({r['reason']})" if r["reason"] else "", r["rmse_ex"],
-                 r["max_ex"])  # fmt: skip
-        if not multirun:
-            print(
-                row[["name", "status", "rmse_ex", "max_ex", "rmse_eR", "saturation_share", "wall_time"]].to_string(
-                    index=False
-                )
+
+def _job(cfg: DictConfig, out: Path, job: str, multirun: bool, meta: dict[str, Any]) -> float:
+    """:func:`main` in the job's directory ``out``, its lock held: build, skip or fly, record."""
+    try:
+        run, ident = _prepare(cfg)
+    except Exception as exc:  # any error while building a job is that job's failed row
+        return _failed(cfg, out, exc, multirun, meta)
+
+    log.info("%s", stability.summary(run))
+    prev = _previous(out / "summary.parquet", ident["job_id"])
+    if prev is not None:
+        log.info("job %s: complete summary of the same identity (%s), skipping", job, prev["status"])
+        return float(prev["rmse_ex"]) if prev["status"] == Status.OK else float("inf")
+    t0 = time.perf_counter()
+    row = results.run_flight(cfg, out, progress=not multirun, run=run, identity=ident, **meta)
+    r = row.iloc[0]
+    log.info("job %s finished in %.1f s: %s%s rmse_ex=%.4g m max_ex=%.4g m", job,
+             time.perf_counter() - t0, r["status"], f" ({r['reason']})" if r["reason"] else "", r["rmse_ex"],
+             r["max_ex"])  # fmt: skip
+    if not multirun:
+        print(
+            row[["name", "status", "rmse_ex", "max_ex", "rmse_eR", "saturation_share", "wall_time"]].to_string(
+                index=False
             )
-            print(f"results in {out}")
-            if r["status"] == Status.FAILED:
-                raise SystemExit(1)  # a failed single run exits non-zero (its summary is written)
-        return float(r["rmse_ex"]) if r["status"] == Status.OK else float("inf")
+        )
+        print(f"results in {out}")
+        if r["status"] == Status.FAILED:
+            raise SystemExit(1)  # a failed single run exits non-zero (its summary is written)
+    return float(r["rmse_ex"]) if r["status"] == Status.OK else float("inf")
 
 
 def _prepare(cfg: DictConfig) -> tuple[qconfig.Run, dict[str, str]]:
