@@ -110,6 +110,29 @@ def test_matrix_products_and_slice_assignment():
     _check(fn, (_r(B, 5, 5), _r(B, 3, 3), _r(5, 5)), (True, True, False), exact=False)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("flags", [(0.0, 1.0, 0.0, 0.0, 1.0), (0.0,) * 5], ids=["some set", "none set"])
+def test_a_branch_on_whether_any_vehicle_is_flagged_runs_batch_last(flags):
+    # the EKF's update as a torch.cond on "some vehicle's fix arrived": the predicate is the one reduction
+    # over the vehicles allowed (any), each branch's graph is rewritten batch-last, and either outcome
+    # equals the batch-first graph's (the taken branch: the flagged vehicles updated, the others kept)
+    def fn(p, r, fresh):
+        def update(p, r, fresh):
+            u = p[:, :3, :] + r[:, :, None]
+            return torch.where(fresh[:, :, None] > 0, p - u.mT @ u, p), fresh * r
+
+        def keep(p, r, fresh):
+            return p.clone(), torch.zeros_like(r)
+
+        return torch.ops.higher_order.cond((fresh > 0).any(), update, keep, (p * 2.0, r, fresh))
+
+    fresh = torch.tensor(flags, dtype=torch.float64)[:, None]
+    ref, out = _both(fn, (_r(B, 5, 5), _r(B, 3), fresh), (True, True, True))
+    for r, o in zip(ref, out, strict=True):
+        torch.testing.assert_close(o, r, rtol=1e-15, atol=1e-15)
+    assert torch.equal(out[1][0], torch.zeros(3, dtype=torch.float64)) and (out[1].abs().sum() > 0) == any(flags)
+
+
 @pytest.mark.parametrize(
     "fn",
     [lambda x: x.sum(0), lambda x: x.mean((0, 1)), lambda x: x[:1] * 2, lambda x: x.sum()],

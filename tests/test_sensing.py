@@ -179,13 +179,22 @@ def test_the_ekf_covariance_by_blocks_is_the_dense_textbook_algebra(monkeypatch)
 
 
 class _Ops(TorchDispatchMode):
-    """The aten ops run under it, by name."""
+    """The aten ops run under it, by name; a ``cond`` (the EKF's update) runs both branches under it,
+    so the ops of the one not taken are recorded too."""
+
+    supports_higher_order_operators = True
 
     def __init__(self) -> None:
         super().__init__()
         self.names: set[str] = set()
 
     def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        if func is torch.ops.higher_order.cond:
+            pred, true_fn, false_fn, operands = args
+            with self:
+                taken, other = (true_fn, false_fn) if pred else (false_fn, true_fn)
+                other(*operands)
+                return taken(*operands)
         self.names.add(func.overloadpacket.__name__)
         return func(*args, **(kwargs or {}))
 

@@ -37,8 +37,10 @@ import warnings
 import weakref
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 import torch
+from torch import Tensor
 
 from quadnn import cache, tree
 from quadnn.compiled import batchlast
@@ -79,6 +81,12 @@ BATCH_LAST_CONFIGS: dict[str, object] = {"realize_reads_threshold": 1, "realize_
 #: below 100 kB of intermediates (a graph over that, or with an extern kernel, falls back to heap
 #: tensors, still correct)
 STATIC_CONFIGS: dict[str, object] = {"memory_planning": False, "aot_inductor.allow_stack_allocation": True}
+
+#: and of a graph with a branch (``torch.cond``: the EKF's update, only where a fix arrived):
+#: torch 2.13's memory planning of a branch's buffers emits a wrapper that does not compile (a pool
+#: or buffer used outside the scope it is declared in, 2026-12-25, with every ``memory_pool``),
+#: so such a graph allocates each intermediate (~65 us more a batch-last call, docs/speed.md)
+BRANCH_CONFIGS: dict[str, object] = {"memory_planning": False}
 
 #: the modules (files and packages, relative to the package) whose code the traced control period
 #: runs: their bytes key every artifact. tests/test_code_shape.py checks that every quadnn module the
@@ -356,7 +364,10 @@ def _compile(
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
             last = _export_batch_last(ep, example, batched, B) if batch_last and not static else None
             program = last[0] if last else ep
+            if static and _branches(program):  # (a one-vehicle graph: the stack-allocating wrapper)
+                program = torch.export.export(_BothWays(program), tuple(example), strict=False)
             configs = {**INDUCTOR_CONFIGS, **(BATCH_LAST_CONFIGS if last else {}), **(STATIC_CONFIGS if static else {})}
+            configs |= BRANCH_CONFIGS if _branches(program) else {}
             with _stack_allocating_wrapper() if static else contextlib.nullcontext(), _deep_recursion():
                 aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=configs)
     except Exception as exc:
@@ -368,6 +379,36 @@ def _compile(
     os.replace(tmp, path)  # atomic: a reader never sees half an artifact
     print(f"quadnn: compiled in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     return last[1] if last else None
+
+
+def _branches(program: torch.export.ExportedProgram) -> bool:
+    """Whether ``program``'s graph holds a ``torch.cond``."""
+    return any(n.target is torch.ops.higher_order.cond for n in program.graph.nodes)
+
+
+class _BothBranches(torch.fx.Interpreter):
+    """Runs a graph with each ``torch.cond`` evaluated both ways, its outputs selected by the predicate."""
+
+    def call_function(self, target: Any, args: Any, kwargs: dict) -> Any:
+        if target is torch.ops.higher_order.cond:
+            pred, true_gm, false_gm, operands = args
+            both = zip(true_gm(*operands), false_gm(*operands), strict=True)
+            return tuple(torch.where(pred, a, b) for a, b in both)
+        return super().call_function(target, args, kwargs)
+
+
+class _BothWays(torch.nn.Module):
+    """``program`` without branches, for the one-vehicle (static) build: Inductor's stack-allocating
+    wrapper cannot hold a branch's outputs in torch 2.13 (its array tensors are assigned to heap
+    handles: the wrapper does not compile, 2026-12-25). The same values bit for bit, where selecting
+    (a branch taken only when it changes something, like the EKF's update, costs its work every call)."""
+
+    def __init__(self, program: torch.export.ExportedProgram) -> None:
+        super().__init__()
+        self.gm = program.module()
+
+    def forward(self, *leaves: Tensor) -> Any:
+        return _BothBranches(self.gm).run(*leaves)
 
 
 def _load(path: str) -> Callable:

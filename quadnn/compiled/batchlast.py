@@ -18,6 +18,7 @@ it is. ``tests/test_batchlast.py`` checks each rule against the batch-first op.
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Sequence
 from typing import Any
 
@@ -89,6 +90,10 @@ class _BatchLast(Interpreter):
         args, kwargs = self.fetch_args_kwargs_from_env(n)
         if n.target is aten._assert_tensor_metadata.default:
             return None  # its recorded strides are the batch-first ones
+        if n.target is torch.ops.higher_order.cond:
+            return _cond(self, list(args))
+        if n.target is operator.getitem and isinstance(args[0], (tuple, list)):
+            return args[0][args[1]]  # one output of a cond (already batch-last)
         op: Any = n.target
         inputs = [a for a in n.all_input_nodes if isinstance(a.meta.get("val"), Tensor)]
         if self.merged(n) or any(self.merged(a) for a in inputs):
@@ -96,6 +101,21 @@ class _BatchLast(Interpreter):
         if not any(self.batched(a) for a in inputs) and not self.batched(n):
             return op(*args, **kwargs)  # nothing per vehicle: as traced
         return _rewrite(self, n, list(args), kwargs)
+
+
+def _cond(run: _BatchLast, args: list) -> Any:
+    """``torch.cond(pred, true_fn, false_fn, operands)``: each branch's graph rewritten batch-last the
+    same way (its operands are the rewritten ones); the predicate is one unbatched boolean."""
+    pred, true_gm, false_gm, operands = args
+    if isinstance(pred, Tensor) and pred.dim() > 0:
+        raise UnsupportedError(f"cond: a predicate of shape {tuple(pred.shape)}")
+
+    def branch(gm: torch.fx.GraphModule) -> Any:
+        return lambda *ops: tuple(_BatchLast(gm, run.symbol).run(*ops))
+
+    # the operator itself, not torch.cond, which in eager runs it under dynamo (it cannot trace an fx
+    # Interpreter); under export the operator traces each branch with make_fx
+    return torch.ops.higher_order.cond(pred, branch(true_gm), branch(false_gm), tuple(operands))
 
 
 def _rank(node: Any) -> int:
@@ -117,6 +137,8 @@ def _rewrite(run: _BatchLast, n: Node, args: list, kwargs: dict) -> Any:
     if op is aten.sym_size.int:
         return args[0].shape[_dim(args[1], _rank(src[0]))]
     x_rank = _rank(src[0]) if isinstance(src[0], Node) and "val" in src[0].meta else 0
+    if op is aten.any.default:  # whether any vehicle (the predicate of a cond): the same in any layout
+        return op(*args, **kwargs)
     if op in _REDUCTIONS or op is aten.linalg_vector_norm.default:
         return _reduction(run, n, args, kwargs, x_rank)
     return _structural(run, n, args, kwargs, x_rank)
@@ -171,6 +193,12 @@ def _reduction(run: _BatchLast, n: Node, args: list, kwargs: dict, rank: int) ->
     return op(*args, **kwargs)
 
 
+def _whole(args: list) -> bool:
+    """Whether ``slice.Tensor``'s arguments take the whole batch axis: ``x[:]``, a view of all of it."""
+    dim, start, end, step = (list(args[1:]) + [0, None, None, 1][len(args) - 1 :])[:4]
+    return dim == 0 and start in (0, None) and (end is None or end >= 2**62) and step == 1
+
+
 def _shape(shape: Sequence[Any]) -> list[Any]:
     """A batch-first shape argument ``(B, *r)`` -> ``(*r, B)``."""
     return [*shape[1:], shape[0]]
@@ -199,6 +227,8 @@ def _structural(run: _BatchLast, n: Node, args: list, kwargs: dict, rank: int) -
             return aten.index_select.default(x, _dim(where[0], rank), args[1][where[0]])
     if op is aten.slice.Tensor and out_rank > 0 and (args[1] if len(args) > 1 else 0) % rank != 0:
         return aten.slice.Tensor(x, _dim(args[1], rank), *args[2:])
+    if op is aten.slice.Tensor and out_rank > 0 and _whole(args):  # x[:] (a cond's branch keeps them)
+        return x
     parts: Any = n.args[0]
     if op is aten.cat.default and out_rank > 0 and all(run.batched(s) for s in parts):
         return aten.cat.default(x, _dim(args[1] if len(args) > 1 else 0, out_rank))

@@ -134,7 +134,13 @@ class ErrorStateEkf:
         x, v, R = select(run, s.x, truth.x), select(run, s.v, truth.v), select(run, s.R, truth.R)
         P = select(run, s.P, torch.diag_embed(p.P0).expand(B, N, N))
         x, v, R, bg, ba, P = _propagate(s, x, v, R, P, p)
-        x, v, R, bg, ba, P, d = _correct(s.history, fix, x, v, R, bg, ba, P, p)
+        # the update only in a period where some vehicle's fix arrived (one in five indoors): a vehicle
+        # without one keeps its state either way, so skipping it for all changes no bit (docs/speed.md);
+        # the operator, not torch.cond, which in eager runs under dynamo; exported, a branch in the graph
+        fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
+        x, v, R, bg, ba, P, d = torch.ops.higher_order.cond(
+            (fresh > 0).any(), _correct, _keep, (s.history, fix, fresh, x, v, R, bg, ba, P, p.Rm, p.lag)
+        )
         dx, dv = d[:, 0:3], d[:, 3:6]
         L = s.history.shape[1]
         age = torch.arange(L, dtype=x.dtype)[None, :, None] * p.dt  # the kept estimates' times after the sample
@@ -186,25 +192,53 @@ def _propagate(
     return x, v, R, bg, ba, P
 
 
-def _correct(
-    history: Tensor, fix: Tensor, x: Tensor, v: Tensor, R: Tensor, bg: Tensor, ba: Tensor, P: Tensor, p: EkfParams
+def _keep(
+    history: Tensor,
+    fix: Tensor,
+    fresh: Tensor,
+    x: Tensor,
+    v: Tensor,
+    R: Tensor,
+    bg: Tensor,
+    ba: Tensor,
+    P: Tensor,
+    Rm: Tensor,
+    lag: Tensor,
 ) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
-    """The update by a fix that arrived (``fix (B, 10)``, its ``fresh`` flag last), against the
-    estimate of when it was sampled (``history``); also returns the injected correction ``d (B, 15)``."""
+    """:func:`_correct` when no vehicle's fix arrived: the state as it is (copies: a branch's outputs
+    may not alias its inputs) and no correction."""
+    return x.clone(), v.clone(), R.clone(), bg.clone(), ba.clone(), P.clone(), torch.zeros_like(P[:, 0])
+
+
+def _correct(
+    history: Tensor,
+    fix: Tensor,
+    fresh: Tensor,
+    x: Tensor,
+    v: Tensor,
+    R: Tensor,
+    bg: Tensor,
+    ba: Tensor,
+    P: Tensor,
+    Rm: Tensor,
+    lag: Tensor,
+) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
+    """The update by a fix that arrived (``fix (B, 10)``; ``fresh (B, 1)``: whether it did), against the
+    estimate of when it was sampled (``history``); also returns the injected correction ``d (B, 15)``.
+    ``Rm``, ``lag``: :class:`EkfParams`' (a branch of a cond takes tensors only)."""
     then = delayed(history, torch.cat([x, v, R[..., 0, :]], -1))  # R_hat^T e1 is the first row of R_hat
     h_hat = then[:, 6:9]
     h = fix[:, 6:9] / torch.linalg.vector_norm(fix[:, 6:9], dim=-1, keepdim=True).clamp_min(1e-9)
     r = torch.cat([fix[:, 0:6] - then[:, 0:6], h - h_hat], -1)  # (B, 9)
     HP = apply_H(P, h_hat)  # (B, 9, 15)
-    S = apply_H(HP.transpose(-1, -2), h_hat) + torch.diag(p.Rm)  # H (H P)^T = H P H^T
+    S = apply_H(HP.transpose(-1, -2), h_hat) + torch.diag(Rm)  # H (H P)^T = H P H^T
     # S = L L^T: U = L^-1 H P, w = L^-1 r; then K r = P H^T S^-1 r = U^T w and K H P = U^T U
     Uw = whiten(S, torch.cat([HP, r[..., None]], -1))  # (B, 9, 16)
     U = Uw[..., :N]
     P_new = P - matmul(U.transpose(-1, -2), U)  # P - K S K^T, symmetric where P is
-    fresh = fix[:, 9:10] * (fix[:, 6:9].abs().sum(-1, keepdim=True) > 0)  # (a fix holds a heading)
     P = select(fresh, 0.5 * (P_new + P_new.transpose(-1, -2)), P)
     d = fresh * matvec(U.transpose(-1, -2), Uw[..., N])
-    x = x + d[:, 0:3] + p.lag * d[:, 3:6]
+    x = x + d[:, 0:3] + lag * d[:, 3:6]
     v = v + d[:, 3:6]
     R = matmul(R, rotvec_to_rotmat(d[:, 6:9]))
     return x, v, R, bg + d[:, 9:12], ba + d[:, 12:15], P, d
