@@ -11,7 +11,7 @@ import pytest
 import torch
 
 from quadnn import cache
-from quadnn.compiled import aot
+from quadnn.compiled import aot, batchlast
 from quadnn.locking import locked
 
 
@@ -119,6 +119,41 @@ def test_a_static_build_stack_allocates_even_after_a_dynamic_one(private_cache):
     expected = torch.tensor([[0.6, 0.8]], dtype=torch.float64)  # (3, 4) / 5
     for runner in (dyn, static):
         torch.testing.assert_close(runner.run(x)[0], expected, rtol=1e-15, atol=0)
+
+
+class Gated(torch.nn.Module):
+    def forward(self, y, flag):  # an update only where some vehicle's flag is set (the EKF's, reduced)
+        def update(y, flag):
+            return (torch.where(flag > 0, y * 2.0 + 1.0, y),)
+
+        def keep(y, flag):
+            return (y.clone(),)
+
+        return torch.ops.higher_order.cond((flag > 0).any(), update, keep, (y, flag))
+
+
+@pytest.mark.slow
+def test_a_graph_with_a_branch_builds_for_one_vehicle_and_for_a_batch(private_cache):
+    # torch 2.13 compiles a cond neither in a stack-allocating (one-vehicle) wrapper nor with memory
+    # planning: one vehicle evaluates both branches and selects (aot._BothWays, still stack arrays), a
+    # batch-last build keeps the branch and allocates each buffer (aot.BRANCH_CONFIGS); either way every
+    # outcome is the eager one (the arithmetic is exact: y * 2 + 1 of small integers)
+    y = torch.arange(32.0, dtype=torch.float64).reshape(16, 2)
+    flag = torch.zeros(16, 1, dtype=torch.float64)
+    one = aot.compiled(Gated(), (y[:1], flag[:1]), [True, True], "g1", "gated static", static=True)
+    many = aot.compiled(Gated(), (y, flag), [True, True], "g16", "gated batch", batch_last=True)
+    src = {k: _wrapper_source(aot.cache_dir() / f"gated_{k}-g{n}.pt2") for k, n in (("static", 1), ("batch", 16))}
+    assert "ArrayRefTensor" in src["static"] and "true_graph" not in src["static"]  # no branch left
+    assert "true_graph" in src["batch"] and "alloc_from_pool" not in src["batch"] and many.batch_last
+    for flags in ([], [0], [3, 7]):
+        f = flag.clone()
+        f[flags] = 1.0
+        expected = Gated()(y, f)[0]
+        torch.testing.assert_close(
+            batchlast.to_last(expected), many.run(batchlast.to_last(y), batchlast.to_last(f))[0], rtol=0, atol=0
+        )
+        torch.testing.assert_close(one.run(y[:1], f[:1])[0], expected[:1], rtol=0, atol=0)
+        assert torch.equal(expected[3], y[3] * 2 + 1 if 3 in flags else y[3])
 
 
 def test_a_cache_writable_by_others_is_refused(private_cache):
