@@ -19,7 +19,10 @@ Cholesky factor ``S = L L^T``: ``U = L^-1 H P`` and ``w = L^-1 r`` give ``K S K^
 correction ``K r = U^T w`` (:func:`~quadnn.estimators.common.whiten`; no gain is formed). The
 correction is injected and moved to now as in the complementary filter (``dx + L dt dv``); the
 covariance is the current one (an approximation for ``L > 0``; without latency the filter is
-consistent, tests/test_sensing.py: NEES in the chi-square band).
+consistent, tests/test_sensing.py: NEES in the chi-square band). The update runs inside a
+``torch.cond`` on whether any vehicle's fix arrived this period (one in five indoors): a vehicle
+without one keeps its state in the update as well, so skipping it changes no bit, and a batch's
+compiled period costs about half (docs/speed.md, "The update only where a fix arrived").
 
 ``F`` and ``H`` are applied by their 3 x 3 blocks (:func:`apply_F`, :func:`apply_H`), never formed:
 most of their blocks are zero or identity, so ``F P F^T = F (F P)^T`` costs ~800 multiplications
