@@ -195,21 +195,10 @@ def _propagate(
     return x, v, R, bg, ba, P
 
 
-def _keep(
-    history: Tensor,
-    fix: Tensor,
-    fresh: Tensor,
-    x: Tensor,
-    v: Tensor,
-    R: Tensor,
-    bg: Tensor,
-    ba: Tensor,
-    P: Tensor,
-    Rm: Tensor,
-    lag: Tensor,
-) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor, Tensor, Tensor]:
-    """:func:`_correct` when no vehicle's fix arrived: the state as it is (copies: a branch's outputs
-    may not alias its inputs) and no correction."""
+def _keep(*operands: Tensor) -> tuple[Tensor, ...]:
+    """:func:`_correct` when no vehicle's fix arrived (the same operands): the state ``x, v, R, b_g,
+    b_a, P`` as it is (copies: a branch's outputs may not alias its inputs) and no correction."""
+    x, v, R, bg, ba, P = operands[3:9]
     return x.clone(), v.clone(), R.clone(), bg.clone(), ba.clone(), P.clone(), torch.zeros_like(P[:, 0])
 
 
