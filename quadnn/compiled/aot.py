@@ -364,10 +364,12 @@ def _compile(
             ep = torch.export.export(module, tuple(example), dynamic_shapes=shapes, strict=False)
             last = _export_batch_last(ep, example, batched, B) if batch_last and not static else None
             program = last[0] if last else ep
-            if static and _branches(program):  # (a one-vehicle graph: the stack-allocating wrapper)
-                program = torch.export.export(_BothWays(program), tuple(example), strict=False)
             configs = {**INDUCTOR_CONFIGS, **(BATCH_LAST_CONFIGS if last else {}), **(STATIC_CONFIGS if static else {})}
-            configs |= BRANCH_CONFIGS if _branches(program) else {}
+            if _branches(program):  # one vehicle: both ways, selected (the stack-allocating wrapper)
+                if static:
+                    program = torch.export.export(_BothWays(program), tuple(example), strict=False)
+                else:
+                    configs |= BRANCH_CONFIGS
             with _stack_allocating_wrapper() if static else contextlib.nullcontext(), _deep_recursion():
                 aoti_compile_and_package(program, package_path=str(tmp), inductor_configs=configs)
     except Exception as exc:
